@@ -1,0 +1,52 @@
+# Shared CMake helpers: one warnings function, one way to declare a component plugin,
+# a test, a benchmark.
+
+function(peral_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-deprecated-declarations)
+endfunction()
+
+# peral_component(TYPE <type> SOURCES ... [LIBS ...])
+# Builds the plugin lib/peral/libperal_component_<type>.so that the host dlopens by type name.
+function(peral_component)
+  cmake_parse_arguments(PC "" "TYPE" "SOURCES;LIBS" ${ARGN})
+  set(target peral_component_${PC_TYPE})
+  add_library(${target} MODULE ${PC_SOURCES})
+  set_target_properties(${target} PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${PERAL_PLUGIN_DIR}
+    PREFIX "lib"
+    CXX_VISIBILITY_PRESET hidden)
+  target_link_libraries(${target} PRIVATE peral::sdk ${PC_LIBS})
+  peral_warnings(${target})
+  add_dependencies(peral_plugins ${target})
+endfunction()
+
+# peral_test(<name> SOURCES ... [LIBS ...]): a GoogleTest executable discovered by ctest.
+function(peral_test name)
+  if(NOT BUILD_TESTING)
+    return()
+  endif()
+  cmake_parse_arguments(PT "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${PT_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${PT_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    PERAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    PERAL_PLUGIN_DIR="${PERAL_PLUGIN_DIR}"
+    PERAL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  peral_warnings(${name})
+  add_dependencies(${name} peral_plugins)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+# peral_benchmark(<name> SOURCES ... [LIBS ...]): a Google Benchmark executable (not a test).
+function(peral_benchmark name)
+  if(NOT PERAL_BENCHMARKS)
+    return()
+  endif()
+  cmake_parse_arguments(PB "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${PB_SOURCES})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${PB_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    PERAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    PERAL_PLUGIN_DIR="${PERAL_PLUGIN_DIR}")
+  peral_warnings(${name})
+endfunction()

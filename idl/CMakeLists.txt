@@ -1,0 +1,23 @@
+# Topic types: C++ generated at build time by fastddsgen (ROS 2 names via -typeros2, no -typeobject).
+set(PERAL_IDLS builtin_interfaces std_msgs geometry_msgs sensor_msgs nav_msgs peral_msgs)
+set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+file(MAKE_DIRECTORY ${gen_dir})
+set(gen_sources)
+set(idl_files)
+foreach(idl ${PERAL_IDLS})
+  list(APPEND idl_files ${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl)
+  list(APPEND gen_sources ${gen_dir}/${idl}.cxx ${gen_dir}/${idl}PubSubTypes.cxx)
+endforeach()
+foreach(idl ${PERAL_IDLS})
+  add_custom_command(
+    OUTPUT ${gen_dir}/${idl}.cxx ${gen_dir}/${idl}PubSubTypes.cxx ${gen_dir}/${idl}.h ${gen_dir}/${idl}PubSubTypes.h
+    COMMAND fastddsgen -replace -typeros2 -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl
+    DEPENDS ${idl_files}
+    COMMENT "fastddsgen ${idl}.idl"
+    VERBATIM)
+endforeach()
+add_library(peral_msgs SHARED ${gen_sources})
+add_library(peral::msgs ALIAS peral_msgs)
+target_include_directories(peral_msgs PUBLIC $<BUILD_INTERFACE:${gen_dir}>)
+target_link_libraries(peral_msgs PUBLIC fastcdr fastrtps)
+target_compile_options(peral_msgs PRIVATE -w)
