@@ -1,0 +1,267 @@
+// metrics: records one run (truth, odometry, reference, map stats, targets, excitation) and on
+// stop() writes its result files atomically into out_dir: metrics.yaml, traj_estimate.tum,
+// traj_truth.tum, timeseries.csv, completeness.csv, reference.csv. Reads sim/ground_truth, so it
+// belongs in experiments only, never in the stack under test.
+#include <sys/stat.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "peral/component.hpp"
+#include "peral/convert.hpp"
+#include "peral/metrics/ate.hpp"
+#include "peral/metrics/atomic_file.hpp"
+#include "peral/metrics/completeness_series.hpp"
+#include "peral/metrics/detection.hpp"
+#include "peral/metrics/energy.hpp"
+#include "peral/metrics/run_metrics.hpp"
+#include "peral/metrics/tracking_error.hpp"
+#include "peral/metrics/tum_writer.hpp"
+#include "peral/msgs.hpp"
+
+namespace peral {
+namespace {
+
+struct MetricsConfig {
+  std::string out_dir;                 ///< directory for the result files (created)
+  std::vector<double> target;          ///< [m] true ground-target position x,y[,z]; empty = none
+  double detection_radius{0.75};       ///< [m] planar match radius for the target
+  double sample_rate{20.0};            ///< [Hz] time-series rows
+  std::string ate_align{"none"};       ///< none | se3
+  double divergence_ate_m{2.0};        ///< [m] ATE above this marks the run failed (odometry diverged)
+  bool fail_on_component_error{true};  ///< a component reporting ERROR fails the run
+};
+
+std::string num(double v, const char* fmt = "%.6f") {
+  if (!std::isfinite(v)) return "";
+  char b[64];
+  std::snprintf(b, sizeof b, fmt, v);
+  return b;
+}
+
+double pitch_of(const Eigen::Quaterniond& q) {
+  // Pitch of the body x axis above the horizontal, positive nose-down (ROS convention: +y rotation).
+  const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
+  return std::atan2(-x.z(), std::hypot(x.x(), x.y()));
+}
+
+}  // namespace
+
+class MetricsComponent : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    ctx.required_param("out_dir", cfg_.out_dir, "Directory for this run's result files");
+    ctx.param("target", cfg_.target, "True ground-target position [x, y(, z)]; empty = no target", "m");
+    ctx.param("detection_radius", cfg_.detection_radius, "Planar radius for matching a detection", "m");
+    ctx.param("sample_rate", cfg_.sample_rate, "Time-series sample rate", "Hz");
+    ctx.choice_param("ate_align", cfg_.ate_align, {"none", "se3"}, "Alignment before ATE");
+    ctx.param("divergence_ate_m", cfg_.divergence_ate_m, "ATE above which odometry counts as diverged", "m");
+    ctx.param("fail_on_component_error", cfg_.fail_on_component_error, "A component ERROR fails the run");
+    if (!cfg_.target.empty() && cfg_.target.size() != 2 && cfg_.target.size() != 3)
+      ctx.fail_param("target", "expected [x, y] or [x, y, z], got " + std::to_string(cfg_.target.size()) + " values");
+    if (cfg_.sample_rate <= 0.0) ctx.fail_param("sample_rate", "must be > 0");
+    if (!cfg_.target.empty()) {
+      metrics::DetectionConfig dc;
+      dc.truth = {cfg_.target[0], cfg_.target[1], cfg_.target.size() > 2 ? cfg_.target[2] : 0.0};
+      dc.radius = cfg_.detection_radius;
+      detection_ = metrics::DetectionTracker(dc);
+    }
+
+    ctx.subscribe<msg::GroundTruth>("sim/ground_truth", [this](const auto& m) { on_truth(*m); }, Qos::state(200));
+    ctx.subscribe<nav_msgs::msg::Odometry>("odom", [this](const auto& m) { on_odom(*m); }, Qos::state(100));
+    ctx.subscribe<msg::Reference>("reference", [this](const auto& m) { on_reference(*m); }, Qos::latched());
+    ctx.subscribe<msg::MapStats>("map/stats", [this](const auto& m) { on_stats(*m); }, Qos::state());
+    ctx.subscribe<msg::GroundTargets>("targets", [this](const auto& m) { on_targets(*m); }, Qos::state());
+    ctx.subscribe<msg::ExcitationState>(
+        "controller/excitation", [this](const auto& m) { excitation_amp_ = m->amplitude(); }, Qos::sensor(50));
+    ctx.subscribe<msg::Diagnostics>("diagnostics", [this](const auto& m) { on_diag(*m); }, Qos::state(100));
+  }
+
+  void start() override { t0_ = ctx_->now().sec(); }
+
+  void stop() override {
+    if (ctx_->dry_run() || stopped_) return;
+    stopped_ = true;
+    write_results();
+  }
+
+ private:
+  double rel(const builtin_interfaces::msg::Time& stamp) const { return from_msg(stamp).sec() - t0_; }
+
+  void on_truth(const msg::GroundTruth& m) {
+    const double t = rel(m.header().stamp());
+    if (!truth_.empty() && t <= truth_.back().t) return;  // duplicate / out of order
+    const Eigen::Isometry3d robot = to_eigen(m.robot());
+    const Eigen::Isometry3d lidar = to_eigen(m.lidar());
+    // Truth in the odometry convention: shell-centre position, LiDAR attitude.
+    truth_.push_back({t, robot.translation(), Eigen::Quaterniond(lidar.rotation())});
+    energy_.add(t, m.motor_power());
+    const double pitch = m.unit_pitch();
+    pitch_sq_ += pitch * pitch;
+    pitch_max_ = std::max(pitch_max_, std::abs(pitch));
+    ++pitch_n_;
+    const auto err = tracking_.add(ref_, t, robot.translation());
+    if (t + 1e-9 >= next_row_t_) {
+      next_row_t_ = t + 1.0 / cfg_.sample_rate;
+      add_row(t, robot.translation(), m, err, pitch_of(Eigen::Quaterniond(lidar.rotation())));
+    }
+  }
+
+  void add_row(double t, const Eigen::Vector3d& p, const msg::GroundTruth& m, std::optional<double> err,
+               double lidar_pitch) {
+    const auto x = ref_.at(t);
+    const double nan = std::nan("");
+    const auto last = completeness_.last();
+    rows_ += num(t, "%.3f") + "," + num(p.x()) + "," + num(p.y()) + "," + num(p.z()) + "," +
+             (est_.empty() ? ",," : num(est_.back().p.x()) + "," + num(est_.back().p.y()) + "," +
+                                        num(est_.back().p.z())) +
+             "," + num(x ? x->x() : nan) + "," + num(x ? x->y() : nan) + "," + num(err ? *err : nan) + "," +
+             num(ref_.empty() ? nan : ref_.progress(t), "%.5f") + "," + num(m.unit_pitch() * 180.0 / M_PI, "%.4f") +
+             "," + num(m.unit_roll() * 180.0 / M_PI, "%.4f") + "," + num(lidar_pitch * 180.0 / M_PI, "%.4f") + "," +
+             num(m.motor_power(), "%.4f") + "," + num(m.twist().linear().x(), "%.4f") + "," +
+             num(last.total >= 0 ? last.total : nan, "%.5f") + "," +
+             num(last.near_ground >= 0 ? last.near_ground : nan, "%.5f") + "," + num(excitation_amp_, "%.4f") + "\n";
+  }
+
+  void on_odom(const nav_msgs::msg::Odometry& m) {
+    const double t = rel(m.header().stamp());
+    const Eigen::Isometry3d T = to_eigen(m.pose().pose());
+    if (!T.matrix().allFinite()) {
+      ++odom_nonfinite_;
+      return;
+    }
+    if (!est_.empty() && t <= est_.back().t) return;
+    est_.push_back({t, T.translation(), Eigen::Quaterniond(T.rotation())});
+  }
+
+  void on_reference(const msg::Reference& m) {
+    std::vector<metrics::RefPoint> pts;
+    pts.reserve(m.samples().size());
+    for (const auto& s : m.samples()) pts.push_back({s.t(), s.x(), s.y(), s.yaw()});
+    ref_ = metrics::ReferencePath(rel(m.header().stamp()), std::move(pts));
+    ref_name_ = m.name();
+  }
+
+  void on_stats(const msg::MapStats& m) {
+    completeness_.add({rel(m.header().stamp()), m.completeness(), m.completeness_near_ground(), m.occupied_voxels()});
+  }
+
+  void on_targets(const msg::GroundTargets& m) {
+    std::vector<metrics::TargetObservation> obs;
+    for (const auto& t : m.targets())
+      obs.push_back({{t.position().x(), t.position().y(), t.position().z()}, t.confirmed()});
+    detection_.add(ctx_->now().sec() - t0_, obs);
+    ++targets_msgs_;
+  }
+
+  void on_diag(const msg::Diagnostics& m) {
+    if (m.level() == msg::Diagnostics_Constants::ERROR && first_error_.empty())
+      first_error_ = "component " + m.component() + " failed: " + m.text();
+  }
+
+  void write_results() {
+    metrics::RunMetrics r;
+    r.duration_s = ctx_->now().sec() - t0_;
+    const auto c = completeness_.last();
+    r.completeness = c.total;
+    r.completeness_near_ground = c.near_ground;
+    const auto te = tracking_.result();
+    if (te.valid()) {
+      r.tracking_error_mean_m = te.mean;
+      r.tracking_error_max_m = te.max;
+    }
+    const auto ate = metrics::compute_ate(est_, truth_,
+                                          cfg_.ate_align == "se3" ? metrics::AteAlign::Se3 : metrics::AteAlign::None);
+    if (ate.valid()) {
+      r.ate_rmse_m = ate.rmse;
+      r.drift_pct = ate.drift_pct;
+    }
+    if (truth_.size() > 1) r.energy_j = energy_.energy_j();
+    if (!cfg_.target.empty()) {
+      const auto& d = detection_.result();
+      r.target_detected = d.detected ? 1 : 0;
+      r.target_error_m = d.error_m;
+      r.time_to_detect_s = d.time_to_detect_s;
+    }
+    r.path_length_m = metrics::path_length(truth_);
+    if (pitch_n_ > 0) {
+      r.lidar_pitch_rms_deg = std::sqrt(pitch_sq_ / static_cast<double>(pitch_n_)) * 180.0 / M_PI;
+      r.lidar_pitch_max_deg = pitch_max_ * 180.0 / M_PI;
+    }
+    r.counters = {{"truth_samples", double(truth_.size())},        {"odom_samples", double(est_.size())},
+                  {"odom_nonfinite", double(odom_nonfinite_)},     {"map_stats", double(completeness_.samples().size())},
+                  {"targets_msgs", double(targets_msgs_)},         {"tracking_samples", double(te.samples)},
+                  {"reference_samples", double(ref_.samples().size())}};
+    // Failure verdicts, most specific first.
+    if (cfg_.fail_on_component_error && !first_error_.empty()) {
+      r.status = "failed";
+      r.reason = first_error_;
+    } else if (odom_nonfinite_ > 0) {
+      r.status = "failed";
+      r.reason = "odometry diverged (non-finite pose)";
+    } else if (ate.valid() && ate.rmse > cfg_.divergence_ate_m) {
+      r.status = "failed";
+      r.reason = "odometry diverged (ATE " + num(ate.rmse, "%.2f") + " m > " + num(cfg_.divergence_ate_m, "%.2f") + " m)";
+    } else if (truth_.empty()) {
+      r.status = "failed";
+      r.reason = "no ground truth received (is the sim running?)";
+    }
+
+    ::mkdir(cfg_.out_dir.c_str(), 0755);
+    const std::string d = cfg_.out_dir + "/";
+    std::string why;
+    bool ok = metrics::write_tum(d + "traj_estimate.tum", est_, &why) &&
+              metrics::write_tum(d + "traj_truth.tum", truth_, &why) &&
+              metrics::write_file_atomic(d + "timeseries.csv", kHeader + rows_, &why) &&
+              metrics::write_file_atomic(d + "completeness.csv", completeness_csv(), &why) &&
+              metrics::write_file_atomic(d + "reference.csv", reference_csv(), &why) &&
+              metrics::write_file_atomic(d + "metrics.yaml", metrics::to_yaml(r), &why);  // last: marks "complete"
+    if (!ok) ctx_->log().error("metrics: {}", why);
+    else ctx_->log().info("metrics: wrote {} (status {})", d + "metrics.yaml", r.status);
+  }
+
+  std::string completeness_csv() const {
+    std::string s = "t_s,completeness,completeness_near_ground,occupied_voxels\n";
+    for (const auto& c : completeness_.samples())
+      s += num(c.t, "%.3f") + "," + num(c.total, "%.5f") + "," + num(c.near_ground, "%.5f") + "," +
+           std::to_string(c.occupied) + "\n";
+    return s;
+  }
+
+  std::string reference_csv() const {
+    std::string s = "t_s,x_m,y_m,yaw_rad\n";
+    for (const auto& p : ref_.samples())
+      s += num(ref_.start() + p.t, "%.3f") + "," + num(p.x) + "," + num(p.y) + "," + num(p.yaw) + "\n";
+    return s;
+  }
+
+  static inline const std::string kHeader =
+      "t_s,truth_x_m,truth_y_m,truth_z_m,est_x_m,est_y_m,est_z_m,ref_x_m,ref_y_m,tracking_error_m,progress,"
+      "unit_pitch_deg,unit_roll_deg,lidar_pitch_deg,motor_power_w,speed_mps,completeness,completeness_near_ground,"
+      "excitation_amplitude\n";
+
+  Context* ctx_{nullptr};
+  MetricsConfig cfg_;
+  double t0_{0.0};
+  bool stopped_{false};
+  metrics::Trajectory truth_, est_;
+  metrics::ReferencePath ref_;
+  std::string ref_name_;
+  metrics::TrackingError tracking_;
+  metrics::EnergyIntegral energy_;
+  metrics::DetectionTracker detection_;
+  metrics::CompletenessSeries completeness_;
+  double excitation_amp_{std::nan("")};
+  double pitch_sq_{0.0}, pitch_max_{0.0};
+  std::size_t pitch_n_{0}, odom_nonfinite_{0}, targets_msgs_{0};
+  double next_row_t_{-1e9};
+  std::string rows_;
+  std::string first_error_;
+};
+
+}  // namespace peral
+
+PERAL_REGISTER_COMPONENT(peral::MetricsComponent, "metrics", "Experiment metrics: records a run, writes result files")
