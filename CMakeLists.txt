@@ -13,6 +13,8 @@ endif()
 
 option(BUILD_TESTING "Build the tests" ON)
 option(PERAL_BENCHMARKS "Build the benchmarks" ON)
+# Areas (component + test folders) to build: "all", or a ;-list such as "examples;host;sim".
+set(PERAL_AREAS "all" CACHE STRING "Areas to build (all, or a list of component/test folder names)")
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

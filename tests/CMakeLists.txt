@@ -1,1 +1,16 @@
+# Tests: support (harness), host/sdk tests, and one folder per area.
+add_library(peral_test_support STATIC support/harness.cpp)
+add_library(peral::test_support ALIAS peral_test_support)
+target_include_directories(peral_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(peral_test_support PUBLIC peral::host)
+target_compile_definitions(peral_test_support PUBLIC PERAL_PLUGIN_DIR="${PERAL_PLUGIN_DIR}")
+peral_warnings(peral_test_support)
 
+foreach(dir host sim lidar_ingest odometry mapping planner controller experiments metrics)
+  if(NOT PERAL_AREAS STREQUAL "all" AND NOT dir IN_LIST PERAL_AREAS)
+    continue()
+  endif()
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,118 @@
+// topics / echo: look at a live system over Fast DDS (e.g. from the ground station).
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include "commands.hpp"
+#include "message_registry.hpp"
+#include "peral/host/dds_bridge.hpp"
+#include "peral/host/host.hpp"
+
+namespace peral::cli {
+namespace {
+
+struct DdsArgs {
+  int domain{0};
+  double wait{2.0};
+  std::vector<std::string> peers{"127.0.0.1"};
+  std::string topic;
+  int count{0};
+};
+
+host::HostConfig station_config(const DdsArgs& a) {
+  host::HostConfig cfg;
+  cfg.name = "peral_station";
+  cfg.domain_id = a.domain;
+  cfg.dds.peers = a.peers;
+  if (a.peers.size() != 1 || a.peers[0] != "127.0.0.1") cfg.dds.interfaces.clear();
+  return cfg;
+}
+
+int topics(const DdsArgs& a) {
+  try {
+    host::Host::install_signal_handlers();
+    host::Host h(station_config(a));
+    h.configure();
+    h.start();
+    std::this_thread::sleep_for(std::chrono::duration<double>(a.wait));
+    auto found = h.dds()->discovered();
+    std::map<std::string, std::shared_ptr<std::atomic<int>>> counts;
+    for (auto& t : found) {
+      if (t.writers <= 0 || t.name == "diagnostics") continue;
+      auto* mt = find_message_type(t.dds_type);
+      if (!mt) continue;
+      auto c = std::make_shared<std::atomic<int>>(0);
+      counts[t.name] = c;
+      h.subscribe_external(t.name, *mt->ops, Qos::sensor(), [c](const std::shared_ptr<const void>&) { ++*c; });
+    }
+    h.run_for(a.wait);
+    std::cout << std::left << std::setw(24) << "topic" << std::setw(42) << "type" << std::setw(9) << "writers"
+              << std::setw(9) << "readers" << "rate [Hz]\n";
+    for (auto& t : found) {
+      std::cout << std::setw(24) << t.name << std::setw(42) << t.dds_type << std::setw(9) << t.writers << std::setw(9)
+                << t.readers;
+      auto it = counts.find(t.name);
+      if (it != counts.end()) std::cout << std::fixed << std::setprecision(1) << *it->second / a.wait;
+      else std::cout << "-";
+      std::cout << "\n";
+    }
+    if (found.empty()) std::cout << "(no topics seen on domain " << a.domain << " within " << a.wait << " s)\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int echo(const DdsArgs& a) {
+  try {
+    host::Host::install_signal_handlers();
+    host::Host h(station_config(a));
+    h.configure();
+    h.start();
+    const MessageType* mt = nullptr;
+    auto t0 = std::chrono::steady_clock::now();
+    while (!mt && !host::Host::signal_received() &&
+           std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(std::max(a.wait, 5.0))) {
+      for (auto& t : h.dds()->discovered())
+        if (t.name == a.topic && t.writers > 0) mt = find_message_type(t.dds_type);
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    if (!mt) {
+      std::cerr << "error: no publisher of topic '" << a.topic << "' with a known type on domain " << a.domain << "\n";
+      return 1;
+    }
+    std::atomic<int> n{0};
+    h.subscribe_external(a.topic, *mt->ops, Qos::state(), [&](const std::shared_ptr<const void>& m) {
+      if (a.count > 0 && n >= a.count) return;
+      std::cout << mt->print(m.get()) << "---" << std::endl;
+      ++n;
+    });
+    while (!host::Host::signal_received() && (a.count <= 0 || n < a.count)) h.run_for(0.1);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+void add_dds_commands(CLI::App& app, Exit& exit) {
+  static DdsArgs ta, ea;
+  auto* t = app.add_subcommand("topics", "List live DDS topics of a domain with type and rate");
+  t->add_option("--domain", ta.domain, "DDS domain id");
+  t->add_option("--wait", ta.wait, "Seconds to discover, then seconds to measure rates");
+  t->add_option("--peer", ta.peers, "Discovery peer address (default 127.0.0.1; repeatable)");
+  t->callback([&exit] { exit.code = topics(ta); });
+  auto* e = app.add_subcommand("echo", "Print samples of a topic received over DDS");
+  e->add_option("topic", ea.topic, "Topic name, e.g. map/stats")->required();
+  e->add_option("--domain", ea.domain, "DDS domain id");
+  e->add_option("--count", ea.count, "Exit after N samples (0: until Ctrl-C)");
+  e->add_option("--peer", ea.peers, "Discovery peer address (default 127.0.0.1; repeatable)");
+  e->callback([&exit] { exit.code = echo(ea); });
+}
+
+}  // namespace
+PERAL_CLI_COMMAND(add_dds_commands)
+}  // namespace peral::cli

@@ -1,0 +1,145 @@
+// run / check / components: the runtime host from the command line.
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+
+#include "commands.hpp"
+#include "peral/host/host.hpp"
+
+namespace peral::cli {
+namespace {
+
+struct RunArgs {
+  std::string file;
+  double seconds{0};
+  std::vector<std::string> sets;
+  std::string dump_topics;
+};
+
+host::HostConfig load(const RunArgs& a) {
+  auto cfg = host::load_host_config(a.file);
+  for (auto& s : a.sets) host::apply_override(cfg, s);
+  return cfg;
+}
+
+int run(const RunArgs& a) {
+  try {
+    auto cfg = load(a);
+    host::Host::install_signal_handlers();
+    host::Host h(cfg);
+    h.configure();
+    auto r = h.run_for(a.seconds);
+    h.stop();
+    std::cerr << "peral run: stopped (" << r.stop_reason << ") after " << std::fixed << std::setprecision(2)
+              << r.sim_seconds << " s " << (cfg.sim_clock ? "sim" : "wall") << " time, " << r.wall_seconds
+              << " s wall";
+    if (cfg.sim_clock && r.wall_seconds > 0) std::cerr << " (" << r.sim_seconds / r.wall_seconds << "x real time)";
+    std::cerr << "\n";
+    for (auto& f : r.failed) std::cerr << "peral run: component '" << f << "' failed\n";
+    return r.failed.empty() || cfg.on_failure == "continue" ? 0 : 1;
+  } catch (const host::ConfigProblem& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+void print_topics(host::Host& h) {
+  std::cout << std::left << std::setw(24) << "topic" << std::setw(34) << "type" << std::setw(9) << "qos"
+            << "publishers -> subscribers\n";
+  for (auto& t : h.topics()) {
+    std::string pubs, subs;
+    for (auto& p : t.publishers) pubs += (pubs.empty() ? "" : ",") + p;
+    for (auto& s : t.subscribers) subs += (subs.empty() ? "" : ",") + s;
+    std::cout << std::setw(24) << t.name << std::setw(34) << t.type << std::setw(9) << t.qos
+              << (pubs.empty() ? "-" : pubs) << " -> " << (subs.empty() ? "-" : subs) << "\n";
+  }
+}
+
+int check(const RunArgs& a) {
+  try {
+    auto cfg = load(a);
+    host::Host h(cfg);
+    h.configure(/*dry_run=*/true);
+    std::cout << a.file << ": OK (" << cfg.components.size() << " components, clock "
+              << (cfg.sim_clock ? "sim" : "system") << ", domain " << cfg.domain_id << ")\n";
+    for (auto& s : h.status()) std::cout << "  " << s.name << " (" << s.type << ")\n";
+    print_topics(h);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+int components(const std::string& describe) {
+  host::HostConfig cfg;
+  cfg.plugin_path = host::default_plugin_path();
+  cfg.dds.enabled = false;
+  host::Host h(cfg);
+  if (describe.empty()) {
+    for (auto& type : h.plugins().available()) {
+      try {
+        auto& info = h.plugins().load(type);
+        std::cout << std::left << std::setw(16) << type << info.summary << "\n";
+      } catch (const std::exception& e) {
+        std::cout << std::left << std::setw(16) << type << "(broken: " << e.what() << ")\n";
+      }
+    }
+    return 0;
+  }
+  try {
+    host::ComponentConfig c;
+    c.name = describe;
+    c.type = describe;
+    c.params = YAML::Node(YAML::NodeType::Map);
+    h.configure(/*dry_run=*/true);
+    h.add_component(c);
+    auto& info = h.plugins().load(describe);
+    std::cout << describe << ": " << info.summary << "\n\nparams:\n";
+    for (auto& p : h.params_of(describe)) {
+      std::cout << "  " << p.key << " (" << p.type << (p.unit.empty() ? "" : ", " + p.unit) << ")"
+                << (p.required ? " REQUIRED" : "") << "\n      " << p.doc << "\n      default: " << p.default_value;
+      if (!p.choices.empty()) {
+        std::cout << "; choices:";
+        for (auto& ch : p.choices) std::cout << " " << ch;
+      }
+      std::cout << "\n";
+    }
+    std::cout << "\ntopics:\n";
+    print_topics(h);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+void add_host_commands(CLI::App& app, Exit& exit) {
+  static RunArgs ra, ca;
+  auto* run_cmd = app.add_subcommand("run", "Run a host config (components from YAML)");
+  run_cmd->add_option("file", ra.file, "Host YAML")->required();
+  run_cmd->add_option("--for", ra.seconds, "Run for SECONDS (sim or wall time); default: until Ctrl-C");
+  run_cmd->add_option("--set", ra.sets, "Override a param: COMPONENT.PARAM=VALUE (repeatable)");
+  run_cmd->callback([&exit] { exit.code = run(ra); });
+
+  auto* check_cmd = app.add_subcommand("check", "Validate a host config without running it");
+  check_cmd->add_option("file", ca.file, "Host YAML")->required();
+  check_cmd->add_option("--set", ca.sets, "Override a param: COMPONENT.PARAM=VALUE (repeatable)");
+  check_cmd->callback([&exit] { exit.code = check(ca); });
+
+  static std::string describe_name;
+  auto* comp = app.add_subcommand("components", "List component types, or describe one");
+  auto* desc = comp->add_subcommand("describe", "Print a component's params (type, unit, default, doc) and topics");
+  desc->add_option("name", describe_name, "Component type")->required();
+  desc->callback([&exit] { exit.code = components(describe_name); });
+  comp->callback([&exit, desc] {
+    if (!desc->parsed()) exit.code = components("");
+  });
+}
+
+}  // namespace
+PERAL_CLI_COMMAND(add_host_commands)
+}  // namespace peral::cli

@@ -1,0 +1,68 @@
+#pragma once
+// An experiment: a matrix of worlds x platforms x trajectories x seeds over one stack
+// template. Parsed from YAML; every error names file, line and key.
+#include <yaml-cpp/yaml.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace peral::experiment {
+
+class ExperimentError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One axis entry: a name plus per-component param overrides ({component: {param: value}};
+/// the key `host` overrides host settings).
+struct Variant {
+  std::string name;
+  std::string label;      ///< for tables and legends (defaults to name)
+  YAML::Node overrides;   ///< map, possibly empty
+  int line{0};            ///< 1-based line in the experiment file
+};
+
+struct WorldSpec : Variant {
+  std::string file;                 ///< world YAML, absolute
+  std::vector<double> target;       ///< [m] true ground target; empty = none
+};
+
+struct ReferenceSpec {
+  bool enabled{true};               ///< build reference maps (else completeness is -1)
+  double resolution{0.1};           ///< [m] evaluation voxel size
+  std::string extension{"pcd"};     ///< reference file type (pcd | bt)
+  std::vector<std::string> args;    ///< extra args for `peral world reference`, with ${...}
+};
+
+struct MetricsSpec {
+  double detection_radius{0.75};    ///< [m]
+  double divergence_ate_m{2.0};     ///< [m]
+  double sample_rate{20.0};         ///< [Hz]
+  std::string ate_align{"none"};
+};
+
+struct ExperimentSpec {
+  std::string file;                 ///< absolute path of the experiment YAML
+  std::string name;
+  std::string description;
+  std::string stack_file;           ///< host config template, absolute
+  YAML::Node stack;                 ///< parsed template
+  double duration_s{60.0};          ///< [s] simulated time per run
+  double timeout_s{0.0};            ///< [s] wall limit per run; 0 = 60 + 10 x duration
+  std::vector<std::uint64_t> seeds{1};
+  ReferenceSpec reference;
+  MetricsSpec metrics;
+  std::vector<WorldSpec> worlds;
+  std::vector<Variant> platforms;
+  std::vector<Variant> trajectories;
+  std::vector<std::string> plots{"trajectory", "tracking_error", "completeness", "pitch", "map"};
+};
+
+/// Parse and validate `path` (also loads the stack template and checks that every override
+/// names a component of it). Throws ExperimentError("file:line: ...").
+ExperimentSpec load_experiment(const std::string& path);
+/// Same from text; `path` is used for messages and to resolve relative files.
+ExperimentSpec parse_experiment(const std::string& text, const std::string& path);
+
+}  // namespace peral::experiment

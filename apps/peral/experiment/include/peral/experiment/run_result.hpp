@@ -1,0 +1,26 @@
+#pragma once
+// The outcome of one run as runs.csv records it.
+#include <string>
+
+#include "peral/experiment/job.hpp"
+#include "peral/metrics/run_metrics.hpp"
+
+namespace peral::experiment {
+
+struct RunResult {
+  Job job;
+  std::string world, platform, trajectory;  ///< names
+  metrics::RunMetrics m;                    ///< status/reason here are the final verdict
+  double wall_s{0.0};                       ///< [s] wall-clock time of the run
+  double realtime_factor{0.0};              ///< simulated / wall seconds
+  std::string run_dir;                      ///< relative to the output directory
+};
+
+/// The exact first columns of runs.csv, in order.
+const std::vector<std::string>& runs_csv_columns();
+/// Header + one row per result (results in job order).
+std::string runs_csv(const std::vector<RunResult>& results);
+/// Parse runs.csv back (for tests and `summary` regeneration): rows as column->text maps.
+std::vector<std::vector<std::string>> parse_csv(const std::string& text);
+
+}  // namespace peral::experiment

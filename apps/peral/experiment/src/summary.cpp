@@ -1,0 +1,163 @@
+#include "peral/experiment/summary.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+
+namespace peral::experiment {
+namespace {
+
+struct Stat {
+  double mean{0}, std{0};
+  std::size_t n{0};
+};
+
+// Mean and sample std over the ok runs where the value applies (>= 0).
+Stat stat(const std::vector<const RunResult*>& runs, const std::function<double(const RunResult&)>& f) {
+  Stat s;
+  double sum = 0, sq = 0;
+  for (const auto* r : runs) {
+    const double v = f(*r);
+    if (!std::isfinite(v) || v < 0) continue;
+    sum += v;
+    sq += v * v;
+    ++s.n;
+  }
+  if (s.n == 0) return s;
+  s.mean = sum / s.n;
+  s.std = s.n > 1 ? std::sqrt(std::max(0.0, (sq - s.n * s.mean * s.mean) / (s.n - 1))) : 0.0;
+  return s;
+}
+
+std::string pm(const Stat& s, double scale, int decimals) {
+  if (s.n == 0) return "–";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f ± %.*f", decimals, s.mean * scale, decimals, s.std * scale);
+  return b;
+}
+
+struct Row {
+  std::string label;
+  std::size_t ok{0}, total{0};
+  std::vector<std::string> cells;
+};
+
+const std::vector<std::string> kHeads{"runs ok", "completeness [%]", "near-ground [%]", "track err mean [m]",
+                                      "track err max [m]", "ATE [m]", "energy [J]", "target found",
+                                      "time to detect [s]", "realtime factor"};
+
+std::vector<Row> rows(const ExperimentSpec& spec, const std::vector<RunResult>& results) {
+  std::vector<Row> out;
+  for (std::size_t p = 0; p < spec.platforms.size(); ++p) {
+    std::vector<const RunResult*> ok;
+    Row row;
+    row.label = spec.platforms[p].label;
+    for (const auto& r : results) {
+      if (r.job.platform != p) continue;
+      ++row.total;
+      if (r.m.status == "ok") ok.push_back(&r);
+    }
+    if (row.total == 0) continue;
+    row.ok = ok.size();
+    std::size_t with_target = 0, found = 0;
+    for (const auto* r : ok)
+      if (r->m.target_detected >= 0) ++with_target, found += r->m.target_detected;
+    row.cells = {std::to_string(row.ok) + "/" + std::to_string(row.total),
+                 pm(stat(ok, [](auto& r) { return r.m.completeness; }), 100, 1),
+                 pm(stat(ok, [](auto& r) { return r.m.completeness_near_ground; }), 100, 1),
+                 pm(stat(ok, [](auto& r) { return r.m.tracking_error_mean_m; }), 1, 3),
+                 pm(stat(ok, [](auto& r) { return r.m.tracking_error_max_m; }), 1, 3),
+                 pm(stat(ok, [](auto& r) { return r.m.ate_rmse_m; }), 1, 3),
+                 pm(stat(ok, [](auto& r) { return r.m.energy_j; }), 1, 1),
+                 with_target ? std::to_string(found) + "/" + std::to_string(with_target) : "–",
+                 pm(stat(ok, [](auto& r) { return r.m.time_to_detect_s; }), 1, 1),
+                 pm(stat(ok, [](auto& r) { return r.realtime_factor; }), 1, 2)};
+    out.push_back(row);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunResult>& results, std::size_t planned,
+                             const std::vector<std::string>& plots, bool interrupted) {
+  std::size_t failed = 0;
+  for (const auto& r : results) failed += r.m.status != "ok";
+  std::string s = "# Experiment `" + spec.name + "`\n\n";
+  if (!spec.description.empty()) s += spec.description + "\n\n";
+  char b[256];
+  std::snprintf(b, sizeof b, "%zu of %zu planned runs finished, %zu failed%s. Simulated %.0f s per run; seeds:",
+                results.size(), planned, failed, interrupted ? " (INTERRUPTED)" : "", spec.duration_s);
+  s += b;
+  for (auto seed : spec.seeds) s += " " + std::to_string(seed);
+  std::snprintf(b, sizeof b, ". Map resolution %.2f m. Values: mean ± std over the successful runs.\n\n",
+                spec.reference.resolution);
+  s += b;
+  s += "| platform |";
+  for (const auto& h : kHeads) s += " " + h + " |";
+  s += "\n|---|";
+  for (std::size_t i = 0; i < kHeads.size(); ++i) s += "---|";
+  s += "\n";
+  for (const auto& r : rows(spec, results)) {
+    s += "| " + r.label + " |";
+    for (const auto& c : r.cells) s += " " + c + " |";
+    s += "\n";
+  }
+  // Completeness per world: the headline number, broken down.
+  if (spec.worlds.size() > 1) {
+    s += "\n## Completeness by world [%]\n\n| platform |";
+    for (const auto& w : spec.worlds) s += " " + w.label + " |";
+    s += "\n|---|";
+    for (std::size_t i = 0; i < spec.worlds.size(); ++i) s += "---|";
+    s += "\n";
+    for (std::size_t p = 0; p < spec.platforms.size(); ++p) {
+      s += "| " + spec.platforms[p].label + " |";
+      for (std::size_t w = 0; w < spec.worlds.size(); ++w) {
+        std::vector<const RunResult*> ok;
+        for (const auto& r : results)
+          if (r.job.platform == p && r.job.world == w && r.m.status == "ok") ok.push_back(&r);
+        s += " " + pm(stat(ok, [](auto& r) { return r.m.completeness; }), 100, 1) + " |";
+      }
+      s += "\n";
+    }
+  }
+  if (failed > 0) {
+    s += "\n## Failed runs\n\n";
+    for (const auto& r : results)
+      if (r.m.status != "ok") s += "- `" + r.job.id + "` (" + r.m.status + "): " + r.m.reason + "\n";
+  }
+  if (!plots.empty()) {
+    s += "\n## Plots\n\n";
+    for (const auto& p : plots) s += "![" + p + "](" + p + ")\n";
+  }
+  return s;
+}
+
+std::string summary_table(const ExperimentSpec& spec, const std::vector<RunResult>& results) {
+  const auto rs = rows(spec, results);
+  std::vector<std::size_t> w(kHeads.size() + 1, 8);
+  w[0] = 8;
+  for (const auto& r : rs) w[0] = std::max(w[0], r.label.size());
+  // Column widths in characters ("±" and "–" are one column but several bytes).
+  auto len = [](const std::string& t) {
+    std::size_t n = 0;
+    for (unsigned char c : t) n += (c & 0xC0) != 0x80;
+    return n;
+  };
+  for (std::size_t i = 0; i < kHeads.size(); ++i) {
+    w[i + 1] = len(kHeads[i]);
+    for (const auto& r : rs) w[i + 1] = std::max(w[i + 1], len(r.cells[i]));
+  }
+  auto pad = [&](const std::string& t, std::size_t n) { return t + std::string(n > len(t) ? n - len(t) : 0, ' '); };
+  std::string s = pad("platform", w[0]);
+  for (std::size_t i = 0; i < kHeads.size(); ++i) s += "  " + pad(kHeads[i], w[i + 1]);
+  s += "\n";
+  for (const auto& r : rs) {
+    s += pad(r.label, w[0]);
+    for (std::size_t i = 0; i < r.cells.size(); ++i) s += "  " + pad(r.cells[i], w[i + 1]);
+    s += "\n";
+  }
+  return s;
+}
+
+}  // namespace peral::experiment

@@ -1,0 +1,61 @@
+#pragma once
+// The host YAML: `host:` settings and the `components:` list. Parsing checks structure and
+// types; param keys are checked later against what each component declares.
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace peral::host {
+
+/// A config problem, already formatted as "FILE:LINE: key: message".
+class ConfigProblem : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct DdsConfig {
+  bool enabled{true};
+  std::vector<std::string> peers{"127.0.0.1"};       ///< unicast discovery peers
+  std::vector<std::string> interfaces{"127.0.0.1"};  ///< UDP interface whitelist (empty: all)
+  bool shared_memory{true};                          ///< SHM transport between processes on one host
+  std::string profile;                               ///< Fast DDS XML profile file (overrides the above)
+  std::string participant_profile;                   ///< profile name inside `profile`
+};
+
+struct ComponentConfig {
+  std::string name;
+  std::string type;
+  YAML::Node params;                          ///< map (may be empty)
+  std::map<std::string, std::string> remaps;  ///< topic from -> to
+  int line{0};                                ///< 1-based line of the entry
+};
+
+struct HostConfig {
+  std::string source{"<config>"};  ///< file name for messages
+  std::string base_dir{"."};       ///< directory of the config file (relative paths in params)
+  std::string name{"peral"};
+  int domain_id{0};
+  bool sim_clock{false};
+  double pace{0.0};           ///< sim clock only: 0 = as fast as possible, 1 = real time, 2 = twice...
+  double clock_period{0.1};   ///< [s] sim time between Clock samples
+  std::uint64_t seed{1};
+  std::vector<std::string> plugin_path;
+  std::string on_failure{"continue"};  ///< continue | stop
+  DdsConfig dds;
+  std::vector<ComponentConfig> components;
+};
+
+HostConfig load_host_config(const std::string& file);
+HostConfig parse_host_config(const YAML::Node& root, const std::string& source, const std::string& base_dir = ".");
+/// Apply `--set COMPONENT.PARAM=VALUE` (VALUE parsed as YAML). Throws ConfigProblem.
+void apply_override(HostConfig& cfg, const std::string& assignment);
+/// Closest candidate by edit distance, or "" when nothing is close.
+std::string did_you_mean(const std::string& key, const std::vector<std::string>& candidates);
+/// Default plugin directory: $PERAL_PLUGIN_PATH, else <dir of executable>/../lib/peral.
+std::vector<std::string> default_plugin_path();
+
+}  // namespace peral::host

@@ -1,0 +1,231 @@
+#include "peral/host/dds_bridge.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/common/InstanceHandle.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
+#include <stdexcept>
+
+namespace peral::host {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::rtps::GUID_t;
+using eprosima::fastrtps::rtps::GuidPrefix_t;
+
+namespace {
+
+void apply_qos(const Qos& q, dds::DataWriterQos& w) {
+  w.reliability().kind = q.kind == Qos::Kind::Sensor ? dds::BEST_EFFORT_RELIABILITY_QOS : dds::RELIABLE_RELIABILITY_QOS;
+  w.durability().kind = q.kind == Qos::Kind::Latched ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  w.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  w.history().depth = q.depth;
+  w.data_sharing().off();  // it ignores transport settings; SHM transport is used instead
+  w.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+}
+void apply_qos(const Qos& q, dds::DataReaderQos& r) {
+  r.reliability().kind = q.kind == Qos::Kind::Sensor ? dds::BEST_EFFORT_RELIABILITY_QOS : dds::RELIABLE_RELIABILITY_QOS;
+  r.durability().kind = q.kind == Qos::Kind::Latched ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  r.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  r.history().depth = q.depth;
+  r.data_sharing().off();
+  r.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+}
+
+}  // namespace
+
+struct DdsBridge::Impl : public dds::DomainParticipantListener {
+  struct WriterListener : dds::DataWriterListener {
+    GuidPrefix_t self;
+    std::atomic<int> remote{0};
+    void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
+      GUID_t g = eprosima::fastrtps::rtps::iHandle2GUID(s.last_subscription_handle);
+      if (g.guidPrefix == self) return;  // our own reader of the same topic
+      remote += s.current_count_change;
+    }
+  };
+  struct ReaderListener : dds::DataReaderListener {
+    GuidPrefix_t self;
+    const TypeOps* ops{nullptr};
+    SampleFn on_sample;
+    void on_data_available(dds::DataReader* reader) override {
+      dds::SampleInfo info;
+      for (;;) {
+        auto sample = ops->make_sample();
+        if (reader->take_next_sample(sample.get(), &info) != ReturnCode_t::RETCODE_OK) break;
+        if (!info.valid_data) continue;
+        if (info.sample_identity.writer_guid().guidPrefix == self) continue;  // delivered in-process
+        on_sample(std::const_pointer_cast<const void>(sample));
+      }
+    }
+  };
+  struct Endpoint {
+    dds::Topic* topic{nullptr};
+    dds::DataWriter* writer{nullptr};
+    dds::DataReader* reader{nullptr};
+    bool latched{false};
+    std::unique_ptr<WriterListener> wl;
+    std::unique_ptr<ReaderListener> rl;
+  };
+
+  dds::DomainParticipant* participant{nullptr};
+  dds::Publisher* publisher{nullptr};
+  dds::Subscriber* subscriber{nullptr};
+  std::map<std::string, Endpoint> endpoints;
+  std::map<std::string, dds::TypeSupport> types;
+  mutable std::mutex mu;
+  std::map<std::string, DiscoveredTopic> seen;  // keyed by topic name
+
+  dds::Topic* topic_for(const std::string& name, const TypeOps& ops) {
+    auto& ep = endpoints[name];
+    if (ep.topic) return ep.topic;
+    auto it = types.find(ops.name);
+    if (it == types.end()) {
+      dds::TypeSupport ts(ops.make_type_support());
+      ts.register_type(participant);
+      it = types.emplace(ops.name, ts).first;
+    }
+    ep.topic = participant->create_topic(dds_topic_name(name), it->second.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!ep.topic) throw std::runtime_error("DDS: cannot create topic " + name);
+    return ep.topic;
+  }
+
+  void on_publisher_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    note(info.info.topicName().to_string(), info.info.typeName().to_string(),
+         info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER ? 1 : 0, 0);
+  }
+  void on_subscriber_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    note(info.info.topicName().to_string(), info.info.typeName().to_string(), 0,
+         info.status == eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVERED_READER ? 1 : 0);
+  }
+  void note(std::string topic, const std::string& type, int w, int r) {
+    if (topic.rfind("rt/", 0) == 0) topic = topic.substr(3);
+    std::lock_guard lk(mu);
+    auto& d = seen[topic];
+    d.name = topic;
+    d.dds_type = type;
+    d.writers += w;
+    d.readers += r;
+  }
+};
+
+DdsBridge::DdsBridge(int domain_id, const DdsConfig& cfg, const std::string& participant_name)
+    : impl_(std::make_unique<Impl>()) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::StatusMask mask = dds::StatusMask::none();
+  if (!cfg.profile.empty()) {
+    if (factory->load_XML_profiles_file(cfg.profile) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("DDS profile " + cfg.profile + " could not be loaded");
+    impl_->participant = cfg.participant_profile.empty()
+                             ? factory->create_participant(domain_id, factory->get_default_participant_qos(), impl_.get(), mask)
+                             : factory->create_participant_with_profile(domain_id, cfg.participant_profile, impl_.get(), mask);
+  } else {
+    dds::DomainParticipantQos pq;
+    pq.name(participant_name);
+    pq.transport().use_builtin_transports = false;
+    if (cfg.shared_memory)
+      pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    for (const auto& i : cfg.interfaces) udp->interfaceWhiteList.push_back(i);
+    pq.transport().user_transports.push_back(udp);
+    // Unicast discovery towards the configured peers only (default: this machine).
+    for (const auto& peer : cfg.peers) {
+      eprosima::fastrtps::rtps::Locator_t loc;
+      loc.kind = LOCATOR_KIND_UDPv4;
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, peer);
+      pq.wire_protocol().builtin.initialPeersList.push_back(loc);
+    }
+    if (!cfg.interfaces.empty()) {
+      eprosima::fastrtps::rtps::Locator_t meta;
+      meta.kind = LOCATOR_KIND_UDPv4;
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(meta, cfg.interfaces.front());
+      pq.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(meta);
+      pq.wire_protocol().default_unicast_locator_list.push_back(meta);
+    }
+    impl_->participant = factory->create_participant(domain_id, pq, impl_.get(), mask);
+  }
+  if (!impl_->participant) throw std::runtime_error("DDS: cannot create participant on domain " + std::to_string(domain_id));
+  impl_->participant->set_listener(impl_.get(), dds::StatusMask::none());
+  impl_->publisher = impl_->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  impl_->subscriber = impl_->participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+}
+
+DdsBridge::~DdsBridge() {
+  if (!impl_->participant) return;
+  impl_->participant->set_listener(nullptr);
+  for (auto& [name, ep] : impl_->endpoints) {
+    if (ep.writer) impl_->publisher->delete_datawriter(ep.writer);
+    if (ep.reader) impl_->subscriber->delete_datareader(ep.reader);
+  }
+  impl_->participant->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
+}
+
+void DdsBridge::add_writer(const std::string& topic, const TypeOps& ops, const Qos& qos) {
+  std::lock_guard lk(impl_->mu);
+  auto* t = impl_->topic_for(topic, ops);
+  auto& ep = impl_->endpoints[topic];
+  if (ep.writer) return;
+  dds::DataWriterQos wq = impl_->publisher->get_default_datawriter_qos();
+  apply_qos(qos, wq);
+  ep.latched = qos.kind == Qos::Kind::Latched;
+  ep.wl = std::make_unique<Impl::WriterListener>();
+  ep.wl->self = impl_->participant->guid().guidPrefix;
+  ep.writer = impl_->publisher->create_datawriter(t, wq, ep.wl.get(), dds::StatusMask::publication_matched());
+  if (!ep.writer) throw std::runtime_error("DDS: cannot create writer for " + topic);
+}
+
+void DdsBridge::add_reader(const std::string& topic, const TypeOps& ops, const Qos& qos, SampleFn on_sample) {
+  std::lock_guard lk(impl_->mu);
+  auto* t = impl_->topic_for(topic, ops);
+  auto& ep = impl_->endpoints[topic];
+  if (ep.reader) return;
+  dds::DataReaderQos rq = impl_->subscriber->get_default_datareader_qos();
+  apply_qos(qos, rq);
+  ep.rl = std::make_unique<Impl::ReaderListener>();
+  ep.rl->self = impl_->participant->guid().guidPrefix;
+  ep.rl->ops = &ops;
+  ep.rl->on_sample = std::move(on_sample);
+  ep.reader = impl_->subscriber->create_datareader(t, rq, ep.rl.get(), dds::StatusMask::data_available());
+  if (!ep.reader) throw std::runtime_error("DDS: cannot create reader for " + topic);
+}
+
+void DdsBridge::write(const std::string& topic, const void* msg) {
+  Impl::Endpoint* ep;
+  {
+    std::lock_guard lk(impl_->mu);
+    auto it = impl_->endpoints.find(topic);
+    if (it == impl_->endpoints.end() || !it->second.writer) return;
+    ep = &it->second;
+  }
+  if (!ep->latched && ep->wl->remote.load() <= 0) return;  // nobody outside listens: skip serialization
+  ep->writer->write(const_cast<void*>(msg));
+}
+
+std::size_t DdsBridge::remote_readers(const std::string& topic) const {
+  std::lock_guard lk(impl_->mu);
+  auto it = impl_->endpoints.find(topic);
+  if (it == impl_->endpoints.end() || !it->second.wl) return 0;
+  return static_cast<std::size_t>(std::max(0, it->second.wl->remote.load()));
+}
+
+std::vector<DiscoveredTopic> DdsBridge::discovered() const {
+  std::lock_guard lk(impl_->mu);
+  std::vector<DiscoveredTopic> out;
+  for (auto& [k, v] : impl_->seen) out.push_back(v);
+  return out;
+}
+
+}  // namespace peral::host

@@ -1,0 +1,229 @@
+#include "peral/host/host_config.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+namespace peral::host {
+namespace {
+
+std::string where(const std::string& src, const YAML::Node& n) {
+  return src + ":" + std::to_string(n.Mark().line + 1);
+}
+
+[[noreturn]] void problem(const std::string& src, const YAML::Node& n, const std::string& key, const std::string& msg) {
+  throw ConfigProblem(where(src, n) + ": " + key + ": " + msg);
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+// Reject keys of `map` that are not in `allowed`, suggesting the closest.
+void check_keys(const std::string& src, const YAML::Node& map, const std::string& ctx,
+                const std::vector<std::string>& allowed) {
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const auto key = it->first.as<std::string>();
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string hint = did_you_mean(key, allowed);
+    problem(src, it->first, ctx + key,
+            "unknown key" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; valid: " + join(allowed));
+  }
+}
+
+template <class T>
+T get(const std::string& src, const YAML::Node& n, const std::string& key, const char* type) {
+  try {
+    return n.as<T>();
+  } catch (const YAML::Exception&) {
+    problem(src, n, key, std::string("expected ") + type + ", got '" + YAML::Dump(n) + "'");
+  }
+}
+
+std::vector<std::string> string_list(const std::string& src, const YAML::Node& n, const std::string& key) {
+  if (n.IsScalar()) return {n.as<std::string>()};
+  return get<std::vector<std::string>>(src, n, key, "a string or a list of strings");
+}
+
+void parse_dds(HostConfig& cfg, const YAML::Node& n) {
+  const auto& src = cfg.source;
+  if (n.IsScalar()) {
+    cfg.dds.enabled = get<bool>(src, n, "host.dds", "bool or map");
+    return;
+  }
+  if (!n.IsMap()) problem(src, n, "host.dds", "expected bool or map");
+  check_keys(src, n, "host.dds.", {"enabled", "peers", "interfaces", "shared_memory", "profile", "participant_profile"});
+  if (n["enabled"]) cfg.dds.enabled = get<bool>(src, n["enabled"], "host.dds.enabled", "bool");
+  if (n["peers"]) cfg.dds.peers = string_list(src, n["peers"], "host.dds.peers");
+  if (n["interfaces"]) cfg.dds.interfaces = string_list(src, n["interfaces"], "host.dds.interfaces");
+  if (n["shared_memory"]) cfg.dds.shared_memory = get<bool>(src, n["shared_memory"], "host.dds.shared_memory", "bool");
+  if (n["profile"]) {
+    std::filesystem::path p = get<std::string>(src, n["profile"], "host.dds.profile", "string");
+    if (p.is_relative()) p = std::filesystem::path(cfg.base_dir) / p;
+    if (!std::filesystem::exists(p)) problem(src, n["profile"], "host.dds.profile", "file not found: " + p.string());
+    cfg.dds.profile = p.string();
+  }
+  if (n["participant_profile"])
+    cfg.dds.participant_profile = get<std::string>(src, n["participant_profile"], "host.dds.participant_profile", "string");
+}
+
+void parse_host(HostConfig& cfg, const YAML::Node& h) {
+  const auto& src = cfg.source;
+  if (!h.IsMap()) problem(src, h, "host", "expected a map");
+  check_keys(src, h, "host.",
+             {"name", "domain_id", "clock", "pace", "clock_period", "seed", "plugin_path", "on_failure", "dds"});
+  if (h["name"]) cfg.name = get<std::string>(src, h["name"], "host.name", "string");
+  if (h["domain_id"]) {
+    cfg.domain_id = get<int>(src, h["domain_id"], "host.domain_id", "int");
+    if (cfg.domain_id < 0 || cfg.domain_id > 232)
+      problem(src, h["domain_id"], "host.domain_id", "must be in 0..232, got " + std::to_string(cfg.domain_id));
+  }
+  if (h["clock"]) {
+    auto c = get<std::string>(src, h["clock"], "host.clock", "string");
+    if (c != "sim" && c != "system") problem(src, h["clock"], "host.clock", "'" + c + "' is not valid; valid: system, sim");
+    cfg.sim_clock = c == "sim";
+  }
+  if (h["pace"]) cfg.pace = get<double>(src, h["pace"], "host.pace", "double");
+  if (h["clock_period"]) cfg.clock_period = get<double>(src, h["clock_period"], "host.clock_period", "double");
+  if (h["seed"]) cfg.seed = get<std::uint64_t>(src, h["seed"], "host.seed", "unsigned int");
+  if (h["plugin_path"]) {
+    cfg.plugin_path.clear();
+    for (auto p : string_list(src, h["plugin_path"], "host.plugin_path")) {
+      std::filesystem::path fp = p;
+      if (fp.is_relative()) fp = std::filesystem::path(cfg.base_dir) / fp;
+      cfg.plugin_path.push_back(fp.string());
+    }
+  }
+  if (h["on_failure"]) {
+    cfg.on_failure = get<std::string>(src, h["on_failure"], "host.on_failure", "string");
+    if (cfg.on_failure != "continue" && cfg.on_failure != "stop")
+      problem(src, h["on_failure"], "host.on_failure", "'" + cfg.on_failure + "' is not valid; valid: continue, stop");
+  }
+  if (h["dds"]) parse_dds(cfg, h["dds"]);
+}
+
+void parse_components(HostConfig& cfg, const YAML::Node& list) {
+  const auto& src = cfg.source;
+  if (!list.IsSequence()) problem(src, list, "components", "expected a list of {name, type, params, remaps}");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node c = list[i];
+    const std::string ctx = "components[" + std::to_string(i) + "]";
+    if (!c.IsMap()) problem(src, c, ctx, "expected a map with name and type");
+    check_keys(src, c, ctx + ".", {"name", "type", "params", "remaps", "enabled"});
+    if (c["enabled"] && !get<bool>(src, c["enabled"], ctx + ".enabled", "bool")) continue;
+    ComponentConfig cc;
+    cc.line = c.Mark().line + 1;
+    if (!c["type"]) problem(src, c, ctx + ".type", "missing required value");
+    cc.type = get<std::string>(src, c["type"], ctx + ".type", "string");
+    cc.name = c["name"] ? get<std::string>(src, c["name"], ctx + ".name", "string") : cc.type;
+    if (cc.name.empty() || cc.name.find_first_of(" ./") != std::string::npos)
+      problem(src, c["name"] ? c["name"] : c, ctx + ".name", "'" + cc.name + "' must be non-empty without spaces, '.' or '/'");
+    if (!names.insert(cc.name).second)
+      problem(src, c["name"] ? c["name"] : c, ctx + ".name", "duplicate component name '" + cc.name + "'");
+    cc.params = c["params"] ? YAML::Clone(c["params"]) : YAML::Node(YAML::NodeType::Map);
+    if (cc.params.IsNull()) cc.params = YAML::Node(YAML::NodeType::Map);
+    if (!cc.params.IsMap()) problem(src, c["params"], ctx + ".params", "expected a map of param: value");
+    if (c["remaps"]) {
+      if (!c["remaps"].IsMap()) problem(src, c["remaps"], ctx + ".remaps", "expected a map of from: to topic names");
+      for (auto it = c["remaps"].begin(); it != c["remaps"].end(); ++it)
+        cc.remaps[it->first.as<std::string>()] = get<std::string>(src, it->second, ctx + ".remaps", "string");
+    }
+    cfg.components.push_back(std::move(cc));
+  }
+}
+
+}  // namespace
+
+HostConfig parse_host_config(const YAML::Node& root, const std::string& source, const std::string& base_dir) {
+  HostConfig cfg;
+  cfg.source = source;
+  cfg.base_dir = base_dir;
+  cfg.plugin_path = default_plugin_path();
+  if (!root.IsMap()) throw ConfigProblem(source + ":1: expected a map with 'host' and 'components'");
+  check_keys(source, root, "", {"host", "components"});
+  if (root["host"]) parse_host(cfg, root["host"]);
+  if (!root["components"]) throw ConfigProblem(source + ":1: components: missing required list");
+  parse_components(cfg, root["components"]);
+  return cfg;
+}
+
+HostConfig load_host_config(const std::string& file) {
+  if (!std::filesystem::exists(file)) throw ConfigProblem(file + ": file not found");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::Exception& e) {
+    throw ConfigProblem(file + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+  auto dir = std::filesystem::absolute(file).parent_path().string();
+  return parse_host_config(root, file, dir);
+}
+
+void apply_override(HostConfig& cfg, const std::string& a) {
+  auto eq = a.find('=');
+  auto dot = a.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+    throw ConfigProblem("--set " + a + ": expected COMPONENT.PARAM=VALUE");
+  std::string comp = a.substr(0, dot), key = a.substr(dot + 1, eq - dot - 1), value = a.substr(eq + 1);
+  std::vector<std::string> names;
+  for (auto& c : cfg.components) {
+    names.push_back(c.name);
+    if (c.name != comp) continue;
+    try {
+      c.params[key] = YAML::Load(value);
+    } catch (const YAML::Exception& e) {
+      throw ConfigProblem("--set " + a + ": value is not valid YAML: " + e.msg);
+    }
+    return;
+  }
+  std::string hint = did_you_mean(comp, names);
+  throw ConfigProblem("--set " + a + ": no component named '" + comp + "'" +
+                      (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; components: " + join(names));
+}
+
+std::string did_you_mean(const std::string& key, const std::vector<std::string>& candidates) {
+  auto dist = [](const std::string& a, const std::string& b) {
+    std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      cur[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j)
+        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      std::swap(prev, cur);
+    }
+    return prev[b.size()];
+  };
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, key.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    auto d = dist(key, c);
+    if (d < best_d) best_d = d, best = c;
+  }
+  return best;
+}
+
+std::vector<std::string> default_plugin_path() {
+  std::vector<std::string> out;
+  if (const char* env = std::getenv("PERAL_PLUGIN_PATH")) {
+    std::stringstream ss(env);
+    std::string item;
+    while (std::getline(ss, item, ':'))
+      if (!item.empty()) out.push_back(item);
+  }
+  char buf[4096];
+  auto n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n > 0) {
+    buf[n] = 0;
+    out.push_back((std::filesystem::path(buf).parent_path().parent_path() / "lib" / "peral").string());
+  }
+  return out;
+}
+
+}  // namespace peral::host

@@ -1,0 +1,49 @@
+// talker: publishes peral::msg::Blob samples with a sequence number at a fixed rate.
+#include "peral/component.hpp"
+#include "peral/convert.hpp"
+#include "peral/msgs.hpp"
+
+namespace peral::examples {
+
+class Talker : public Component {
+ public:
+  struct Config {
+    double rate{10.0};           ///< [Hz]
+    int size{64};                ///< payload [bytes]
+    std::string topic{"chatter"};
+    bool latched{false};         ///< publish with latched QoS (late joiners get the last sample)
+    int count{0};                ///< stop publishing after this many (0: unlimited)
+  };
+
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    ctx.param("rate", cfg_.rate, "Publish rate", "Hz");
+    ctx.param("size", cfg_.size, "Payload size", "bytes");
+    ctx.param("topic", cfg_.topic, "Topic to publish on");
+    ctx.param("latched", cfg_.latched, "Use latched QoS");
+    ctx.param("count", cfg_.count, "Samples to publish (0: unlimited)");
+    if (cfg_.rate <= 0) ctx.fail_param("rate", "must be > 0 Hz, got " + std::to_string(cfg_.rate));
+    if (cfg_.size < 0) ctx.fail_param("size", "must be >= 0, got " + std::to_string(cfg_.size));
+    pub_ = ctx.publish<peral::msg::Blob>(cfg_.topic, cfg_.latched ? Qos::latched() : Qos::state());
+    ctx.timer(1.0 / cfg_.rate, [this] { tick(); });
+  }
+
+ private:
+  void tick() {
+    if (cfg_.count > 0 && seq_ >= static_cast<std::uint64_t>(cfg_.count)) return;
+    peral::msg::Blob b;
+    b.header(make_header(ctx_->now(), ctx_->name()));
+    b.seq(seq_++);
+    b.data(std::vector<std::uint8_t>(static_cast<std::size_t>(cfg_.size), static_cast<std::uint8_t>(seq_)));
+    pub_.publish(std::move(b));
+  }
+
+  Context* ctx_{nullptr};
+  Config cfg_;
+  Publisher<peral::msg::Blob> pub_;
+  std::uint64_t seq_{0};
+};
+
+}  // namespace peral::examples
+
+PERAL_REGISTER_COMPONENT(peral::examples::Talker, "talker", "Publishes Blob samples with a sequence number at a rate")
