@@ -1,0 +1,134 @@
+#include "peral/controller/oscillation_shaper.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "peral/controller/types.hpp"
+
+namespace peral::controller {
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+}
+
+OscillationShaper::OscillationShaper(ExcitationConfig cfg, std::uint64_t seed)
+    : cfg_(cfg), rng_(seed ^ 0x9e3779b97f4a7c15ULL), total_(cfg.pitch), nominal_(cfg.pitch) {
+  const int n = std::max(1, cfg_.components);
+  const double lo = std::min(cfg_.band_low, cfg_.band_high), hi = std::max(cfg_.band_low, cfg_.band_high);
+  std::uniform_real_distribution<double> jitter(-0.35, 0.35), phase(0.0, kTwoPi);
+  for (int i = 0; i < n; ++i) {
+    // Evenly spread over the band with random jitter: the ratios are irrational in practice.
+    freq_.push_back(std::max(1e-3, lo + (hi - lo) * (i + 0.5 + jitter(rng_)) / n));
+    weight_.push_back(1.0 / n);
+    phase_.push_back(phase(rng_));
+    phase_w_.push_back(phase(rng_));
+  }
+  for (int i = 0; i < n; ++i) band_gain_ += weight_[i] * total_.speed_gain(freq_[i]);
+}
+
+double OscillationShaper::requested_amplitude(const ExcitationInput& in) const {
+  switch (cfg_.mode) {
+    case ExcitationMode::Off:
+      return 0.0;
+    case ExcitationMode::Fixed:
+      return std::max(0.0, cfg_.amplitude);
+    case ExcitationMode::Adaptive: {
+      double need = 1.0;  // unknown coverage: excite
+      if (std::isfinite(in.coverage) && in.coverage >= 0.0) {
+        const double span = std::max(1e-6, cfg_.coverage_target - cfg_.coverage_full_need);
+        need = clampd((cfg_.coverage_target - in.coverage) / span, 0.0, 1.0);
+      }
+      const double fe = std::isfinite(in.tracking_error)
+                            ? clampd(1.0 - std::abs(in.tracking_error) / std::max(1e-6, cfg_.error_limit), 0.0, 1.0)
+                            : 0.0;
+      const double fk = std::isfinite(in.curvature)
+                            ? clampd(1.0 - std::abs(in.curvature) / std::max(1e-6, cfg_.curvature_limit), 0.0, 1.0)
+                            : 0.0;
+      return std::max(0.0, cfg_.adaptive_min + (cfg_.adaptive_max - cfg_.adaptive_min) * need * fe * fk);
+    }
+  }
+  return 0.0;
+}
+
+double OscillationShaper::signal(std::vector<double>& phases, double dt) {
+  double s = 0.0;
+  const double diffusion = std::sqrt(kTwoPi * std::max(0.0, cfg_.linewidth) * dt);
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    phases[i] = std::fmod(phases[i] + kTwoPi * freq_[i] * dt + diffusion * gauss_(rng_), kTwoPi);
+    s += weight_[i] * std::sin(phases[i]);
+  }
+  return s;
+}
+
+void OscillationShaper::reset_motion() {
+  total_.reset();
+  nominal_.reset();
+  has_prev_ = false;
+  amplitude_ = 0.0;
+}
+
+ExcitationOutput OscillationShaper::step(const ExcitationInput& in) {
+  ExcitationOutput out;
+  if (!std::isfinite(in.dt) || in.dt <= 0.0 || in.dt > 1.0) {
+    out.predicted_pitch = total_.pitch();
+    return out;
+  }
+  const double dt = in.dt;
+  const double v_nom = std::isfinite(in.nominal_v) ? in.nominal_v : 0.0;
+  if (!has_prev_) prev_total_v_ = prev_nominal_v_ = v_nom;
+  has_prev_ = true;
+
+  // 1. Amplitude: request, speed bound, steady-state pitch budget; rise rate-limited.
+  const bool on = in.enabled && cfg_.mode != ExcitationMode::Off;
+  const double vmax = std::max(0.0, cfg_.max_added_speed);
+  const double lim = std::max(0.0, cfg_.max_pitch);
+  double target = on ? std::min(requested_amplitude(in), vmax) : 0.0;
+  if (band_gain_ > 0.0)
+    target = std::min(target, std::max(0.0, cfg_.pitch_margin * lim - std::abs(nominal_.pitch())) / band_gain_);
+  amplitude_ = target < amplitude_ ? target : std::min(target, amplitude_ + std::max(0.0, cfg_.amplitude_rise) * dt);
+
+  // 2. Raw excitation; the phases run continuously so switching on/off never restarts a pattern.
+  const double sv = signal(phase_, dt);
+  const double sw = signal(phase_w_, dt);
+  double added = on ? amplitude_ * sv : 0.0;
+
+  // 3. Hard projection: |added| <= max_added_speed and one-step predicted pitch within max_pitch.
+  // The prediction is affine in `added`: theta = th0 + beta * added.
+  if (on) {
+    const double a0 = (v_nom - prev_total_v_) / dt;
+    const double th0 = total_.peek(a0, dt);
+    const double beta = total_.peek(a0 + 1.0 / dt, dt) - th0;
+    double lo = -vmax, hi = vmax;
+    if (std::abs(th0) <= lim && beta != 0.0) {
+      double p1 = (-lim - th0) / beta, p2 = (lim - th0) / beta;
+      if (p1 > p2) std::swap(p1, p2);
+      lo = std::max(lo, p1);
+      hi = std::min(hi, p2);
+    } else if (beta != 0.0) {
+      // The nominal command alone exceeds the bound: excitation may only reduce |theta|.
+      ++pitch_infeasible_;
+      const double other = -2.0 * th0 / beta;
+      lo = std::max(lo, std::min(0.0, other));
+      hi = std::min(hi, std::max(0.0, other));
+    }
+    const double c = clampd(added, lo, hi);
+    if (c != added) ++pitch_clamped_;
+    added = c;
+  }
+  out.added_v = added;
+  out.added_w = on ? clampd(amplitude_ * cfg_.yaw_amplitude * sw, -std::abs(cfg_.max_added_yaw_rate),
+                            std::abs(cfg_.max_added_yaw_rate))
+                   : 0.0;
+
+  // 4. Advance the predictors with what is actually commanded.
+  out.predicted_pitch = total_.step((v_nom + added - prev_total_v_) / dt, dt);
+  nominal_.step((v_nom - prev_nominal_v_) / dt, dt);
+  prev_total_v_ = v_nom + added;
+  prev_nominal_v_ = v_nom;
+  out.amplitude = amplitude_;
+  out.phase = phase_.empty() ? 0.0 : phase_[0];
+  return out;
+}
+
+}  // namespace peral::controller
