@@ -1,0 +1,25 @@
+#pragma once
+// Voxel-grid downsampling keeping the first point per voxel. Reuses its hash table between
+// frames, so the per-frame path allocates nothing once warmed up.
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace peral::odom {
+
+class VoxelDownsample {
+ public:
+  explicit VoxelDownsample(double resolution = 0.4) : res_(resolution) {}
+  /// Indices of the kept points of `pts` (in input order). resolution <= 0 keeps all.
+  void apply(const std::vector<Eigen::Vector3f>& pts, std::vector<std::uint32_t>& keep);
+  double resolution() const { return res_; }
+
+ private:
+  double res_;
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::uint32_t> stamp_;  ///< generation per slot: slot is free when != gen_
+  std::uint32_t gen_{0};
+};
+
+}  // namespace peral::odom

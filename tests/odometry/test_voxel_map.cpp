@@ -1,0 +1,65 @@
+// Voxel map: k-NN agrees with brute force inside the searched neighbourhood; pruning bounds it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "peral/odometry/voxel_downsample.hpp"
+#include "peral/odometry/voxel_map.hpp"
+
+using namespace peral::odom;
+
+TEST(VoxelMap, KnnMatchesBruteForceWithinOneVoxel) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-5, 5);
+  std::vector<Eigen::Vector3f> pts(20000);
+  for (auto& p : pts) p = {u(rng), u(rng), u(rng)};
+  VoxelMap map({1.0, 1000, 0.0, 100, 27});
+  map.insert(pts);
+  EXPECT_EQ(map.num_points(), pts.size());
+  VoxelMap::Knn nn;
+  for (int q = 0; q < 200; ++q) {
+    const Eigen::Vector3f c(u(rng), u(rng), u(rng));
+    map.knn(c, 5, 1.0f, nn);  // radius 1 = one voxel: the 27-neighbourhood is exact
+    std::vector<float> d2;
+    for (const auto& p : pts) d2.push_back((p - c).squaredNorm());
+    std::sort(d2.begin(), d2.end());
+    int expect = 0;
+    while (expect < 5 && d2[expect] <= 1.0f) ++expect;
+    ASSERT_EQ(nn.n, expect);
+    for (int i = 0; i < nn.n; ++i) EXPECT_FLOAT_EQ(nn.d2[i], d2[i]);
+  }
+}
+
+TEST(VoxelMap, PerVoxelCapAndMinDistance) {
+  VoxelMap map({1.0, 3, 0.2, 100, 7});
+  map.insert({{0.1f, 0.1f, 0.1f}, {0.15f, 0.1f, 0.1f}, {0.5f, 0.5f, 0.5f}, {0.9f, 0.9f, 0.9f}, {0.1f, 0.9f, 0.1f}});
+  EXPECT_EQ(map.num_voxels(), 1u);
+  EXPECT_EQ(map.num_points(), 3u);  // one too close, one over the cap
+}
+
+TEST(VoxelMap, PruneKeepsOnlyTheRadius) {
+  VoxelMap map({0.5, 10, 0.0, 10.0, 7});
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 100; ++i) pts.push_back({static_cast<float>(i), 0.f, 0.f});
+  map.insert(pts);
+  EXPECT_EQ(map.num_voxels(), 100u);
+  EXPECT_EQ(map.prune({50, 0, 0}), 80u);  // voxel centres i+0.25 within 10 m: i = 40..59
+  EXPECT_EQ(map.num_voxels(), 20u);
+  VoxelMap::Knn nn;
+  map.knn({50.2f, 0, 0}, 1, 1.0f, nn);
+  ASSERT_EQ(nn.n, 1);
+  EXPECT_FLOAT_EQ(nn.pts[0].x(), 50.f);
+  map.knn({10.f, 0, 0}, 1, 1.0f, nn);
+  EXPECT_EQ(nn.n, 0);
+}
+
+TEST(VoxelDownsample, OnePointPerVoxel) {
+  VoxelDownsample ds(1.0);
+  std::vector<Eigen::Vector3f> pts{{0.1f, 0.1f, 0.1f}, {0.9f, 0.2f, 0.3f}, {1.1f, 0.1f, 0.1f}, {-0.1f, 0.f, 0.f}};
+  std::vector<std::uint32_t> keep;
+  ds.apply(pts, keep);
+  EXPECT_EQ(keep, (std::vector<std::uint32_t>{0, 2, 3}));
+  ds.apply(pts, keep);  // reuse of the table between frames
+  EXPECT_EQ(keep.size(), 3u);
+}
