@@ -1,1 +1,22 @@
+# Experiment runner: YAML matrix -> child `peral run` processes -> runs.csv, summary.md, plots.
+find_package(PNG REQUIRED)
 
+# Small raster plot library (lines, axes, ticks, legend, built-in 5x7 font) writing PNG.
+add_library(peral_plot STATIC plot/src/canvas.cpp plot/src/bitmap_font.cpp plot/src/ticks.cpp plot/src/line_plot.cpp)
+add_library(peral::plot ALIAS peral_plot)
+target_include_directories(peral_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/plot/include)
+target_link_libraries(peral_plot PUBLIC PNG::PNG)
+peral_warnings(peral_plot)
+
+add_library(peral_experiment_core STATIC
+  src/experiment_spec.cpp
+  src/job.cpp
+  src/run_result.cpp
+  src/summary.cpp
+  src/progress.cpp
+  src/plots.cpp
+  src/runner.cpp)
+add_library(peral::experiment_core ALIAS peral_experiment_core)
+target_include_directories(peral_experiment_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(peral_experiment_core PUBLIC yaml-cpp peral::metrics_core peral::plot Threads::Threads)
+peral_warnings(peral_experiment_core)

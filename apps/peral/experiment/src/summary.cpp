@@ -89,7 +89,7 @@ std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunRe
   std::snprintf(b, sizeof b, "%zu of %zu planned runs finished, %zu failed%s. Simulated %.0f s per run; seeds:",
                 results.size(), planned, failed, interrupted ? " (INTERRUPTED)" : "", spec.duration_s);
   s += b;
-  for (auto seed : spec.seeds) s += " " + std::to_string(seed);
+  for (auto seed : spec.seeds) s.append(" ").append(std::to_string(seed));
   std::snprintf(b, sizeof b, ". Map resolution %.2f m. Values: mean ± std over the successful runs.\n\n",
                 spec.reference.resolution);
   s += b;
@@ -116,7 +116,7 @@ std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunRe
         std::vector<const RunResult*> ok;
         for (const auto& r : results)
           if (r.job.platform == p && r.job.world == w && r.m.status == "ok") ok.push_back(&r);
-        s += " " + pm(stat(ok, [](auto& r) { return r.m.completeness; }), 100, 1) + " |";
+        s.append(" ").append(pm(stat(ok, [](auto& r) { return r.m.completeness; }), 100, 1)).append(" |");
       }
       s += "\n";
     }

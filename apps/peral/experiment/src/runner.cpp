@@ -1,0 +1,353 @@
+#include "peral/experiment/runner.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "peral/experiment/plots.hpp"
+#include "peral/experiment/progress.hpp"
+#include "peral/experiment/summary.hpp"
+#include "peral/metrics/atomic_file.hpp"
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace peral::experiment {
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+void on_signal(int) { g_interrupted = 1; }
+
+// SIGINT/SIGTERM only set a flag while the runner is active; the old handlers come back after.
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_interrupted = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+// Start `args` as a child in its own process group (so a terminal Ctrl-C reaches only the
+// runner, which then stops children in order), output to `log`. Returns the pid or -1.
+pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  ::setpgid(0, 0);
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // never outlive a killed runner
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int null = ::open("/dev/null", O_RDONLY);
+  if (fd >= 0) ::dup2(fd, 1), ::dup2(fd, 2);
+  if (null >= 0) ::dup2(null, 0);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  ::execv(argv[0], argv.data());
+  std::fprintf(stderr, "exec %s failed\n", argv[0]);
+  ::_exit(127);
+}
+
+std::string describe_exit(int status) {
+  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return std::string("killed by signal ") + strsignal(WTERMSIG(status));
+  return "unknown exit";
+}
+
+// The most telling line of a child's log: the last one mentioning an error, else the last.
+std::string log_hint(const std::string& log) {
+  std::ifstream in(log);
+  std::string line, last, err;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    last = line;
+    std::string low = line;
+    std::transform(low.begin(), low.end(), low.begin(), ::tolower);
+    if (low.find("error") != std::string::npos || low.find("fail") != std::string::npos) err = line;
+  }
+  std::string s = err.empty() ? last : err;
+  if (s.size() > 240) s = s.substr(0, 240) + "...";
+  return s;
+}
+
+struct Running {
+  Job job;
+  pid_t pid;
+  Clock::time_point start;
+  double timeout_s;
+};
+
+class Runner {
+ public:
+  Runner(const ExperimentSpec& spec, const RunnerOptions& o) : spec_(spec), o_(o) {}
+
+  ExperimentOutcome run() {
+    setup();
+    const auto jobs = filter_jobs(expand_jobs(spec_), o_.filter);
+    out_.planned = jobs.size();
+    if (jobs.empty()) throw ExperimentError("no runs match filter '" + o_.filter + "'");
+    for (const auto& j : jobs) write_host_config(j);
+    if (o_.dry_run) return out_;
+    SignalGuard guard;
+    build_references(jobs);
+    run_jobs(jobs);
+    finish();
+    return out_;
+  }
+
+ private:
+  std::string run_dir(const Job& j) const { return (fs::path(o_.out_dir) / "runs" / j.id).string(); }
+
+  void setup() {
+    if (o_.out_dir.empty()) throw ExperimentError("no output directory given (--out DIR)");
+    std::error_code ec;
+    fs::create_directories(fs::path(o_.out_dir) / "runs", ec);
+    if (ec) throw ExperimentError("cannot create output directory " + o_.out_dir + ": " + ec.message());
+    if (!o_.dry_run && ::access(o_.peral_exe.c_str(), X_OK) != 0)
+      throw ExperimentError("peral executable not found or not executable: " + o_.peral_exe);
+    fs::copy_file(spec_.file, fs::path(o_.out_dir) / "experiment.yaml", fs::copy_options::overwrite_existing, ec);
+    jobs_ = o_.jobs > 0 ? o_.jobs : std::max(1u, std::thread::hardware_concurrency());
+  }
+
+  std::string reference_file(std::size_t world) const {
+    if (!spec_.reference.enabled) return "";
+    char res[32];
+    std::snprintf(res, sizeof res, "%g", spec_.reference.resolution);
+    return (fs::absolute(fs::path(o_.out_dir)) / "references" /
+            (spec_.worlds[world].name + "_" + res + "." + spec_.reference.extension))
+        .string();
+  }
+
+  void write_host_config(const Job& j) {
+    const std::string dir = run_dir(j);
+    fs::create_directories(dir);
+    fs::remove(fs::path(dir) / "metrics.yaml");  // never pick up a previous invocation's result
+    YAML::Emitter e;
+    e << make_host_config(spec_, j, fs::absolute(dir).string(), reference_file(j.world));
+    std::string why;
+    if (!metrics::write_file_atomic(dir + "/host.yaml", std::string(e.c_str()) + "\n", &why))
+      throw ExperimentError(why);
+  }
+
+  // Reference maps, one per world, cached across invocations in out/references.
+  void build_references(const std::vector<Job>& jobs) {
+    if (!spec_.reference.enabled) return;
+    fs::create_directories(fs::path(o_.out_dir) / "references");
+    std::vector<std::size_t> todo;
+    for (const auto& j : jobs)
+      if (std::find(todo.begin(), todo.end(), j.world) == todo.end() && !fs::exists(reference_file(j.world)))
+        todo.push_back(j.world);
+    std::map<pid_t, std::size_t> running;
+    std::size_t next = 0;
+    while ((next < todo.size() || !running.empty()) && !g_interrupted) {
+      while (next < todo.size() && running.size() < jobs_) {
+        const std::size_t w = todo[next++];
+        const std::string ref = reference_file(w), tmp = ref + ".part." + spec_.reference.extension;
+        std::vector<std::string> args{o_.peral_exe, "world", "reference", spec_.worlds[w].file, "--out", tmp};
+        for (auto a : spec_.reference.args) {
+          YAML::Node n(a);
+          char res[32];
+          std::snprintf(res, sizeof res, "%g", spec_.reference.resolution);
+          substitute(n, {{"resolution", res}, {"world", spec_.worlds[w].name}, {"world_file", spec_.worlds[w].file}});
+          args.push_back(n.as<std::string>());
+        }
+        std::fprintf(stderr, "building reference map for world %s -> %s\n", spec_.worlds[w].name.c_str(),
+                     fs::relative(ref, fs::absolute(o_.out_dir)).c_str());
+        running[spawn(args, ref + ".log")] = w;
+      }
+      int st = 0;
+      const pid_t pid = ::waitpid(-1, &st, WNOHANG);
+      if (pid <= 0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        continue;
+      }
+      const std::size_t w = running[pid];
+      running.erase(pid);
+      const std::string ref = reference_file(w), tmp = ref + ".part." + spec_.reference.extension;
+      std::error_code ec;
+      if (WIFEXITED(st) && WEXITSTATUS(st) == 0 && fs::exists(tmp)) fs::rename(tmp, ref, ec);
+      if (!fs::exists(ref))
+        ref_error_[w] = "reference map for world " + spec_.worlds[w].name + " failed (" + describe_exit(st) +
+                        "): " + log_hint(ref + ".log");
+    }
+    for (const auto& [pid, w] : running) ::kill(-pid, SIGTERM), ::waitpid(pid, nullptr, 0);
+  }
+
+  void run_jobs(const std::vector<Job>& jobs) {
+    double work = 0;
+    for (const auto& j : jobs) work += j.duration_s;
+    const bool bar = o_.progress < 0 ? ::isatty(::fileno(stderr)) : o_.progress == 1;
+    Progress progress(jobs.size(), work, bar);
+    std::vector<Running> running;
+    std::size_t next = 0;
+    auto last_tick = Clock::now() - std::chrono::seconds(1);
+    while ((next < jobs.size() || !running.empty()) && !g_interrupted) {
+      while (next < jobs.size() && running.size() < jobs_) {
+        const Job& j = jobs[next++];
+        if (auto it = ref_error_.find(j.world); it != ref_error_.end()) {
+          record(j, failed(j, it->second), 0.0, progress);
+          continue;
+        }
+        char dur[32];
+        std::snprintf(dur, sizeof dur, "%g", j.duration_s);
+        const std::string dir = run_dir(j);
+        const pid_t pid = spawn({o_.peral_exe, "run", dir + "/host.yaml", "--for", dur}, dir + "/log.txt");
+        const double timeout = spec_.timeout_s > 0 ? spec_.timeout_s : 60.0 + 10.0 * j.duration_s;
+        running.push_back({j, pid, Clock::now(), timeout});
+      }
+      bool reaped = false;
+      for (auto it = running.begin(); it != running.end();) {
+        int st = 0;
+        const double wall = std::chrono::duration<double>(Clock::now() - it->start).count();
+        const pid_t r = ::waitpid(it->pid, &st, WNOHANG);
+        if (r == it->pid) {
+          record(it->job, verdict(it->job, st, wall, ""), wall, progress);
+        } else if (wall > it->timeout_s) {
+          ::kill(-it->pid, SIGKILL);
+          ::waitpid(it->pid, &st, 0);
+          record(it->job, verdict(it->job, st, wall, "timeout after " + Progress::format_duration(wall) + " wall"),
+                 wall, progress);
+        } else {
+          ++it;
+          continue;
+        }
+        it = running.erase(it);
+        reaped = true;
+      }
+      if (Clock::now() - last_tick > std::chrono::milliseconds(500)) {
+        progress.tick(running.size());
+        last_tick = Clock::now();
+      }
+      if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (g_interrupted) {
+      out_.interrupted = true;
+      stop_children(running, progress);
+    }
+    progress.done();
+  }
+
+  // Interrupt: ask running children to stop (they flush), then force; mark them interrupted.
+  void stop_children(std::vector<Running>& running, Progress& progress) {
+    for (auto& r : running) ::kill(-r.pid, SIGTERM);
+    const auto deadline = Clock::now() + std::chrono::seconds(5);
+    for (auto& r : running) {
+      int st = 0;
+      while (::waitpid(r.pid, &st, WNOHANG) == 0) {
+        if (Clock::now() > deadline) {
+          ::kill(-r.pid, SIGKILL);
+          ::waitpid(r.pid, &st, 0);
+          break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      RunResult res = failed(r.job, "interrupted by user");
+      res.m.status = "interrupted";
+      record(r.job, res, std::chrono::duration<double>(Clock::now() - r.start).count(), progress);
+    }
+    running.clear();
+  }
+
+  RunResult failed(const Job& j, const std::string& reason) const {
+    RunResult r = base(j);
+    r.m.status = "failed";
+    r.m.reason = reason;
+    return r;
+  }
+
+  RunResult base(const Job& j) const {
+    RunResult r;
+    r.job = j;
+    r.world = spec_.worlds[j.world].name;
+    r.platform = spec_.platforms[j.platform].name;
+    r.trajectory = spec_.trajectories[j.trajectory].name;
+    r.run_dir = "runs/" + j.id;
+    return r;
+  }
+
+  // Final status: the child's exit and the metrics file it (should have) written.
+  RunResult verdict(const Job& j, int status, double wall, const std::string& forced) const {
+    RunResult r = base(j);
+    const std::string dir = run_dir(j);
+    std::string text, why;
+    const bool have = metrics::read_file(dir + "/metrics.yaml", text) && metrics::from_yaml(text, r.m, &why);
+    const bool exit_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (!forced.empty()) {
+      r.m.status = "failed";
+      r.m.reason = forced;
+    } else if (!exit_ok) {
+      const std::string metric_reason = have && r.m.status != "ok" ? r.m.reason + "; " : "";
+      r.m.status = "failed";
+      r.m.reason = metric_reason + "peral run " + describe_exit(status) + ": " + log_hint(dir + "/log.txt");
+    } else if (!have) {
+      r.m.status = "failed";
+      r.m.reason = "no metrics.yaml written" + (why.empty() ? "" : " (" + why + ")") + ": " + log_hint(dir + "/log.txt");
+    }
+    r.wall_s = wall;
+    r.realtime_factor = wall > 0 && r.m.duration_s > 0 ? r.m.duration_s / wall : 0.0;
+    return r;
+  }
+
+  void record(const Job& j, RunResult r, double wall, Progress& progress) {
+    r.wall_s = wall;
+    progress.finished(j.id, r.m.status, wall, j.duration_s, r.realtime_factor);
+    results_.push_back(std::move(r));
+    std::sort(results_.begin(), results_.end(), [](const auto& a, const auto& b) { return a.job.index < b.job.index; });
+    write_csv();
+  }
+
+  void write_csv() {
+    std::string why;
+    if (!metrics::write_file_atomic(o_.out_dir + "/runs.csv", runs_csv(results_), &why))
+      std::fprintf(stderr, "warning: %s\n", why.c_str());
+  }
+
+  void finish() {
+    out_.results = results_;
+    for (const auto& r : results_) out_.failed += r.m.status != "ok";
+    std::vector<std::string> plots, notes;
+    if (o_.plots && !results_.empty()) plots = make_plots(spec_, results_, o_.out_dir, &notes);
+    for (const auto& n : notes) std::fprintf(stderr, "plots: %s\n", n.c_str());
+    std::string why;
+    if (!metrics::write_file_atomic(o_.out_dir + "/summary.md",
+                                    summary_markdown(spec_, results_, out_.planned, plots, out_.interrupted), &why))
+      std::fprintf(stderr, "warning: %s\n", why.c_str());
+    out_.summary_table = summary_table(spec_, results_);
+  }
+
+  const ExperimentSpec& spec_;
+  RunnerOptions o_;
+  std::size_t jobs_{1};
+  std::map<std::size_t, std::string> ref_error_;
+  std::vector<RunResult> results_;
+  ExperimentOutcome out_;
+};
+
+}  // namespace
+
+ExperimentOutcome run_experiment(const ExperimentSpec& spec, const RunnerOptions& opts) {
+  return Runner(spec, opts).run();
+}
+
+}  // namespace peral::experiment
