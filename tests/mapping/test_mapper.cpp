@@ -1,0 +1,108 @@
+#include <gtest/gtest.h>
+
+#include "peral/mapping/occupancy_mapper.hpp"
+#include "synthetic_scene.hpp"
+
+using namespace peral::mapping;
+using peral::mapping::testing::Scene;
+
+namespace {
+// A wall (x in [3, 3.2]) scanned from the origin, rays within +-30 deg azimuth/elevation.
+std::vector<Eigen::Vector3f> wall_scan() {
+  Scene s;
+  s.box({3.1, 0, 0}, {0.2, 6, 6});
+  std::vector<Eigen::Vector3f> pts;
+  for (int a = -30; a <= 30; ++a)
+    for (int e = -30; e <= 30; ++e) {
+      const double az = a * M_PI / 180, el = e * M_PI / 180;
+      const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      pts.push_back((d * s.cast(Eigen::Vector3d::Zero(), d)).cast<float>());
+    }
+  return pts;
+}
+
+void expect_wall_map(const octomap::OcTree& t) {
+  auto* wall = t.search(3.01, 0.0, 0.0);
+  ASSERT_NE(wall, nullptr);
+  EXPECT_TRUE(t.isNodeOccupied(wall));
+  for (double x : {0.5, 1.0, 2.0, 2.7}) {
+    auto* n = t.search(x, 0.0, 0.0);
+    ASSERT_NE(n, nullptr) << "x=" << x;
+    EXPECT_FALSE(t.isNodeOccupied(n)) << "x=" << x;
+  }
+  EXPECT_EQ(t.search(4.0, 0.0, 0.0), nullptr);  // behind the wall: unknown
+}
+}  // namespace
+
+TEST(OccupancyMapper, WallScanOccupiedOnWallFreeBetween) {
+  OccupancyMapper m;
+  const auto r = m.insert(wall_scan(), Eigen::Vector3f::Zero());
+  ASSERT_TRUE(r.inserted);
+  EXPECT_GT(r.occupied_updates, 500u);
+  EXPECT_GT(r.free_updates, 1000u);
+  m.finish();
+  expect_wall_map(m.tree());
+  // All occupied voxels lie on the wall's front face.
+  for (const auto& c : m.occupied_centres()) EXPECT_NEAR(c.x(), 3.0, 0.06);
+}
+
+TEST(OccupancyMapper, PlainModeAgreesOnWallScan) {
+  MapperConfig cfg;
+  cfg.plain = true;
+  OccupancyMapper m(cfg);
+  m.insert(wall_scan(), Eigen::Vector3f::Zero());
+  expect_wall_map(m.tree());
+}
+
+TEST(OccupancyMapper, NanPointsAreCountedAndSkipped) {
+  auto pts = wall_scan();
+  const std::size_t good = pts.size();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  pts.emplace_back(nan, 0.f, 0.f);
+  pts.emplace_back(1.f, std::numeric_limits<float>::infinity(), 0.f);
+  pts.emplace_back(0.f, 0.f, nan);
+  OccupancyMapper m;
+  const auto r = m.insert(pts, Eigen::Vector3f::Zero());
+  EXPECT_TRUE(r.inserted);
+  EXPECT_EQ(r.non_finite, 3u);
+  EXPECT_EQ(r.points, good + 3);
+  expect_wall_map(m.tree());
+  // A NaN origin drops the whole frame, counted, without touching the map.
+  OccupancyMapper m2;
+  const auto r2 = m2.insert(pts, Eigen::Vector3f(nan, 0, 0));
+  EXPECT_FALSE(r2.inserted);
+  EXPECT_EQ(m2.tree().size(), 0u);
+}
+
+TEST(OccupancyMapper, MaxRangeBoundsOccupiedAndCarving) {
+  MapperConfig cfg;
+  cfg.max_range = 2.0;
+  OccupancyMapper m(cfg);
+  const auto r = m.insert(wall_scan(), Eigen::Vector3f::Zero());
+  EXPECT_EQ(r.occupied_updates, 0u);
+  EXPECT_EQ(r.out_of_range, wall_scan().size());
+  EXPECT_EQ(m.count_leaves().occupied, 0u);
+  EXPECT_EQ(m.tree().search(2.5, 0.0, 0.0), nullptr);  // not carved beyond max_range
+  ASSERT_NE(m.tree().search(1.5, 0.0, 0.0), nullptr);
+}
+
+TEST(OccupancyMapper, RoomScansGiveOnlyFloorAndWallVoxels) {
+  Scene s;
+  s.room(6, 6, 2.5);
+  std::mt19937 rng(7);
+  OccupancyMapper m;
+  for (int i = 0; i < 3; ++i) m.insert(s.scan({0.5 * i, 0, 0.3}, 20000, rng), Eigen::Vector3f(0.5f * i, 0, 0.3f));
+  m.finish();
+  std::size_t floor = 0, wall = 0, other = 0;
+  for (const auto& c : m.occupied_centres()) {
+    if (std::abs(c.z()) < 0.06) ++floor;
+    else if (std::abs(c.x()) > 2.9 || std::abs(c.y()) > 2.9) ++wall;
+    else ++other;
+  }
+  EXPECT_GT(floor, 3000u);
+  EXPECT_GT(wall, 3000u);
+  EXPECT_EQ(other, 0u);
+  auto* air = m.tree().search(1.0, 1.0, 0.5);
+  ASSERT_NE(air, nullptr);
+  EXPECT_FALSE(m.tree().isNodeOccupied(air));
+}
