@@ -1,0 +1,47 @@
+#pragma once
+// OctoMap -> Costmap. Per cell: ground = lowest occupied voxel up to max_ground_z; the cell is
+// lethal when an occupied voxel lies in (ground + step_height, ground + robot_height] (obstacle
+// in the robot's height band), or when the ground plane fitted over a (2k+1)^2 window is steeper
+// than max_slope (slopes above the climbable limit). Cells with only free voxels near the floor
+// are Free, cells never observed are Unknown.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "peral/planner/costmap.hpp"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace peral::planner {
+
+struct CostmapConfig {
+  double resolution{0.0};        ///< grid cell [m]; 0 = the OctoMap resolution
+  double robot_radius{0.14};     ///< shell radius + margin [m]
+  double robot_height{0.40};     ///< height band that collides [m]
+  double step_height{0.08};      ///< higher steps are obstacles [m]
+  double max_slope_deg{16.0};    ///< steeper ground is an obstacle [deg]
+  int slope_window{3};           ///< half width k of the plane-fit window [cells]
+  double max_ground_z{0.6};      ///< occupied voxels above this never count as ground [m]
+  double inflation_radius{0.3};  ///< soft cost band beyond the robot radius [m]
+  double cost_scale{3.0};        ///< soft cost at the robot radius [-]
+  double unknown_cost{0.5};      ///< extra cost of unobserved cells [-]
+  bool unknown_is_obstacle{false};
+  double padding{0.5};           ///< grid margin around the map bounds [m]
+  double floor_z{0.0};           ///< floor height used where no ground was seen [m]
+};
+
+struct CostmapStats {
+  int lethal{0}, slope{0}, free{0}, unknown{0};
+};
+
+class CostmapBuilder {
+ public:
+  static Costmap build(const octomap::OcTree& tree, const CostmapConfig& cfg, CostmapStats* stats = nullptr);
+  /// Parse peral::msg::Octomap data (OcTree::writeBinaryData stream, or a full .bt stream with
+  /// header). nullptr + `error` on failure. Callers include <octomap/OcTree.h>.
+  static std::unique_ptr<octomap::OcTree> parse(const std::vector<unsigned char>& data, double resolution, std::string* error);
+};
+
+}  // namespace peral::planner
