@@ -1,0 +1,32 @@
+#pragma once
+// Non-blocking IPv4 UDP socket (receive for the driver, send for replay tools and tests).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace peral::ingest {
+
+class UdpSocket {
+ public:
+  UdpSocket() = default;
+  ~UdpSocket();
+  UdpSocket(UdpSocket&& o) noexcept;
+  UdpSocket& operator=(UdpSocket&& o) noexcept;
+  UdpSocket(const UdpSocket&) = delete;
+  UdpSocket& operator=(const UdpSocket&) = delete;
+
+  /// Bind to ip:port (port 0 = any free port). Returns false with `why` on error.
+  bool bind(const std::string& ip, std::uint16_t port, std::string* why = nullptr);
+  /// Receive one datagram; false when none is pending (never blocks).
+  bool receive(std::vector<std::uint8_t>& buf);
+  bool send_to(const std::string& ip, std::uint16_t port, const std::vector<std::uint8_t>& data);
+  std::uint16_t port() const { return port_; }
+  bool open() const { return fd_ >= 0; }
+  void close();
+
+ private:
+  int fd_{-1};
+  std::uint16_t port_{0};
+};
+
+}  // namespace peral::ingest

@@ -1,0 +1,135 @@
+// mid360: Livox Mid-360 driver. Receives the SDK2 point-cloud and IMU UDP streams (the LiDAR
+// pushes them once configured with this host's IP, e.g. by Livox Viewer or the SDK), groups
+// points into fixed-period frames and publishes lidar/raw (PERAL layout) and imu.
+#include <map>
+
+#include "peral/component.hpp"
+#include "peral/convert.hpp"
+#include "peral/lidar_ingest/livox_frame_assembler.hpp"
+#include "peral/lidar_ingest/livox_packet.hpp"
+#include "peral/lidar_ingest/udp_socket.hpp"
+#include "peral/msgs.hpp"
+#include "peral/pointcloud.hpp"
+
+namespace peral::ingest {
+
+class Mid360 : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    ctx.param("bind_ip", bind_ip_, "Local IPv4 address to receive on (0.0.0.0: all)");
+    ctx.param("point_port", point_port_, "Host port of the point-cloud stream");
+    ctx.param("imu_port", imu_port_, "Host port of the IMU stream (0: no IMU)");
+    ctx.param("frame_period", frame_period_, "Integration window per published frame", "s");
+    ctx.param("frame_id", frame_id_, "frame_id of lidar/raw and imu");
+    ctx.choice_param("time_source", time_source_, {"host", "sensor"},
+                     "host: shift sensor time to the host clock at the first packet; sensor: use it as is (PTP/GPS)");
+    ctx.param("check_crc", check_crc_, "Verify the packet CRC-32 over timestamp + data");
+    ctx.param("poll_period", poll_period_, "Socket polling period", "s");
+    ctx.param("acc_scale", acc_scale_, "Accelerometer unit conversion (Mid-360 reports g)", "m/s^2 per g");
+    ctx.param("points_topic", points_topic_, "Output cloud topic");
+    ctx.param("imu_topic", imu_topic_, "Output IMU topic");
+    if (frame_period_ <= 0 || frame_period_ > 1) ctx.fail_param("frame_period", "must be in (0, 1] s");
+    if (poll_period_ <= 0) ctx.fail_param("poll_period", "must be > 0 s");
+    if (point_port_ < 0 || point_port_ > 65535) ctx.fail_param("point_port", "must be a UDP port (0..65535)");
+    if (imu_port_ < 0 || imu_port_ > 65535) ctx.fail_param("imu_port", "must be a UDP port (0..65535)");
+    assembler_ = LivoxFrameAssembler(frame_period_);
+    cloud_pub_ = ctx.publish<sensor_msgs::msg::PointCloud2>(points_topic_, Qos::sensor());
+    imu_pub_ = ctx.publish<sensor_msgs::msg::Imu>(imu_topic_, Qos::sensor(200));
+    if (ctx.dry_run()) return;
+    std::string why;
+    if (!points_sock_.bind(bind_ip_, static_cast<std::uint16_t>(point_port_), &why)) ctx.fail_param("point_port", why);
+    if (imu_port_ > 0 && !imu_sock_.bind(bind_ip_, static_cast<std::uint16_t>(imu_port_), &why))
+      ctx.fail_param("imu_port", why);
+    ctx.timer(poll_period_, [this] { poll(); });
+    ctx.timer(1.0, [this] { report(); });
+  }
+
+  void stop() override {
+    if (auto f = assembler_.flush()) publish_frame(*f);
+  }
+
+ private:
+  Time to_host(std::uint64_t sensor_ns) {
+    if (time_source_ == "sensor") return Time{static_cast<std::int64_t>(sensor_ns)};
+    if (!offset_) offset_ = ctx_->now().ns - static_cast<std::int64_t>(sensor_ns);
+    return Time{static_cast<std::int64_t>(sensor_ns) + *offset_};
+  }
+
+  void poll() {
+    for (int i = 0; i < 4096 && points_sock_.receive(buf_); ++i) {
+      const LivoxPacket p = livox::parse(buf_.data(), buf_.size(), check_crc_);
+      if (!p.ok) {
+        ++count_["bad_packet_" + p.why];
+        continue;
+      }
+      if (p.header.data_type == livox::kImu) {  // IMU may share the port when so configured
+        publish_imu(p);
+        continue;
+      }
+      for (auto& f : assembler_.add(p)) publish_frame(f);
+    }
+    for (int i = 0; i < 1024 && imu_sock_.receive(buf_); ++i) {
+      const LivoxPacket p = livox::parse(buf_.data(), buf_.size(), check_crc_);
+      if (!p.ok || p.header.data_type != livox::kImu) {
+        ++count_[p.ok ? "bad_packet_not_imu" : "bad_packet_" + p.why];
+        continue;
+      }
+      publish_imu(p);
+    }
+  }
+
+  void publish_frame(const AssembledFrame& f) {
+    static_assert(sizeof(RawPoint) == sizeof(PointXYZIT));
+    std::vector<PointXYZIT> pts(f.points.size());
+    std::memcpy(pts.data(), f.points.data(), f.points.size() * sizeof(RawPoint));
+    const auto st = to_msg(to_host(f.stamp_ns));
+    cloud_pub_.publish(make_cloud(pts, frame_id_, st.sec(), st.nanosec()));
+    ++count_["frames"];
+  }
+
+  void publish_imu(const LivoxPacket& p) {
+    for (const auto& m : p.imu) {
+      sensor_msgs::msg::Imu msg;
+      msg.header(make_header(to_host(m.t_ns), frame_id_));
+      msg.angular_velocity(to_msg_vec({m.gyro[0], m.gyro[1], m.gyro[2]}));
+      msg.linear_acceleration(to_msg_vec(Eigen::Vector3d(m.acc[0], m.acc[1], m.acc[2]) * acc_scale_));
+      msg.orientation_covariance()[0] = -1;  // no orientation estimate
+      imu_pub_.publish(std::move(msg));
+      ++count_["imu"];
+    }
+  }
+
+  void report() {
+    const auto& a = assembler_.stats();
+    std::vector<std::pair<std::string, double>> c{{"packets", double(a.packets)},
+                                                  {"points", double(a.points)},
+                                                  {"late_points", double(a.late_points)},
+                                                  {"lost_packets", double(a.lost_packets)}};
+    bool bad = a.lost_packets > 0;
+    for (const auto& [k, v] : count_) {
+      c.emplace_back(k, static_cast<double>(v));
+      bad = bad || k.rfind("bad_packet", 0) == 0;
+    }
+    ctx_->report(bad ? DiagLevel::Warn : DiagLevel::Ok, a.packets == 0 ? "no packets yet" : (bad ? "packet errors" : "ok"), c);
+  }
+
+  Context* ctx_{nullptr};
+  std::string bind_ip_{"0.0.0.0"}, frame_id_{"lidar"}, time_source_{"host"};
+  std::string points_topic_{"lidar/raw"}, imu_topic_{"imu"};
+  int point_port_{56301}, imu_port_{56401};
+  double frame_period_{0.1}, poll_period_{0.002}, acc_scale_{9.80665};
+  bool check_crc_{false};
+  UdpSocket points_sock_, imu_sock_;
+  LivoxFrameAssembler assembler_;
+  std::optional<std::int64_t> offset_;
+  std::vector<std::uint8_t> buf_;
+  std::map<std::string, std::uint64_t> count_;
+  Publisher<sensor_msgs::msg::PointCloud2> cloud_pub_;
+  Publisher<sensor_msgs::msg::Imu> imu_pub_;
+};
+
+}  // namespace peral::ingest
+
+PERAL_REGISTER_COMPONENT(peral::ingest::Mid360, "mid360",
+                         "Livox Mid-360 UDP driver (SDK2 point/IMU packets) -> lidar/raw, imu")

@@ -1,0 +1,8 @@
+peral_test(test_lidar_ingest_core
+  SOURCES test_cloud_filter.cpp test_livox_packet.cpp
+  LIBS peral::lidar_ingest_core)
+if(TARGET peral::test_support)
+  peral_test(test_lidar_ingest_component
+    SOURCES test_ingest_component.cpp
+    LIBS peral::test_support peral::lidar_ingest_core)
+endif()
