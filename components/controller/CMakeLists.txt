@@ -8,7 +8,16 @@ add_library(peral_controller_core STATIC
   core/src/oscillation_shaper.cpp
   core/src/pure_pursuit.cpp
   core/src/safety_monitor.cpp
-  core/src/drive_controller.cpp)
+  core/src/drive_controller.cpp
+  core/src/ground_coverage.cpp
+  core/src/serial_protocol.cpp
+  core/src/serial_port.cpp)
 add_library(peral::controller_core ALIAS peral_controller_core)
 target_include_directories(peral_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
+find_package(octomap REQUIRED)
+target_include_directories(peral_controller_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(peral_controller_core PUBLIC ${OCTOMAP_LIBRARIES})
 peral_warnings(peral_controller_core)
+
+peral_component(TYPE controller SOURCES controller_component.cpp LIBS peral::controller_core)
+peral_component(TYPE serial_drive SOURCES serial_drive_component.cpp LIBS peral::controller_core)

@@ -1,0 +1,53 @@
+#pragma once
+// PERAL drive serial protocol (host <-> drive-unit motor board), little endian:
+//
+//   0xA5 0x5A | type u8 | len u8 | payload[len] | crc u16
+//
+// crc = CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, no reflection, no final xor) over type, len
+// and payload. len <= 64. Types:
+//   0x01 WHEEL_CMD  host -> drive: seq u16, left f32 [rad/s], right f32 [rad/s], mode u8 (WheelCommand MODE_*)
+//   0x81 WHEEL_FB   drive -> host: seq u16, left f32 [rad/s], right f32 [rad/s] (measured), status u8
+// The drive must stop its wheels when no WHEEL_CMD arrived for its own timeout (the host sends
+// zero commands at >= 10 Hz while idle). The decoder resynchronises on the sync bytes after any
+// corrupt, truncated or oversized frame and counts why.
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace peral::controller {
+
+inline constexpr std::uint8_t kSync1 = 0xA5, kSync2 = 0x5A;
+inline constexpr std::uint8_t kWheelCmd = 0x01, kWheelFeedback = 0x81;
+inline constexpr std::size_t kMaxPayload = 64;
+
+struct WheelFrame {
+  std::uint8_t type{kWheelCmd};
+  std::uint16_t seq{0};
+  float left{0.0f};     ///< [rad/s]
+  float right{0.0f};    ///< [rad/s]
+  std::uint8_t flags{0};  ///< mode (command) or status (feedback)
+};
+
+std::uint16_t crc16_ccitt(const std::uint8_t* data, std::size_t n, std::uint16_t crc = 0xFFFF);
+/// Complete frame bytes for `f`.
+std::vector<std::uint8_t> encode(const WheelFrame& f);
+
+class FrameDecoder {
+ public:
+  struct Counters {
+    std::uint64_t frames{0}, crc_errors{0}, bad_length{0}, unknown_type{0}, skipped_bytes{0};
+  };
+  /// Feed bytes; returns the frames completed by them, in order.
+  std::vector<WheelFrame> feed(const std::uint8_t* data, std::size_t n);
+  const Counters& counters() const { return c_; }
+
+ private:
+  void byte(std::uint8_t b, std::vector<WheelFrame>& out);
+  enum class State { Sync1, Sync2, Type, Len, Payload, Crc1, Crc2 } st_{State::Sync1};
+  std::uint8_t type_{0}, len_{0}, crc_lo_{0};
+  std::vector<std::uint8_t> payload_;
+  Counters c_;
+};
+
+}  // namespace peral::controller
