@@ -12,3 +12,5 @@ target_include_directories(peral_planner_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_include_directories(peral_planner_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(peral_planner_core PUBLIC ${OCTOMAP_LIBRARIES})
 peral_warnings(peral_planner_core)
+
+peral_component(TYPE planner SOURCES planner_component.cpp LIBS peral::planner_core)

@@ -1,0 +1,271 @@
+// planner: trajectory mode publishes the reference x*(t) (latched, stamp = start time) and
+// FINISHED when it is over; goal mode builds a costmap from map/octomap, plans with A* to `goal`,
+// replans when the path gets blocked or the map changes, and publishes `plan` and a clear status.
+#include <octomap/OcTree.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "peral/component.hpp"
+#include "peral/convert.hpp"
+#include "peral/msgs.hpp"
+#include "peral/planner/astar_planner.hpp"
+#include "peral/planner/costmap_builder.hpp"
+#include "peral/planner/trajectory_generator.hpp"
+
+namespace peral::planner {
+
+namespace S = peral::msg::PlannerStatus_Constants;
+
+class PlannerComponent : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    ctx.choice_param("mode", mode_, {"trajectory", "goal"}, "Publish a reference trajectory, or plan to goals");
+    status_pub_ = ctx.publish<peral::msg::PlannerStatus>("planner/status", Qos::state());
+    if (mode_ == "trajectory") configure_trajectory(ctx);
+    else configure_goal(ctx);
+  }
+
+ private:
+  // ---------------- trajectory mode ----------------
+  void configure_trajectory(Context& ctx) {
+    auto& t = traj_cfg_;
+    ctx.choice_param("shape", t.shape, {"figure8", "circle", "oval", "file"}, "Reference shape");
+    ctx.param("speed", t.speed, "Cruise speed (0.4-0.6 in the experiments)", "m/s");
+    ctx.param("accel", t.accel, "Peak acceleration of the smooth start/stop", "m/s^2");
+    ctx.param("laps", t.laps, "Laps of a closed shape");
+    ctx.param("origin_x", t.origin_x, "Start point x", "m");
+    ctx.param("origin_y", t.origin_y, "Start point y", "m");
+    ctx.param("heading", t.heading, "Start heading", "rad");
+    ctx.param("figure8_diameter", t.figure8_diameter, "Diameter of each figure-8 circle", "m");
+    ctx.param("circle_radius", t.circle_radius, "Circle radius", "m");
+    ctx.param("oval_length", t.oval_length, "Oval (ellipse) length", "m");
+    ctx.param("oval_width", t.oval_width, "Oval (ellipse) width", "m");
+    ctx.param("sample_dt", t.sample_dt, "Reference sample spacing", "s");
+    ctx.param("file", t.file, "shape=file: CSV of x,y world points");
+    ctx.param("start_delay", start_delay_, "Trajectory starts this long after the first tick", "s");
+    ctx.param("finish_margin", finish_margin_, "FINISHED this long after the reference ends", "s");
+    ctx.param("shutdown_when_done", shutdown_when_done_, "Ask the host to stop when the trajectory is finished");
+    if (t.shape == "file" && t.file.empty()) ctx.fail_param("file", "shape is 'file' but no file is given");
+    ref_pub_ = ctx.publish<peral::msg::Reference>("reference", Qos::latched());
+    if (!ctx.dry_run()) {
+      traj_ = TrajectoryGenerator::generate(t);
+      if (!traj_.ok) {
+        const auto colon = traj_.error.find(':');
+        const std::string key = colon != std::string::npos && colon < 12 && traj_.error.find('/') > colon
+                                    ? traj_.error.substr(0, colon)
+                                    : "file";
+        ctx.fail_param(key, traj_.error);
+      }
+    }
+    ctx.timer(0.1, [this] { tick_trajectory(); });
+  }
+
+  void tick_trajectory() {
+    const Time now = ctx_->now();
+    if (!published_) {
+      start_ = now + Time::from_sec(start_delay_);
+      peral::msg::Reference r;
+      r.header(make_header(start_, "world"));
+      r.name(traj_cfg_.shape);
+      std::vector<peral::msg::ReferenceSample> s;
+      s.reserve(traj_.samples.size());
+      for (const auto& q : traj_.samples) {
+        peral::msg::ReferenceSample m;
+        m.t(q.t), m.x(q.x), m.y(q.y), m.yaw(q.yaw), m.v(q.v), m.w(q.w);
+        s.push_back(m);
+      }
+      r.samples(std::move(s));
+      ref_pub_.publish(std::move(r));
+      published_ = true;
+      ctx_->log().info("reference {}: {:.2f} m, {:.1f} s, {} samples", traj_cfg_.shape, traj_.length, traj_.duration,
+                       traj_.samples.size());
+    }
+    const double t = (now - start_).sec();
+    const std::uint8_t st = t < 0 ? S::IDLE : t <= traj_.duration + finish_margin_ ? S::FOLLOWING : S::FINISHED;
+    publish_status(st, st == S::FINISHED ? "trajectory finished" : st == S::IDLE ? "waiting for start" : "following " + traj_cfg_.shape,
+                   {traj_cfg_.origin_x, traj_cfg_.origin_y});
+    if (st == S::FINISHED && shutdown_when_done_ && !shutdown_sent_) {
+      shutdown_sent_ = true;
+      ctx_->request_shutdown("planner: trajectory finished");
+    }
+  }
+
+  // ---------------- goal mode ----------------
+  void configure_goal(Context& ctx) {
+    auto& c = cost_cfg_;
+    ctx.param("resolution", c.resolution, "Costmap cell (0: OctoMap resolution)", "m");
+    ctx.param("robot_radius", c.robot_radius, "Inflation radius (shell radius + margin)", "m");
+    ctx.param("robot_height", c.robot_height, "Height band that collides", "m");
+    ctx.param("step_height", c.step_height, "Higher steps are obstacles", "m");
+    ctx.param("max_slope_deg", c.max_slope_deg, "Steeper ground is an obstacle", "deg");
+    ctx.param("max_ground_z", c.max_ground_z, "Occupied voxels above this are never ground", "m");
+    ctx.param("inflation_radius", c.inflation_radius, "Soft-cost band beyond the robot radius", "m");
+    ctx.param("unknown_is_obstacle", c.unknown_is_obstacle, "Treat unobserved cells as obstacles");
+    ctx.param("unknown_cost", c.unknown_cost, "Extra cost of unobserved cells");
+    ctx.param("goal_tolerance", goal_tolerance_, "REACHED within this distance", "m");
+    ctx.param("replan_period", replan_period_, "Replan at most this often on map changes (always when blocked)", "s");
+    ctx.param("plan_rate", plan_rate_, "Planning loop rate", "Hz");
+    ctx.param("goal", initial_goal_, "Optional initial goal [x, y] (else wait for the goal topic)", "m");
+    if (!initial_goal_.empty() && initial_goal_.size() != 2) ctx.fail_param("goal", "must be [x, y]");
+    if (!(plan_rate_ > 0.0 && plan_rate_ <= 50.0)) ctx.fail_param("plan_rate", "must be in (0, 50] Hz");
+    if (initial_goal_.size() == 2) set_goal({initial_goal_[0], initial_goal_[1]});
+    plan_pub_ = ctx.publish<nav_msgs::msg::Path>("plan", Qos::latched());
+    ctx.subscribe<geometry_msgs::msg::PoseStamped>("goal", [this](const std::shared_ptr<const geometry_msgs::msg::PoseStamped>& m) {
+      set_goal({m->pose().position().x(), m->pose().position().y()});
+    });
+    ctx.subscribe<nav_msgs::msg::Odometry>("odom", [this](const std::shared_ptr<const nav_msgs::msg::Odometry>& m) {
+      const double x = m->pose().pose().position().x(), y = m->pose().pose().position().y();
+      if (std::isfinite(x) && std::isfinite(y)) pose_ = {x, y}, has_pose_ = true;
+    });
+    ctx.subscribe<peral::msg::Octomap>(
+        "map/octomap", [this](const std::shared_ptr<const peral::msg::Octomap>& m) { on_map(*m); }, Qos::latched());
+    ctx.timer(1.0 / plan_rate_, [this] { tick_goal(); });
+  }
+
+  void set_goal(Point2 g) {
+    if (!std::isfinite(g.x) || !std::isfinite(g.y)) {
+      publish_status(S::UNREACHABLE, "goal has non-finite coordinates", {0, 0});
+      return;
+    }
+    goal_ = g;
+    has_goal_ = true;
+    reached_ = false;
+    path_.clear();
+    failed_for_map_ = false;
+    need_plan_ = true;
+  }
+
+  void on_map(const peral::msg::Octomap& m) {
+    std::string err;
+    auto tree = CostmapBuilder::parse(m.data(), m.resolution(), &err);
+    if (!tree) {
+      ctx_->report(DiagLevel::Warn, "map/octomap ignored: " + err);
+      return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    CostmapStats st;
+    costmap_ = CostmapBuilder::build(*tree, cost_cfg_, &st);
+    build_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    map_changed_ = true;
+    stats_ = st;
+  }
+
+  void tick_goal() {
+    const Time now = ctx_->now();
+    if (!has_goal_) return publish_status(S::IDLE, "no goal", {0, 0});
+    if (reached_) return publish_status(S::REACHED, "goal reached", goal_);
+    if (!has_pose_) return publish_status(S::PLANNING, "waiting for odom", goal_);
+    if (std::hypot(pose_.x - goal_.x, pose_.y - goal_.y) < goal_tolerance_) {
+      reached_ = true;
+      publish_path({}, now);
+      return publish_status(S::REACHED, "goal reached", goal_);
+    }
+    if (costmap_.empty()) return publish_status(S::PLANNING, "waiting for map/octomap", goal_);
+    // Replan when there is no path, when the path is blocked in a new map, or periodically on map changes.
+    std::size_t progress = 0;
+    double best = 1e18;
+    for (std::size_t k = 0; k < path_.size(); ++k) {
+      const double d = std::hypot(path_[k].x - pose_.x, path_[k].y - pose_.y);
+      if (d < best) best = d, progress = k;
+    }
+    const bool blocked = map_changed_ && !path_.empty() && AStarPlanner::blocked(costmap_, path_, progress);
+    const bool periodic = map_changed_ && (now - last_plan_).sec() >= replan_period_;
+    const bool retry = failed_for_map_ ? map_changed_ : (path_.empty() || need_plan_);
+    map_changed_ = false;
+    if (!(blocked || periodic || retry)) return publish_status(last_state_, last_text_, goal_);
+    need_plan_ = false;
+    last_plan_ = now;
+    const PlanResult r = AStarPlanner::plan(costmap_, pose_, goal_);
+    ++plans_;
+    if (r.status == PlanStatus::Ok) {
+      failed_for_map_ = false;
+      path_ = r.path;
+      publish_path(path_, now);
+      publish_status(S::FOLLOWING, r.text + (blocked ? " (replanned: blocked)" : ""), goal_);
+    } else {
+      failed_for_map_ = true;
+      path_.clear();
+      publish_path({}, now);
+      const bool outside = r.status == PlanStatus::GoalOutside || r.status == PlanStatus::StartOutside;
+      publish_status(outside ? S::OUTSIDE_MAP : S::UNREACHABLE, r.text, goal_);
+      ctx_->report(DiagLevel::Warn, r.text);
+    }
+    ctx_->report(DiagLevel::Ok, last_text_,
+                 {{"plans", static_cast<double>(plans_)},
+                  {"expanded", static_cast<double>(r.expanded)},
+                  {"costmap_build_ms", build_ms_},
+                  {"lethal_cells", static_cast<double>(stats_.lethal)},
+                  {"slope_cells", static_cast<double>(stats_.slope)},
+                  {"unknown_cells", static_cast<double>(stats_.unknown)}});
+  }
+
+  void publish_path(const std::vector<Point2>& pts, Time now) {
+    nav_msgs::msg::Path p;
+    p.header(make_header(now, "world"));
+    std::vector<geometry_msgs::msg::PoseStamped> poses;
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const Point2 a = pts[k], b = pts[std::min(pts.size() - 1, k + 1)];
+      const Point2 c = k + 1 < pts.size() ? a : pts[k > 0 ? k - 1 : 0];
+      const double yaw = k + 1 < pts.size() ? std::atan2(b.y - a.y, b.x - a.x) : std::atan2(a.y - c.y, a.x - c.x);
+      geometry_msgs::msg::PoseStamped ps;
+      ps.header(p.header());
+      ps.pose().position().x(a.x);
+      ps.pose().position().y(a.y);
+      ps.pose().orientation().z(std::sin(0.5 * yaw));
+      ps.pose().orientation().w(std::cos(0.5 * yaw));
+      poses.push_back(ps);
+    }
+    p.poses(std::move(poses));
+    plan_pub_.publish(std::move(p));
+  }
+
+  void publish_status(std::uint8_t state, const std::string& text, Point2 goal) {
+    const bool changed = state != last_state_ || text != last_text_;
+    last_state_ = state;
+    last_text_ = text;
+    const Time now = ctx_->now();
+    if (!changed && (now - last_status_).sec() < 1.0) return;
+    last_status_ = now;
+    if (changed) ctx_->log().info("status {}: {}", state, text);
+    peral::msg::PlannerStatus s;
+    s.header(make_header(now, "world"));
+    s.state(state);
+    s.text(text);
+    s.goal().x(goal.x);
+    s.goal().y(goal.y);
+    status_pub_.publish(std::move(s));
+  }
+
+  Context* ctx_{nullptr};
+  std::string mode_{"trajectory"};
+  Publisher<peral::msg::PlannerStatus> status_pub_;
+  // trajectory
+  TrajectoryConfig traj_cfg_;
+  TrajectoryResult traj_;
+  Publisher<peral::msg::Reference> ref_pub_;
+  double start_delay_{1.0}, finish_margin_{1.0};
+  bool shutdown_when_done_{false}, published_{false}, shutdown_sent_{false};
+  Time start_{};
+  // goal
+  CostmapConfig cost_cfg_;
+  Costmap costmap_;
+  CostmapStats stats_;
+  Publisher<nav_msgs::msg::Path> plan_pub_;
+  std::vector<double> initial_goal_;
+  double goal_tolerance_{0.15}, replan_period_{3.0}, plan_rate_{2.0}, build_ms_{0.0};
+  Point2 goal_, pose_;
+  bool has_goal_{false}, has_pose_{false}, reached_{false}, map_changed_{false}, failed_for_map_{false}, need_plan_{false};
+  std::vector<Point2> path_;
+  Time last_plan_{}, last_status_{-1000000000000};
+  std::uint8_t last_state_{255};
+  std::string last_text_;
+  std::uint64_t plans_{0};
+};
+
+}  // namespace peral::planner
+
+PERAL_REGISTER_COMPONENT(peral::planner::PlannerComponent, "planner",
+                         "Reference trajectories (figure-8, circle, oval, file) and A* goal planning on the OctoMap")
