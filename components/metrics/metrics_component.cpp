@@ -159,7 +159,7 @@ class MetricsComponent : public Component {
 
   void on_diag(const msg::Diagnostics& m) {
     if (m.level() == msg::Diagnostics_Constants::ERROR && first_error_.empty())
-      first_error_ = "component " + m.component() + " failed: " + m.text();
+      first_error_ = "component " + m.component() + ": " + m.text();
   }
 
   void write_results() {

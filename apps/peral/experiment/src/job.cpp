@@ -40,7 +40,7 @@ void apply(YAML::Node& cfg, const YAML::Node& overrides) {
       continue;
     }
     YAML::Node c = find_component(cfg["components"], comp);
-    if (!c) continue;  // checked at parse time; `metrics` is added later
+    if (c.IsNull()) continue;  // checked at parse time; `metrics` is added later
     if (!c["params"].IsMap()) c["params"] = YAML::Node(YAML::NodeType::Map);
     merge(c["params"], kv.second);
   }
@@ -126,7 +126,7 @@ YAML::Node make_host_config(const ExperimentSpec& spec, const Job& job, const st
   host["domain_id"] = static_cast<int>(100 + job.index % 100);
   // Step 4: the metrics recorder (unless the template brings its own named "metrics").
   YAML::Node m = find_component(cfg["components"], "metrics");
-  if (!m) {
+  if (m.IsNull()) {
     m = YAML::Node(YAML::NodeType::Map);
     m["name"] = "metrics";
     m["type"] = "metrics";

@@ -299,7 +299,8 @@ class Runner {
     } else if (!exit_ok) {
       const std::string metric_reason = have && r.m.status != "ok" ? r.m.reason + "; " : "";
       r.m.status = "failed";
-      r.m.reason = metric_reason + "peral run " + describe_exit(status) + ": " + log_hint(dir + "/log.txt");
+      const std::string hint = log_hint(dir + "/log.txt");
+      r.m.reason = metric_reason + "peral run " + describe_exit(status) + (hint.empty() ? "" : ": " + hint);
     } else if (!have) {
       r.m.status = "failed";
       r.m.reason = "no metrics.yaml written" + (why.empty() ? "" : " (" + why + ")") + ": " + log_hint(dir + "/log.txt");
