@@ -12,3 +12,5 @@ add_library(peral::odometry_core ALIAS peral_odometry_core)
 target_include_directories(peral_odometry_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_link_libraries(peral_odometry_core PUBLIC Eigen3::Eigen)
 peral_warnings(peral_odometry_core)
+
+peral_component(TYPE odometry SOURCES odometry_component.cpp LIBS peral::odometry_core)

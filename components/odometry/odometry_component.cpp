@@ -1,0 +1,248 @@
+// odometry: LiDAR-inertial odometry. imu + lidar/points -> odom (frame rate), odom/fast (IMU
+// rate), cloud/registered (deskewed, world frame), diagnostics per frame.
+#include <deque>
+#include <memory>
+
+#include "peral/component.hpp"
+#include "peral/convert.hpp"
+#include "peral/msgs.hpp"
+#include "peral/odometry/lidar_inertial_odometry.hpp"
+#include "peral/odometry/so3.hpp"
+#include "peral/pointcloud.hpp"
+
+namespace peral::odom {
+
+class Odometry : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    declare(ctx);
+    lio_ = std::make_unique<LidarInertialOdometry>(cfg_);
+    odom_pub_ = ctx.publish<nav_msgs::msg::Odometry>("odom", Qos::state());
+    fast_pub_ = ctx.publish<nav_msgs::msg::Odometry>("odom/fast", Qos::sensor(20));
+    cloud_pub_ = ctx.publish<sensor_msgs::msg::PointCloud2>("cloud/registered", Qos::sensor());
+    ctx.subscribe<sensor_msgs::msg::Imu>("imu", [this](const auto& m) { on_imu(*m); }, Qos::sensor(200));
+    ctx.subscribe<sensor_msgs::msg::PointCloud2>("lidar/points", [this](const auto& m) { on_points(*m); },
+                                                 Qos::sensor());
+    ctx.timer(0.02, [this] { on_timer(); });
+  }
+
+ private:
+  struct Pending {
+    double t_end;
+    Time arrived;
+    LidarFrame frame;
+  };
+
+  void declare(Context& ctx) {
+    auto& c = cfg_;
+    ctx.param("initial_pose", initial_pose_, "LiDAR pose in world at start [x, y, z, roll, pitch, yaw]; roll/pitch are re-estimated from gravity", "m, rad");
+    ctx.param("pivot_in_lidar", pivot_, "Published position point (shell centre) in the LiDAR frame [x, y, z]", "m");
+    ctx.param("lidar_in_imu", lidar_in_imu_, "LiDAR origin in the IMU frame [x, y, z] (axes aligned)", "m");
+    ctx.param("child_frame_id", child_frame_, "child_frame_id of odom and odom/fast");
+    ctx.param("init_duration", c.init.duration, "Stationary IMU interval averaged at start", "s");
+    ctx.param("init_max_gyro_std", c.init.max_gyro_std, "Gyro std above which the start interval counts as moving", "rad/s");
+    ctx.param("init_max_acc_std", c.init.max_acc_std, "Accel std above which the start interval counts as moving", "m/s^2");
+    ctx.param("gravity", c.init.gravity, "Local gravity magnitude", "m/s^2");
+    ctx.param("gyro_noise", c.noise.gyro_noise, "Gyro white-noise density", "rad/s/sqrt(Hz)");
+    ctx.param("acc_noise", c.noise.acc_noise, "Accel white-noise density", "m/s^2/sqrt(Hz)");
+    ctx.param("gyro_bias_walk", c.noise.gyro_bias_walk, "Gyro bias random walk", "rad/s^2/sqrt(Hz)");
+    ctx.param("acc_bias_walk", c.noise.acc_bias_walk, "Accel bias random walk", "m/s^3/sqrt(Hz)");
+    ctx.param("map_resolution", c.map.resolution, "Voxel edge of the local map", "m");
+    ctx.param("map_points_per_voxel", c.map.max_points_per_voxel, "Points kept per map voxel");
+    ctx.param("map_min_point_dist", c.map.min_point_dist, "New map points closer than this to a kept one are skipped", "m");
+    ctx.param("map_radius", c.map.radius, "Map voxels farther than this from the robot are dropped", "m");
+    ctx.param("map_neighbourhood", c.map.neighbourhood, "Voxels searched per query: 7, 19 or 27");
+    ctx.param("knn", c.plane.knn, "Neighbours per plane fit (<= 8)");
+    ctx.param("max_nn_dist", c.plane.max_nn_dist, "Farthest neighbour accepted for a plane", "m");
+    ctx.param("max_plane_dev", c.plane.max_plane_dev, "Plane rejected if a neighbour is farther from it", "m");
+    ctx.param("residual_gate", c.plane.gate, "Residual accepted below gate*sqrt(range)", "m/sqrt(m)");
+    ctx.param("max_residual", c.plane.max_residual, "Hard cap on an accepted point-to-plane residual", "m");
+    ctx.param("downsample", c.downsample, "Voxel size of the points used in the update (0: all)", "m");
+    ctx.param("max_iterations", c.max_iterations, "Iterations of the iterated update");
+    ctx.param("converged_step", c.converged_step, "Stop iterating when the update is smaller", "m, rad");
+    ctx.param("point_noise", c.point_noise, "Std of one point-to-plane residual", "m");
+    ctx.param("min_points", c.min_points, "Fewer downsampled points: coast on the IMU");
+    ctx.param("min_inliers", c.min_inliers, "Fewer plane matches: coast on the IMU");
+    ctx.param("max_coast", c.max_coast, "Time without a LiDAR update before the pose is reported degraded", "s");
+    ctx.param("imu_gap", c.imu_gap, "IMU interval counted as a gap", "s");
+    ctx.param("frame_wait", frame_wait_, "Longest wait for IMU to cover a frame before extrapolating", "s");
+    ctx.param("degraded_covariance", degraded_cov_, "Pose variance published while degraded (marks it invalid)", "m^2, rad^2");
+    ctx.param("fast_decimation", fast_decimation_, "Publish odom/fast every n-th IMU sample");
+    ctx.param("publish_registered", publish_registered_, "Publish cloud/registered");
+    if (initial_pose_.size() != 6) ctx.fail_param("initial_pose", "needs 6 numbers [x, y, z, roll, pitch, yaw]");
+    if (pivot_.size() != 3) ctx.fail_param("pivot_in_lidar", "needs 3 numbers [x, y, z]");
+    if (lidar_in_imu_.size() != 3) ctx.fail_param("lidar_in_imu", "needs 3 numbers [x, y, z]");
+    if (c.map.resolution <= 0) ctx.fail_param("map_resolution", "must be > 0 m");
+    if (c.plane.knn < 3 || c.plane.knn > VoxelMap::kMaxK) ctx.fail_param("knn", "must be in [3, 8]");
+    if (c.map.neighbourhood != 7 && c.map.neighbourhood != 19 && c.map.neighbourhood != 27)
+      ctx.fail_param("map_neighbourhood", "must be 7, 19 or 27, got " + std::to_string(c.map.neighbourhood));
+    if (c.max_iterations < 1) ctx.fail_param("max_iterations", "must be >= 1");
+    if (c.point_noise <= 0) ctx.fail_param("point_noise", "must be > 0 m");
+    if (fast_decimation_ < 1) ctx.fail_param("fast_decimation", "must be >= 1");
+    c.initial_lidar_pose = Eigen::Isometry3d::Identity();
+    c.initial_lidar_pose.linear() = rpy_to_rot(initial_pose_[3], initial_pose_[4], initial_pose_[5]);
+    c.initial_lidar_pose.translation() = Eigen::Vector3d(initial_pose_[0], initial_pose_[1], initial_pose_[2]);
+    c.lidar_in_body = Eigen::Vector3d(lidar_in_imu_[0], lidar_in_imu_[1], lidar_in_imu_[2]);
+    pivot_in_lidar_ = Eigen::Vector3d(pivot_[0], pivot_[1], pivot_[2]);
+  }
+
+  void on_imu(const sensor_msgs::msg::Imu& m) {
+    const ImuSample s{from_msg(m.header().stamp()).sec(), to_eigen(m.angular_velocity()),
+                      to_eigen(m.linear_acceleration())};
+    const bool was_init = lio_->initialised();
+    auto fast = lio_->add_imu(s);
+    last_imu_stamp_ = std::max(last_imu_stamp_, s.t);
+    last_gyro_ = s.gyro;
+    if (!was_init && lio_->initialised())
+      ctx_->log().info("IMU initialised at t={:.3f} s, gyro bias [{:.4f} {:.4f} {:.4f}] rad/s", s.t,
+                       lio_->state().bg.x(), lio_->state().bg.y(), lio_->state().bg.z());
+    if (fast && ++imu_count_ % static_cast<unsigned>(fast_decimation_) == 0)
+      fast_pub_.publish(make_odom(*fast, lio_->covariance(), s.gyro - fast->bg, lio_->degraded()));
+    process_ready(false);
+  }
+
+  void on_points(const sensor_msgs::msg::PointCloud2& m) {
+    std::string why;
+    auto v = CloudView::make(m, &why);
+    if (!v) {
+      ++rejected_malformed_;
+      ctx_->log().warn("lidar/points rejected: {}", why);
+      return;
+    }
+    Pending p{0, ctx_->now(), {}};
+    p.frame.stamp = from_msg(m.header().stamp()).sec();
+    p.frame.points.resize(v->size());
+    float t_max = 0;
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      const PointXYZIT q = v->packed() ? v->packed()[i] : v->point(i);
+      p.frame.points[i] = {Eigen::Vector3f(q.x, q.y, q.z), q.t, q.intensity};
+      t_max = std::max(t_max, q.t);
+    }
+    p.t_end = p.frame.stamp + t_max;
+    pending_.push_back(std::move(p));
+    if (pending_.size() > 3) {  // IMU stalled for long: keep the newest frames only
+      pending_.pop_front();
+      ++dropped_queue_;
+    }
+    process_ready(false);
+  }
+
+  void on_timer() {
+    process_ready(true);
+    const bool deg = lio_->degraded();
+    if (deg && !reported_degraded_) {
+      ctx_->log().warn("degraded: no LiDAR update for more than {:.2f} s, pose not valid", cfg_.max_coast);
+      report_frame(nullptr);
+    }
+    reported_degraded_ = deg;
+  }
+
+  /// Process frames whose end the IMU has reached; with `timeout`, also frames waited on too long.
+  void process_ready(bool timeout) {
+    while (!pending_.empty()) {
+      const Pending& p = pending_.front();
+      const bool covered = last_imu_stamp_ >= p.t_end;
+      const bool waited = timeout && (ctx_->now() - p.arrived).sec() > frame_wait_;
+      if (!covered && !waited) break;
+      const FrameResult r = lio_->add_frame(p.frame);
+      pending_.pop_front();
+      publish(r);
+    }
+  }
+
+  void publish(const FrameResult& r) {
+    using S = FrameResult::Status;
+    if (r.status != S::NotInitialised && r.status != S::TimeBackwards) {
+      odom_pub_.publish(make_odom(r.state, r.P, last_gyro_ - r.state.bg, lio_->degraded()));
+    }
+    if (publish_registered_ && !r.registered.empty()) {
+      std::vector<PointXYZIT> pts(r.registered.size());
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        pts[i] = {r.registered[i].x(), r.registered[i].y(), r.registered[i].z(), 0.f, 0.f};
+      const auto st = to_msg(Time::from_sec(r.state.t));
+      cloud_pub_.publish(make_cloud(pts, "world", st.sec(), st.nanosec()));
+    }
+    report_frame(&r);
+  }
+
+  void report_frame(const FrameResult* r) {
+    const auto& k = lio_->counters();
+    std::vector<std::pair<std::string, double>> c{
+        {"frames", double(k.frames)}, {"frames_ok", double(k.frames_ok)},
+        {"frames_before_init", double(k.frames_before_init)}, {"frames_time_backwards", double(k.frames_time_backwards)},
+        {"frames_too_few_points", double(k.frames_too_few)}, {"frames_no_match", double(k.frames_no_match)},
+        {"frames_malformed", double(rejected_malformed_)}, {"frames_dropped_queue", double(dropped_queue_)},
+        {"imu", double(k.imu)}, {"imu_time_backwards", double(k.imu_time_backwards)}, {"imu_gaps", double(k.imu_gaps)},
+        {"imu_extrapolated", double(k.imu_extrapolated)}, {"degraded_events", double(k.degraded_events)},
+        {"recoveries", double(k.recoveries)}, {"map_voxels", double(lio_->map().num_voxels())},
+        {"map_points", double(lio_->map().num_points())}, {"map_bytes", double(lio_->map().memory_bytes())}};
+    std::string text = "ok";
+    DiagLevel level = DiagLevel::Ok;
+    if (r) {
+      c.insert(c.end(), {{"iterations", double(r->iterations)}, {"inliers", double(r->inliers)},
+                         {"points_in", double(r->points_in)}, {"points_used", double(r->points_used)},
+                         {"ms_total", r->ms_total}, {"ms_deskew", r->ms_deskew}, {"ms_downsample", r->ms_downsample},
+                         {"ms_search", r->ms_search}, {"ms_update", r->ms_update}});
+      text = to_string(r->status);
+      if (r->status != FrameResult::Status::Ok && r->status != FrameResult::Status::MapInitialised)
+        level = DiagLevel::Warn;
+    }
+    if (!lio_->initialised()) text = "waiting for a stationary IMU interval", level = DiagLevel::Warn;
+    if (lio_->degraded()) text = "degraded: no LiDAR update, pose not valid", level = DiagLevel::Error;
+    ctx_->report(level, text, c);
+  }
+
+  nav_msgs::msg::Odometry make_odom(const NavState& x, const Cov& P, const Eigen::Vector3d& omega, bool degraded) const {
+    nav_msgs::msg::Odometry o;
+    o.header(make_header(Time::from_sec(x.t), "world"));
+    o.child_frame_id(child_frame_);
+    // Published point: pivot = LiDAR pose applied to pivot_in_lidar; attitude = LiDAR attitude.
+    const Eigen::Vector3d k = cfg_.lidar_in_body + pivot_in_lidar_;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = x.R;
+    T.translation() = x.p + x.R * k;
+    o.pose().pose(to_msg(T));
+    // Covariance through J = [[I, -R[k]x], [0, R]] (right-perturbed attitude -> world axes).
+    Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Zero();
+    J.topLeftCorner<3, 3>().setIdentity();
+    J.topRightCorner<3, 3>() = -x.R * skew(k);
+    J.bottomRightCorner<3, 3>() = x.R;
+    Eigen::Matrix<double, 6, 6> S = J * P.topLeftCorner<6, 6>() * J.transpose();
+    if (degraded) S = Eigen::Matrix<double, 6, 6>::Identity() * degraded_cov_;
+    for (int i = 0; i < 36; ++i) o.pose().covariance()[static_cast<std::size_t>(i)] = S(i / 6, i % 6);
+    // Twist of the pivot in the child (LiDAR-attitude) frame.
+    const Eigen::Vector3d v_body = x.R.transpose() * x.v + omega.cross(k);
+    o.twist().twist().linear(to_msg_vec(v_body));
+    o.twist().twist().angular(to_msg_vec(omega));
+    const Eigen::Matrix3d Pv = x.R.transpose() * P.block<3, 3>(kV, kV) * x.R;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) o.twist().covariance()[static_cast<std::size_t>(i * 6 + j)] = degraded ? degraded_cov_ * (i == j) : Pv(i, j);
+    const double gn = cfg_.noise.gyro_noise * cfg_.noise.gyro_noise * 200;  // per-sample variance at 200 Hz
+    for (int i = 3; i < 6; ++i) o.twist().covariance()[static_cast<std::size_t>(i * 6 + i)] = gn;
+    return o;
+  }
+
+  Context* ctx_{nullptr};
+  LioConfig cfg_;
+  std::unique_ptr<LidarInertialOdometry> lio_;
+  std::vector<double> initial_pose_{0, 0, 0, 0, 0, 0}, pivot_{0, 0, -0.175}, lidar_in_imu_{0, 0, 0};
+  Eigen::Vector3d pivot_in_lidar_{0, 0, -0.175};
+  double frame_wait_{0.05}, degraded_cov_{1e6};
+  int fast_decimation_{1};
+  bool publish_registered_{true};
+  std::string child_frame_{"base"};
+  std::deque<Pending> pending_;
+  double last_imu_stamp_{-1e300};
+  Eigen::Vector3d last_gyro_{Eigen::Vector3d::Zero()};
+  unsigned imu_count_{0};
+  long rejected_malformed_{0}, dropped_queue_{0};
+  bool reported_degraded_{false};
+  Publisher<nav_msgs::msg::Odometry> odom_pub_, fast_pub_;
+  Publisher<sensor_msgs::msg::PointCloud2> cloud_pub_;
+};
+
+}  // namespace peral::odom
+
+PERAL_REGISTER_COMPONENT(peral::odom::Odometry, "odometry",
+                         "LiDAR-inertial odometry (iterated error-state Kalman filter, iVox map): odom, odom/fast, cloud/registered")
