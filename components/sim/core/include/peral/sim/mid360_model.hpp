@@ -1,0 +1,48 @@
+#pragma once
+// Livox MID360 scan pattern and measurement model.
+// Pattern: `channels` beams, each spinning in azimuth at `azimuth_rate` rev/s while its
+// elevation sweeps sinusoidally over [elev_min, elev_max] at an irrational multiple of the
+// spin rate, so successive revolutions interleave: the pattern never repeats and FOV
+// coverage keeps growing with integration time (as on the real sensor).
+#include <Eigen/Core>
+#include <cstdint>
+#include <span>
+
+#include "peral/sim/ray_caster.hpp"
+#include "peral/sim/rng.hpp"
+
+namespace peral::sim {
+
+struct Mid360Config {
+  double points_per_second{200000.0};  ///< [1/s] emission rate
+  double frame_rate{10.0};             ///< [Hz]
+  double elev_min_deg{-7.0};           ///< [deg]
+  double elev_max_deg{52.0};           ///< [deg]
+  double min_range{0.1};               ///< [m] closer returns are dropped
+  double max_range{40.0};              ///< [m] no returns beyond
+  double range_noise{0.02};            ///< [m] 1-sigma Gaussian range noise
+  int channels{4};                     ///< beams firing in turn
+  double azimuth_rate{10.0};           ///< [rev/s] spin rate of each beam
+  double elevation_ratio{14.142135623730951};  ///< elevation sweeps per revolution (irrational)
+};
+
+class Mid360Model {
+ public:
+  explicit Mid360Model(Mid360Config cfg = {});
+  const Mid360Config& config() const { return cfg_; }
+  /// Unit direction in the LiDAR frame (x forward, z up) of emission number `k` (k >= 0).
+  Eigen::Vector3f direction(std::uint64_t k) const;
+  /// [s] emission time of `k` since the sensor started.
+  double emission_time(std::uint64_t k) const { return static_cast<double>(k) / cfg_.points_per_second; }
+  std::uint64_t points_per_frame() const;
+  /// Measured range from a true hit: Gaussian noise, min/max range. Returns < 0 when dropped.
+  float measure(const RayHit& hit, Rng& rng) const;
+  /// Intensity [0..255] from reflectivity and incidence (Lambertian) and range.
+  static float intensity(const RayHit& hit);
+
+ private:
+  Mid360Config cfg_;
+  double el_mid_, el_amp_;
+};
+
+}  // namespace peral::sim

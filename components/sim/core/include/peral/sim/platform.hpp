@@ -1,0 +1,78 @@
+#pragma once
+// The robot under test: one of the four platforms of the paper's comparison, all driven by the
+// same wheel commands and all carrying the same MID360. Owns the body dynamics and the LiDAR
+// mount; the world is seen only through a ground query (height + slope) and an obstacle query.
+#include <Eigen/Geometry>
+#include <functional>
+#include <string>
+
+#include "peral/sim/diff_drive_base.hpp"
+#include "peral/sim/rng.hpp"
+#include "peral/sim/sphere_dynamics.hpp"
+#include "peral/sim/world.hpp"
+
+namespace peral::sim {
+
+enum class PlatformKind { Sphere, Wheeled, StaticTilt, Rotating };
+/// "sphere" | "wheeled" | "static_tilt" | "rotating"; false when unknown.
+bool parse_platform_kind(const std::string& s, PlatformKind& out);
+
+struct PlatformConfig {
+  PlatformKind kind{PlatformKind::Sphere};
+  SphereConfig sphere;
+  DiffDriveConfig base;
+  /// [m] LiDAR origin relative to the pivot (shell centre / base reference point), unit/base frame.
+  Eigen::Vector3d lidar_offset{0.0, 0.0, 0.175};
+  double base_height{0.125};      ///< [m] pivot height of the wheeled bases (sphere: R_s)
+  double tilt_deg{20.0};          ///< static_tilt: LiDAR pitch, > 0 = nose down [deg]
+  Eigen::Vector3d rotate_axis{1.0, 0.0, 0.0};  ///< rotating: spin axis in the base frame
+  double rotate_rate{1.0};        ///< rotating: [rad/s]
+  double vibration{0.003};        ///< wheeled bases: chassis vibration amplitude at 0.5 m/s [rad]
+};
+
+/// Ground under a point: height [m] and incline along `yaw` [rad] (uphill > 0).
+struct GroundSample {
+  double height{0};
+  double slope{0};
+};
+using GroundQuery = std::function<GroundSample(double x, double y, double yaw)>;
+/// Free distance [m] from the pivot along a horizontal direction (yaw) at pivot height.
+using ClearanceQuery = std::function<double(const Eigen::Vector3d& from, double yaw)>;
+
+struct PlatformState {
+  Eigen::Isometry3d robot{Eigen::Isometry3d::Identity()};  ///< pivot, yaw-only frame, in world
+  Eigen::Isometry3d lidar{Eigen::Isometry3d::Identity()};  ///< LiDAR frame in world
+  double speed{0};        ///< [m/s] forward, horizontal
+  double yaw_rate{0};     ///< [rad/s]
+  double unit_pitch{0};   ///< [rad] LiDAR/unit pitch about the robot y axis, > 0 = nose down
+  double unit_roll{0};    ///< [rad] about the robot x axis (right-handed)
+  double wheel_left{0}, wheel_right{0};  ///< [rad/s]
+  double motor_power{0};  ///< [W]
+  double distance{0};     ///< [m] shell rolling distance R_s*phi (sphere) / odometer (bases)
+};
+
+class Platform {
+ public:
+  Platform(PlatformConfig cfg, const Pose2D& start, Rng rng);
+  void set_wheels(double left, double right);
+  /// Advance by dt [s] at time t [s] (end of the step), querying the world for ground and obstacles.
+  void step(double t, double dt, const GroundQuery& ground, const ClearanceQuery& clearance);
+  /// Put the robot on the ground at its current x/y (call once before stepping).
+  void place(const GroundQuery& ground);
+  const PlatformState& state() const { return st_; }
+  const PlatformConfig& config() const { return cfg_; }
+  SphereDynamics& sphere() { return sphere_; }
+  DiffDriveBase& base() { return base_; }
+
+ private:
+  void update_state(double t, const GroundSample& g);
+  PlatformConfig cfg_;
+  SphereDynamics sphere_;
+  DiffDriveBase base_;
+  Rng rng_;
+  double vib_phase_[4]{};
+  double ground_slope_{0};
+  PlatformState st_;
+};
+
+}  // namespace peral::sim

@@ -1,0 +1,93 @@
+#pragma once
+// Pendulum-driven sphere: shell rolling without slip + internal drive unit (IDU) as a pendulum,
+// driven by two wheel-speed loops. Derivation and sign conventions: components/sim/DYNAMICS.md.
+//   phi   shell rolling angle (x = R_s*phi along the heading on flat ground)
+//   theta IDU swing from the downward vertical, > 0 = COM swung forward (LiDAR nose up)
+//   psi   IDU roll swing about the heading axis, > 0 = COM to the left (LiDAR tilts right)
+// The wheels roll on the inside of the shell: wheel speed u = R_s*(phi' + theta')/r, so at
+// steady state v = R_s*phi' = r*(u_L + u_R)/2 and yaw rate = r*(u_R - u_L)/d (the controller's mapping).
+#include <Eigen/Core>
+
+namespace peral::sim {
+
+enum class JointMode { Motor, Free, Locked };  ///< Motor: speed loops; Free: tau = 0; Locked: ideal lock
+
+struct SphereConfig {
+  double shell_radius{0.125};       ///< R_s [m]
+  double shell_mass{0.4};           ///< M [kg]
+  double shell_inertia{0.0};        ///< I_s [kg m^2]; <= 0: thin shell 2/3 M R^2
+  double unit_mass{1.4};            ///< m [kg]
+  double unit_com_offset{0.06};     ///< l [m] COM below the shell centre
+  double unit_inertia{0.0035};      ///< I_p [kg m^2] about its COM (pitch and roll axes)
+  double unit_yaw_inertia{0.003};   ///< [kg m^2] about the vertical
+  double wheel_radius{0.035};       ///< r [m]
+  double wheel_track{0.12};         ///< d [m]
+  double rolling_resistance{0.01};  ///< c_r [N m s/rad] on the shell rate
+  double joint_damping{0.002};      ///< c_j [N m s/rad] on the shell-unit relative rate
+  double roll_damping{0.004};       ///< [N m s/rad] on the roll swing
+  double speed_loop_gain{0.25};     ///< K [N m per rad/s of wheel-speed error] shell torque
+  double max_torque{1.2};           ///< [N m] shell torque saturation (both motors)
+  double motor_lag{0.05};           ///< [s] first-order lag of the commanded wheel speeds
+  double max_wheel_speed{40.0};     ///< [rad/s] command saturation
+  double motor_kt{0.08};            ///< [N m/A] wheel-side torque constant (incl. gearbox)
+  double motor_resistance{1.5};     ///< [Ohm] per motor
+  double idle_power{0.0};           ///< [W] electronics
+  double gravity{9.81};             ///< [m/s^2]
+  JointMode joint{JointMode::Motor};
+};
+
+struct SphereState {
+  double phi{0}, phi_dot{0};      ///< [rad], [rad/s]
+  double theta{0}, theta_dot{0};  ///< [rad], [rad/s]
+  double psi{0}, psi_dot{0};      ///< [rad], [rad/s]
+  double yaw{0};                  ///< [rad]
+  double x{0}, y{0};              ///< [m] shell centre, horizontal
+  double u_left{0}, u_right{0};   ///< [rad/s] lagged wheel-speed set points
+};
+
+class SphereDynamics {
+ public:
+  explicit SphereDynamics(SphereConfig cfg = {});
+  /// Advance by dt with RK4; `slope` [rad] is the ground incline along the heading (uphill > 0).
+  void step(double dt, double slope);
+  void set_command(double left, double right);  ///< wheel speeds [rad/s], saturated
+  /// Stop the shell from rolling (hit an obstacle): phi_dot = 0, the unit keeps swinging.
+  void block_rolling() { s_.phi_dot = 0; }
+
+  SphereState& state() { return s_; }
+  const SphereState& state() const { return s_; }
+  const SphereConfig& config() const { return cfg_; }
+
+  double yaw_rate() const;         ///< [rad/s]
+  double wheel_speed_mean() const;  ///< [rad/s] measured R_s(phi'+theta')/r
+  double wheel_left() const { return wheel_speed_mean() - yaw_rate() * cfg_.wheel_track / (2 * cfg_.wheel_radius); }
+  double wheel_right() const { return wheel_speed_mean() + yaw_rate() * cfg_.wheel_track / (2 * cfg_.wheel_radius); }
+  double torque() const { return tau_; }          ///< [N m] shell torque of the last step
+  double motor_power() const { return power_; }   ///< [W] electrical, both motors
+  /// Total mechanical energy (pitch + roll) at slope `slope` [J] (potential zero at phi = 0).
+  double energy(double slope) const;
+
+  // Constants of the planar model (DYNAMICS.md): A = I_s + (M+m)R^2, B = m R l, C = I_p + m l^2.
+  double A() const { return A_; }
+  double B() const { return B_; }
+  double C() const { return C_; }
+  double free_frequency() const;    ///< [rad/s] sqrt(m g l / (C - B^2/A))
+  double locked_frequency() const;  ///< [rad/s] sqrt(m g l / (A - 2B + C))
+  /// Quasi-static swing for a steady acceleration a [m/s^2] on flat ground: sin = (A - B cos)a/(m g l R).
+  double quasi_static_theta(double accel) const;
+  double max_slope() const;  ///< [rad] asin(m l / ((M+m) R))
+
+ private:
+  struct Deriv {
+    double dphi, ddphi, dtheta, ddtheta, dpsi, ddpsi, dyaw, dx, dy, dul, dur, tau;
+  };
+  Deriv derivative(const SphereState& s, double slope) const;
+
+  SphereConfig cfg_;
+  SphereState s_;
+  double cmd_left_{0}, cmd_right_{0};
+  double A_, B_, C_, Croll_;
+  double tau_{0}, power_{0}, prev_yaw_rate_{0};
+};
+
+}  // namespace peral::sim

@@ -1,0 +1,139 @@
+#include "peral/sim/simulator.hpp"
+
+#include <cmath>
+
+namespace peral::sim {
+
+namespace {
+Pose2D start_of(const World& w, const SimConfig& c) { return c.start ? *c.start : w.start; }
+}  // namespace
+
+Simulator::Simulator(const World& world, SimConfig cfg, std::uint64_t seed)
+    : cfg_(cfg),
+      caster_(std::make_unique<RayCaster>(world.mesh)),
+      platform_(cfg.platform, start_of(world, cfg), Rng(seed).fork(1)),
+      lidar_(cfg.lidar),
+      imu_(cfg.imu, Rng(seed).fork(2)),
+      lidar_rng_(Rng(seed).fork(3)) {
+  h_ns_ = std::llround(1e9 / cfg_.dynamics_rate);
+  imu_ns_ = std::llround(1e9 / cfg_.imu.rate);
+  gt_ns_ = std::llround(1e9 / cfg_.ground_truth_rate);
+  frame_ns_ = std::llround(1e9 / cfg_.lidar.frame_rate);
+  const double z0 = platform_.state().robot.translation().z();
+  platform_.place([&](double x, double y, double yaw) { return ground(x, y, yaw, z0); });
+  ring_.fill(platform_.state());
+  const auto ppf = lidar_.points_per_frame();
+  rays_.reserve(ppf + 1024);
+  dirs_.reserve(ppf + 1024);
+  times_.reserve(ppf + 1024);
+}
+
+Simulator::~Simulator() = default;
+
+void Simulator::set_wheels(double left, double right) { platform_.set_wheels(left, right); }
+
+double Simulator::time() const { return static_cast<double>(std::max<std::int64_t>(step_ - 1, 0) * h_ns_) * 1e-9; }
+
+const PlatformState& Simulator::truth() const { return ring_[1]; }
+
+GroundSample Simulator::ground(double x, double y, double yaw, double z_hint) {
+  // Three downward rays (behind, centre, ahead) from just above the robot: height and incline.
+  constexpr float kHalf = 0.1f;
+  const float top = static_cast<float>(z_hint + 0.3);
+  const float cx = static_cast<float>(std::cos(yaw)) * kHalf, cy = static_cast<float>(std::sin(yaw)) * kHalf;
+  const Eigen::Vector3f down(0, 0, -1);
+  const std::array<Ray, 3> rays{Ray{{float(x) - cx, float(y) - cy, top}, down}, Ray{{float(x), float(y), top}, down},
+                                Ray{{float(x) + cx, float(y) + cy, top}, down}};
+  std::array<RayHit, 3> h;
+  caster_->cast(rays, 0.f, 10.f, h);
+  auto height = [&](int i) { return h[i].hit() ? double(top) - h[i].range : 0.0; };
+  return {height(1), std::atan2(height(2) - height(0), 2.0 * kHalf)};
+}
+
+void Simulator::advance_to(double t, SimOutput& out) {
+  const auto target = std::llround(t * 1e9);
+  while ((step_ - 1) * h_ns_ < target) step_once(out);
+}
+
+void Simulator::step_once(SimOutput& out) {
+  // 1. Dynamics one step ahead: the outputs for tp = (step-1)h need the state at tp + h.
+  const double z_hint = ring_[2].robot.translation().z();
+  const double t1 = static_cast<double>((step_ + 1) * h_ns_) * 1e-9;
+  platform_.step(
+      t1, static_cast<double>(h_ns_) * 1e-9, [&](double x, double y, double yaw) { return ground(x, y, yaw, z_hint); },
+      [&](const Eigen::Vector3d& from, double yaw) {
+        const Ray r{from.cast<float>(), Eigen::Vector3f(float(std::cos(yaw)), float(std::sin(yaw)), 0.f)};
+        return static_cast<double>(caster_->cast_one(r, 0.f, 2.f).range);
+      });
+  ring_[0] = ring_[1];
+  ring_[1] = ring_[2];
+  ring_[2] = platform_.state();
+  ++step_;
+  const std::int64_t tp = (step_ - 1) * h_ns_;
+  const double tps = static_cast<double>(tp) * 1e-9, h = static_cast<double>(h_ns_) * 1e-9;
+
+  // 2. LiDAR rays emitted in [tp - h, tp), then close the frame on its boundary.
+  if (cfg_.lidar_enabled && tp > 0) {
+    emit_rays(ring_[0], ring_[1], tp - h_ns_, tp);
+    if (tp % frame_ns_ == 0) finish_frame(out);
+  }
+  // 3. IMU: central differences of the true LiDAR trajectory around tp.
+  const Eigen::Matrix3d R0 = ring_[0].lidar.linear(), R1 = ring_[1].lidar.linear(), R2 = ring_[2].lidar.linear();
+  const Eigen::AngleAxisd d(R2 * R0.transpose());
+  const Eigen::Vector3d w_world = d.axis() * d.angle() / (2 * h);
+  if (tp > 0 && tp % imu_ns_ == 0) {
+    const Eigen::Vector3d a_world =
+        (ring_[2].lidar.translation() - 2 * ring_[1].lidar.translation() + ring_[0].lidar.translation()) / (h * h);
+    const Eigen::Vector3d f = R1.transpose() * (a_world + Eigen::Vector3d(0, 0, cfg_.imu.gravity));
+    out.imu.push_back(imu_.measure(tps, R1.transpose() * w_world, f));
+  }
+  // 4. Ground truth.
+  if (tp % gt_ns_ == 0) {
+    GroundTruthSample g;
+    g.t = tps;
+    g.state = ring_[1];
+    g.lidar_velocity = (ring_[2].lidar.translation() - ring_[0].lidar.translation()) / (2 * h);
+    g.lidar_angular_velocity = w_world;
+    out.truth.push_back(g);
+  }
+}
+
+void Simulator::emit_rays(const PlatformState& a, const PlatformState& b, std::int64_t t0_ns, std::int64_t t1_ns) {
+  const double pps = cfg_.lidar.points_per_second;
+  const auto k_end = static_cast<std::uint64_t>(std::ceil(static_cast<double>(t1_ns) * 1e-9 * pps - 1e-6));
+  const double t0 = static_cast<double>(t0_ns) * 1e-9, span = static_cast<double>(t1_ns - t0_ns) * 1e-9;
+  const Eigen::Vector3f pa = a.lidar.translation().cast<float>(), pb = b.lidar.translation().cast<float>();
+  const Eigen::Matrix3f Ra = a.lidar.linear().cast<float>(), Rb = b.lidar.linear().cast<float>();
+  for (; next_emission_ < k_end; ++next_emission_) {
+    const double tk = lidar_.emission_time(next_emission_);
+    const float s = static_cast<float>(std::clamp((tk - t0) / span, 0.0, 1.0));
+    // Within one 1 ms step rotations are tiny: lerp + normalise is exact to O(angle^2).
+    const Eigen::Vector3f d = lidar_.direction(next_emission_);
+    const Eigen::Vector3f dw = ((1 - s) * (Ra * d) + s * (Rb * d)).normalized();
+    rays_.push_back({(1 - s) * pa + s * pb, dw});
+    dirs_.push_back(d);
+    times_.push_back(static_cast<float>(tk - static_cast<double>(frame_index_) / cfg_.lidar.frame_rate));
+  }
+}
+
+void Simulator::finish_frame(SimOutput& out) {
+  LidarFrame f;
+  f.stamp = static_cast<double>(frame_index_ * frame_ns_) * 1e-9;
+  f.emitted = static_cast<std::uint32_t>(rays_.size());
+  hits_.resize(rays_.size());
+  caster_->cast(rays_, 0.f, static_cast<float>(cfg_.lidar.max_range), hits_);
+  f.points.reserve(rays_.size());
+  for (std::size_t i = 0; i < rays_.size(); ++i) {
+    const float r = lidar_.measure(hits_[i], lidar_rng_);
+    if (r < 0) continue;
+    const Eigen::Vector3f p = dirs_[i] * r;
+    f.points.push_back({p.x(), p.y(), p.z(), Mid360Model::intensity(hits_[i]), times_[i]});
+  }
+  out.frames.push_back(std::move(f));
+  rays_.clear();
+  dirs_.clear();
+  times_.clear();
+  ++frame_index_;
+}
+
+}  // namespace peral::sim

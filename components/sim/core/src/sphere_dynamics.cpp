@@ -1,0 +1,158 @@
+#include "peral/sim/sphere_dynamics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace peral::sim {
+
+SphereDynamics::SphereDynamics(SphereConfig cfg) : cfg_(cfg) {
+  const double R = cfg_.shell_radius, M = cfg_.shell_mass, m = cfg_.unit_mass, l = cfg_.unit_com_offset;
+  const double Is = cfg_.shell_inertia > 0 ? cfg_.shell_inertia : 2.0 / 3.0 * M * R * R;
+  A_ = Is + (M + m) * R * R;
+  B_ = m * R * l;
+  C_ = cfg_.unit_inertia + m * l * l;
+  // Roll swing: the shell is free to roll sideways (no motor on that axis), so the effective
+  // inertia is the free-joint one, C - B^2/A (lateral shell displacement itself is neglected).
+  Croll_ = C_ - B_ * B_ / A_;
+}
+
+void SphereDynamics::set_command(double left, double right) {
+  const double lim = cfg_.max_wheel_speed;
+  cmd_left_ = std::isfinite(left) ? std::clamp(left, -lim, lim) : 0.0;
+  cmd_right_ = std::isfinite(right) ? std::clamp(right, -lim, lim) : 0.0;
+}
+
+double SphereDynamics::yaw_rate() const {
+  return cfg_.wheel_radius / cfg_.wheel_track * (s_.u_right - s_.u_left);
+}
+
+double SphereDynamics::wheel_speed_mean() const {
+  return cfg_.shell_radius * (s_.phi_dot + s_.theta_dot) / cfg_.wheel_radius;
+}
+
+SphereDynamics::Deriv SphereDynamics::derivative(const SphereState& s, double slope) const {
+  const double R = cfg_.shell_radius, m = cfg_.unit_mass, M = cfg_.shell_mass, l = cfg_.unit_com_offset;
+  const double g = cfg_.gravity, r = cfg_.wheel_radius;
+  const double c = std::cos(s.theta - slope), sn = std::sin(s.theta - slope);
+  const double rel = s.phi_dot + s.theta_dot;  // shell rate relative to the unit
+  // Generalised forces without the motor torque (gravity on the slope, damping, coupling).
+  const double rhs1 = B_ * sn * s.theta_dot * s.theta_dot - (M + m) * g * R * std::sin(slope) -
+                      cfg_.rolling_resistance * s.phi_dot - cfg_.joint_damping * rel;
+  const double rhs2 = -m * g * l * std::sin(s.theta) - cfg_.joint_damping * rel;
+  Deriv d{};
+  double ddphi = 0, ddtheta = 0, tau = 0;
+  if (cfg_.joint == JointMode::Locked) {
+    // Constraint phi'' = -theta'': eliminate the (unknown) joint torque.
+    ddtheta = (rhs1 - rhs2) / (-A_ + 2 * B_ * c - C_);
+    ddphi = -ddtheta;
+    tau = (C_ - B_ * c) * ddtheta - rhs2;
+  } else {
+    if (cfg_.joint == JointMode::Motor) {
+      const double u_meas = R * rel / r, u_ref = 0.5 * (s.u_left + s.u_right);
+      tau = std::clamp(cfg_.speed_loop_gain * (u_ref - u_meas), -cfg_.max_torque, cfg_.max_torque);
+    }
+    // [A  Bc; Bc  C] [phi''; theta''] = [rhs1 + tau; rhs2 + tau]
+    const double det = A_ * C_ - B_ * B_ * c * c;
+    const double b1 = rhs1 + tau, b2 = rhs2 + tau;
+    ddphi = (C_ * b1 - B_ * c * b2) / det;
+    ddtheta = (A_ * b2 - B_ * c * b1) / det;
+  }
+  const double v = R * s.phi_dot;  // along the slope
+  const double wz = r / cfg_.wheel_track * (s.u_right - s.u_left);
+  d.dphi = s.phi_dot;
+  d.ddphi = ddphi;
+  d.dtheta = s.theta_dot;
+  d.ddtheta = ddtheta;
+  d.dpsi = s.psi_dot;
+  d.ddpsi = (-m * g * l * std::sin(s.psi) - m * l * v * wz * std::cos(s.psi) - cfg_.roll_damping * s.psi_dot) / Croll_;
+  d.dyaw = wz;
+  d.dx = v * std::cos(slope) * std::cos(s.yaw);
+  d.dy = v * std::cos(slope) * std::sin(s.yaw);
+  const double T = std::max(cfg_.motor_lag, 1e-4);
+  d.dul = (cmd_left_ - s.u_left) / T;
+  d.dur = (cmd_right_ - s.u_right) / T;
+  d.tau = tau;
+  return d;
+}
+
+namespace {
+SphereState add(const SphereState& s, double h, double dphi, double ddphi, double dth, double ddth, double dpsi,
+                double ddpsi, double dyaw, double dx, double dy, double dul, double dur) {
+  SphereState o = s;
+  o.phi += h * dphi;
+  o.phi_dot += h * ddphi;
+  o.theta += h * dth;
+  o.theta_dot += h * ddth;
+  o.psi += h * dpsi;
+  o.psi_dot += h * ddpsi;
+  o.yaw += h * dyaw;
+  o.x += h * dx;
+  o.y += h * dy;
+  o.u_left += h * dul;
+  o.u_right += h * dur;
+  return o;
+}
+}  // namespace
+
+void SphereDynamics::step(double dt, double slope) {
+  auto stage = [&](const SphereState& base, const Deriv& k, double h) {
+    return add(base, h, k.dphi, k.ddphi, k.dtheta, k.ddtheta, k.dpsi, k.ddpsi, k.dyaw, k.dx, k.dy, k.dul, k.dur);
+  };
+  const Deriv k1 = derivative(s_, slope);
+  const Deriv k2 = derivative(stage(s_, k1, 0.5 * dt), slope);
+  const Deriv k3 = derivative(stage(s_, k2, 0.5 * dt), slope);
+  const Deriv k4 = derivative(stage(s_, k3, dt), slope);
+  auto w = [](double a, double b, double c, double d) { return (a + 2 * b + 2 * c + d) / 6.0; };
+  s_ = add(s_, dt, w(k1.dphi, k2.dphi, k3.dphi, k4.dphi), w(k1.ddphi, k2.ddphi, k3.ddphi, k4.ddphi),
+           w(k1.dtheta, k2.dtheta, k3.dtheta, k4.dtheta), w(k1.ddtheta, k2.ddtheta, k3.ddtheta, k4.ddtheta),
+           w(k1.dpsi, k2.dpsi, k3.dpsi, k4.dpsi), w(k1.ddpsi, k2.ddpsi, k3.ddpsi, k4.ddpsi),
+           w(k1.dyaw, k2.dyaw, k3.dyaw, k4.dyaw), w(k1.dx, k2.dx, k3.dx, k4.dx), w(k1.dy, k2.dy, k3.dy, k4.dy),
+           w(k1.dul, k2.dul, k3.dul, k4.dul), w(k1.dur, k2.dur, k3.dur, k4.dur));
+  tau_ = w(k1.tau, k2.tau, k3.tau, k4.tau);
+
+  // Motor electrical power: shell torque splits over both wheels (tau_wheel = tau r / (2 R)),
+  // the yaw acceleration adds a differential part; copper losses, no regeneration.
+  const double r = cfg_.wheel_radius, R = cfg_.shell_radius;
+  const double wz = yaw_rate(), yaw_acc = (wz - prev_yaw_rate_) / dt;
+  prev_yaw_rate_ = wz;
+  const double t_common = tau_ * r / (2 * R), t_diff = cfg_.unit_yaw_inertia * yaw_acc * r / cfg_.wheel_track;
+  auto motor = [&](double t, double u) {
+    const double i = t / cfg_.motor_kt;
+    return std::max(0.0, t * u + i * i * cfg_.motor_resistance);
+  };
+  power_ = cfg_.idle_power + motor(t_common - t_diff, wheel_left()) + motor(t_common + t_diff, wheel_right());
+}
+
+double SphereDynamics::energy(double slope) const {
+  const double R = cfg_.shell_radius, m = cfg_.unit_mass, M = cfg_.shell_mass, l = cfg_.unit_com_offset;
+  const double g = cfg_.gravity;
+  const double T = 0.5 * A_ * s_.phi_dot * s_.phi_dot + B_ * std::cos(s_.theta - slope) * s_.phi_dot * s_.theta_dot +
+                   0.5 * C_ * s_.theta_dot * s_.theta_dot + 0.5 * Croll_ * s_.psi_dot * s_.psi_dot;
+  const double V = (M + m) * g * R * s_.phi * std::sin(slope) - m * g * l * std::cos(s_.theta) -
+                   m * g * l * std::cos(s_.psi);
+  return T + V;
+}
+
+double SphereDynamics::free_frequency() const {
+  return std::sqrt(cfg_.unit_mass * cfg_.gravity * cfg_.unit_com_offset / (C_ - B_ * B_ / A_));
+}
+
+double SphereDynamics::locked_frequency() const {
+  return std::sqrt(cfg_.unit_mass * cfg_.gravity * cfg_.unit_com_offset / (A_ - 2 * B_ + C_));
+}
+
+double SphereDynamics::quasi_static_theta(double a) const {
+  // Fixed point of sin(theta) = (A - B cos(theta)) a / (m g l R).
+  const double k = a / (cfg_.unit_mass * cfg_.gravity * cfg_.unit_com_offset * cfg_.shell_radius);
+  double th = 0;
+  for (int i = 0; i < 50; ++i) th = std::asin(std::clamp((A_ - B_ * std::cos(th)) * k, -1.0, 1.0));
+  return th;
+}
+
+double SphereDynamics::max_slope() const {
+  return std::asin(std::clamp(cfg_.unit_mass * cfg_.unit_com_offset /
+                                  ((cfg_.shell_mass + cfg_.unit_mass) * cfg_.shell_radius),
+                              -1.0, 1.0));
+}
+
+}  // namespace peral::sim

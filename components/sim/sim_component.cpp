@@ -1,0 +1,224 @@
+// sim component: the simulated robot (platform dynamics + MID360 + IMU) on the host clock.
+// Consumes drive/wheels; publishes lidar/raw, imu, sim/ground_truth, sim/odom. Thin glue over
+// peral::sim::Simulator (components/sim/core).
+#include <cstring>
+#include <memory>
+#include <optional>
+
+#include "peral/component.hpp"
+#include "peral/convert.hpp"
+#include "peral/msgs.hpp"
+#include "peral/pointcloud.hpp"
+#include "peral/sim/simulator.hpp"
+
+namespace peral {
+namespace {
+
+struct SimComponentConfig {
+  std::string world{"lab"};
+  std::string platform{"sphere"};
+  std::vector<double> start;  ///< [x, y, yaw_deg]; empty: the world's start
+  std::string lidar_frame{"lidar"};
+  bool lidar_enabled{true};
+  std::vector<double> lidar_offset{0.0, 0.0, 0.175};
+  std::vector<double> rotate_axis{1.0, 0.0, 0.0};
+};
+
+class SimComponent : public Component {
+ public:
+  void configure(Context& ctx) override {
+    ctx_ = &ctx;
+    auto& sc = sim_cfg_;
+    auto& sp = sc.platform.sphere;
+    ctx.param("world", cfg_.world, "World YAML: path, or a name in config/worlds (lab, corridor, tactical)");
+    ctx.choice_param("platform", cfg_.platform, {"sphere", "wheeled", "static_tilt", "rotating"}, "Robot platform");
+    ctx.param("start", cfg_.start, "Start pose [x, y, yaw] overriding the world's", "m, m, deg");
+    ctx.param("wheel_radius", sp.wheel_radius, "Drive wheel radius r (all platforms)", "m");
+    ctx.param("wheel_track", sp.wheel_track, "Drive wheel track d (all platforms)", "m");
+    ctx.param("shell_radius", sp.shell_radius, "Sphere: shell radius R_s", "m");
+    ctx.param("shell_mass", sp.shell_mass, "Sphere: shell mass M", "kg");
+    ctx.param("unit_mass", sp.unit_mass, "Sphere: drive unit (pendulum) mass m", "kg");
+    ctx.param("unit_com_offset", sp.unit_com_offset, "Sphere: unit COM distance l below the centre", "m");
+    ctx.param("unit_inertia", sp.unit_inertia, "Sphere: unit inertia about its COM", "kg m^2");
+    ctx.param("rolling_resistance", sp.rolling_resistance, "Sphere: viscous rolling resistance c_r", "N m s/rad");
+    ctx.param("speed_loop_gain", sp.speed_loop_gain, "Wheel-speed loop gain (shell torque per rad/s)", "N m s/rad");
+    ctx.param("max_torque", sp.max_torque, "Sphere: shell torque saturation", "N m");
+    ctx.param("motor_lag", sp.motor_lag, "First-order lag of the wheel-speed set points", "s");
+    ctx.param("max_wheel_speed", sp.max_wheel_speed, "Wheel-speed command saturation", "rad/s");
+    ctx.param("lidar_offset", cfg_.lidar_offset, "LiDAR origin from the pivot, unit/base frame [x, y, z]", "m");
+    ctx.param("base_height", sc.platform.base_height, "Wheeled bases: pivot height above the floor", "m");
+    ctx.param("tilt_deg", sc.platform.tilt_deg, "static_tilt: LiDAR pitch, > 0 nose down", "deg");
+    ctx.param("rotate_axis", cfg_.rotate_axis, "rotating: spin axis in the base frame", "");
+    ctx.param("rotate_rate", sc.platform.rotate_rate, "rotating: spin rate", "rad/s");
+    ctx.param("vibration", sc.platform.vibration, "Wheeled bases: chassis vibration at 0.5 m/s", "rad");
+    ctx.param("lidar_enabled", cfg_.lidar_enabled, "Cast LiDAR rays (off: IMU + truth only)");
+    ctx.param("points_per_second", sc.lidar.points_per_second, "MID360 emission rate", "1/s");
+    ctx.param("frame_rate", sc.lidar.frame_rate, "MID360 frame rate", "Hz");
+    ctx.param("max_range", sc.lidar.max_range, "MID360 max range", "m");
+    ctx.param("range_noise", sc.lidar.range_noise, "MID360 range noise (1 sigma)", "m");
+    ctx.param("lidar_frame", cfg_.lidar_frame, "frame_id of lidar/raw and imu");
+    ctx.param("imu_rate", sc.imu.rate, "IMU rate (also the simulator's publish tick)", "Hz");
+    ctx.param("gyro_noise_density", sc.imu.gyro_noise_density, "Gyro white noise", "rad/s/sqrt(Hz)");
+    ctx.param("accel_noise_density", sc.imu.accel_noise_density, "Accelerometer white noise", "m/s^2/sqrt(Hz)");
+    ctx.param("gyro_bias_walk", sc.imu.gyro_bias_walk, "Gyro bias random walk", "rad/s^2/sqrt(Hz)");
+    ctx.param("accel_bias_walk", sc.imu.accel_bias_walk, "Accelerometer bias random walk", "m/s^3/sqrt(Hz)");
+    ctx.param("dynamics_rate", sc.dynamics_rate, "Internal RK4 rate", "Hz");
+    ctx.param("ground_truth_rate", sc.ground_truth_rate, "sim/ground_truth and sim/odom rate", "Hz");
+    setup();
+  }
+
+  void start() override {
+    if (ctx_->dry_run()) return;
+    t0_ = ctx_->now();
+  }
+
+ private:
+  // Values are bound by now (the host assigns each param as it is declared).
+  void setup() {
+    Context& ctx = *ctx_;
+    auto& sc = sim_cfg_;
+    if (!sim::parse_platform_kind(cfg_.platform, sc.platform.kind)) ctx.fail_param("platform", "unknown platform");
+    sc.platform.base.wheel_radius = sc.platform.sphere.wheel_radius;
+    sc.platform.base.wheel_track = sc.platform.sphere.wheel_track;
+    sc.platform.base.motor_lag = sc.platform.sphere.motor_lag;
+    sc.platform.base.max_wheel_speed = sc.platform.sphere.max_wheel_speed;
+    if (cfg_.lidar_offset.size() != 3) ctx.fail_param("lidar_offset", "expected [x, y, z]");
+    sc.platform.lidar_offset = {cfg_.lidar_offset[0], cfg_.lidar_offset[1], cfg_.lidar_offset[2]};
+    if (cfg_.rotate_axis.size() != 3) ctx.fail_param("rotate_axis", "expected [x, y, z]");
+    sc.platform.rotate_axis = {cfg_.rotate_axis[0], cfg_.rotate_axis[1], cfg_.rotate_axis[2]};
+    if (!cfg_.start.empty()) {
+      if (cfg_.start.size() != 3) ctx.fail_param("start", "expected [x, y, yaw_deg]");
+      sc.start = sim::Pose2D{cfg_.start[0], cfg_.start[1], cfg_.start[2] * M_PI / 180.0};
+    }
+    sc.lidar_enabled = cfg_.lidar_enabled;
+    auto positive = [&](const char* key, double v) {
+      if (!(v > 0)) ctx.fail_param(key, "must be > 0, got " + std::to_string(v));
+    };
+    positive("points_per_second", sc.lidar.points_per_second);
+    positive("frame_rate", sc.lidar.frame_rate);
+    positive("imu_rate", sc.imu.rate);
+    positive("dynamics_rate", sc.dynamics_rate);
+    positive("ground_truth_rate", sc.ground_truth_rate);
+    positive("shell_radius", sc.platform.sphere.shell_radius);
+    positive("wheel_radius", sc.platform.sphere.wheel_radius);
+    positive("wheel_track", sc.platform.sphere.wheel_track);
+    positive("max_range", sc.lidar.max_range);
+    const std::string path = sim::World::resolve(cfg_.world);
+    if (path.empty()) ctx.fail_param("world", "world '" + cfg_.world + "' not found (a path, or a name in config/worlds)");
+
+    cloud_pub_ = ctx.publish<sensor_msgs::msg::PointCloud2>("lidar/raw", Qos::sensor());
+    imu_pub_ = ctx.publish<sensor_msgs::msg::Imu>("imu", Qos::sensor(200));
+    gt_pub_ = ctx.publish<msg::GroundTruth>("sim/ground_truth", Qos::state());
+    odom_pub_ = ctx.publish<nav_msgs::msg::Odometry>("sim/odom", Qos::state());
+    ctx.subscribe<msg::WheelCommand>("drive/wheels", [this](const std::shared_ptr<const msg::WheelCommand>& m) {
+      if (sim_) sim_->set_wheels(m->left(), m->right());  // held until the next command
+      ++commands_;
+    });
+    if (ctx.dry_run()) return;
+    try {
+      world_ = std::make_unique<sim::World>(sim::World::load(path));
+    } catch (const sim::WorldError& e) {
+      ctx.fail_param("world", e.what());
+    }
+    sim_ = std::make_unique<sim::Simulator>(*world_, sc, ctx.seed());
+    ctx.timer(1.0 / sc.imu.rate, [this] { tick(); });
+    ctx.timer(1.0, [this] { report(); });
+  }
+
+  void tick() {
+    out_.clear();
+    sim_->advance_to((ctx_->now() - t0_).sec(), out_);
+    for (const auto& s : out_.imu) publish_imu(s);
+    for (const auto& g : out_.truth) publish_truth(g);
+    for (const auto& f : out_.frames) publish_frame(f);
+  }
+
+  Time stamp(double t) const { return t0_ + Time::from_sec(t); }
+
+  void publish_imu(const sim::ImuSample& s) {
+    sensor_msgs::msg::Imu m;
+    m.header(make_header(stamp(s.t), cfg_.lidar_frame));
+    m.orientation().w(1.0);
+    m.orientation_covariance()[0] = -1.0;  // no orientation estimate (ROS convention)
+    m.angular_velocity(to_msg_vec(s.gyro));
+    m.linear_acceleration(to_msg_vec(s.accel));
+    const auto& ic = sim_cfg_.imu;
+    const double vg = ic.gyro_noise_density * ic.gyro_noise_density * ic.rate;
+    const double va = ic.accel_noise_density * ic.accel_noise_density * ic.rate;
+    for (int i = 0; i < 3; ++i) {
+      m.angular_velocity_covariance()[4 * i] = vg;
+      m.linear_acceleration_covariance()[4 * i] = va;
+    }
+    imu_pub_.publish(std::move(m));
+  }
+
+  void publish_truth(const sim::GroundTruthSample& g) {
+    const auto& s = g.state;
+    msg::GroundTruth m;
+    m.header(make_header(stamp(g.t), "world"));
+    m.robot(to_msg(s.robot));
+    m.lidar(to_msg(s.lidar));
+    m.twist().linear().x(s.speed);
+    m.twist().angular().z(s.yaw_rate);
+    m.unit_pitch(s.unit_pitch);
+    m.unit_roll(s.unit_roll);
+    m.wheel_left(s.wheel_left);
+    m.wheel_right(s.wheel_right);
+    m.motor_power(s.motor_power);
+    gt_pub_.publish(std::move(m));
+
+    // sim/odom: same convention as odom (position = pivot, orientation = LiDAR attitude),
+    // twist in that (child) frame.
+    nav_msgs::msg::Odometry o;
+    o.header(make_header(stamp(g.t), "world"));
+    o.child_frame_id(cfg_.lidar_frame);
+    Eigen::Isometry3d T = s.lidar;
+    T.translation() = s.robot.translation();
+    o.pose().pose(to_msg(T));
+    const Eigen::Matrix3d Rt = s.lidar.linear().transpose();
+    const Eigen::Vector3d v_world = s.robot.linear() * Eigen::Vector3d(s.speed, 0, 0);
+    o.twist().twist().linear(to_msg_vec(Rt * v_world));
+    o.twist().twist().angular(to_msg_vec(Rt * g.lidar_angular_velocity));
+    odom_pub_.publish(std::move(o));
+  }
+
+  void publish_frame(const sim::LidarFrame& f) {
+    static_assert(sizeof(sim::LidarPoint) == sizeof(PointXYZIT));
+    std::vector<PointXYZIT> pts(f.points.size());
+    if (!pts.empty()) std::memcpy(pts.data(), f.points.data(), pts.size() * sizeof(PointXYZIT));
+    const auto st = to_msg(stamp(f.stamp));
+    cloud_pub_.publish(make_cloud(pts, cfg_.lidar_frame, st.sec(), st.nanosec()));
+    ++frames_;
+    points_ += f.points.size();
+  }
+
+  void report() {
+    const double pf = frames_ ? double(points_) / double(frames_) : 0.0;
+    const auto& s = sim_->truth();
+    ctx_->report(DiagLevel::Ok, "simulating " + world_->name + " (" + cfg_.platform + ")",
+                 {{"frames", double(frames_)},
+                  {"points_per_frame", pf},
+                  {"wheel_commands", double(commands_)},
+                  {"x", s.robot.translation().x()},
+                  {"y", s.robot.translation().y()}});
+  }
+
+  Context* ctx_{nullptr};
+  SimComponentConfig cfg_;
+  sim::SimConfig sim_cfg_;
+  std::unique_ptr<sim::World> world_;
+  std::unique_ptr<sim::Simulator> sim_;
+  sim::SimOutput out_;
+  Time t0_{};
+  Publisher<sensor_msgs::msg::PointCloud2> cloud_pub_;
+  Publisher<sensor_msgs::msg::Imu> imu_pub_;
+  Publisher<msg::GroundTruth> gt_pub_;
+  Publisher<nav_msgs::msg::Odometry> odom_pub_;
+  std::uint64_t frames_{0}, points_{0}, commands_{0};
+};
+
+}  // namespace
+}  // namespace peral
+
+PERAL_REGISTER_COMPONENT(peral::SimComponent, "sim",
+                         "Simulated robot: world, sphere/baseline platforms, MID360 LiDAR, IMU, ground truth")

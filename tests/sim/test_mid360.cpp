@@ -1,0 +1,133 @@
+// MID360 model: frame size, FOV limits, non-repetitive coverage growth, analytic ranges,
+// noise level, max range.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "peral/sim/simulator.hpp"
+
+using namespace peral::sim;
+
+namespace {
+
+std::vector<LidarFrame> run_static(const World& w, double seconds, SimConfig cfg = {}) {
+  Simulator sim(w, cfg, 11);
+  SimOutput out;
+  sim.advance_to(seconds, out);
+  return out.frames;
+}
+
+double coverage(const Mid360Model& m, std::uint64_t n) {
+  std::set<int> cells;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    const Eigen::Vector3f d = m.direction(k);
+    const double az = std::atan2(d.y(), d.x()) * 180 / M_PI + 180, el = std::asin(d.z()) * 180 / M_PI + 7;
+    cells.insert(int(std::floor(az)) * 100 + int(std::floor(el)));
+  }
+  return double(cells.size()) / (360.0 * 59.0);
+}
+
+}  // namespace
+
+TEST(Mid360, PointsPerFrameWithin5PercentOf20k) {
+  const World w = World::load(World::resolve("lab"));
+  const auto frames = run_static(w, 0.5);
+  ASSERT_EQ(frames.size(), 5u);
+  for (const auto& f : frames) {
+    EXPECT_EQ(f.emitted, 20000u);
+    EXPECT_NEAR(double(f.points.size()), 20000.0, 1000.0);
+  }
+}
+
+TEST(Mid360, ElevationLimitsAndTimesInTheLidarFrame) {
+  const World w = World::load(World::resolve("lab"));
+  const auto frames = run_static(w, 0.3);
+  ASSERT_FALSE(frames.empty());
+  double el_min = 90, el_max = -90;
+  for (const auto& f : frames) {
+    float tprev = -1;
+    for (const auto& p : f.points) {
+      const double el = std::atan2(p.z, std::hypot(p.x, p.y)) * 180 / M_PI;
+      el_min = std::min(el_min, el);
+      el_max = std::max(el_max, el);
+      EXPECT_GE(p.t, 0.f);
+      EXPECT_LT(p.t, 0.1f);
+      EXPECT_GE(p.t, tprev);
+      tprev = p.t;
+    }
+  }
+  EXPECT_GE(el_min, -7.0 - 1e-3);
+  EXPECT_LE(el_max, 52.0 + 1e-3);
+  EXPECT_LT(el_min, -6.5);  // the whole band is used
+  EXPECT_GT(el_max, 51.5);
+}
+
+TEST(Mid360, CoverageGrowsWithIntegrationTime) {
+  Mid360Model m;
+  const double c01 = coverage(m, 20000), c1 = coverage(m, 200000);
+  EXPECT_LT(c01, 0.6) << "0.1 s already covers " << c01;
+  EXPECT_GT(c1, 0.9);
+  EXPECT_GT(c1, 1.6 * c01) << "0.1 s: " << c01 << ", 1 s: " << c1;
+  // Non-repetitive: frame 2 does not retrace frame 1.
+  EXPECT_GT(coverage(m, 40000), c01 * 1.3);
+}
+
+TEST(Mid360, RayToPlaneAndBoxReturnsAnalyticDistance) {
+  const World w = World::parse(
+      "name: t\nfloor: {x: [-50, 50], y: [-50, 50]}\nobjects:\n  - box: {center: [6, 0, 1], size: [2, 4, 2]}\n",
+      "analytic", ".");
+  RayCaster rc(w.mesh);
+  const Eigen::Vector3f o(0, 0, 1.0);
+  for (double el_deg : {-5.0, -10.0, -30.0, -60.0}) {  // floor plane: range = h / sin(-el)
+    const double el = el_deg * M_PI / 180;
+    const Ray r{o, Eigen::Vector3f(-float(std::cos(el)), 0.3f * float(std::cos(el)), float(std::sin(el))).normalized()};  // away from the box
+    const RayHit h = rc.cast_one(r);
+    ASSERT_TRUE(h.hit());
+    EXPECT_NEAR(h.range, 1.0 / -r.dir.z(), 1e-4) << el_deg;
+  }
+  for (double az_deg : {0.0, 10.0, -20.0}) {  // box face at x = 5
+    const double az = az_deg * M_PI / 180;
+    const Ray r{o, Eigen::Vector3f(float(std::cos(az)), float(std::sin(az)), 0.f)};
+    const RayHit h = rc.cast_one(r);
+    ASSERT_TRUE(h.hit());
+    EXPECT_NEAR(h.range, 5.0 / std::cos(az), 1e-4) << az_deg;
+    EXPECT_NEAR(h.cos_incidence, std::cos(az), 1e-4);
+  }
+  // The measurement adds the configured Gaussian noise: mean and sigma check.
+  Mid360Model m;
+  Rng rng(5);
+  const RayHit h = rc.cast_one({o, Eigen::Vector3f(1, 0, 0)});
+  double s = 0, s2 = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const double e = m.measure(h, rng) - 5.0;
+    s += e;
+    s2 += e * e;
+  }
+  const double mean = s / n, sd = std::sqrt(s2 / n - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 4 * 0.02 / std::sqrt(double(n)));
+  EXPECT_NEAR(sd, 0.02, 0.001);
+}
+
+TEST(Mid360, NoPointsBeyondMaxRange) {
+  // A wall at 30 m must be seen, one at 50 m never; nothing beyond 40 m.
+  const World w = World::parse(
+      "name: far\nfloor: {x: [-100, 100], y: [-100, 100]}\nstart: [0, 0, 0]\nobjects:\n"
+      "  - wall: {from: [30, -40], to: [30, 40], height: 20}\n"
+      "  - wall: {from: [-50, -60], to: [-50, 60], height: 40}\n",
+      "far", ".");
+  const auto frames = run_static(w, 0.3);
+  std::size_t near_wall = 0, far_wall = 0;
+  double max_r = 0;
+  for (const auto& f : frames)
+    for (const auto& p : f.points) {
+      const double r = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+      max_r = std::max(max_r, r);
+      if (p.x > 29.0) ++near_wall;
+      if (p.x < -45.0) ++far_wall;
+    }
+  EXPECT_LE(max_r, 40.0);
+  EXPECT_GT(near_wall, 100u);
+  EXPECT_EQ(far_wall, 0u);
+}

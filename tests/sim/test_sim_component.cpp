@@ -1,0 +1,56 @@
+// The sim component in the lead's lockstep harness: 1 s of the lab world, message counts,
+// drive/wheels moves the robot, bad params are config errors.
+#include <gtest/gtest.h>
+
+#include "harness.hpp"
+#include "peral/pointcloud.hpp"
+
+using peral::testing::Harness;
+
+TEST(SimComponent, OneSecondOfLabPublishesFramesImuAndTruth) {
+  Harness h;
+  h.add("sim", "sim", "world: lab\nplatform: sphere\n");
+  auto& clouds = h.record<sensor_msgs::msg::PointCloud2>("lidar/raw", peral::Qos::sensor());
+  auto& imu = h.record<sensor_msgs::msg::Imu>("imu", peral::Qos::sensor(200));
+  auto& gt = h.record<peral::msg::GroundTruth>("sim/ground_truth");
+  auto& odom = h.record<nav_msgs::msg::Odometry>("sim/odom");
+  h.start();
+  h.run_for(1.0);
+  EXPECT_NEAR(double(clouds.size()), 10.0, 1.0);
+  EXPECT_NEAR(double(imu.size()), 200.0, 2.0);
+  EXPECT_GE(gt.size(), 99u);
+  EXPECT_EQ(odom.size(), gt.size());
+  ASSERT_FALSE(clouds.empty());
+  std::string why;
+  const auto view = peral::CloudView::make(*clouds.front().msg, &why);
+  ASSERT_TRUE(view.has_value()) << why;
+  EXPECT_TRUE(view->has_time());
+  EXPECT_NEAR(double(view->size()), 20000.0, 1000.0);
+  EXPECT_EQ(clouds.front().msg->header().frame_id(), "lidar");
+  EXPECT_NEAR(imu.back().msg->linear_acceleration().z(), 9.81, 0.3);
+  EXPECT_FALSE(h.failed("sim"));
+}
+
+TEST(SimComponent, WheelCommandsDriveTheRobot) {
+  Harness h;
+  h.add("sim", "sim", "world: lab\nlidar_enabled: false\nstart: [-2.5, -1.6, 0]\n");
+  auto& gt = h.record<peral::msg::GroundTruth>("sim/ground_truth");
+  h.start();
+  peral::msg::WheelCommand cmd;
+  cmd.left(0.3 / 0.035);
+  cmd.right(0.3 / 0.035);
+  h.inject("drive/wheels", cmd);
+  h.run_for(3.0);
+  ASSERT_FALSE(gt.empty());
+  const auto& p = gt.back().msg->robot().position();
+  EXPECT_GT(p.x(), -2.5 + 0.5);
+  EXPECT_NEAR(p.y(), -1.6, 0.05);
+  EXPECT_GT(gt.back().msg->motor_power(), 0.0);
+}
+
+TEST(SimComponent, BadParamsAreConfigErrors) {
+  Harness h;
+  EXPECT_ANY_THROW(h.add("sim", "a", "world: no_such_world\n"));
+  Harness h2;
+  EXPECT_ANY_THROW(h2.add("sim", "b", "platform: hovercraft\n"));
+}
