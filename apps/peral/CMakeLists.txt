@@ -6,6 +6,19 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/experiment/CMakeLists.txt AND (PERAL_AREAS
 endif()
 
 file(GLOB PERAL_CMD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+# A command file of an area that is not built (PERAL_AREAS) is left out.
+set(cmd_area_world sim)
+set(cmd_area_map mapping)
+set(cmd_area_experiment experiments)
+if(NOT PERAL_AREAS STREQUAL "all")
+  foreach(src ${PERAL_CMD_SOURCES})
+    get_filename_component(stem ${src} NAME_WE)
+    string(REPLACE "cmd_" "" area_key ${stem})
+    if(DEFINED cmd_area_${area_key} AND NOT ${cmd_area_${area_key}} IN_LIST PERAL_AREAS)
+      list(REMOVE_ITEM PERAL_CMD_SOURCES ${src})
+    endif()
+  endforeach()
+endif()
 add_executable(peral main.cpp message_registry.cpp ${PERAL_CMD_SOURCES})
 target_link_libraries(peral PRIVATE peral::host CLI11::CLI11)
 set(PERAL_CLI_LIBS peral::sim_core peral::mapping_core peral::experiment_core peral::odometry_core

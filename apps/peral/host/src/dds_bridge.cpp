@@ -17,6 +17,8 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace peral::host {
@@ -52,6 +54,7 @@ struct DdsBridge::Impl : public dds::DomainParticipantListener {
     std::atomic<int> remote{0};
     void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
       GUID_t g = eprosima::fastrtps::rtps::iHandle2GUID(s.last_subscription_handle);
+      if (std::getenv("PERAL_DDS_DEBUG")) std::fprintf(stderr, "matched change %d self=%d\n", s.current_count_change, int(g.guidPrefix == self));
       if (g.guidPrefix == self) return;  // our own reader of the same topic
       remote += s.current_count_change;
     }
@@ -85,7 +88,8 @@ struct DdsBridge::Impl : public dds::DomainParticipantListener {
   dds::Subscriber* subscriber{nullptr};
   std::map<std::string, Endpoint> endpoints;
   std::map<std::string, dds::TypeSupport> types;
-  mutable std::mutex mu;
+  mutable std::mutex mu;       // endpoints
+  mutable std::mutex seen_mu;  // discovery; separate: create_datawriter reports our own writer synchronously
   std::map<std::string, DiscoveredTopic> seen;  // keyed by topic name
 
   dds::Topic* topic_for(const std::string& name, const TypeOps& ops) {
@@ -112,7 +116,7 @@ struct DdsBridge::Impl : public dds::DomainParticipantListener {
   }
   void note(std::string topic, const std::string& type, int w, int r) {
     if (topic.rfind("rt/", 0) == 0) topic = topic.substr(3);
-    std::lock_guard lk(mu);
+    std::lock_guard lk(seen_mu);
     auto& d = seen[topic];
     d.name = topic;
     d.dds_type = type;
@@ -222,7 +226,7 @@ std::size_t DdsBridge::remote_readers(const std::string& topic) const {
 }
 
 std::vector<DiscoveredTopic> DdsBridge::discovered() const {
-  std::lock_guard lk(impl_->mu);
+  std::lock_guard lk(impl_->seen_mu);
   std::vector<DiscoveredTopic> out;
   for (auto& [k, v] : impl_->seen) out.push_back(v);
   return out;

@@ -127,7 +127,7 @@ void parse_components(HostConfig& cfg, const YAML::Node& list) {
       problem(src, c["name"] ? c["name"] : c, ctx + ".name", "'" + cc.name + "' must be non-empty without spaces, '.' or '/'");
     if (!names.insert(cc.name).second)
       problem(src, c["name"] ? c["name"] : c, ctx + ".name", "duplicate component name '" + cc.name + "'");
-    cc.params = c["params"] ? YAML::Clone(c["params"]) : YAML::Node(YAML::NodeType::Map);
+    cc.params = c["params"] ? c["params"] : YAML::Node(YAML::NodeType::Map);  // not cloned: keeps line marks
     if (cc.params.IsNull()) cc.params = YAML::Node(YAML::NodeType::Map);
     if (!cc.params.IsMap()) problem(src, c["params"], ctx + ".params", "expected a map of param: value");
     if (c["remaps"]) {

@@ -1,0 +1,122 @@
+// Real `peral run` processes exchanging typed messages over Fast DDS on loopback.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <thread>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path tmp_dir() {
+  static const auto d = fs::temp_directory_path() / ("peral_mp_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+int domain_for(int k) { return 20 + (::getpid() * 7 + k) % 200; }
+
+std::string write_config(const std::string& name, int domain, const std::string& components) {
+  auto p = tmp_dir() / (name + ".yaml");
+  std::ofstream(p) << "host: {name: " << name << ", domain_id: " << domain << ", clock: system}\ncomponents:\n"
+                   << components;
+  return p.string();
+}
+
+pid_t spawn(const std::string& config, double seconds) {
+  auto log = tmp_dir() / (fs::path(config).stem().string() + ".log");
+  pid_t pid = ::fork();
+  if (pid == 0) {
+    FILE* f = std::fopen(log.c_str(), "w");
+    if (f) {
+      ::dup2(fileno(f), 1);
+      ::dup2(fileno(f), 2);
+    }
+    std::string bin = std::string(PERAL_BIN_DIR) + "/peral";
+    std::string secs = std::to_string(seconds);
+    if (seconds > 0)
+      ::execl(bin.c_str(), bin.c_str(), "run", config.c_str(), "--for", secs.c_str(), (char*)nullptr);
+    else
+      ::execl(bin.c_str(), bin.c_str(), "run", config.c_str(), (char*)nullptr);
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::vector<std::uint64_t> read_seqs(const fs::path& p) {
+  std::vector<std::uint64_t> out;
+  std::ifstream f(p);
+  std::int64_t t;
+  std::uint64_t s;
+  while (f >> t >> s) out.push_back(s);
+  return out;
+}
+
+void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+
+}  // namespace
+
+TEST(MultiProcess, TypedMessagesCrossProcessesExactlyOnce) {
+  const int d = domain_for(1);
+  auto out = tmp_dir() / "remote.txt";
+  auto local = tmp_dir() / "local.txt";
+  auto b = spawn(write_config("b", d, "  - {name: rx, type: listener, params: {out: " + out.string() + "}}\n"), 6.0);
+  sleep_s(0.5);
+  // The publishing process also has a local listener: it must get each sample once, not
+  // once in-process and again over DDS.
+  auto a = spawn(write_config("a", d,
+                              "  - {name: tx, type: talker, params: {rate: 50, count: 150, size: 1000}}\n"
+                              "  - {name: rx_local, type: listener, params: {out: " + local.string() + "}}\n"),
+                 4.5);
+  EXPECT_EQ(wait_exit(a), 0);
+  EXPECT_EQ(wait_exit(b), 0);
+  auto remote = read_seqs(out), loc = read_seqs(local);
+  ASSERT_EQ(loc.size(), 150u);
+  for (std::size_t i = 0; i < loc.size(); ++i) EXPECT_EQ(loc[i], i);
+  // Remote: reliable and ordered once matched; discovery may cost the first few samples.
+  ASSERT_GE(remote.size(), 100u);
+  EXPECT_EQ(std::set<std::uint64_t>(remote.begin(), remote.end()).size(), remote.size()) << "duplicates";
+  for (std::size_t i = 1; i < remote.size(); ++i) EXPECT_EQ(remote[i], remote[i - 1] + 1);
+  EXPECT_EQ(remote.back(), 149u);
+}
+
+TEST(MultiProcess, LateJoinerGetsLatchedSample) {
+  const int d = domain_for(2);
+  auto out = tmp_dir() / "late.txt";
+  auto a = spawn(write_config("latch_pub", d, "  - {name: tx, type: talker, params: {rate: 20, count: 1, latched: true}}\n"), 6.0);
+  sleep_s(2.0);  // the only sample is long published before the subscriber exists
+  auto b = spawn(write_config("latch_sub", d,
+                              "  - {name: rx, type: listener, params: {latched: true, out: " + out.string() + "}}\n"),
+                 3.0);
+  EXPECT_EQ(wait_exit(b), 0);
+  EXPECT_EQ(wait_exit(a), 0);
+  auto got = read_seqs(out);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0], 0u);
+}
+
+TEST(MultiProcess, SigtermRunsStopAndExitsZero) {
+  auto out = tmp_dir() / "sigterm.txt";
+  fs::remove(out);
+  auto cfg = write_config("sig", domain_for(3),
+                          "  - {name: tx, type: talker, params: {rate: 100}}\n"
+                          "  - {name: rx, type: listener, params: {out: " + out.string() + "}}\n");
+  auto p = spawn(cfg, 0);
+  sleep_s(1.5);
+  ::kill(p, SIGTERM);
+  EXPECT_EQ(wait_exit(p), 0);
+  ASSERT_TRUE(fs::exists(out)) << "listener.stop() did not run";
+  EXPECT_GT(read_seqs(out).size(), 20u);
+}
