@@ -7,7 +7,8 @@ add_library(peral_odometry_core STATIC
   core/src/voxel_downsample.cpp
   core/src/point_to_plane.cpp
   core/src/scan_registration.cpp
-  core/src/lidar_inertial_odometry.cpp)
+  core/src/lidar_inertial_odometry.cpp
+  core/src/recording.cpp)
 add_library(peral::odometry_core ALIAS peral_odometry_core)
 target_include_directories(peral_odometry_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_link_libraries(peral_odometry_core PUBLIC Eigen3::Eigen)

@@ -12,3 +12,16 @@ if(TARGET peral::test_support)
     SOURCES test_odometry_component.cpp
     LIBS peral::test_support peral_odometry_testdata)
 endif()
+
+# Closed tests on simulator recordings (recorded once into <build>/odometry_recordings).
+if(TARGET peral::sim_core)
+  add_library(peral_odometry_simrec STATIC sim_recordings.cpp lio_replay.cpp)
+  target_link_libraries(peral_odometry_simrec PUBLIC peral::odometry_core PRIVATE peral::sim_core)
+  target_include_directories(peral_odometry_simrec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(peral_odometry_simrec PRIVATE PERAL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  peral_warnings(peral_odometry_simrec)
+  add_executable(odometry_record record_tool.cpp)
+  target_link_libraries(odometry_record PRIVATE peral_odometry_simrec)
+  peral_warnings(odometry_record)
+  peral_test(test_odometry_sim SOURCES test_odometry_sim.cpp LIBS peral_odometry_simrec)
+endif()

@@ -1,0 +1,43 @@
+// Closed tests on simulator recordings: lab figure-8 with and without excitation, corridor drift.
+#include <gtest/gtest.h>
+
+#include "lio_replay.hpp"
+#include "sim_recordings.hpp"
+
+using namespace peral::odom;
+using namespace peral::odom::test;
+
+namespace {
+ReplayScore score(const std::string& name) {
+  const Recording rec = cached_recording(name);
+  const ReplayScore s = replay(rec, LioConfig{});
+  std::printf("%s: %d/%d frames ok, ATE %.4f m (max %.4f), attitude RMSE %.3f deg, end error %.4f m over %.2f m (%.3f%%)\n",
+              name.c_str(), s.frames_ok, s.frames, s.ate_rmse, s.ate_max, s.att_rmse_deg, s.end_error, s.distance,
+              100 * s.end_error / std::max(1e-9, s.distance));
+  return s;
+}
+}  // namespace
+
+TEST(OdometrySim, LabFigure8WithExcitation) {
+  const ReplayScore on = score("lab_fig8_exc_on");
+  EXPECT_GT(on.frames_ok, on.frames - 15);
+  EXPECT_LE(on.ate_rmse, 0.03);
+  RecordProperty("ate_rmse_m", std::to_string(on.ate_rmse));
+}
+
+TEST(OdometrySim, ExcitationIsNotWorseThanNone) {
+  const ReplayScore on = score("lab_fig8_exc_on");
+  const ReplayScore off = score("lab_fig8_exc_off");
+  std::printf("excitation on: ATE %.4f m, off: %.4f m\n", on.ate_rmse, off.ate_rmse);
+  RecordProperty("ate_on_m", std::to_string(on.ate_rmse));
+  RecordProperty("ate_off_m", std::to_string(off.ate_rmse));
+  EXPECT_LE(off.ate_rmse, 0.03);
+  EXPECT_LE(on.ate_rmse, off.ate_rmse + 0.005);  // "not worse", within 5 mm of run-to-run spread
+}
+
+TEST(OdometrySim, CorridorDriftBelowHalfPercent) {
+  const ReplayScore s = score("corridor_40m");
+  EXPECT_GT(s.distance, 38.0);
+  EXPECT_LE(s.end_error / s.distance, 0.005);
+  RecordProperty("drift_percent", std::to_string(100 * s.end_error / s.distance));
+}
