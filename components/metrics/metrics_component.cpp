@@ -187,6 +187,7 @@ class MetricsComponent : public Component {
       r.time_to_detect_s = d.time_to_detect_s;
     }
     r.path_length_m = metrics::path_length(truth_);
+    for (const auto& s : truth_) r.reached_height_m = std::max(r.reached_height_m, s.p.z() - truth_.front().p.z());
     if (pitch_n_ > 0) {
       r.lidar_pitch_rms_deg = std::sqrt(pitch_sq_ / static_cast<double>(pitch_n_)) * 180.0 / M_PI;
       r.lidar_pitch_max_deg = pitch_max_ * 180.0 / M_PI;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cmath>
 #include <fstream>
 #include <unistd.h>
 
@@ -23,11 +24,11 @@ class ExperimentConfig : public ::testing::Test {
     write("stack.yaml",
           "host: {name: t, clock: sim}\n"
           "components:\n"
-          "  - {name: sim, type: sim, params: {world: '${world_file}', platform: sphere}}\n"
-          "  - {name: planner, type: planner, params: {trajectory: circle}}\n"
+          "  - {name: sim, type: sim, params: {world: '${world_file}', platform: sphere, start: ['${start_x}', '${start_y}', '${start_yaw_deg}']}}\n"
+          "  - {name: planner, type: planner, params: {shape: circle, heading: '${start_yaw_rad}'}}\n"
           "  - {name: controller, type: controller, params: {excitation: 'off'}}\n"
           "  - {name: mapping, type: mapping, params: {reference: '${reference}', output: '${run_dir}/map.bt'}}\n");
-    write("lab.yaml", "floor: true\n");
+    write("lab.yaml", "floor: true\nstart: [1.5, -2, 90]\n");
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string write(const std::string& name, const std::string& text) {
@@ -92,7 +93,10 @@ TEST_F(ExperimentConfig, HostConfigHasOverridesPlaceholdersAndMetrics) {
   ASSERT_EQ(comps.size(), 5u);
   EXPECT_EQ(comps[0]["params"]["world"].as<std::string>(), (dir_ / "lab.yaml").lexically_normal().string());
   EXPECT_EQ(comps[0]["params"]["platform"].as<std::string>(), "sphere");  // peral keeps the template's
-  EXPECT_EQ(comps[1]["params"]["trajectory"].as<std::string>(), "figure8");
+  EXPECT_EQ(comps[1]["params"]["shape"].as<std::string>(), "figure8");
+  // Start pose from the world file, into every place the template asks for it.
+  EXPECT_EQ(comps[0]["params"]["start"].as<std::vector<double>>(), (std::vector<double>{1.5, -2, 90}));
+  EXPECT_NEAR(comps[1]["params"]["heading"].as<double>(), M_PI / 2, 1e-9);
   EXPECT_EQ(comps[2]["params"]["excitation"].as<std::string>(), "adaptive");
   EXPECT_EQ(comps[3]["params"]["reference"].as<std::string>(), "/out/ref.pcd");
   EXPECT_EQ(comps[3]["params"]["output"].as<std::string>(), "/out/run/map.bt");
@@ -102,6 +106,12 @@ TEST_F(ExperimentConfig, HostConfigHasOverridesPlaceholdersAndMetrics) {
   // Platform 0 overrides the sim platform.
   EXPECT_EQ(make_host_config(spec, jobs[0], "/o", "")["components"][0]["params"]["platform"].as<std::string>(),
             "wheeled");
+  // A per-trajectory start replaces the world's start for that trajectory only.
+  auto spec2 = spec;
+  spec2.worlds[0].starts["circle"] = {5, 6, 0};
+  const auto jc = filter_jobs(expand_jobs(spec2), "fixed/circle/s1").at(0);
+  EXPECT_EQ(make_host_config(spec2, jc, "/o", "")["components"][0]["params"]["start"].as<std::vector<double>>(),
+            (std::vector<double>{5, 6, 0}));
   // Distinct jobs get distinct domain ids (in case DDS is switched on).
   EXPECT_NE(make_host_config(spec, jobs[0], "/o", "")["host"]["domain_id"].as<int>(),
             make_host_config(spec, jobs[1], "/o", "")["host"]["domain_id"].as<int>());

@@ -189,9 +189,29 @@ ExperimentSpec parse_experiment(const std::string& text, const std::string& file
 
   s.worlds = P.list<WorldSpec>(root, "worlds", [&](const YAML::Node& n) {
     WorldSpec w;
-    static_cast<Variant&>(w) = P.variant(n, {"file", "target"}, "worlds entry");
+    static_cast<Variant&>(w) = P.variant(n, {"file", "target", "start", "starts"}, "worlds entry");
     if (!n.IsMap() || !n["file"]) P.fail(n, "world '" + w.name + "' needs 'file' (a world YAML)");
     w.file = P.path(n["file"], P.get<std::string>(n, "file", "", "worlds entry"), true);
+    // The start pose: given here, else the world file's own `start: [x, y, yaw_deg]`.
+    w.start = P.get<std::vector<double>>(n, "start", {}, "worlds entry");
+    if (w.start.empty()) {
+      try {
+        const YAML::Node wf = YAML::LoadFile(w.file);
+        if (wf.IsMap() && wf["start"]) w.start = wf["start"].as<std::vector<double>>();
+      } catch (const YAML::Exception& e) {
+        P.fail(n["file"], "cannot read start pose from world file " + w.file + ": " + e.what());
+      }
+    }
+    if (w.start.empty()) w.start = {0.0, 0.0, 0.0};
+    if (w.start.size() != 3) P.fail(n, "start must be [x, y, yaw_deg]");
+    if (const YAML::Node st = n["starts"]; st.IsDefined()) {
+      if (!st.IsMap()) P.fail(st, "starts must map trajectory names to [x, y, yaw_deg]");
+      for (const auto& kv : st) {
+        const auto v = P.get<std::vector<double>>(st, kv.first.as<std::string>(), {}, "worlds entry starts");
+        if (v.size() != 3) P.fail(kv.second, "start must be [x, y, yaw_deg]");
+        w.starts[kv.first.as<std::string>()] = v;
+      }
+    }
     w.target = P.get<std::vector<double>>(n, "target", {}, "worlds entry");
     if (!w.target.empty() && w.target.size() != 2 && w.target.size() != 3)
       P.fail(n["target"], "target must be [x, y] or [x, y, z]");
@@ -200,8 +220,8 @@ ExperimentSpec parse_experiment(const std::string& text, const std::string& file
   s.platforms = P.list<Variant>(root, "platforms", [&](const YAML::Node& n) { return P.variant(n, {}, "platforms entry"); });
   s.trajectories = P.list<Variant>(root, "trajectories", [&](const YAML::Node& n) {
     Variant v = P.variant(n, {}, "trajectories entry");
-    // Shorthand `- figure8` means planner.trajectory = figure8.
-    if (n.IsScalar()) v.overrides["planner"]["trajectory"] = v.name;
+    // Shorthand `- figure8` means planner.shape = figure8.
+    if (n.IsScalar()) v.overrides["planner"]["shape"] = v.name;
     return v;
   });
 
@@ -214,6 +234,11 @@ ExperimentSpec parse_experiment(const std::string& text, const std::string& file
     if (!c.IsMap() || !c["name"] || !c["type"])
       throw ExperimentError(s.stack_file + ":" + std::to_string(c.Mark().line + 1) + ": component needs name and type");
   P.check_overrides(s, root);
+  for (const auto& w : s.worlds)
+    for (const auto& [traj, v] : w.starts)
+      if (std::none_of(s.trajectories.begin(), s.trajectories.end(), [&](const Variant& t) { return t.name == traj; }))
+        throw ExperimentError(s.file + ":" + std::to_string(w.line) + ": world '" + w.name +
+                              "' has a start for unknown trajectory '" + traj + "'");
   return s;
 }
 

@@ -1,5 +1,7 @@
 #include "peral/experiment/job.hpp"
 
+#include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <sstream>
 
@@ -8,7 +10,7 @@ namespace {
 
 std::string fmt(double v) {
   char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
+  std::snprintf(b, sizeof b, "%.10g", v);
   return b;
 }
 
@@ -103,16 +105,23 @@ YAML::Node make_host_config(const ExperimentSpec& spec, const Job& job, const st
                             const std::string& reference_file) {
   const auto& world = spec.worlds[job.world];
   YAML::Node cfg = YAML::Clone(spec.stack);
+  auto start = world.start;
+  if (auto it = world.starts.find(spec.trajectories[job.trajectory].name); it != world.starts.end()) start = it->second;
   // Step 1: placeholders, so the template can put these values wherever its params want them.
   substitute(cfg, {{"world_file", world.file},
                    {"world", world.name},
+                   {"experiment_dir", std::filesystem::path(spec.file).parent_path().string()},
                    {"platform", spec.platforms[job.platform].name},
                    {"trajectory", spec.trajectories[job.trajectory].name},
                    {"seed", std::to_string(job.seed)},
                    {"run_dir", run_dir},
                    {"reference", reference_file},
                    {"resolution", fmt(spec.reference.resolution)},
-                   {"duration_s", fmt(job.duration_s)}});
+                   {"duration_s", fmt(job.duration_s)},
+                   {"start_x", fmt(start[0])},
+                   {"start_y", fmt(start[1])},
+                   {"start_yaw_deg", fmt(start[2])},
+                   {"start_yaw_rad", fmt(start[2] * M_PI / 180.0)}});
   // Step 2: overrides, most general first.
   apply(cfg, world.overrides);
   apply(cfg, spec.platforms[job.platform].overrides);

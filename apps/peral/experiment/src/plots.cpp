@@ -2,7 +2,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <Eigen/Core>
+#include <cstring>
+#include <fstream>
 #include <map>
+#include <optional>
+#include <sstream>
 
 #include "peral/metrics/atomic_file.hpp"
 #include "peral/plot/line_plot.hpp"
@@ -37,6 +42,61 @@ bool load_table(const std::string& path, Table& t) {
   return true;
 }
 
+// x, y, z of a PCD file (ascii or binary, float fields x y z first or anywhere); max_points
+// keeps every n-th point so huge maps stay cheap to draw.
+bool load_pcd_xyz(const std::string& path, std::vector<Eigen::Vector3f>& out, std::size_t max_points = 200000) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::string line, data;
+  std::vector<std::string> fields;
+  std::vector<int> sizes;
+  std::size_t n = 0;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "FIELDS") for (std::string f; ls >> f;) fields.push_back(f);
+    else if (key == "SIZE") for (int s; ls >> s;) sizes.push_back(s);
+    else if (key == "POINTS") ls >> n;
+    else if (key == "DATA") {
+      ls >> data;
+      break;
+    }
+  }
+  if (fields.size() != sizes.size() || n == 0) return false;
+  int ix = -1, iy = -1, iz = -1, stride = 0;
+  std::vector<int> offs;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    offs.push_back(stride);
+    stride += sizes[i];
+    if (fields[i] == "x") ix = static_cast<int>(i);
+    if (fields[i] == "y") iy = static_cast<int>(i);
+    if (fields[i] == "z") iz = static_cast<int>(i);
+  }
+  if (ix < 0 || iy < 0 || iz < 0 || sizes[ix] != 4 || sizes[iy] != 4 || sizes[iz] != 4) return false;
+  const std::size_t step = std::max<std::size_t>(1, n / max_points);
+  if (data == "ascii") {
+    for (std::size_t i = 0; i < n && std::getline(in, line); ++i) {
+      std::istringstream ls(line);
+      std::vector<float> v(fields.size());
+      for (auto& x : v) ls >> x;
+      if (i % step == 0) out.emplace_back(v[ix], v[iy], v[iz]);
+    }
+    return true;
+  }
+  if (data != "binary") return false;
+  std::vector<char> buf(static_cast<std::size_t>(stride));
+  for (std::size_t i = 0; i < n && in.read(buf.data(), stride); ++i) {
+    if (i % step) continue;
+    float x, y, z;
+    std::memcpy(&x, &buf[offs[ix]], 4);
+    std::memcpy(&y, &buf[offs[iy]], 4);
+    std::memcpy(&z, &buf[offs[iz]], 4);
+    out.emplace_back(x, y, z);
+  }
+  return true;
+}
+
 std::string slug(std::string s) {
   for (auto& c : s)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
@@ -60,6 +120,7 @@ class PlotMaker {
       }
       if (want("completeness")) completeness(w);
       if (want("pitch")) pitch(w);
+      if (want("map")) map_topdown(w);
     }
     return written_;
   }
@@ -169,6 +230,68 @@ class PlotMaker {
     save(lp, "pitch_" + slug(spec_.worlds[w].name) + ".png");
   }
 
+  // Fig. 5: top-down view of low occupied voxels (0.05-0.5 m, where a fixed horizontal LiDAR is
+  // blind), reference first, then each platform's map from its first successful run.
+  void map_topdown(std::size_t w) {
+    const double zlo = 0.05, zhi = 0.5;
+    auto panel = [&](const std::string& title, const std::vector<Eigen::Vector3f>& pts, plot::Color c) {
+      plot::LinePlot lp(title, "x [m]", "y [m]");
+      lp.equal_aspect(true);
+      plot::Series s;
+      s.style = plot::Series::Style::Points;
+      s.width = 2;
+      s.color = c;
+      for (const auto& p : pts)
+        if (p.z() > zlo && p.z() <= zhi) s.x.push_back(p.x()), s.y.push_back(p.y());
+      if (!s.x.empty()) lp.add(s);
+      if (xr_) lp.x_range(xr_->first, xr_->second), lp.y_range(yr_->first, yr_->second);
+      plot::Canvas c2(480, 380);
+      lp.render(c2);
+      return c2;
+    };
+    std::vector<plot::Canvas> panels;
+    std::vector<Eigen::Vector3f> ref;
+    const RunResult* any = nullptr;
+    for (const auto& r : results_)
+      if (r.job.world == w && r.m.status == "ok") any = any ? any : &r;
+    if (!any) return;
+    // The reference file path is in the run's host config (mapping.reference).
+    xr_.reset();
+    try {
+      const YAML::Node host = YAML::LoadFile(path(*any, "host.yaml"));
+      for (const auto& c : host["components"])
+        if (c["params"] && c["params"]["reference"]) load_pcd_xyz(c["params"]["reference"].as<std::string>(), ref);
+    } catch (const YAML::Exception&) {
+    }
+    if (!ref.empty()) {
+      float x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+      for (const auto& p : ref) x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+      xr_ = {x0, x1};
+      yr_ = {y0, y1};
+      panels.push_back(panel("Reference", ref, plot::Color{90, 90, 90}));
+    }
+    for (std::size_t p = 0; p < spec_.platforms.size(); ++p) {
+      const auto* r = first(w, p, 0);
+      std::vector<Eigen::Vector3f> pts;
+      if (r && load_pcd_xyz(path(*r, "map.pcd"), pts)) panels.push_back(panel(spec_.platforms[p].label, pts, plot::palette(p)));
+    }
+    if (panels.size() < 2) {
+      if (notes_) notes_->push_back("map plot for " + spec_.worlds[w].name + ": no reference or no map.pcd files");
+      return;
+    }
+    const int cols = std::min<int>(4, static_cast<int>(panels.size()));
+    const int rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
+    plot::Canvas all(cols * 480, rows * 380 + 30);
+    all.text(10, 8, "Top-down map, occupied " + std::string("0.05-0.5 m: ") + spec_.worlds[w].label, plot::kBlack, 2);
+    for (std::size_t i = 0; i < panels.size(); ++i)
+      all.blit(panels[i], static_cast<int>(i % cols) * 480, 30 + static_cast<int>(i / cols) * 380);
+    const std::string rel = "plots/map_" + slug(spec_.worlds[w].name) + ".png";
+    std::string why;
+    if (all.write_png((fs::path(out_) / rel).string(), &why)) written_.push_back(rel);
+    else if (notes_) notes_->push_back(why);
+  }
+
+  std::optional<std::pair<double, double>> xr_, yr_;
   const ExperimentSpec& spec_;
   const std::vector<RunResult>& results_;
   std::string out_;

@@ -30,6 +30,7 @@ std::string to_yaml(const RunMetrics& m) {
   e << YAML::Key << "target_error_m" << YAML::Value << m.target_error_m;
   e << YAML::Key << "time_to_detect_s" << YAML::Value << m.time_to_detect_s;
   e << YAML::Key << "path_length_m" << YAML::Value << m.path_length_m;
+  e << YAML::Key << "reached_height_m" << YAML::Value << m.reached_height_m;
   e << YAML::Key << "lidar_pitch_rms_deg" << YAML::Value << m.lidar_pitch_rms_deg;
   e << YAML::Key << "lidar_pitch_max_deg" << YAML::Value << m.lidar_pitch_max_deg;
   e << YAML::Key << "counters" << YAML::Value << YAML::BeginMap;
@@ -59,6 +60,7 @@ bool from_yaml(const std::string& text, RunMetrics& m, std::string* why) {
     get(n, "target_error_m", m.target_error_m);
     get(n, "time_to_detect_s", m.time_to_detect_s);
     get(n, "path_length_m", m.path_length_m);
+    get(n, "reached_height_m", m.reached_height_m);
     get(n, "lidar_pitch_rms_deg", m.lidar_pitch_rms_deg);
     get(n, "lidar_pitch_max_deg", m.lidar_pitch_max_deg);
     if (n["counters"] && n["counters"].IsMap())

@@ -80,6 +80,11 @@ void Canvas::rect(int x, int y, int w, int h, Color c) {
   fill_rect(x + w - 1, y, 1, h, c);
 }
 
+void Canvas::blit(const Canvas& src, int x, int y) {
+  for (int yy = 0; yy < src.h_; ++yy)
+    for (int xx = 0; xx < src.w_; ++xx) set(x + xx, y + yy, src.get(xx, yy));
+}
+
 int Canvas::text_width(const std::string& s, int scale) {
   return s.empty() ? 0 : (static_cast<int>(s.size()) * kGlyphAdvance - 1) * scale;
 }

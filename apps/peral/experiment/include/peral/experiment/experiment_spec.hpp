@@ -3,6 +3,7 @@
 // template. Parsed from YAML; every error names file, line and key.
 #include <yaml-cpp/yaml.h>
 
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,6 +27,8 @@ struct Variant {
 struct WorldSpec : Variant {
   std::string file;                 ///< world YAML, absolute
   std::vector<double> target;       ///< [m] true ground target; empty = none
+  std::vector<double> start;        ///< [x m, y m, yaw deg]; default: the world file's `start`
+  std::map<std::string, std::vector<double>> starts;  ///< per-trajectory start (shapes that need room)
 };
 
 struct ReferenceSpec {

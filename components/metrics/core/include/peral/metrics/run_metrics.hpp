@@ -21,6 +21,7 @@ struct RunMetrics {
   double target_error_m{-1.0};
   double time_to_detect_s{-1.0};
   double path_length_m{0.0};           ///< [m] true distance travelled
+  double reached_height_m{0.0};        ///< [m] highest truth z above the start z (slopes)
   double lidar_pitch_rms_deg{0.0};     ///< [deg] drive-unit swing RMS
   double lidar_pitch_max_deg{0.0};
   std::map<std::string, double> counters;  ///< message counts etc.

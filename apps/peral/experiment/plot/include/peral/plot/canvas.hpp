@@ -28,6 +28,8 @@ class Canvas {
   void line(double x0, double y0, double x1, double y1, Color c, int thickness = 1);
   void fill_rect(int x, int y, int w, int h, Color c);
   void rect(int x, int y, int w, int h, Color c);
+  /// Copy `src` with its top-left at (x, y) (clipped).
+  void blit(const Canvas& src, int x, int y);
   /// Text with its top-left at (x,y); `scale` multiplies the 5x7 glyphs; `vertical` rotates 90° ccw.
   void text(int x, int y, const std::string& s, Color c, int scale = 1, bool vertical = false);
   static int text_width(const std::string& s, int scale = 1);

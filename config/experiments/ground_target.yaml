@@ -1,0 +1,36 @@
+# Ground target: the tactical centre's lying dummy (3.2, 2.8), a 1.3 m circle around it.
+# Per platform: detected?, time to first detection, position error of the detection.
+#   peral experiment config/experiments/ground_target.yaml --out out/ground_target
+experiment:
+  name: ground_target
+  description: Tactical centre, circle around the lying dummy at 0.4 m/s.
+  stack: stack.yaml
+  duration_s: 30
+  seeds: [1, 2, 3]
+  reference: {resolution: 0.1}
+  metrics: {detection_radius: 0.75}
+  plots: [trajectory, completeness, pitch]
+worlds:
+  - name: tactical
+    label: Tactical centre
+    file: ../worlds/tactical.yaml
+    start: [3.0, 1.7, 0]          # circle centre 1.3 m to the left: (3.0, 3.0), next to the dummy
+    target: [3.2, 2.8, 0.15]
+platforms:
+  - name: wheeled_fixed
+    label: Wheeled + fixed LiDAR
+    overrides: {sim: {platform: wheeled}, controller: {excitation: "off"}}
+  - name: static_tilt
+    label: Static tilt 10 deg
+    overrides: {sim: {platform: static_tilt, tilt_deg: 10}, controller: {excitation: "off"}}
+  - name: rotating
+    label: Rotating LiDAR
+    overrides: {sim: {platform: rotating}, controller: {excitation: "off"}}
+  - name: sphere_off
+    label: Sphere, excitation off
+    overrides: {sim: {platform: sphere}, controller: {excitation: "off"}}
+  - name: peral_adaptive
+    label: PERAL adaptive
+    overrides: {sim: {platform: sphere}, controller: {excitation: adaptive}}
+trajectories:
+  - {name: loop, label: Loop around the dummy, overrides: {planner: {shape: circle, circle_radius: 1.3, speed: 0.4, laps: 1}}}
