@@ -2,6 +2,9 @@
 // simulator alone in lockstep (realtime factor) for the lab world.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "peral/sim/simulator.hpp"
 
 using namespace peral::sim;
@@ -31,6 +34,22 @@ static void BM_RayCastMid360Frame(benchmark::State& st) {
   st.counters["rays_per_s"] = benchmark::Counter(double(rays.size()) * double(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RayCastMid360Frame)->Unit(benchmark::kMillisecond);
+
+/// Same frame, rays grouped per beam (scan-line order) and cast with Embree's coherent flag.
+static void BM_RayCastMid360FrameCoherent(benchmark::State& st) {
+  RayCaster rc(lab().mesh);
+  auto rays = mid360_rays(20000);
+  std::stable_sort(rays.begin(), rays.end(), [](const Ray& a, const Ray& b) {
+    return std::atan2(a.dir.y(), a.dir.x()) < std::atan2(b.dir.y(), b.dir.x());
+  });
+  std::vector<RayHit> hits(rays.size());
+  for (auto _ : st) {
+    rc.cast(rays, 0.f, 40.f, hits, true);
+    benchmark::DoNotOptimize(hits.data());
+  }
+  st.counters["rays_per_s"] = benchmark::Counter(double(rays.size()) * double(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RayCastMid360FrameCoherent)->Unit(benchmark::kMillisecond);
 
 static void BM_RayCastRandom(benchmark::State& st) {
   RayCaster rc(lab().mesh);

@@ -131,3 +131,11 @@ TEST(Mid360, NoPointsBeyondMaxRange) {
   EXPECT_GT(near_wall, 100u);
   EXPECT_EQ(far_wall, 0u);
 }
+
+TEST(Mid360, BatchDirectionsMatchSingle) {
+  Mid360Model m;
+  std::vector<Eigen::Vector3f> batch(5000);
+  const std::uint64_t k0 = 123456789;
+  m.directions(k0, batch.size(), batch.data());
+  for (std::size_t i = 0; i < batch.size(); i += 7) EXPECT_LT((batch[i] - m.direction(k0 + i)).norm(), 1e-5f) << i;
+}

@@ -5,33 +5,89 @@
 
 namespace peral::sim {
 
+namespace {
+constexpr int kTable = 2048;  // 8 KB per table: stays in L1; interpolation error ~1e-6 rad
+
+inline float lerp_table(const std::vector<float>& tab, double u) {  // u in [0, 1]
+  const double x = u * kTable;
+  const int i = std::min(static_cast<int>(x), kTable - 1);
+  const float f = static_cast<float>(x - i);
+  return tab[i] + f * (tab[i + 1] - tab[i]);
+}
+}  // namespace
+
 Mid360Model::Mid360Model(Mid360Config cfg) : cfg_(cfg) {
   const double lo = cfg_.elev_min_deg * M_PI / 180.0, hi = cfg_.elev_max_deg * M_PI / 180.0;
   el_mid_ = 0.5 * (hi + lo);
   el_amp_ = 0.5 * (hi - lo);
+  inv_pps_ = 1.0 / cfg_.points_per_second;
+  sweep_.resize(kTable + 1);
+  el_cos_.resize(kTable + 1);
+  el_sin_.resize(kTable + 1);
+  az_cos_.resize(kTable + 1);
+  az_sin_.resize(kTable + 1);
+  for (int i = 0; i <= kTable; ++i) {
+    const double u = double(i) / kTable;
+    sweep_[i] = static_cast<float>(std::sin(2.0 * M_PI * u));
+    const double el = el_mid_ + el_amp_ * (2.0 * u - 1.0);
+    el_cos_[i] = static_cast<float>(std::cos(el));
+    el_sin_[i] = static_cast<float>(std::sin(el));
+    az_cos_[i] = static_cast<float>(std::cos(2.0 * M_PI * u));
+    az_sin_[i] = static_cast<float>(std::sin(2.0 * M_PI * u));
+  }
 }
 
 std::uint64_t Mid360Model::points_per_frame() const {
   return static_cast<std::uint64_t>(std::llround(cfg_.points_per_second / cfg_.frame_rate));
 }
 
+Eigen::Vector3f Mid360Model::from_phases(double rev, double ph) const {
+  const double u = 0.5 * (lerp_table(sweep_, ph) + 1.0);  // position in the elevation band [0, 1]
+  const float ce = lerp_table(el_cos_, u), se = lerp_table(el_sin_, u);
+  // Table interpolation keeps |d| within 1e-7 of 1: no normalisation needed.
+  return Eigen::Vector3f(ce * lerp_table(az_cos_, rev), ce * lerp_table(az_sin_, rev), se);
+}
+
 Eigen::Vector3f Mid360Model::direction(std::uint64_t k) const {
   const int nc = std::max(1, cfg_.channels);
   const auto c = static_cast<double>(k % static_cast<std::uint64_t>(nc));
   const double t = emission_time(k);
-  // Spin phase in revolutions; fmod keeps precision for long runs.
-  const double rev = std::fmod(cfg_.azimuth_rate * t, 1.0);
-  const double az = 2.0 * M_PI * (rev + c / nc);
-  // Elevation phase: golden-ratio offsets per channel so beams never line up.
-  const double ph = std::fmod(cfg_.elevation_ratio * cfg_.azimuth_rate * t + c * 0.6180339887498949, 1.0);
-  const double el = el_mid_ + el_amp_ * std::sin(2.0 * M_PI * ph);
-  const double ce = std::cos(el);
-  return Eigen::Vector3f(float(ce * std::cos(az)), float(ce * std::sin(az)), float(std::sin(el)));
+  // Spin phase in revolutions (beams evenly spaced in azimuth).
+  double rev = cfg_.azimuth_rate * t + c / nc;
+  rev -= std::floor(rev);
+  // Elevation sweep phase: golden-ratio offsets per beam so beams never line up.
+  double ph = cfg_.elevation_ratio * cfg_.azimuth_rate * t + c * 0.6180339887498949;
+  ph -= std::floor(ph);
+  return from_phases(rev, ph);
+}
+
+void Mid360Model::directions(std::uint64_t k0, std::size_t n, Eigen::Vector3f* out) const {
+  // Exact phases at k0, then constant increments (a batch is short, so no drift builds up).
+  const int nc = std::max(1, cfg_.channels);
+  const double dt = 1.0 / cfg_.points_per_second;
+  const double d_rev = cfg_.azimuth_rate * dt, d_ph = cfg_.elevation_ratio * cfg_.azimuth_rate * dt;
+  const double t0 = emission_time(k0);
+  const auto c0 = static_cast<int>(k0 % static_cast<std::uint64_t>(nc));
+  double rev_base = cfg_.azimuth_rate * t0, ph_base = cfg_.elevation_ratio * cfg_.azimuth_rate * t0;
+  rev_base -= std::floor(rev_base);
+  ph_base -= std::floor(ph_base);
+  int c = c0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double rev = rev_base + double(c) / nc, ph = ph_base + c * 0.6180339887498949;
+    rev -= std::floor(rev);
+    ph -= std::floor(ph);
+    out[i] = from_phases(rev, ph);
+    rev_base += d_rev;
+    ph_base += d_ph;
+    if (rev_base >= 1.0) rev_base -= 1.0;
+    if (ph_base >= 1.0) ph_base -= 1.0;
+    if (++c == nc) c = 0;
+  }
 }
 
 float Mid360Model::measure(const RayHit& hit, Rng& rng) const {
   if (!hit.hit() || hit.range > cfg_.max_range || hit.range < cfg_.min_range) return -1.f;
-  const double r = hit.range + cfg_.range_noise * rng.gauss();
+  const double r = hit.range + cfg_.range_noise * rng.gauss_fast();
   if (r < cfg_.min_range || r > cfg_.max_range) return -1.f;
   return static_cast<float>(r);
 }

@@ -60,12 +60,13 @@ RayCaster& RayCaster::operator=(RayCaster&&) noexcept = default;
 
 std::size_t RayCaster::triangle_count() const { return impl_->surfaces.size(); }
 
-void RayCaster::cast(std::span<const Ray> rays, float t_near, float t_far, std::span<RayHit> hits) {
+void RayCaster::cast(std::span<const Ray> rays, float t_near, float t_far, std::span<RayHit> hits, bool coherent) {
   constexpr std::size_t kChunk = 1024;  // stream size: large enough for Embree's stream path, fits L1/L2
   auto& buf = impl_->scratch;
   buf.resize(std::min(kChunk, rays.size()));
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
+  if (coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   for (std::size_t base = 0; base < rays.size(); base += kChunk) {
     const std::size_t n = std::min(kChunk, rays.size() - base);
     for (std::size_t i = 0; i < n; ++i) {

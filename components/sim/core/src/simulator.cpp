@@ -101,29 +101,44 @@ void Simulator::step_once(SimOutput& out) {
 void Simulator::emit_rays(const PlatformState& a, const PlatformState& b, std::int64_t t0_ns, std::int64_t t1_ns) {
   const double pps = cfg_.lidar.points_per_second;
   const auto k_end = static_cast<std::uint64_t>(std::ceil(static_cast<double>(t1_ns) * 1e-9 * pps - 1e-6));
-  const double t0 = static_cast<double>(t0_ns) * 1e-9, span = static_cast<double>(t1_ns - t0_ns) * 1e-9;
-  const Eigen::Vector3f pa = a.lidar.translation().cast<float>(), pb = b.lidar.translation().cast<float>();
-  const Eigen::Matrix3f Ra = a.lidar.linear().cast<float>(), Rb = b.lidar.linear().cast<float>();
-  for (; next_emission_ < k_end; ++next_emission_) {
-    const double tk = lidar_.emission_time(next_emission_);
-    const float s = static_cast<float>(std::clamp((tk - t0) / span, 0.0, 1.0));
+  if (k_end <= next_emission_) return;
+  const std::size_t n = k_end - next_emission_, base = rays_.size();
+  dirs_.resize(base + n);
+  lidar_.directions(next_emission_, n, dirs_.data() + base);
+  const double t0 = static_cast<double>(t0_ns) * 1e-9, inv_span = 1e9 / static_cast<double>(t1_ns - t0_ns);
+  const double frame_t0 = static_cast<double>(frame_index_) / cfg_.lidar.frame_rate;
+  const Eigen::Vector3f pa = a.lidar.translation().cast<float>(), dp = b.lidar.translation().cast<float>() - pa;
+  const Eigen::Matrix3f Ra = a.lidar.linear().cast<float>(), dR = b.lidar.linear().cast<float>() - Ra;
+  rays_.resize(base + n);
+  times_.resize(base + n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double tk = lidar_.emission_time(next_emission_ + i);
+    const float s = static_cast<float>(std::clamp((tk - t0) * inv_span, 0.0, 1.0));
     // Within one 1 ms step rotations are tiny: lerp + normalise is exact to O(angle^2).
-    const Eigen::Vector3f d = lidar_.direction(next_emission_);
-    const Eigen::Vector3f dw = ((1 - s) * (Ra * d) + s * (Rb * d)).normalized();
-    rays_.push_back({(1 - s) * pa + s * pb, dw});
-    dirs_.push_back(d);
-    times_.push_back(static_cast<float>(tk - static_cast<double>(frame_index_) / cfg_.lidar.frame_rate));
+    const Eigen::Vector3f& d = dirs_[base + i];
+    rays_[base + i] = {pa + s * dp, (Ra * d + s * (dR * d)).normalized()};
+    times_[base + i] = static_cast<float>(tk - frame_t0);
   }
+  next_emission_ = k_end;
 }
 
 void Simulator::finish_frame(SimOutput& out) {
   LidarFrame f;
   f.stamp = static_cast<double>(frame_index_ * frame_ns_) * 1e-9;
   f.emitted = static_cast<std::uint32_t>(rays_.size());
-  hits_.resize(rays_.size());
-  caster_->cast(rays_, 0.f, static_cast<float>(cfg_.lidar.max_range), hits_);
-  f.points.reserve(rays_.size());
-  for (std::size_t i = 0; i < rays_.size(); ++i) {
+  // Cast beam by beam (scan-line order): neighbouring rays are coherent, ~2x faster in Embree.
+  const std::size_t n = rays_.size(), nc = static_cast<std::size_t>(std::max(1, cfg_.lidar.channels));
+  order_.clear();
+  for (std::size_t c = 0; c < nc; ++c)
+    for (std::size_t i = c; i < n; i += nc) order_.push_back(i);
+  sorted_.resize(n);
+  for (std::size_t j = 0; j < n; ++j) sorted_[j] = rays_[order_[j]];
+  sorted_hits_.resize(n);
+  caster_->cast(sorted_, 0.f, static_cast<float>(cfg_.lidar.max_range), sorted_hits_, true);
+  hits_.resize(n);
+  for (std::size_t j = 0; j < n; ++j) hits_[order_[j]] = sorted_hits_[j];
+  f.points.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
     const float r = lidar_.measure(hits_[i], lidar_rng_);
     if (r < 0) continue;
     const Eigen::Vector3f p = dirs_[i] * r;

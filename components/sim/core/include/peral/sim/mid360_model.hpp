@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "peral/sim/ray_caster.hpp"
 #include "peral/sim/rng.hpp"
@@ -32,8 +33,10 @@ class Mid360Model {
   const Mid360Config& config() const { return cfg_; }
   /// Unit direction in the LiDAR frame (x forward, z up) of emission number `k` (k >= 0).
   Eigen::Vector3f direction(std::uint64_t k) const;
+  /// direction(k0 + i) for i < n, written to out[i] (same values up to float rounding, faster).
+  void directions(std::uint64_t k0, std::size_t n, Eigen::Vector3f* out) const;
   /// [s] emission time of `k` since the sensor started.
-  double emission_time(std::uint64_t k) const { return static_cast<double>(k) / cfg_.points_per_second; }
+  double emission_time(std::uint64_t k) const { return static_cast<double>(k) * inv_pps_; }
   std::uint64_t points_per_frame() const;
   /// Measured range from a true hit: Gaussian noise, min/max range. Returns < 0 when dropped.
   float measure(const RayHit& hit, Rng& rng) const;
@@ -41,8 +44,14 @@ class Mid360Model {
   static float intensity(const RayHit& hit);
 
  private:
+  Eigen::Vector3f from_phases(double rev, double ph) const;
   Mid360Config cfg_;
-  double el_mid_, el_amp_;
+  double el_mid_, el_amp_, inv_pps_;
+  // Lookup tables (linear interpolation, < 1e-6 rad error): the pattern is generated for
+  // 200k rays/s and libm trig would cost more than the ray casting itself.
+  std::vector<float> sweep_;          ///< sin(2 pi i / N), N + 1 entries
+  std::vector<float> el_cos_, el_sin_;  ///< elevation for sweep value s in [-1, 1]
+  std::vector<float> az_cos_, az_sin_;  ///< azimuth 2 pi i / N
 };
 
 }  // namespace peral::sim

@@ -35,7 +35,8 @@ class RayCaster {
   RayCaster& operator=(const RayCaster&) = delete;
 
   /// First hits of `rays` within (t_near, t_far]; `hits.size()` must equal `rays.size()`.
-  void cast(std::span<const Ray> rays, float t_near, float t_far, std::span<RayHit> hits);
+  /// `coherent`: neighbouring rays have similar origins and directions (Embree's coherent path).
+  void cast(std::span<const Ray> rays, float t_near, float t_far, std::span<RayHit> hits, bool coherent = false);
   RayHit cast_one(const Ray& ray, float t_near = 0.f, float t_far = std::numeric_limits<float>::infinity());
   std::size_t triangle_count() const;
 

@@ -1,8 +1,9 @@
 #pragma once
-// Small deterministic RNG (splitmix64 + Box-Muller): identical streams on every platform and
+// Small deterministic RNG (splitmix64 + polar Gaussian): identical streams on every platform and
 // standard library, which std::normal_distribution does not promise.
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 namespace peral::sim {
 
@@ -16,17 +17,32 @@ class Rng {
     return z ^ (z >> 31);
   }
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  ///< [0, 1)
-  double gauss() {                                                            ///< N(0, 1)
+  double gauss() {  ///< N(0, 1), Marsaglia's polar method (no trig)
     if (has_spare_) {
       has_spare_ = false;
       return spare_;
     }
-    double u1 = uniform(), u2 = uniform();
-    if (u1 < 1e-300) u1 = 1e-300;
-    const double r = std::sqrt(-2.0 * std::log(u1)), a = 2.0 * M_PI * u2;
-    spare_ = r * std::sin(a);
+    double u, v, q;
+    do {
+      u = 2.0 * uniform() - 1.0;
+      v = 2.0 * uniform() - 1.0;
+      q = u * u + v * v;
+    } while (q >= 1.0 || q == 0.0);
+    const double f = std::sqrt(-2.0 * std::log(q) / q);
+    spare_ = v * f;
     has_spare_ = true;
-    return r * std::cos(a);
+    return u * f;
+  }
+  /// N(0, 1) drawn from a fixed table of 2^13 polar-method samples (32 KB, cache resident; tails to ~3.8 sigma):
+  /// one integer draw per sample, for the per-point LiDAR range noise.
+  double gauss_fast() {
+    static const std::vector<float> table = [] {
+      std::vector<float> t(1u << 13);
+      Rng r(0x5EED);
+      for (auto& v : t) v = static_cast<float>(r.gauss());
+      return t;
+    }();
+    return table[next() >> 51];
   }
   /// Independent stream for a sub-model (LiDAR, IMU, ...).
   Rng fork(std::uint64_t salt) { return Rng(next() ^ (salt * 0xD1B54A32D192ED03ull)); }

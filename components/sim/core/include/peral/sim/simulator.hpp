@@ -103,6 +103,9 @@ class Simulator {
   std::vector<Eigen::Vector3f> dirs_;     ///< LiDAR-frame directions of rays_
   std::vector<float> times_;              ///< [s] absolute emission times of rays_
   std::vector<RayHit> hits_;
+  std::vector<std::size_t> order_;        ///< beam-major cast order
+  std::vector<Ray> sorted_;
+  std::vector<RayHit> sorted_hits_;
   std::int64_t frame_index_{0};
 };
 
