@@ -33,10 +33,11 @@ class MappingComponent : public Component {
     ctx_ = &ctx;
     auto& m = cfg_.mapper;
     ctx.param("resolution", m.resolution, "Octree leaf size", "m");
-    ctx.param("max_range", m.max_range, "Returns farther are not occupied; their rays carve up to here", "m");
+    ctx.param("max_range", m.max_range, "Returns farther are not occupied (their rays still carve)", "m");
     ctx.param("min_range", m.min_range, "Closer returns (the robot itself) are dropped", "m");
     ctx.param("carve", m.carve, "Free-space ray carving");
-    ctx.param("carve_stride", m.carve_stride, "One free ray per endpoint bucket of this size (0 = all)", "m");
+    ctx.param("carve_rays", m.carve_rays, "Free-space rays per frame, rotating subset (0 = every point)");
+    ctx.param("carve_range", m.carve_range, "Free space is carved this far at most", "m");
     ctx.param("carve_end_margin", m.carve_end_margin, "Stop carving this short of the endpoint", "m");
     ctx.choice_param("sensor_origin_from", cfg_.origin_from, {"odom", "fixed"}, "Where the ray origin comes from");
     ctx.param("lidar_offset", cfg_.lidar_offset, "LiDAR origin relative to the odom position, odom-attitude frame", "m");

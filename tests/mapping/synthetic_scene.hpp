@@ -72,6 +72,20 @@ class Scene {
     box({x - 0.215, y, 0.68}, {0.02, 0.45, 0.42});
   }
 
+  /// A 12 x 8 x 3 m lab: walls, desks, cabinets, chairs, a lying dummy.
+  void lab() {
+    room(12, 8, 3);
+    box({0, 0, 3.05}, {12.4, 8.4, 0.1});  // ceiling: every ray returns, ~20k points per frame
+    for (double x : {-3.5, 0.0, 3.5}) {
+      box({x, 3.2, 0.74}, {1.6, 0.8, 0.03});  // desk top
+      for (double dx : {-0.75, 0.75})
+        for (double dy : {-0.35, 0.35}) box({x + dx, 3.2 + dy, 0.37}, {0.05, 0.05, 0.74});
+      chair(x, 2.3);
+    }
+    box({-5.6, -2.0, 1.0}, {0.6, 1.2, 2.0});  // cabinets
+    box({5.6, -1.0, 1.0}, {0.6, 2.0, 2.0});
+    dummy({1.5, -2.0, 0.0}, 0.7);
+  }
   /// Nearest hit distance along unit `d` from `o`, or +inf.
   double cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const {
     double best = std::numeric_limits<double>::infinity();

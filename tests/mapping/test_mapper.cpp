@@ -34,8 +34,15 @@ void expect_wall_map(const octomap::OcTree& t) {
 }
 }  // namespace
 
+MapperConfig all_rays() {
+  MapperConfig c;
+  c.carve_rays = 0;
+  c.carve_range = 20;
+  return c;
+}
+
 TEST(OccupancyMapper, WallScanOccupiedOnWallFreeBetween) {
-  OccupancyMapper m;
+  OccupancyMapper m(all_rays());
   const auto r = m.insert(wall_scan(), Eigen::Vector3f::Zero());
   ASSERT_TRUE(r.inserted);
   EXPECT_GT(r.occupied_updates, 500u);
@@ -54,6 +61,19 @@ TEST(OccupancyMapper, PlainModeAgreesOnWallScan) {
   expect_wall_map(m.tree());
 }
 
+TEST(OccupancyMapper, BudgetedCarvingCoversTheFreeSpaceOverFrames) {
+  MapperConfig cfg;
+  cfg.carve_rays = 200;
+  OccupancyMapper m(cfg);
+  const auto pts = wall_scan();
+  const auto r = m.insert(pts, Eigen::Vector3f::Zero());
+  EXPECT_LE(r.rays, 200u);
+  const std::size_t step = (pts.size() + 199) / 200;
+  for (std::size_t f = 1; f < step; ++f) m.insert(pts, Eigen::Vector3f::Zero());  // phase rotates
+  // After `step` frames every ray was carved once: free up to carve_range (5 m) minus the margin.
+  expect_wall_map(m.tree());
+}
+
 TEST(OccupancyMapper, NanPointsAreCountedAndSkipped) {
   auto pts = wall_scan();
   const std::size_t good = pts.size();
@@ -61,7 +81,7 @@ TEST(OccupancyMapper, NanPointsAreCountedAndSkipped) {
   pts.emplace_back(nan, 0.f, 0.f);
   pts.emplace_back(1.f, std::numeric_limits<float>::infinity(), 0.f);
   pts.emplace_back(0.f, 0.f, nan);
-  OccupancyMapper m;
+  OccupancyMapper m(all_rays());
   const auto r = m.insert(pts, Eigen::Vector3f::Zero());
   EXPECT_TRUE(r.inserted);
   EXPECT_EQ(r.non_finite, 3u);
@@ -75,7 +95,7 @@ TEST(OccupancyMapper, NanPointsAreCountedAndSkipped) {
 }
 
 TEST(OccupancyMapper, MaxRangeBoundsOccupiedAndCarving) {
-  MapperConfig cfg;
+  MapperConfig cfg = all_rays();
   cfg.max_range = 2.0;
   OccupancyMapper m(cfg);
   const auto r = m.insert(wall_scan(), Eigen::Vector3f::Zero());
@@ -90,7 +110,7 @@ TEST(OccupancyMapper, RoomScansGiveOnlyFloorAndWallVoxels) {
   Scene s;
   s.room(6, 6, 2.5);
   std::mt19937 rng(7);
-  OccupancyMapper m;
+  OccupancyMapper m(all_rays());
   for (int i = 0; i < 3; ++i) m.insert(s.scan({0.5 * i, 0, 0.3}, 20000, rng), Eigen::Vector3f(0.5f * i, 0, 0.3f));
   m.finish();
   std::size_t floor = 0, wall = 0, other = 0;

@@ -30,7 +30,7 @@ struct DetectorConfig {
   double length_min{1.2}, length_max{2.0};  ///< [m] long axis
   double width_min{0.3}, width_max{0.8};    ///< [m] short axis
   double height_min{0.1}, height_max{0.5};  ///< [m] top above local ground
-  double min_fill{0.3};            ///< occupied XY voxel columns / (length*width) footprint
+  double min_fill{0.2};            ///< occupied XY voxel columns / (length*width) footprint
 };
 
 struct Detection {

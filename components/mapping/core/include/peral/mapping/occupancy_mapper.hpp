@@ -1,9 +1,10 @@
 #pragma once
 // OctoMap occupancy map fed by world-frame clouds. The fast path de-duplicates endpoints into
-// voxel keys, casts one free-space ray per coarse endpoint bucket (carve_stride), bounded by
-// max_range and stopped short of the surface, de-duplicates the free keys, and updates each
+// voxel keys, carves free space along a budget of rays per frame (carve_rays, an evenly spaced
+// subset whose phase rotates every frame, so successive frames carve different rays) bounded by
+// carve_range and stopped short of the surface, de-duplicates the free keys, and updates each
 // distinct voxel once, lazily (inner nodes refreshed by finish()). `plain` mode calls
-// OcTree::insertPointCloud for comparison.
+// OcTree::insertPointCloud (every ray, every voxel) for comparison.
 #include <octomap/OcTree.h>
 
 #include <Eigen/Core>
@@ -16,7 +17,8 @@ struct MapperConfig {
   double resolution{0.05};       ///< [m] leaf size
   double max_range{12.0};        ///< [m] farther returns are not occupied; their rays are carved to here
   double min_range{0.15};        ///< [m] closer returns (robot shell) are dropped
-  double carve_stride{0.15};     ///< [m] one free ray per endpoint bucket of this size; 0 = every voxel
+  int carve_rays{200};           ///< free-space rays per frame (0 = one per point)
+  double carve_range{4.0};       ///< [m] free space is carved this far at most (<= max_range)
   double carve_end_margin{0.1};  ///< [m] stop carving this short of the endpoint (keeps grazing floors)
   bool carve{true};              ///< free-space carving on/off
   double prob_hit{0.7};
@@ -35,6 +37,7 @@ struct InsertResult {
   std::size_t occupied_updates{0};
   std::size_t free_updates{0};
   std::size_t rays{0};
+  std::size_t clamped_skips{0};  ///< voxel updates skipped: leaf already clamped that way
 };
 
 struct LeafCounts {
@@ -69,8 +72,8 @@ class OccupancyMapper {
   std::size_t frames_{0};
   bool dirty_{false};
   // Scratch buffers reused across frames (no per-frame allocation once warm).
-  std::vector<std::uint64_t> occ_, free_, buckets_;
-  std::vector<Eigen::Vector3f> ray_ends_;
+  std::vector<std::uint64_t> occ_, free_;
+  std::vector<std::uint32_t> valid_;
   octomap::KeyRay ray_;
 };
 

@@ -1,0 +1,164 @@
+// Mapping benchmarks: map update per 20k-point frame (fast path vs OcTree::insertPointCloud),
+// completeness against a ~1M-voxel reference, octree memory after a simulated 10-minute lab run.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+
+#include "peral/mapping/completeness_evaluator.hpp"
+#include "peral/mapping/ground_target_detector.hpp"
+#include "peral/mapping/occupancy_mapper.hpp"
+#include "synthetic_scene.hpp"
+
+using namespace peral::mapping;
+using peral::mapping::testing::Scene;
+
+namespace {
+
+struct Frame {
+  std::vector<Eigen::Vector3f> pts;
+  Eigen::Vector3f origin;
+};
+
+// Sensor on a figure-8 through the lab at 0.5 m/s, 10 Hz, LiDAR 0.3 m up, pitch oscillating
+// +-12 deg at 0.7 Hz (the excitation), MID360-like elevation band -7..52 deg, 20k rays.
+std::vector<Frame> lab_frames(int n, unsigned seed = 1) {
+  static Scene lab = [] { Scene s; s.lab(); return s; }();
+  std::mt19937 rng(seed);
+  std::vector<Frame> frames;
+  for (int i = 0; i < n; ++i) {
+    const double t = 0.1 * i, w = 0.5 / 2.0;  // figure-8 of 2 m radius lobes
+    const Eigen::Vector3d o(2.0 * std::sin(w * t), 2.0 * std::sin(w * t) * std::cos(w * t), 0.3);
+    const double pitch = 12.0 * std::sin(2 * M_PI * 0.7 * t);
+    frames.push_back({lab.scan(o, 20000, rng, -7 - pitch, 52 - pitch, 0.02), o.cast<float>()});
+  }
+  return frames;
+}
+
+const std::vector<Frame>& frames30() {
+  static const auto f = lab_frames(30);
+  return f;
+}
+
+// Thread CPU time [ms]: the machine is shared, wall time would measure the neighbours.
+double cpu_ms() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+void run_update(benchmark::State& state, bool plain, bool all_rays = false) {
+  const auto& frames = frames30();
+  std::vector<double> ms, cpu;
+  std::size_t free_updates = 0, occ_updates = 0;
+  for (auto _ : state) {
+    MapperConfig cfg;
+    cfg.plain = plain;
+    if (all_rays) {  // same work as insertPointCloud: every ray, up to max_range
+      cfg.carve_rays = 0;
+      cfg.carve_range = cfg.max_range;
+      cfg.carve_end_margin = 0;
+    }
+    OccupancyMapper m(cfg);
+    for (const auto& f : frames) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = cpu_ms();
+      const auto r = m.insert(f.pts, f.origin);
+      cpu.push_back(cpu_ms() - c0);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      free_updates += r.free_updates;
+      occ_updates += r.occupied_updates;
+    }
+    benchmark::DoNotOptimize(m.tree().size());
+  }
+  state.counters["median_wall_ms"] = median(ms);
+  state.counters["median_cpu_ms"] = median(cpu);
+  state.counters["points_per_frame"] = double(frames[0].pts.size());
+  state.counters["free_updates_per_frame"] = double(free_updates) / double(ms.size());
+  state.counters["occ_updates_per_frame"] = double(occ_updates) / double(ms.size());
+}
+
+void BM_MapUpdateFast(benchmark::State& s) { run_update(s, false); }
+void BM_MapUpdatePlainInsertPointCloud(benchmark::State& s) { run_update(s, true); }
+void BM_MapUpdateFastAllRays(benchmark::State& s) { run_update(s, false, true); }
+BENCHMARK(BM_MapUpdateFastAllRays)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MapUpdateFast)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_MapUpdatePlainInsertPointCloud)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// finish() (inner nodes + prune) is run before each octomap publish / save, not per frame.
+void BM_MapFinish(benchmark::State& state) {
+  const auto& frames = frames30();
+  for (auto _ : state) {
+    state.PauseTiming();
+    OccupancyMapper m;
+    for (const auto& f : frames) m.insert(f.pts, f.origin);
+    state.ResumeTiming();
+    m.finish();
+  }
+}
+BENCHMARK(BM_MapFinish)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// Reference: ~1M voxels (a 50 x 50 m floor at 0.05 m, 2 layers); estimate: half of it, in an octree.
+void BM_Completeness1M(benchmark::State& state) {
+  std::vector<Eigen::Vector3f> ref;
+  for (int i = 0; i < 1000; ++i)
+    for (int j = 0; j < 500; ++j)
+      for (int k = 0; k < 2; ++k) ref.emplace_back((i + 0.5f) * 0.05f, (j + 0.5f) * 0.05f, (k + 0.5f) * 0.05f);
+  CompletenessEvaluator ev(VoxelSet::from_points(ref, 0.05));
+  octomap::OcTree tree(0.05);
+  for (std::size_t n = 0; n < ref.size(); n += 2) tree.updateNode(ref[n].x(), ref[n].y(), ref[n].z(), true, true);
+  tree.updateInnerOccupancy();
+  double c = 0;
+  for (auto _ : state) c = ev.evaluate(tree).completeness;
+  state.counters["reference_voxels"] = double(ev.reference().size());
+  state.counters["completeness"] = c;
+}
+BENCHMARK(BM_Completeness1M)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+void BM_DetectorLab(benchmark::State& state) {
+  OccupancyMapper m;
+  for (const auto& f : frames30()) m.insert(f.pts, f.origin);
+  const auto occ = m.occupied_centres(Eigen::Vector3f(-8, -8, -1), Eigen::Vector3f(8, 8, 2.5));
+  GroundTargetDetector det;
+  std::size_t n = 0;
+  for (auto _ : state) n = det.detect(occ).detections.size();
+  state.counters["voxels"] = double(occ.size());
+  state.counters["detections"] = double(n);
+}
+BENCHMARK(BM_DetectorLab)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+// 10 minutes at 10 Hz = 6000 frames through the lab; memory after the run.
+void BM_LabRunMemory(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  std::vector<double> ms;
+  for (auto _ : state) {
+    OccupancyMapper m;
+    std::mt19937 rng(2);
+    for (int i = 0; i < n; i += 50) {
+      state.PauseTiming();
+      auto chunk = lab_frames(50, static_cast<unsigned>(i + 1));  // regenerated in chunks to bound memory
+      state.ResumeTiming();
+      for (auto& f : chunk) {
+        const double c0 = cpu_ms();
+        m.insert(f.pts, f.origin);
+        ms.push_back(cpu_ms() - c0);
+      }
+    }
+    m.finish();
+    state.counters["octree_MB"] = double(m.memory_bytes()) / 1e6;
+    state.counters["leaves"] = double(m.tree().getNumLeafNodes());
+    state.counters["occupied"] = double(m.count_leaves().occupied);
+  }
+  state.counters["median_cpu_ms"] = median(ms);
+}
+BENCHMARK(BM_LabRunMemory)->Arg(600)->Arg(6000)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
