@@ -8,7 +8,9 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <string>
 #include <thread>
 
 #include "peral/convert.hpp"
@@ -67,20 +69,30 @@ std::vector<double> in_process(std::size_t bytes, int n) {
   return lat;
 }
 
+// Subscriber side, run as a separate process (exec, not a bare fork: Fast DDS threads do not
+// survive fork).
+int subscriber_main(int domain, const std::string& file, double seconds) {
+  host::Host h(cfg(true, domain));
+  h.configure();
+  std::vector<double> lat;
+  h.subscribe_external("bench", type_ops<msg::Blob>(), Qos::state(100), [&](const std::shared_ptr<const void>& m) {
+    lat.push_back((wall_ns() - from_msg(static_cast<const msg::Blob*>(m.get())->header().stamp()).ns) * 1e-3);
+  });
+  h.run_for(seconds);
+  std::ofstream f(file);
+  for (double l : lat) f << l << "\n";
+  return 0;
+}
+
+std::string g_self;
+
 std::vector<double> inter_process(std::size_t bytes, int n, int domain) {
   auto file = "/tmp/peral_bench_" + std::to_string(::getpid()) + ".txt";
   pid_t child = ::fork();
   if (child == 0) {
-    host::Host h(cfg(true, domain));
-    h.configure();
-    std::vector<double> lat;
-    h.subscribe_external("bench", type_ops<msg::Blob>(), Qos::state(100), [&](const std::shared_ptr<const void>& m) {
-      lat.push_back((wall_ns() - from_msg(static_cast<const msg::Blob*>(m.get())->header().stamp()).ns) * 1e-3);
-    });
-    h.run_for(3.0 + n * 0.01);
-    std::ofstream f(file);
-    for (double l : lat) f << l << "\n";
-    ::_exit(0);
+    auto d = std::to_string(domain), secs = std::to_string(3.0 + n * (bytes > 4096 ? 0.06 : 0.01));
+    ::execl(g_self.c_str(), g_self.c_str(), "--subscriber", d.c_str(), file.c_str(), secs.c_str(), (char*)nullptr);
+    ::_exit(127);
   }
   {
     host::Host h(cfg(true, domain));
@@ -92,7 +104,7 @@ std::vector<double> inter_process(std::size_t bytes, int n, int domain) {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     for (int i = 1; i <= n; ++i) {
       h.publish_external("bench", type_ops<msg::Blob>(), Qos::state(100), blob(bytes, i));
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      std::this_thread::sleep_for(std::chrono::milliseconds(bytes > 4096 ? 50 : 5));  // ~10 Hz for clouds, like the LiDAR
     }
   }
   int st;
@@ -108,7 +120,14 @@ std::vector<double> inter_process(std::size_t bytes, int n, int domain) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc == 5 && std::string(argv[1]) == "--subscriber") return subscriber_main(std::atoi(argv[2]), argv[3], std::atof(argv[4]));
+  g_self = "/proc/self/exe";
+  {
+    char buf[4096];
+    auto len = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+    if (len > 0) g_self.assign(buf, static_cast<std::size_t>(len));
+  }
   const int n = 500;
   const int domain = 150 + ::getpid() % 50;
   std::printf("%-14s %-9s %10s %10s %8s\n", "path", "size", "p50 [us]", "p99 [us]", "samples");
@@ -117,7 +136,7 @@ int main() {
     std::printf("%-14s %-9s %10.1f %10.1f %8d\n", "in-process", bytes == 1024 ? "1 kB" : "320 kB", p50, p99, n);
   }
   for (std::size_t bytes : {std::size_t{1024}, std::size_t{320 * 1024}}) {
-    auto lat = inter_process(bytes, 300, domain + (bytes > 1024));
+    auto lat = inter_process(bytes, bytes > 4096 ? 100 : 300, domain + (bytes > 1024));
     auto [p50, p99] = pct(lat);
     std::printf("%-14s %-9s %10.1f %10.1f %8zu\n", "inter-process", bytes == 1024 ? "1 kB" : "320 kB", p50, p99, lat.size());
   }

@@ -139,8 +139,13 @@ DdsBridge::DdsBridge(int domain_id, const DdsConfig& cfg, const std::string& par
     dds::DomainParticipantQos pq;
     pq.name(participant_name);
     pq.transport().use_builtin_transports = false;
-    if (cfg.shared_memory)
-      pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    if (cfg.shared_memory) {
+      // Large segments so a 20k-point cloud (~400 kB) travels as one message, not 64 kB fragments.
+      auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+      shm->segment_size(8 * 1024 * 1024);
+      shm->max_message_size(2 * 1024 * 1024);
+      pq.transport().user_transports.push_back(shm);
+    }
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     for (const auto& i : cfg.interfaces) udp->interfaceWhiteList.push_back(i);
     pq.transport().user_transports.push_back(udp);
