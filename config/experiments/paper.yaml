@@ -10,7 +10,7 @@ experiment:
     PERAL (fixed excitation) and PERAL (adaptive) in the lab, corridor and tactical centre,
     tracking figure-8, circle and oval references at 0.5 m/s.
   stack: stack.yaml
-  duration_s: 20
+  duration_s: 30
   seeds: [1, 2, 3]
   reference: {resolution: 0.1}
   metrics: {detection_radius: 0.75, divergence_ate_m: 2.0}

@@ -141,7 +141,7 @@ TEST_F(ExperimentE2E, SameSeedSameRowsRegardlessOfJobs) {
   const auto& cols = peral::experiment::runs_csv_columns();
   for (std::size_t i = 0; i < a.size(); ++i)
     for (std::size_t c = 0; c < cols.size(); ++c) {
-      if (cols[c] == "realtime_factor" || cols[c] == "wall_s") continue;  // wall-clock dependent
+      if (cols[c] == "realtime_factor" || cols[c] == "wall_s" || cols[c].rfind("cpu", 0) == 0) continue;  // timing
       EXPECT_EQ(a[i][c], b[i][c]) << "row " << i << " column " << cols[c];
     }
   // Different seeds really differ (noise is seeded per run).

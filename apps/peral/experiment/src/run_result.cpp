@@ -30,7 +30,7 @@ const std::vector<std::string>& runs_csv_columns() {
       "energy_j",     "target_detected", "target_error_m",   "time_to_detect_s", "realtime_factor",
       // extras after the fixed columns
       "status",       "reason",          "drift_pct",        "path_length_m",  "lidar_pitch_rms_deg",
-      "lidar_pitch_max_deg", "reached_height_m", "wall_s", "run_dir"};
+      "lidar_pitch_max_deg", "reached_height_m", "wall_s", "cpu_s", "cpu_realtime_factor", "run_dir"};
   return cols;
 }
 
@@ -46,7 +46,8 @@ std::string runs_csv(const std::vector<RunResult>& results) {
         num(m.ate_rmse_m, 5), num(m.energy_j, 3), m.target_detected < 0 ? "" : std::to_string(m.target_detected),
         num(m.target_error_m, 4), num(m.time_to_detect_s, 3), num(r.realtime_factor, 2), m.status, quote(m.reason),
         num(m.drift_pct, 4), num(m.path_length_m, 3), num(m.lidar_pitch_rms_deg, 3), num(m.lidar_pitch_max_deg, 3),
-        num(m.reached_height_m, 3), num(r.wall_s, 2), r.run_dir};
+        num(m.reached_height_m, 3), num(r.wall_s, 2), num(r.cpu_s, 2),
+        num(r.cpu_s > 0 ? m.duration_s / r.cpu_s : -1.0, 2), r.run_dir};
     std::string line;
     for (std::size_t i = 0; i < row.size(); ++i) line += (i ? "," : "") + row[i];
     out += line + "\n";

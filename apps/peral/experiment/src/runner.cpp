@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -219,10 +220,14 @@ class Runner {
       bool reaped = false;
       for (auto it = running.begin(); it != running.end();) {
         int st = 0;
+        struct rusage ru {};
         const double wall = std::chrono::duration<double>(Clock::now() - it->start).count();
-        const pid_t r = ::waitpid(it->pid, &st, WNOHANG);
+        const pid_t r = ::wait4(it->pid, &st, WNOHANG, &ru);
         if (r == it->pid) {
-          record(it->job, verdict(it->job, st, wall, ""), wall, progress);
+          RunResult res = verdict(it->job, st, wall, "");
+          res.cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                      1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+          record(it->job, res, wall, progress);
         } else if (wall > it->timeout_s) {
           ::kill(-it->pid, SIGKILL);
           ::waitpid(it->pid, &st, 0);

@@ -1,6 +1,7 @@
 #pragma once
 // The outcome of one run as runs.csv records it.
 #include <string>
+#include <vector>
 
 #include "peral/experiment/job.hpp"
 #include "peral/metrics/run_metrics.hpp"
@@ -13,6 +14,7 @@ struct RunResult {
   metrics::RunMetrics m;                    ///< status/reason here are the final verdict
   double wall_s{0.0};                       ///< [s] wall-clock time of the run
   double realtime_factor{0.0};              ///< simulated / wall seconds
+  double cpu_s{0.0};                        ///< [s] user + system CPU time of the run's process
   std::string run_dir;                      ///< relative to the output directory
 };
 
