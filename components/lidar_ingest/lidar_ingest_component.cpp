@@ -27,8 +27,8 @@ class LidarIngest : public Component {
     ctx.param("reject_nonmonotonic", c.reject_nonmonotonic, "Reject frames whose point times go backwards (else sort)");
     ctx.choice_param("downsample", c.downsample, {"none", "voxel", "skip"}, "Optional downsampling");
     ctx.param("voxel", c.voxel, "Voxel edge for downsample=voxel", "m");
-    ctx.param("skip", c.skip, "Keep every n-th point for downsample=skip");
-    ctx.param("min_points", min_points_, "Frames with fewer cleaned points are not published");
+    ctx.param("skip", c.skip, "Keep every n-th point for downsample=skip", "points");
+    ctx.param("min_points", min_points_, "Frames with fewer cleaned points are not published", "points");
     ctx.param("report_period", report_period_, "Diagnostics period", "s");
     const auto vec3 = [&](const char* key, const std::vector<double>& v, std::array<double, 3>& out) {
       if (v.size() != 3) ctx.fail_param(key, "needs 3 numbers [x, y, z], got " + std::to_string(v.size()));

@@ -18,8 +18,8 @@ class Mid360 : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     ctx.param("bind_ip", bind_ip_, "Local IPv4 address to receive on (0.0.0.0: all)");
-    ctx.param("point_port", point_port_, "Host port of the point-cloud stream");
-    ctx.param("imu_port", imu_port_, "Host port of the IMU stream (0: no IMU)");
+    ctx.param("point_port", point_port_, "Host port of the point-cloud stream", "UDP port");
+    ctx.param("imu_port", imu_port_, "Host port of the IMU stream (0: no IMU)", "UDP port");
     ctx.param("frame_period", frame_period_, "Integration window per published frame", "s");
     ctx.param("frame_id", frame_id_, "frame_id of lidar/raw and imu");
     ctx.choice_param("time_source", time_source_, {"host", "sensor"},

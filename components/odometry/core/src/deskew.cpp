@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "peral/odometry/so3.hpp"
 
 namespace peral::odom {
 
@@ -14,28 +13,40 @@ void deskew(const LidarFrame& frame, const std::vector<TrajSample>& traj, const 
       out[i] = (frame.points[i].p.cast<double>() + lidar_in_body).cast<float>();
     return;
   }
+  // Per IMU interval k, a point at tau after its start lands in the end frame at
+  //   Rt_end (R_k Exp(w tau) p + p_k + v tau + a tau^2 / 2 - p_end)
+  // = M_k q(tau) + o_k + u_k tau + h_k tau^2,  q = p + th x p + th x (th x p) / 2, th = w tau.
+  // M, o, u, h are per interval, so a point costs two cross products and one 3x3 product.
   const Eigen::Matrix3d Rt_end = end.R.transpose();
-  // Per IMU interval, points share the interval's inputs; cache the last interval's lookup.
   std::size_t k_cached = traj.size();
+  Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d o = Eigen::Vector3d::Zero(), u = o, h = o, w = o;
+  double t_k = 0;
   for (std::size_t i = 0; i < frame.points.size(); ++i) {
     const auto& pt = frame.points[i];
     const double t = frame.stamp + pt.t;
-    std::size_t k = 0;
-    if (k_cached < traj.size() && traj[k_cached].t <= t && (k_cached + 1 == traj.size() || t < traj[k_cached + 1].t)) {
-      k = k_cached;
-    } else {
+    const bool in_cached = k_cached < traj.size() && traj[k_cached].t <= t &&
+                           (k_cached + 1 == traj.size() || t < traj[k_cached + 1].t);
+    if (!in_cached) {
       auto it = std::upper_bound(traj.begin(), traj.end(), t, [](double v, const TrajSample& s) { return v < s.t; });
-      k = it == traj.begin() ? 0 : static_cast<std::size_t>(it - traj.begin()) - 1;
-      k_cached = k;
+      const std::size_t k = it == traj.begin() ? 0 : static_cast<std::size_t>(it - traj.begin()) - 1;
+      if (k != k_cached) {
+        const TrajSample& s = traj[k];
+        M = Rt_end * s.R;
+        o = Rt_end * (s.p - end.p);
+        u = Rt_end * s.v;
+        h = 0.5 * (Rt_end * s.acc_w);
+        w = s.omega;
+        t_k = s.t;
+        k_cached = k;
+      }
     }
-    const TrajSample& s = traj[k];
-    const double tau = t - s.t;
-    // Within one IMU interval the rotation angle is tiny: a second-order series is exact enough.
-    const Eigen::Matrix3d S = skew(s.omega * tau);
-    const Eigen::Matrix3d R = s.R * (Eigen::Matrix3d::Identity() + S + 0.5 * S * S);
-    const Eigen::Vector3d p = s.p + s.v * tau + 0.5 * s.acc_w * tau * tau;
-    const Eigen::Vector3d pw = R * (pt.p.cast<double>() + lidar_in_body) + p;
-    out[i] = (Rt_end * (pw - end.p)).cast<float>();
+    const double tau = t - t_k;
+    const Eigen::Vector3d p = pt.p.cast<double>() + lidar_in_body;
+    const Eigen::Vector3d th = w * tau;
+    const Eigen::Vector3d txp = th.cross(p);
+    const Eigen::Vector3d q = p + txp + 0.5 * th.cross(txp);
+    out[i] = (M * q + o + (u + h * tau) * tau).cast<float>();
   }
 }
 

@@ -1,7 +1,7 @@
 #include "peral/odometry/lidar_inertial_odometry.hpp"
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 
 #include "peral/odometry/deskew.hpp"
 #include "peral/odometry/so3.hpp"
@@ -9,10 +9,17 @@
 namespace peral::odom {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+// Stage costs are CPU time of the calling thread: what the frame costs, independent of how
+// busy the machine is (wall-clock latency would include time spent preempted).
+struct Clock {
+  using time_point = double;
+  static double now() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+  }
+};
+double ms_since(double t0) { return Clock::now() - t0; }
 ImuSample mean(const ImuSample& a, const ImuSample& b) {
   return {b.t, 0.5 * (a.gyro + b.gyro), 0.5 * (a.acc + b.acc)};
 }
@@ -134,9 +141,9 @@ int LidarInertialOdometry::iterated_update(const std::vector<Eigen::Vector3f>& p
   int inliers = 0;
   for (int it = 0; it < cfg_.max_iterations; ++it) {
     res.iterations = it + 1;
-    // Search neighbours on the first two iterations; later ones only refine on fixed planes.
+    // Search neighbours on the first `plane_searches` iterations; later ones refine on fixed planes.
     const auto t0 = Clock::now();
-    const PlaneSystem sys = p2p_.build(map_, pts, x.R, x.p, &planes_, it >= 2);
+    const PlaneSystem sys = p2p_.build(map_, pts, x.R, x.p, &planes_, it >= cfg_.plane_searches);
     res.ms_search += ms_since(t0);
     inliers = sys.inliers;
     if (inliers < cfg_.min_inliers) return inliers;

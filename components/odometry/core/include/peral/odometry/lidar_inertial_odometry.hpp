@@ -21,6 +21,7 @@ struct LioConfig {
   PointToPlaneConfig plane{};
   double downsample{0.4};            ///< [m] voxel size of the points used in the update (0 = all)
   int max_iterations{4};             ///< iterated-update iterations
+  int plane_searches{2};             ///< iterations that re-search neighbours (then planes are kept)
   double converged_step{1e-3};       ///< [m or rad] stop iterating below this update
   double point_noise{0.02};          ///< [m] std of one point-to-plane residual
   int min_points{50};                ///< fewer downsampled points: coast on IMU
@@ -37,7 +38,7 @@ struct FrameResult {
   NavState state{};
   Cov P{Cov::Zero()};
   int points_in{0}, points_used{0}, inliers{0}, iterations{0};
-  double ms_deskew{0}, ms_downsample{0}, ms_search{0}, ms_update{0}, ms_total{0};  ///< [ms]
+  double ms_deskew{0}, ms_downsample{0}, ms_search{0}, ms_update{0}, ms_total{0};  ///< [ms] thread CPU time
   std::vector<Eigen::Vector3f> registered;  ///< deskewed frame in world (empty unless Ok / MapInitialised)
 };
 
