@@ -1,3 +1,6 @@
 peral_test(planner_core_test
   SOURCES trajectory_test.cpp astar_test.cpp
   LIBS peral::planner_core)
+peral_test(planner_component_test
+  SOURCES planner_component_test.cpp
+  LIBS peral::planner_core peral::test_support)
