@@ -9,7 +9,7 @@ stations:                      # terrestrial scanner heads (tripod), [x, y, z] m
   - [-2.0, 0.0, 1.5]
   - [2.0, 0.2, 1.5]
   - [0.0, -2.0, 1.5]
-  - [0.3, 2.2, 1.5]
+  - [0.3, 1.25, 1.5]
 objects:
   # desks along the north wall and an island in the middle
   - table: {center: [-2.6, 2.45], size: [1.6, 0.8], height: 0.75}

@@ -43,13 +43,26 @@ void Platform::step(double t, double dt, const GroundQuery& ground, const Cleara
   const GroundSample g = ground ? ground(x, y, yaw) : GroundSample{};
   // Obstacles: stop translating when the body would move into something (no bouncing).
   const double v = sphere ? sphere_.config().shell_radius * sphere_.state().phi_dot : base_.speed();
+  bool blocked = false;
   if (clearance && std::abs(v) > 1e-4) {
     const double radius = sphere ? sphere_.config().shell_radius : 0.15;
     const double dir = v > 0 ? yaw : yaw + M_PI;
-    if (clearance(st_.robot.translation(), dir) < radius + 0.01) sphere ? sphere_.block_rolling() : base_.block();
+    blocked = clearance(st_.robot.translation(), dir) < radius + 0.01;
+    if (blocked) sphere ? sphere_.block_rolling() : base_.block();
   }
   if (sphere) sphere_.step(dt, g.slope);
   else base_.step(dt, g.slope);
+  if (blocked) {  // no creeping into the obstacle while the drive pushes
+    if (sphere) {
+      sphere_.state().x = x;
+      sphere_.state().y = y;
+      sphere_.block_rolling();
+    } else {
+      base_.x = x;
+      base_.y = y;
+      base_.block();
+    }
+  }
   const double xn = sphere ? sphere_.state().x : base_.x, yn = sphere ? sphere_.state().y : base_.y;
   update_state(t, ground ? ground(xn, yn, sphere ? sphere_.state().yaw : base_.yaw) : GroundSample{});
 }

@@ -1,0 +1,137 @@
+// world: inspect simulated worlds — reference scan (PCD + OctoMap .bt), top-down preview PNG,
+// summary. Worlds are given as a path or a name in config/worlds (lab, corridor, tactical).
+#include <filesystem>
+#include <iostream>
+
+#include "commands.hpp"
+#include "peral/sim/reference_scan.hpp"
+#include "peral/sim/world.hpp"
+#include "peral/sim/world_preview.hpp"
+
+namespace peral::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct WorldArgs {
+  std::string world;
+  std::string out;
+  double resolution{0.05};
+  double step_deg{0.0};
+  double pixel{0.02};
+  std::uint64_t seed{1};
+};
+
+/// Load or print a clear error (exit code 2).
+bool load(const std::string& name, sim::World& w) {
+  const std::string path = sim::World::resolve(name);
+  if (path.empty()) {
+    std::cerr << "peral world: world '" << name << "' not found (give a path or one of the names in "
+              << PERAL_SOURCE_DIR << "/config/worlds)\n";
+    return false;
+  }
+  try {
+    w = sim::World::load(path);
+  } catch (const sim::WorldError& e) {
+    std::cerr << "peral world: " << e.what() << "\n";
+    return false;
+  }
+  return true;
+}
+
+int reference(const WorldArgs& a) {
+  sim::World w;
+  if (!load(a.world, w)) return 2;
+  if (!(a.resolution > 0)) {
+    std::cerr << "peral world reference: --resolution must be > 0\n";
+    return 2;
+  }
+  sim::ReferenceScanConfig cfg;
+  cfg.resolution = a.resolution;
+  cfg.angular_step_deg = a.step_deg;
+  sim::ReferenceScanResult res;
+  try {
+    res = sim::make_reference_scan(w, cfg, a.seed);
+  } catch (const std::exception& e) {
+    std::cerr << "peral world reference: " << e.what() << "\n";
+    return 2;
+  }
+  // --out x.pcd or x.bt: both files are written, side by side.
+  fs::path out(a.out);
+  const std::string ext = out.extension().string();
+  if (ext != ".pcd" && ext != ".bt") out += ".pcd";
+  const fs::path pcd = fs::path(out).replace_extension(".pcd"), bt = fs::path(out).replace_extension(".bt");
+  std::string why;
+  if (!sim::write_pcd(pcd.string(), res.voxel_points, &why) ||
+      !sim::write_octomap_bt(bt.string(), res.voxel_points, cfg.resolution, &why)) {
+    std::cerr << "peral world reference: " << why << "\n";
+    return 1;
+  }
+  std::cout << "reference scan of '" << w.name << "': " << res.stations << " stations, " << res.rays << " rays, "
+            << res.hits << " hits -> " << res.voxel_points.size() << " occupied voxels at " << cfg.resolution
+            << " m\n  " << pcd.string() << "\n  " << bt.string() << "\n";
+  return 0;
+}
+
+int preview(const WorldArgs& a) {
+  sim::World w;
+  if (!load(a.world, w)) return 2;
+  sim::PreviewConfig cfg;
+  cfg.pixel = a.pixel;
+  std::string why;
+  if (!sim::write_world_preview(w, a.out, cfg, &why)) {
+    std::cerr << "peral world preview: " << why << "\n";
+    return 1;
+  }
+  std::cout << "preview of '" << w.name << "' -> " << a.out
+            << " (grey floor, height colours, red = stations, green = start, orange = ramps, magenta = dummy)\n";
+  return 0;
+}
+
+int info(const WorldArgs& a) {
+  sim::World w;
+  if (!load(a.world, w)) return 2;
+  const auto& f = w.floor_extent;
+  std::cout << "world " << w.name << " (" << w.source << ")\n"
+            << "  floor x [" << f.min().x() << ", " << f.max().x() << "] y [" << f.min().y() << ", " << f.max().y()
+            << "] m, ceiling " << (w.ceiling_height > 0 ? std::to_string(w.ceiling_height) + " m" : "open") << "\n"
+            << "  triangles " << w.mesh.size() << ", stations " << w.stations.size() << "\n"
+            << "  start [" << w.start.x << ", " << w.start.y << ", " << w.start.yaw * 180 / M_PI << " deg]\n";
+  for (const auto& r : w.ramps)
+    std::cout << "  ramp at [" << r.foot.x << ", " << r.foot.y << "] " << r.angle * 180 / M_PI << " deg, "
+              << r.length << " m\n";
+  if (w.dummy)
+    std::cout << "  dummy centroid [" << w.dummy->centroid.transpose() << "] extent [" << w.dummy->extent.transpose()
+              << "] yaw " << w.dummy->pose.yaw * 180 / M_PI << " deg\n";
+  return 0;
+}
+
+void add_world(CLI::App& app, Exit& exit) {
+  auto* world = app.add_subcommand("world", "Simulated worlds: reference scan, preview, info");
+  world->require_subcommand(1);
+  auto args = std::make_shared<WorldArgs>();
+
+  auto* ref = world->add_subcommand("reference", "Terrestrial reference scan from the world's stations (PCD + .bt)");
+  ref->add_option("world", args->world, "World name or YAML path")->required();
+  ref->add_option("--out", args->out, "Output file (.pcd or .bt; both are written)")->required();
+  ref->add_option("--resolution", args->resolution, "Voxel size [m] (= map evaluation resolution)");
+  ref->add_option("--step", args->step_deg, "Scanner angular step [deg] (default: from the resolution)");
+  ref->add_option("--seed", args->seed, "Noise seed");
+  ref->callback([args, &exit] { exit.code = reference(*args); });
+
+  auto* pv = world->add_subcommand("preview", "Top-down PNG: heights, stations, start, ramps, dummy");
+  pv->add_option("world", args->world, "World name or YAML path")->required();
+  pv->add_option("--out", args->out, "Output PNG")->required();
+  pv->add_option("--pixel", args->pixel, "Pixel size [m]");
+  pv->callback([args, &exit] { exit.code = preview(*args); });
+
+  auto* in = world->add_subcommand("info", "Print a world's summary");
+  in->add_option("world", args->world, "World name or YAML path")->required();
+  in->callback([args, &exit] { exit.code = info(*args); });
+}
+
+}  // namespace
+
+PERAL_CLI_COMMAND(add_world)
+
+}  // namespace peral::cli
