@@ -127,7 +127,7 @@ class MappingComponent : public Component {
   struct Config {
     MapperConfig mapper;
     std::string origin_from{"odom"};
-    std::vector<double> lidar_offset{0.0, 0.0, 0.0};
+    std::vector<double> lidar_offset{0.0, 0.0, 0.175};  ///< [m] sim default (platform.hpp)
     std::vector<double> fixed_origin{0.0, 0.0, 0.0};
     double odom_max_age{0.5};          ///< [s]
     std::string reference;
