@@ -32,6 +32,7 @@ struct MetricsConfig {
   std::string ate_align{"none"};       ///< none | se3
   double divergence_ate_m{2.0};        ///< [m] ATE above this marks the run failed (odometry diverged)
   bool fail_on_component_error{true};  ///< a component reporting ERROR fails the run
+  bool require_odometry{false};        ///< no odom at all fails the run (the stack has odometry)
 };
 
 std::string num(double v, const char* fmt = "%.6f") {
@@ -60,6 +61,7 @@ class MetricsComponent : public Component {
     ctx.choice_param("ate_align", cfg_.ate_align, {"none", "se3"}, "Alignment before ATE");
     ctx.param("divergence_ate_m", cfg_.divergence_ate_m, "ATE above which odometry counts as diverged", "m");
     ctx.param("fail_on_component_error", cfg_.fail_on_component_error, "A component ERROR fails the run");
+    ctx.param("require_odometry", cfg_.require_odometry, "Fail the run when no odom arrives at all");
     if (!cfg_.target.empty() && cfg_.target.size() != 2 && cfg_.target.size() != 3)
       ctx.fail_param("target", "expected [x, y] or [x, y, z], got " + std::to_string(cfg_.target.size()) + " values");
     if (cfg_.sample_rate <= 0.0) ctx.fail_param("sample_rate", "must be > 0");
@@ -206,6 +208,9 @@ class MetricsComponent : public Component {
     } else if (ate.valid() && ate.rmse > cfg_.divergence_ate_m) {
       r.status = "failed";
       r.reason = "odometry diverged (ATE " + num(ate.rmse, "%.2f") + " m > " + num(cfg_.divergence_ate_m, "%.2f") + " m)";
+    } else if (cfg_.require_odometry && est_.empty()) {
+      r.status = "failed";
+      r.reason = "no odometry received (odometry never initialised)";
     } else if (truth_.empty()) {
       r.status = "failed";
       r.reason = "no ground truth received (is the sim running?)";

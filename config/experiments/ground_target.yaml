@@ -5,6 +5,7 @@ experiment:
   name: ground_target
   description: Tactical centre, circle around the lying dummy at 0.4 m/s.
   stack: stack.yaml
+  energy_baseline: sphere_off
   duration_s: 30
   seeds: [1, 2, 3]
   reference: {resolution: 0.1}

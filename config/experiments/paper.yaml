@@ -10,6 +10,7 @@ experiment:
     PERAL (fixed excitation) and PERAL (adaptive) in the lab, corridor and tactical centre,
     tracking figure-8, circle and oval references at 0.5 m/s.
   stack: stack.yaml
+  energy_baseline: sphere_off
   duration_s: 30
   seeds: [1, 2, 3]
   reference: {resolution: 0.1}

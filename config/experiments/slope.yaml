@@ -5,6 +5,7 @@ experiment:
   name: slope
   description: Straight run up the 14 deg ramp at 0.4 m/s.
   stack: stack.yaml
+  energy_baseline: sphere_off
   duration_s: 25
   seeds: [1, 2]
   reference: false

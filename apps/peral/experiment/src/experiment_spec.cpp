@@ -143,10 +143,11 @@ ExperimentSpec parse_experiment(const std::string& text, const std::string& file
 
   const YAML::Node e = root["experiment"];
   if (!e.IsDefined()) P.fail(root, "missing 'experiment' section");
-  P.check_keys(e, {"name", "description", "stack", "duration_s", "timeout_s", "seeds", "reference", "metrics", "plots"},
+  P.check_keys(e, {"name", "description", "stack", "duration_s", "timeout_s", "seeds", "reference", "metrics", "plots", "energy_baseline"},
                "experiment");
   s.name = P.get<std::string>(e, "name", fs::path(file).stem().string(), "experiment");
   s.description = P.get<std::string>(e, "description", "", "experiment");
+  s.energy_baseline = P.get<std::string>(e, "energy_baseline", "", "experiment");
   if (!e["stack"]) P.fail(e, "missing 'stack' (the host config template, e.g. stack.yaml)");
   s.stack_file = P.path(e["stack"], P.get<std::string>(e, "stack", "", "experiment"), true);
   s.duration_s = P.get<double>(e, "duration_s", s.duration_s, "experiment");
@@ -171,11 +172,12 @@ ExperimentSpec parse_experiment(const std::string& text, const std::string& file
     }
   }
   if (const YAML::Node m = e["metrics"]; m.IsDefined()) {
-    P.check_keys(m, {"detection_radius", "divergence_ate_m", "sample_rate", "ate_align"}, "experiment.metrics");
+    P.check_keys(m, {"detection_radius", "divergence_ate_m", "sample_rate", "ate_align", "require_odometry"}, "experiment.metrics");
     s.metrics.detection_radius = P.get<double>(m, "detection_radius", s.metrics.detection_radius, "experiment.metrics");
     s.metrics.divergence_ate_m = P.get<double>(m, "divergence_ate_m", s.metrics.divergence_ate_m, "experiment.metrics");
     s.metrics.sample_rate = P.get<double>(m, "sample_rate", s.metrics.sample_rate, "experiment.metrics");
     s.metrics.ate_align = P.get<std::string>(m, "ate_align", s.metrics.ate_align, "experiment.metrics");
+    s.metrics.require_odometry = P.get<bool>(m, "require_odometry", s.metrics.require_odometry, "experiment.metrics");
     if (s.metrics.ate_align != "none" && s.metrics.ate_align != "se3")
       P.fail(m["ate_align"], "ate_align must be none or se3, got '" + s.metrics.ate_align + "'");
   }
@@ -234,6 +236,9 @@ ExperimentSpec parse_experiment(const std::string& text, const std::string& file
     if (!c.IsMap() || !c["name"] || !c["type"])
       throw ExperimentError(s.stack_file + ":" + std::to_string(c.Mark().line + 1) + ": component needs name and type");
   P.check_overrides(s, root);
+  if (!s.energy_baseline.empty() &&
+      std::none_of(s.platforms.begin(), s.platforms.end(), [&](const Variant& p) { return p.name == s.energy_baseline; }))
+    P.fail(e["energy_baseline"], "energy_baseline '" + s.energy_baseline + "' is not one of the platforms");
   for (const auto& w : s.worlds)
     for (const auto& [traj, v] : w.starts)
       if (std::none_of(s.trajectories.begin(), s.trajectories.end(), [&](const Variant& t) { return t.name == traj; }))

@@ -152,6 +152,7 @@ YAML::Node make_host_config(const ExperimentSpec& spec, const Job& job, const st
   p["divergence_ate_m"] = spec.metrics.divergence_ate_m;
   p["sample_rate"] = spec.metrics.sample_rate;
   p["ate_align"] = spec.metrics.ate_align;
+  p["require_odometry"] = spec.metrics.require_odometry;
   for (const auto& kv : spec.worlds[job.world].overrides)
     if (kv.first.as<std::string>() == "metrics") merge(p, kv.second);
   for (const auto& kv : spec.platforms[job.platform].overrides)

@@ -113,8 +113,14 @@ class PlotMaker {
 
   std::vector<std::string> make() {
     auto want = [&](const char* p) { return std::find(spec_.plots.begin(), spec_.plots.end(), p) != spec_.plots.end(); };
+    auto ran = [&](std::size_t w, long t) {
+      return std::any_of(results_.begin(), results_.end(),
+                         [&](const RunResult& r) { return r.job.world == w && (t < 0 || r.job.trajectory == std::size_t(t)); });
+    };
     for (std::size_t w = 0; w < spec_.worlds.size(); ++w) {
+      if (!ran(w, -1)) continue;
       for (std::size_t t = 0; t < spec_.trajectories.size(); ++t) {
+        if (!ran(w, static_cast<long>(t))) continue;
         if (want("trajectory")) trajectory(w, t);
         if (want("tracking_error")) tracking_error(w, t);
       }
@@ -164,7 +170,7 @@ class PlotMaker {
       Table ts, ref;
       if (!r || !load_table(path(*r, "timeseries.csv"), ts)) continue;
       if (!have_ref && load_table(path(*r, "reference.csv"), ref) && !ref["x_m"].empty()) {
-        plot::Series s{"reference", ref["x_m"], ref["y_m"], plot::kBlack, plot::Series::Style::Dashed, 2};
+        plot::Series s{"reference", ref["x_m"], ref["y_m"], plot::Color{30, 30, 30}, plot::Series::Style::Dashed, 2};
         lp.add(s);
         have_ref = true;
       }

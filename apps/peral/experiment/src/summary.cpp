@@ -77,6 +77,30 @@ std::vector<Row> rows(const ExperimentSpec& spec, const std::vector<RunResult>& 
   return out;
 }
 
+// Energy of each platform relative to the baseline platform, over the (world, trajectory,
+// seed) cases both finished: the cost of the excitation.
+std::string energy_overhead(const ExperimentSpec& spec, const std::vector<RunResult>& results) {
+  std::size_t base = 0;
+  while (base < spec.platforms.size() && spec.platforms[base].name != spec.energy_baseline) ++base;
+  std::string s = "\n## Energy relative to " + spec.platforms[base].label + "\n\n| platform | energy [%] | paired runs |\n|---|---|---|\n";
+  for (std::size_t p = 0; p < spec.platforms.size(); ++p) {
+    double e = 0, eb = 0;
+    std::size_t n = 0;
+    for (const auto& r : results) {
+      if (r.job.platform != p || r.m.status != "ok" || r.m.energy_j < 0) continue;
+      for (const auto& b : results)
+        if (b.job.platform == base && b.job.world == r.job.world && b.job.trajectory == r.job.trajectory &&
+            b.job.seed == r.job.seed && b.m.status == "ok" && b.m.energy_j > 0) {
+          e += r.m.energy_j, eb += b.m.energy_j, ++n;
+        }
+    }
+    char b[96];
+    if (n > 0) std::snprintf(b, sizeof b, "%.1f", 100.0 * e / eb);
+    s += "| " + spec.platforms[p].label + " | " + (n > 0 ? std::string(b) : "–") + " | " + std::to_string(n) + " |\n";
+  }
+  return s;
+}
+
 }  // namespace
 
 std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunResult>& results, std::size_t planned,
@@ -126,6 +150,7 @@ std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunRe
     for (const auto& r : results)
       if (r.m.status != "ok") s += "- `" + r.job.id + "` (" + r.m.status + "): " + r.m.reason + "\n";
   }
+  if (!spec.energy_baseline.empty()) s += energy_overhead(spec, results);
   if (!plots.empty()) {
     s += "\n## Plots\n\n";
     for (const auto& p : plots) s += "![" + p + "](" + p + ")\n";

@@ -43,6 +43,7 @@ struct MetricsSpec {
   double divergence_ate_m{2.0};     ///< [m]
   double sample_rate{20.0};         ///< [Hz]
   std::string ate_align{"none"};
+  bool require_odometry{true};      ///< a run without any odom message failed
 };
 
 struct ExperimentSpec {
@@ -59,6 +60,7 @@ struct ExperimentSpec {
   std::vector<WorldSpec> worlds;
   std::vector<Variant> platforms;
   std::vector<Variant> trajectories;
+  std::string energy_baseline;      ///< platform whose mean energy is 100 % (excitation overhead)
   std::vector<std::string> plots{"trajectory", "tracking_error", "completeness", "pitch", "map"};
 };
 

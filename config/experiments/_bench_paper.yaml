@@ -1,0 +1,57 @@
+# The paper's comparison (Table I): six platforms x three worlds x three trajectories x three
+# seeds = 162 lockstep runs of the whole stack.
+#   peral experiment config/experiments/paper.yaml --out out/paper --jobs 2
+# Duration: each run covers one lap of its shape at 0.5 m/s plus ramps (see planner laps);
+# duration_s is chosen so the matrix fits in 20 minutes on 2 cores (see README "Results").
+experiment:
+  name: paper
+  description: >-
+    Wheeled + fixed horizontal LiDAR, static tilt, rotating LiDAR, sphere without excitation,
+    PERAL (fixed excitation) and PERAL (adaptive) in the lab, corridor and tactical centre,
+    tracking figure-8, circle and oval references at 0.5 m/s.
+  stack: stack.yaml
+  duration_s: 30
+  seeds: [1, 2, 3]
+  reference: false
+  metrics: {detection_radius: 0.75, divergence_ate_m: 2.0}
+worlds:
+  - name: lab
+    label: Lab
+    file: ../worlds/lab.yaml
+    start: [-2.5, -1.6, 0]
+    starts: {oval: [-1.5, 0.0, 90]}       # the 4 m oval along the room's long free strip
+  - name: corridor
+    label: Corridor
+    file: ../worlds/corridor.yaml
+    start: [2.0, 0.0, 0]
+    starts: {circle: [3.0, -0.6, 0], oval: [4.0, -0.6, 0]}
+    # 2 m wide: shrink the shapes so they stay between the walls
+    overrides: {planner: {figure8_diameter: 0.8, circle_radius: 0.6, oval_width: 1.2, oval_length: 6.0}}
+  - name: tactical
+    label: Tactical centre
+    file: ../worlds/tactical.yaml
+    start: [0.0, -1.5, 0]
+    target: [3.2, 2.8, 0.15]
+platforms:
+  - name: wheeled_fixed
+    label: Wheeled + fixed LiDAR
+    overrides: {sim: {platform: wheeled}, controller: {excitation: "off"}}
+  - name: static_tilt
+    label: Static tilt 10 deg
+    overrides: {sim: {platform: static_tilt, tilt_deg: 10}, controller: {excitation: "off"}}
+  - name: rotating
+    label: Rotating LiDAR
+    overrides: {sim: {platform: rotating}, controller: {excitation: "off"}}
+  - name: sphere_off
+    label: Sphere, excitation off
+    overrides: {sim: {platform: sphere}, controller: {excitation: "off"}}
+  - name: peral_fixed
+    label: PERAL fixed
+    overrides: {sim: {platform: sphere}, controller: {excitation: fixed}}
+  - name: peral_adaptive
+    label: PERAL adaptive
+    overrides: {sim: {platform: sphere}, controller: {excitation: adaptive}}
+trajectories:
+  - {name: figure8, label: Figure-8, overrides: {planner: {shape: figure8, laps: 1}}}
+  - {name: circle, label: Circle, overrides: {planner: {shape: circle, laps: 1}}}
+  - {name: oval, label: Oval, overrides: {planner: {shape: oval, laps: 1}}}
