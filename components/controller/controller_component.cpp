@@ -94,6 +94,7 @@ class ControllerComponent : public Component {
     ctx.param("yaw_amplitude", e.yaw_amplitude, "Added yaw-rate amplitude per unit speed amplitude", "rad/m");
     ctx.param("max_added_yaw_rate", e.max_added_yaw_rate, "Hard bound on the added yaw rate", "rad/s");
     ctx.param("max_pitch", e.max_pitch, "Hard bound on the predicted drive-unit pitch", "rad");
+    ctx.param("pitch_margin", e.pitch_margin, "Share of max_pitch the worst-case steady-state excitation pitch may use");
     ctx.param("band_low", e.band_low, "Excitation band, low edge", "Hz");
     ctx.param("band_high", e.band_high, "Excitation band, high edge", "Hz");
     ctx.param("components", e.components, "Number of sinusoids");

@@ -28,14 +28,14 @@ enum class ExcitationMode : std::uint8_t { Off = 0, Fixed = 1, Adaptive = 2 };
 
 struct ExcitationConfig {
   ExcitationMode mode{ExcitationMode::Off};
-  double amplitude{0.04};          ///< fixed-mode amplitude (peak of s) [m/s]
+  double amplitude{0.06};          ///< fixed-mode amplitude (peak of s) [m/s]
   double max_added_speed{0.08};    ///< hard bound on |added v| [m/s]
   double yaw_amplitude{0.0};       ///< added yaw-rate amplitude per unit amplitude [rad/s per m/s]
   double max_added_yaw_rate{0.5};  ///< hard bound on |added w| [rad/s]
   double max_pitch{0.26};          ///< hard bound on predicted unit pitch [rad]
-  double pitch_margin{0.8};        ///< fraction of max_pitch the steady-state budget may use
-  double band_low{1.0};            ///< [Hz]
-  double band_high{2.5};           ///< [Hz]
+  double pitch_margin{1.0};        ///< fraction of max_pitch the worst-case steady-state budget may use
+  double band_low{0.8};            ///< [Hz] around the pitch resonance (sim sphere: ~1 Hz)
+  double band_high{1.3};           ///< [Hz]
   int components{5};               ///< number of sinusoids
   double linewidth{0.2};           ///< phase-diffusion line width [Hz]
   double amplitude_rise{0.05};     ///< max amplitude increase rate [m/s per s] (decrease is instant)

@@ -3,15 +3,18 @@
 //   quasi-static: sin(theta) ~= -k a          (unit swings back, LiDAR pitches down, when accelerating)
 //   dynamics:     theta'' + 2 zeta wn theta' + wn^2 theta = -wn^2 k a
 // k = (A + B)/(m g l R) from the planar shell/pendulum model in DESIGN.md (linearised at theta = 0),
-// wn the pitch resonance (~2 Hz). Integrated with semi-implicit Euler at the control rate.
+// wn the pitch resonance (free joint ~2 Hz; with the wheel-speed loop holding the joint ~1 Hz). Integrated with semi-implicit Euler at the control rate.
 #include <complex>
 
 namespace peral::controller {
 
 struct PitchModel {
-  double gain{0.4};           ///< quasi-static k [rad per m/s^2]
-  double natural_freq{2.0};   ///< pitch resonance [Hz]
-  double damping{0.15};       ///< damping ratio zeta [-]
+  // Defaults identified on the simulated sphere (R_s 0.125, M 0.4, m 1.4, l 0.06 kg/m, speed loop
+  // K 0.25): k = (A - B)/(m g l R) = 0.21, resonance with the wheel-speed loop ~1 Hz, peak speed
+  // gain ~5 rad/(m/s) -> zeta ~0.12.
+  double gain{0.21};          ///< quasi-static k [rad per m/s^2]
+  double natural_freq{1.0};   ///< pitch resonance [Hz]
+  double damping{0.12};       ///< damping ratio zeta [-]
 };
 
 class PitchPredictor {

@@ -7,7 +7,9 @@
 namespace peral::controller {
 
 struct TrackingConfig {
-  PidGains along{2.0, 1.0, 0.0, 0.1, 0.03, 0.05};     ///< e_along [m] -> added v [m/s]
+  // Along-track gains stay low: the speed loop sees the drive unit's ~1 Hz pitch resonance (the
+  // shell speed swings with the unit), and kp 2 made that mode unstable in the simulator.
+  PidGains along{1.0, 0.3, 0.0, 0.1, 0.03, 0.05};     ///< e_along [m] -> added v [m/s]
   PidGains cross{10.0, 3.0, 0.0, 0.3, 0.03, 0.05};    ///< e_cross [m] -> added w [rad/s]
   PidGains heading{3.5, 0.0, 0.0, 0.5, 0.03, 1e9};    ///< e_heading [rad] -> added w [rad/s]
   double cross_min_speed{0.05};  ///< [m/s] below this |v*| cross-track feedback is off

@@ -1,0 +1,142 @@
+// Closed loop in the simulator (sphere, lab): planner + controller + sim, true odometry
+// (controller odom remapped to sim/odom). Figure-8 tracking without / with fixed excitation,
+// LiDAR pitch range, and a goal across the lab around obstacles.
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+
+#include "harness.hpp"
+#include "peral/controller/reference_track.hpp"
+#include "peral/convert.hpp"
+
+using peral::testing::Harness;
+using namespace peral::controller;
+
+namespace {
+
+struct RunResult {
+  double mean_err{0}, max_err{0}, pitch_range{0}, pitch_std{0};
+  std::size_t samples{0};
+  double duration{0};
+};
+
+const char* kSim = "{world: lab, platform: sphere, lidar_enabled: false}";
+
+/// Figure-8 at 0.5 m/s from the lab start pose; error = true position vs x*(t) over the trajectory.
+RunResult run_figure8(const std::string& controller_params, int laps = 2, std::uint64_t seed = 1) {
+  peral::testing::HarnessOptions opt;
+  opt.seed = seed;
+  Harness h(opt);
+  h.add("sim", "sim", kSim);
+  h.add("planner", "planner",
+        "{mode: trajectory, shape: figure8, speed: 0.5, accel: 0.2, laps: " + std::to_string(laps) +
+            ", origin_x: -2.5, origin_y: -1.6, heading: 0.0, start_delay: 1.0}");
+  h.add("controller", "controller", controller_params, "{odom: sim/odom}");
+  auto& gt = h.record<peral::msg::GroundTruth>("sim/ground_truth");
+  auto& ref = h.record<peral::msg::Reference>("reference", peral::Qos::latched());
+  h.start();
+  h.run_for(1.0);
+  EXPECT_EQ(ref.size(), 1u);
+  RunResult r;
+  if (ref.empty()) return r;
+  std::vector<RefSample> s;
+  for (const auto& q : ref[0].msg->samples()) s.push_back({q.t(), q.x(), q.y(), q.yaw(), q.v(), q.w()});
+  ReferenceTrack track;
+  EXPECT_TRUE(track.load(s));
+  const double t0 = peral::from_msg(ref[0].msg->header().stamp()).sec();
+  r.duration = track.duration();
+  h.run_for(track.duration() + 1.5);
+  double sum = 0, pmin = 1e9, pmax = -1e9, psum = 0, psq = 0;
+  const bool trace = std::getenv("PERAL_CTL_TRACE") != nullptr;
+  for (const auto& g : gt) {
+    const double t = peral::from_msg(g.msg->header().stamp()).sec() - t0;
+    if (trace && std::lround(t * 100) % 20 == 0) {
+      const RefSample x = track.at(t);
+      std::printf("t %6.2f ref %6.3f %6.3f  gt %6.3f %6.3f  v %6.3f w %6.3f pitch %7.4f  wheels %6.2f %6.2f\n", t, x.x, x.y,
+                  g.msg->robot().position().x(), g.msg->robot().position().y(), g.msg->twist().linear().x(),
+                  g.msg->twist().angular().z(), g.msg->unit_pitch(), g.msg->wheel_left(), g.msg->wheel_right());
+    }
+    if (t < 0 || t > track.duration()) continue;
+    const RefSample x = track.at(t);
+    const double e = std::hypot(g.msg->robot().position().x() - x.x, g.msg->robot().position().y() - x.y);
+    sum += e;
+    r.max_err = std::max(r.max_err, e);
+    const double p = g.msg->unit_pitch();
+    pmin = std::min(pmin, p), pmax = std::max(pmax, p), psum += p, psq += p * p;
+    ++r.samples;
+  }
+  if (r.samples) {
+    r.mean_err = sum / r.samples;
+    r.pitch_range = pmax - pmin;
+    r.pitch_std = std::sqrt(std::max(0.0, psq / r.samples - (psum / r.samples) * (psum / r.samples)));
+  }
+  std::printf("figure8 %s: mean %.4f m, max %.4f m, pitch range %.4f rad (std %.4f), %zu samples\n",
+              controller_params.c_str(), r.mean_err, r.max_err, r.pitch_range, r.pitch_std, r.samples);
+  return r;
+}
+
+}  // namespace
+
+/// Tuning aid: PERAL_CTL_PARAMS="{...}" runs one figure-8 with those controller params.
+TEST(ClosedLoopSim, DISABLED_Tune) {
+  const char* p = std::getenv("PERAL_CTL_PARAMS");
+  const char* seed = std::getenv("PERAL_CTL_SEED");
+  run_figure8(p ? p : "{}", 2, seed ? std::stoull(seed) : 1);
+}
+
+TEST(ClosedLoopSim, Figure8TracksWithinBoundsAndExcitationWidensPitch) {
+  const RunResult off = run_figure8("{excitation: off}");
+  const RunResult fixed = run_figure8("{excitation: fixed}");
+  ASSERT_GT(off.samples, 1000u);
+  ASSERT_GT(fixed.samples, 1000u);
+  EXPECT_LE(off.mean_err, 0.05);
+  EXPECT_LE(fixed.mean_err, 0.06);
+  EXPECT_GE(fixed.pitch_range, 3.0 * off.pitch_range);
+}
+
+/// System identification of the sim's speed -> pitch response (prints; not a check).
+TEST(ClosedLoopSim, DISABLED_PitchResponse) {
+  for (double f : {0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0}) {
+    Harness h;
+    h.add("sim", "sim", kSim);
+    auto& gt = h.record<peral::msg::GroundTruth>("sim/ground_truth");
+    h.start();
+    const double a = 0.02;  // m/s
+    for (int i = 0; i < 1000; ++i) {
+      const double t = i * 0.01;
+      const double v = 0.3 * std::min(1.0, t / 2.0) + (t > 3 ? a * std::sin(2 * M_PI * f * t) : 0.0);
+      peral::msg::WheelCommand w;
+      w.left(v / 0.035);
+      w.right(v / 0.035);
+      w.mode(1);
+      h.inject("drive/wheels", w);
+      h.run_for(0.01);
+    }
+    double pmin = 1e9, pmax = -1e9;
+    for (const auto& g : gt)
+      if (g.at.sec() > 6.0) pmin = std::min(pmin, g.msg->unit_pitch()), pmax = std::max(pmax, g.msg->unit_pitch());
+    std::printf("f %.1f Hz: pitch amplitude %.4f rad per %.3f m/s -> gain %.2f rad/(m/s)\n", f, 0.5 * (pmax - pmin), a,
+                0.5 * (pmax - pmin) / a);
+  }
+  Harness h;
+  h.add("sim", "sim", kSim);
+  auto& gt = h.record<peral::msg::GroundTruth>("sim/ground_truth");
+  h.start();
+  for (int i = 0; i < 600; ++i) {  // constant acceleration 0.2 m/s^2 for 3 s
+    const double v = 0.2 * std::min(3.0, i * 0.01);
+    peral::msg::WheelCommand w;
+    w.left(v / 0.035);
+    w.right(v / 0.035);
+    h.inject("drive/wheels", w);
+    h.run_for(0.01);
+  }
+  for (const auto& g : gt)
+    if (static_cast<int>(std::lround(g.at.sec() * 100)) % 25 == 0)
+      std::printf("t %.2f pitch %.4f v %.3f\n", g.at.sec(), g.msg->unit_pitch(), g.msg->twist().linear().x());
+}
