@@ -8,7 +8,7 @@ peral_test(controller_component_test
 if(TARGET peral_component_sim)
   peral_test(controller_closed_loop_test
     SOURCES closed_loop_test.cpp
-    LIBS peral::controller_core peral::test_support)
+    LIBS peral::controller_core peral::planner_core peral::sim_core peral::test_support)
   # The sim plugin pulls in TBB (via Embree); TBB's initialiser deadlocks when it first loads
   # inside dlopen, so load it with the executable.
   find_package(TBB QUIET)

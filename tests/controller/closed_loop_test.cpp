@@ -14,6 +14,9 @@
 #include "harness.hpp"
 #include "peral/controller/reference_track.hpp"
 #include "peral/convert.hpp"
+#include "peral/planner/costmap_builder.hpp"
+#include "peral/sim/reference_scan.hpp"
+#include "peral/sim/world.hpp"
 
 using peral::testing::Harness;
 using namespace peral::controller;
@@ -139,4 +142,56 @@ TEST(ClosedLoopSim, DISABLED_PitchResponse) {
   for (const auto& g : gt)
     if (static_cast<int>(std::lround(g.at.sec() * 100)) % 25 == 0)
       std::printf("t %.2f pitch %.4f v %.3f\n", g.at.sec(), g.msg->unit_pitch(), g.msg->twist().linear().x());
+}
+
+TEST(ClosedLoopSim, PlannerReachesAGoalAcrossTheLab) {
+  // Map: the lab's terrestrial reference scan (what the mapping component converges to).
+  const auto world = peral::sim::World::load(PERAL_SOURCE_DIR "/config/worlds/lab.yaml");
+  peral::sim::ReferenceScanConfig rc;
+  rc.angular_step_deg = 0.3;
+  const auto scan = peral::sim::make_reference_scan(world, rc, 7);
+  octomap::OcTree tree(0.05);
+  for (const auto& p : scan.voxel_points) tree.updateNode(octomap::point3d(p.x(), p.y(), p.z()), true);
+  std::stringstream ss;
+  tree.writeBinaryData(ss);
+  const std::string bytes = ss.str();
+  peral::msg::Octomap map;
+  map.resolution(0.05);
+  map.data(std::vector<std::uint8_t>(bytes.begin(), bytes.end()));
+  const auto costmap = peral::planner::CostmapBuilder::build(tree, {});
+
+  Harness h;
+  h.add("sim", "sim", kSim);
+  h.add("planner", "planner", "{mode: goal, goal: [2.7, 1.0]}", "{odom: sim/odom}");
+  h.add("controller", "controller", "{mode: goal, excitation: fixed}", "{odom: sim/odom}");
+  auto& gt = h.record<peral::msg::GroundTruth>("sim/ground_truth");
+  auto& status = h.record<peral::msg::PlannerStatus>("planner/status");
+  auto& plan = h.record<nav_msgs::msg::Path>("plan", peral::Qos::latched());
+  h.start();
+  h.inject("map/octomap", map, peral::Qos::latched());
+  double reached_at = -1;
+  for (int i = 0; i < 60 && reached_at < 0; ++i) {
+    h.run_for(1.0);
+    if (!status.empty() && status.back().msg->state() == peral::msg::PlannerStatus_Constants::REACHED)
+      reached_at = h.now().sec();
+  }
+  ASSERT_FALSE(plan.empty());
+  double plan_len = 0;
+  const auto& poses = plan.front().msg->poses();
+  for (std::size_t k = 1; k < poses.size(); ++k)
+    plan_len += std::hypot(poses[k].pose().position().x() - poses[k - 1].pose().position().x(),
+                           poses[k].pose().position().y() - poses[k - 1].pose().position().y());
+  ASSERT_GT(reached_at, 0) << (status.empty() ? "no status" : status.back().msg->text());
+  const auto& end = gt.back().msg->robot().position();
+  EXPECT_LT(std::hypot(end.x() - 2.7, end.y() - 1.0), 0.2);
+  // Around obstacles: the plan is longer than the straight line and the shell kept clear.
+  EXPECT_GT(plan_len, std::hypot(2.7 + 2.5, 1.0 + 1.6) + 0.1);
+  double clearance = 1e9;
+  for (const auto& g : gt) {
+    int i, j;
+    if (costmap.to_index(g.msg->robot().position().x(), g.msg->robot().position().y(), i, j))
+      clearance = std::min(clearance, costmap.distance(i, j));
+  }
+  EXPECT_GT(clearance, 0.125);
+  std::printf("goal reached after %.1f s, plan %.2f m, min clearance %.3f m\n", reached_at, plan_len, clearance);
 }

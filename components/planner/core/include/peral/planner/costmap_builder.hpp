@@ -18,7 +18,7 @@ namespace peral::planner {
 
 struct CostmapConfig {
   double resolution{0.0};        ///< grid cell [m]; 0 = the OctoMap resolution
-  double robot_radius{0.14};     ///< shell radius + margin [m]
+  double robot_radius{0.18};     ///< shell radius 0.125 + margin (pure pursuit cuts corners) [m]
   double robot_height{0.40};     ///< height band that collides [m]
   double step_height{0.08};      ///< higher steps are obstacles [m]
   double max_slope_deg{16.0};    ///< steeper ground is an obstacle [deg]
