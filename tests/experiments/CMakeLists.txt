@@ -15,3 +15,8 @@ if(TARGET peral::experiment_core)
   target_compile_definitions(experiment_e2e_test PRIVATE EXP_TEST_PLUGIN_DIR="${EXP_TEST_PLUGIN_DIR}")
   add_dependencies(experiment_e2e_test peral peral_component_exp_fake_robot)
 endif()
+
+if(TARGET peral::experiment_core AND BUILD_TESTING)
+  peral_test(stack_e2e_test SOURCES stack_e2e_test.cpp LIBS peral::experiment_core)
+  add_dependencies(stack_e2e_test peral)
+endif()

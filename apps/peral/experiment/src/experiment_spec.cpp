@@ -167,7 +167,7 @@ ExperimentSpec parse_experiment(const std::string& text, const std::string& file
       s.reference.enabled = P.get<bool>(r, "enabled", true, "experiment.reference");
       s.reference.resolution = P.get<double>(r, "resolution", s.reference.resolution, "experiment.reference");
       s.reference.extension = P.get<std::string>(r, "extension", s.reference.extension, "experiment.reference");
-      s.reference.args = P.get<std::vector<std::string>>(r, "args", {}, "experiment.reference");
+      s.reference.args = P.get<std::vector<std::string>>(r, "args", s.reference.args, "experiment.reference");
       if (!(s.reference.resolution > 0)) P.fail(r["resolution"], "resolution must be > 0");
     }
   }

@@ -140,6 +140,12 @@ class Runner {
         .string();
   }
 
+  // Where `peral world reference` writes before the rename: same directory, ".part" stem.
+  std::string part_file(const std::string& ref) const {
+    fs::path p(ref);
+    return (p.parent_path() / (p.stem().string() + ".part" + p.extension().string())).string();
+  }
+
   void write_host_config(const Job& j) {
     const std::string dir = run_dir(j);
     fs::create_directories(dir);
@@ -164,7 +170,7 @@ class Runner {
     while ((next < todo.size() || !running.empty()) && !g_interrupted) {
       while (next < todo.size() && running.size() < jobs_) {
         const std::size_t w = todo[next++];
-        const std::string ref = reference_file(w), tmp = ref + ".part." + spec_.reference.extension;
+        const std::string ref = reference_file(w), tmp = part_file(ref);
         std::vector<std::string> args{o_.peral_exe, "world", "reference", spec_.worlds[w].file, "--out", tmp};
         for (auto a : spec_.reference.args) {
           YAML::Node n(a);
@@ -185,7 +191,7 @@ class Runner {
       }
       const std::size_t w = running[pid];
       running.erase(pid);
-      const std::string ref = reference_file(w), tmp = ref + ".part." + spec_.reference.extension;
+      const std::string ref = reference_file(w), tmp = part_file(ref);
       std::error_code ec;
       if (WIFEXITED(st) && WEXITSTATUS(st) == 0 && fs::exists(tmp)) fs::rename(tmp, ref, ec);
       if (!fs::exists(ref))

@@ -35,7 +35,7 @@ struct ReferenceSpec {
   bool enabled{true};               ///< build reference maps (else completeness is -1)
   double resolution{0.1};           ///< [m] evaluation voxel size
   std::string extension{"pcd"};     ///< reference file type (pcd | bt)
-  std::vector<std::string> args;    ///< extra args for `peral world reference`, with ${...}
+  std::vector<std::string> args{"--resolution", "${resolution}"};  ///< extra args for `peral world reference`
 };
 
 struct MetricsSpec {
