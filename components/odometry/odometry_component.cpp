@@ -56,6 +56,7 @@ class Odometry : public Component {
     ctx.param("knn", c.plane.knn, "Neighbours per plane fit (<= 8)", "points");
     ctx.param("max_nn_dist", c.plane.max_nn_dist, "Farthest neighbour accepted for a plane", "m");
     ctx.param("max_plane_dev", c.plane.max_plane_dev, "Plane rejected if a neighbour is farther from it", "m");
+    ctx.param("max_plane_flatness", c.plane.max_flatness, "Plane rejected unless smallest/middle neighbour covariance eigenvalue is below this (line-like neighbourhoods)", "ratio");
     ctx.param("residual_gate", c.plane.gate, "Residual accepted below gate*sqrt(range)", "m/sqrt(m)");
     ctx.param("max_residual", c.plane.max_residual, "Hard cap on an accepted point-to-plane residual", "m");
     ctx.param("downsample", c.downsample, "Voxel size of the points used in the update (0: all)", "m");

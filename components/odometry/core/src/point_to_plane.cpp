@@ -18,6 +18,10 @@ bool PointToPlane::fit(const VoxelMap::Knn& nn, Plane& out) const {
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es;
   es.computeDirect(C);
+  // Neighbours along a line (one scan ring on the ground) fit any plane through that line: the
+  // normal is then arbitrary. Require a clearly 2-D spread: smallest eigenvalue well below the middle one.
+  const Eigen::Vector3f ev = es.eigenvalues();
+  if (ev(0) > static_cast<float>(cfg_.max_flatness) * ev(1)) return false;
   const Eigen::Vector3f n = es.eigenvectors().col(0).normalized();  // smallest eigenvalue
   const float d = -n.dot(c);
   const float dev = static_cast<float>(cfg_.max_plane_dev);

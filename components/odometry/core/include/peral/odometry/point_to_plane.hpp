@@ -12,6 +12,7 @@ struct PointToPlaneConfig {
   int knn{5};                   ///< neighbours per plane
   double max_nn_dist{1.0};      ///< [m] farthest neighbour accepted
   double max_plane_dev{0.1};    ///< [m] reject the plane if any neighbour is farther from it
+  double max_flatness{0.1};     ///< reject unless smallest/middle covariance eigenvalue is below this
   double gate{0.1};             ///< [m/sqrt(m)] accept |r| < gate*sqrt(range) (farther points err more)
   double max_residual{0.5};     ///< [m] hard cap on |r|
 };
