@@ -94,8 +94,10 @@ int info(const WorldArgs& a) {
   const auto& f = w.floor_extent;
   std::cout << "world " << w.name << " (" << w.source << ")\n"
             << "  floor x [" << f.min().x() << ", " << f.max().x() << "] y [" << f.min().y() << ", " << f.max().y()
-            << "] m, ceiling " << (w.ceiling_height > 0 ? std::to_string(w.ceiling_height) + " m" : "open") << "\n"
-            << "  triangles " << w.mesh.size() << ", stations " << w.stations.size() << "\n"
+            << "] m, ceiling ";
+  if (w.ceiling_height > 0) std::cout << w.ceiling_height << " m\n";
+  else std::cout << "open\n";
+  std::cout << "  triangles " << w.mesh.size() << ", stations " << w.stations.size() << "\n"
             << "  start [" << w.start.x << ", " << w.start.y << ", " << w.start.yaw * 180 / M_PI << " deg]\n";
   for (const auto& r : w.ramps)
     std::cout << "  ramp at [" << r.foot.x << ", " << r.foot.y << "] " << r.angle * 180 / M_PI << " deg, "

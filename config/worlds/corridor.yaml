@@ -1,8 +1,8 @@
 # Corridor: 36 m long, 2 m wide, feature-poor. A few sparse features (door recesses, pillars,
 # a fire extinguisher box) keep LiDAR odometry from being fully degenerate along the axis.
 name: corridor
-description: Long narrow corridor (36 x 2 m) with sparse doors and pillars.
-floor: {x: [0.0, 36.0], y: [-1.0, 1.0]}
+description: Long narrow corridor (36 x 2 m between the walls) with sparse doors and pillars.
+floor: {x: [0.0, 36.0], y: [-1.5, 1.5]}   # extends under the side walls into the door recesses
 ceiling: 2.6
 start: [1.0, 0.0, 0]
 stations:

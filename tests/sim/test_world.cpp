@@ -45,7 +45,7 @@ TEST(World, ShippedWorldsLoad) {
   EXPECT_NEAR(lab.floor_extent.sizes().y(), 6.0, 0.5);
   const World cor = World::load(World::resolve("corridor"));
   EXPECT_GE(cor.floor_extent.sizes().x(), 30.0);
-  EXPECT_LE(cor.floor_extent.sizes().y(), 2.5);
+  EXPECT_LE(cor.floor_extent.sizes().y(), 3.0);  // 2 m between the walls, floor runs under them
   const World tac = World::load(World::resolve("tactical"));
   ASSERT_TRUE(tac.dummy.has_value());
   EXPECT_NEAR(tac.dummy->extent.x(), 1.68, 0.1);
