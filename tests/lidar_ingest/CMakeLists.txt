@@ -6,3 +6,4 @@ if(TARGET peral::test_support)
     SOURCES test_ingest_component.cpp
     LIBS peral::test_support peral::lidar_ingest_core)
 endif()
+peral_benchmark(bench_lidar_ingest SOURCES bench_lidar_ingest.cpp LIBS peral::lidar_ingest_core)
