@@ -92,3 +92,18 @@ TEST(Platform, ObstaclesStopTheRobot) {
     EXPECT_GT(sim->truth().robot.translation().x(), 5.0) << int(k);
   }
 }
+
+TEST(Platform, ThinChairLegSlightlyOffAxisStopsTheSphere) {
+  const World w = World::parse(
+      "name: leg\nfloor: {x: [-5, 10], y: [-5, 5]}\nobjects:\n"
+      "  - cylinder: {center: [3.0, 0.06], radius: 0.012, height: 0.45}\n",
+      "leg", ".");
+  SimConfig cfg;
+  cfg.lidar_enabled = false;
+  Simulator sim(w, cfg, 5);
+  sim.set_wheels(0.3 / 0.035, 0.3 / 0.035);
+  SimOutput out;
+  sim.advance_to(15.0, out);
+  EXPECT_LT(sim.truth().robot.translation().x(), 3.0 - 0.1);
+  EXPECT_GT(sim.truth().robot.translation().x(), 2.7);
+}

@@ -1,6 +1,7 @@
 #include "peral/sim/simulator.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace peral::sim {
 
@@ -62,8 +63,20 @@ void Simulator::step_once(SimOutput& out) {
   platform_.step(
       t1, static_cast<double>(h_ns_) * 1e-9, [&](double x, double y, double yaw) { return ground(x, y, yaw, z_hint); },
       [&](const Eigen::Vector3d& from, double yaw) {
-        const Ray r{from.cast<float>(), Eigen::Vector3f(float(std::cos(yaw)), float(std::sin(yaw)), 0.f)};
-        return static_cast<double>(caster_->cast_one(r, 0.f, 2.f).range);
+        // Three horizontal rays (ahead, +-25 deg) so thin obstacles (chair legs) are not missed;
+        // clearance = smallest distance along the direction of travel.
+        constexpr float kSide = 0.436f;
+        std::array<Ray, 3> rays;
+        for (int i = 0; i < 3; ++i) {
+          const float a = float(yaw) + float(i - 1) * kSide;
+          rays[i] = {from.cast<float>(), Eigen::Vector3f(std::cos(a), std::sin(a), 0.f)};
+        }
+        std::array<RayHit, 3> hits;
+        caster_->cast(rays, 0.f, 2.f, hits);
+        double c = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < 3; ++i)
+          if (hits[i].hit()) c = std::min(c, double(hits[i].range) * std::cos(double(i - 1) * kSide));
+        return c;
       });
   ring_[0] = ring_[1];
   ring_[1] = ring_[2];
