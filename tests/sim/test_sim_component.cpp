@@ -2,6 +2,9 @@
 // drive/wheels moves the robot, bad params are config errors.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "harness.hpp"
 #include "peral/pointcloud.hpp"
 
@@ -53,4 +56,29 @@ TEST(SimComponent, BadParamsAreConfigErrors) {
   EXPECT_ANY_THROW(h.add("sim", "a", "world: no_such_world\n"));
   Harness h2;
   EXPECT_ANY_THROW(h2.add("sim", "b", "platform: hovercraft\n"));
+  // A broken world file: the error names the file and line.
+  const auto bad = std::filesystem::temp_directory_path() / "peral_sim_component_bad_world.yaml";
+  std::ofstream(bad) << "name: x\nfloor: {x: [0, 1], y: [0, 1]}\nobjects:\n  - box: {center: [0, 0, 0], size: [1, -1, 1]}\n";
+  Harness h3;
+  try {
+    h3.add("sim", "c", "world: " + bad.string() + "\n");
+    ADD_FAILURE() << "no error for a negative box size";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("peral_sim_component_bad_world.yaml:4"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SimComponent, EveryPlatformRuns) {
+  for (const char* p : {"sphere", "wheeled", "static_tilt", "rotating"}) {
+    Harness h;
+    h.add("sim", "sim", std::string("world: corridor\nplatform: ") + p + "\n");
+    auto& clouds = h.record<sensor_msgs::msg::PointCloud2>("lidar/raw", peral::Qos::sensor());
+    auto& gt = h.record<peral::msg::GroundTruth>("sim/ground_truth");
+    h.start();
+    h.run_for(0.5);
+    EXPECT_GE(clouds.size(), 4u) << p;
+    ASSERT_FALSE(gt.empty()) << p;
+    EXPECT_NEAR(gt.back().msg->lidar().position().z(), 0.3, 0.02) << p;
+    EXPECT_FALSE(h.failed("sim")) << p;
+  }
 }
