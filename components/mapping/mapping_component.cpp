@@ -141,7 +141,7 @@ class MappingComponent : public Component {
     bool detector{true};
     double detect_period{1.0};         ///< [s]
     double detect_radius{8.0};         ///< [m]
-    std::vector<double> target_length{1.2, 2.0}, target_width{0.3, 0.8}, target_height{0.1, 0.5};
+    std::vector<double> target_length{1.2, 2.0}, target_width{0.3, 0.8}, target_height{0.1, 0.4};
     std::vector<double> band{0.08, 0.6};
     DetectorConfig det;
     TrackerConfig tracker;

@@ -78,6 +78,18 @@ TEST(GroundTargetDetector, BoxesOfSimilarHeightButWrongFootprintAreRejected) {
   EXPECT_GT(r.clusters, 2u);
 }
 
+// Seen in the simulated lab: two crates side by side (0.4 and 0.3 m tall) cluster into a
+// 1.3 x 0.7 m object; and the tactical hall's 1.2 x 0.8 x 0.3 m pallet.
+TEST(GroundTargetDetector, AdjacentCratesAndPalletAreRejected) {
+  Scene s;
+  s.room(10, 10, 2.5);
+  s.box({-1.2, -2.3, 0.2}, {0.6, 0.4, 0.4}, peral::mapping::testing::rot_zy(20 * M_PI / 180, 0));
+  s.box({-0.6, -2.5, 0.15}, {0.4, 0.4, 0.3}, peral::mapping::testing::rot_zy(-10 * M_PI / 180, 0));
+  s.box({1.5, 1.0, 0.15}, {1.2, 0.8, 0.3});
+  const auto r = map_and_detect(s, ring({0, -0.7}, 2.3));
+  EXPECT_TRUE(r.detections.empty()) << describe(r);
+}
+
 TEST(GroundTargetDetector, ChairAndTallBoxGiveNoDetection) {
   Scene s;
   s.room(10, 10, 2.5);

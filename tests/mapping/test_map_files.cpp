@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "peral/mapping/atomic_file.hpp"
+#include "peral/mapping/completeness_evaluator.hpp"
 #include "peral/mapping/map_files.hpp"
 #include "peral/mapping/occupancy_mapper.hpp"
 
@@ -128,4 +129,28 @@ TEST(MapFiles, OctreeSaveIsAtomicAndReadable) {
   // Unwritable location: clear error.
   EXPECT_FALSE(write_octree(m.tree(), t("no/such/dir/m.bt"), &why));
   EXPECT_NE(why.find("cannot open"), std::string::npos) << why;
+}
+
+// Real data nobody on the project made: two consecutive outdoor scans with a known relative pose.
+TEST(MapFiles, RealScanPairReadsAndAlignedScoresHigher) {
+  const std::string dir = PERAL_SOURCE_DIR "/../shared/data/real_scan_pair/";
+  if (!fs::exists(dir + "251370668.pcd")) GTEST_SKIP() << "no " << dir << " (shared data absent)";
+  const auto target = read_pcd(dir + "251370668.pcd");
+  const auto source = read_pcd(dir + "251371071.pcd");
+  ASSERT_TRUE(target.ok) << target.error;
+  ASSERT_TRUE(source.ok) << source.error;
+  EXPECT_EQ(target.points.size() + target.non_finite, 69088u);
+  Eigen::Matrix4f T;
+  std::ifstream rel(dir + "relative.txt");
+  for (int i = 0; i < 16; ++i) rel >> T(i / 4, i % 4);
+  ASSERT_TRUE(rel) << "relative.txt unreadable";
+  std::vector<Eigen::Vector3f> aligned;
+  for (const auto& p : source.points) aligned.push_back(T.topLeftCorner<3, 3>() * p + T.topRightCorner<3, 1>());
+  // C of the source against the target as reference, at 0.2 m: aligned > raw.
+  CompletenessEvaluator ev(VoxelSet::from_points(target.points, 0.2), {-10.0, 10.0});
+  const auto raw = ev.evaluate(VoxelSet::from_points(source.points, 0.2));
+  const auto good = ev.evaluate(VoxelSet::from_points(aligned, 0.2));
+  ASSERT_TRUE(raw.ok && good.ok);
+  EXPECT_GT(good.completeness, raw.completeness + 0.05) << good.completeness << " vs " << raw.completeness;
+  EXPECT_GT(good.completeness, 0.3);
 }

@@ -195,7 +195,8 @@ DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& 
       cells.insert(band_cell[i]);
     }
     Detection d;
-    d.extent = {a1 - a0 + v, b1 - b0 + v, hmax + v / 2};
+    // Height: top voxel centre above the ground voxel centre (~ the object's height, +-1 voxel).
+    d.extent = {a1 - a0 + v, b1 - b0 + v, hmax};
     d.yaw = std::atan2(major.y(), major.x());
     d.position = mean;
     d.voxels = idx.size();

@@ -29,7 +29,9 @@ struct DetectorConfig {
   int min_cluster_voxels{30};
   double length_min{1.2}, length_max{2.0};  ///< [m] long axis
   double width_min{0.3}, width_max{0.8};    ///< [m] short axis
-  double height_min{0.1}, height_max{0.5};  ///< [m] top above local ground
+  /// [m] top above local ground. 0.4, not 0.5: two adjacent 0.4 m crates in the lab world
+  /// form a 1.3 x 0.7 m cluster; a lying person (the sim dummy: 0.22 m) is far lower.
+  double height_min{0.1}, height_max{0.4};
   double min_fill{0.2};            ///< occupied XY voxel columns / (length*width) footprint
 };
 
