@@ -111,6 +111,7 @@ class Odometry : public Component {
     if (!v) {
       ++rejected_malformed_;
       ctx_->log().warn("lidar/points rejected: {}", why);
+      report_frame(nullptr, "malformed lidar/points: " + why);
       return;
     }
     Pending p{0, ctx_->now(), {}};
@@ -149,27 +150,28 @@ class Odometry : public Component {
       const bool waited = timeout && (ctx_->now() - p.arrived).sec() > frame_wait_;
       if (!covered && !waited) break;
       const FrameResult r = lio_->add_frame(p.frame);
+      publish(r, p.frame);
       pending_.pop_front();
-      publish(r);
     }
   }
 
-  void publish(const FrameResult& r) {
+  void publish(const FrameResult& r, const LidarFrame& f) {
     using S = FrameResult::Status;
     if (r.status != S::NotInitialised && r.status != S::TimeBackwards) {
       odom_pub_.publish(make_odom(r.state, r.P, last_gyro_ - r.state.bg, lio_->degraded()));
     }
     if (publish_registered_ && !r.registered.empty()) {
       std::vector<PointXYZIT> pts(r.registered.size());
+      // Same order as the input frame: keep intensity; t = 0 (points are at the frame end now).
       for (std::size_t i = 0; i < pts.size(); ++i)
-        pts[i] = {r.registered[i].x(), r.registered[i].y(), r.registered[i].z(), 0.f, 0.f};
+        pts[i] = {r.registered[i].x(), r.registered[i].y(), r.registered[i].z(), f.points[i].intensity, 0.f};
       const auto st = to_msg(Time::from_sec(r.state.t));
       cloud_pub_.publish(make_cloud(pts, "world", st.sec(), st.nanosec()));
     }
     report_frame(&r);
   }
 
-  void report_frame(const FrameResult* r) {
+  void report_frame(const FrameResult* r, const std::string& problem = "") {
     const auto& k = lio_->counters();
     std::vector<std::pair<std::string, double>> c{
         {"frames", double(k.frames)}, {"frames_ok", double(k.frames_ok)},
@@ -191,6 +193,7 @@ class Odometry : public Component {
       if (r->status != FrameResult::Status::Ok && r->status != FrameResult::Status::MapInitialised)
         level = DiagLevel::Warn;
     }
+    if (!problem.empty()) text = problem, level = DiagLevel::Warn;
     if (!lio_->initialised()) text = "waiting for a stationary IMU interval", level = DiagLevel::Warn;
     if (lio_->degraded()) text = "degraded: no LiDAR update, pose not valid", level = DiagLevel::Error;
     ctx_->report(level, text, c);

@@ -47,7 +47,8 @@ double counter(const msg::Diagnostics& d, const std::string& name) {
 }
 
 /// Drive the harness for T seconds; frames in [drop_from, drop_to) are not sent.
-void drive(peral::testing::Harness& h, const Trajectory& traj, double T, double drop_from = 1e9, double drop_to = 1e9) {
+void drive(peral::testing::Harness& h, const Trajectory& traj, double T, double drop_from = 1e9, double drop_to = 1e9,
+           double imu_gap_from = 1e9, double imu_gap_to = 1e9) {
   SyntheticWorld world;
   std::mt19937 rng(3);
   FrameOptions fo;
@@ -56,7 +57,7 @@ void drive(peral::testing::Harness& h, const Trajectory& traj, double T, double 
   int frame = 0;
   for (int k = 0; k * 0.005 <= T + 1e-9; ++k) {
     const double t = k * 0.005;
-    h.inject("imu", imu_msg(imu_at(traj, t)), Qos::sensor(200));
+    if (t < imu_gap_from || t >= imu_gap_to) h.inject("imu", imu_msg(imu_at(traj, t)), Qos::sensor(200));
     const double t0 = frame * 0.1;
     if (t + 1e-9 >= t0 + 0.1) {
       if (t0 < drop_from || t0 >= drop_to) h.inject("lidar/points", cloud_msg(make_frame(world, traj, t0, fo, rng)), Qos::sensor());
@@ -151,4 +152,36 @@ TEST(OdometryComponent, BadParamsNameTheKey) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("initial_pose"), std::string::npos) << e.what();
   }
+}
+
+TEST(OdometryComponent, ImuGapAndStaleFramesAreCountedNotFatal) {
+  const Trajectory traj = wobbly_figure8(1.0, 0.5, 0.5);
+  peral::testing::Harness h;
+  h.add("odometry", "odom", params_for(traj));
+  auto& odom = h.record<nav_msgs::msg::Odometry>("odom");
+  auto& diag = h.record<msg::Diagnostics>("diagnostics");
+  h.start();
+  drive(h, traj, 3.0, 1e9, 1e9, 2.0, 2.12);  // 120 ms without IMU
+  ASSERT_FALSE(diag.empty());
+  const double backwards0 = counter(*diag.back().msg, "frames_time_backwards");
+  // A frame from the past and a malformed one.
+  SyntheticWorld world;
+  std::mt19937 rng(9);
+  h.inject("lidar/points", cloud_msg(make_frame(world, traj, 1.0, {}, rng)), Qos::sensor());
+  auto bad = cloud_msg(make_frame(world, traj, 3.0, {}, rng));
+  bad.fields().pop_back();
+  bad.fields().pop_back();
+  bad.fields().pop_back();  // x, y only: "field 'z' missing"
+  h.inject("lidar/points", bad, Qos::sensor());
+  h.run_for(0.1);
+  ASSERT_FALSE(h.failed("odom"));
+  ASSERT_FALSE(diag.empty());
+  const auto& d = *diag.back().msg;
+  EXPECT_GE(counter(d, "imu_gaps"), 1);
+  EXPECT_EQ(counter(d, "frames_time_backwards"), backwards0 + 1);
+  EXPECT_NE(d.text().find("malformed"), std::string::npos);
+  EXPECT_EQ(counter(d, "frames_malformed"), 1);
+  const auto& last = *odom.back().msg;
+  const Pose P = traj(from_msg(last.header().stamp()).sec());
+  EXPECT_LT((to_eigen(last.pose().pose()).translation() - (P.p + P.R * Eigen::Vector3d(0, 0, -0.175))).norm(), 0.03);
 }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_set>
 
 namespace peral::ingest {
 
@@ -59,13 +58,25 @@ CloudFilterStats CloudFilter::apply(const std::vector<RawPoint>& in, std::vector
     for (std::size_t i = 0; i < out.size(); i += static_cast<std::size_t>(cfg_.skip)) out[w++] = out[i];
     out.resize(w);
   } else if (cfg_.downsample == "voxel" && cfg_.voxel > 0) {
-    std::unordered_set<std::uint64_t> seen;
-    seen.reserve(out.size());
+    // Open-addressing set of voxel keys, reused between frames (slot free when stamp != gen).
+    std::size_t buckets = 1024;
+    while (buckets < out.size() * 2) buckets <<= 1;
+    if (keys_.size() < buckets) keys_.assign(buckets, 0), stamp_.assign(buckets, 0), gen_ = 0;
+    if (++gen_ == 0) std::fill(stamp_.begin(), stamp_.end(), 0), gen_ = 1;
+    const std::size_t mask = keys_.size() - 1;
     const double inv = 1.0 / cfg_.voxel;
     const auto u = [&](float v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inv)) + (1 << 20)) & 0x1FFFFF; };
     std::size_t w = 0;
-    for (std::size_t i = 0; i < out.size(); ++i)
-      if (seen.insert((u(out[i].x) << 42) | (u(out[i].y) << 21) | u(out[i].z)).second) out[w++] = out[i];
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const std::uint64_t key = (u(out[i].x) << 42) | (u(out[i].y) << 21) | u(out[i].z);
+      std::size_t s = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
+      bool seen = false;
+      for (; stamp_[s] == gen_; s = (s + 1) & mask)
+        if (keys_[s] == key) { seen = true; break; }
+      if (seen) continue;
+      stamp_[s] = gen_, keys_[s] = key;
+      out[w++] = out[i];
+    }
     out.resize(w);
   }
   st.downsampled = before - out.size();

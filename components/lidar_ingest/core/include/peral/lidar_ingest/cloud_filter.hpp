@@ -48,6 +48,9 @@ class CloudFilter {
 
  private:
   CloudFilterConfig cfg_;
+  std::vector<std::uint64_t> keys_;   ///< voxel-downsampling hash set, reused between frames
+  std::vector<std::uint32_t> stamp_;
+  std::uint32_t gen_{0};
 };
 
 }  // namespace peral::ingest
