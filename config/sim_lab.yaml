@@ -1,0 +1,24 @@
+# The whole stack on the simulator, in one lockstep process: the lab world, PERAL excitation,
+# figure-8. Also on DDS (domain 7) so a station can watch: peral run config/station.yaml --set ...
+#   peral run config/sim_lab.yaml --for 60
+host:
+  name: sim_lab
+  domain_id: 7
+  clock: sim
+  pace: 0          # 1 = real time (for watching from a station)
+components:
+  - name: sim
+    type: sim
+    params: {world: lab, platform: sphere}
+  - name: ingest
+    type: lidar_ingest
+  - name: odometry
+    type: odometry
+  - name: mapping
+    type: mapping
+  - name: planner
+    type: planner
+    params: {mode: trajectory, shape: figure8, speed: 0.5, laps: 3}
+  - name: controller
+    type: controller
+    params: {mode: trajectory, excitation: fixed}
