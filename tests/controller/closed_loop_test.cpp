@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 #include <string>
 
@@ -32,15 +33,24 @@ struct RunResult {
 const char* kSim = "{world: lab, platform: sphere, lidar_enabled: false}";
 
 /// Figure-8 at 0.5 m/s from the lab start pose; error = true position vs x*(t) over the trajectory.
-RunResult run_figure8(const std::string& controller_params, int laps = 2, std::uint64_t seed = 1) {
+/// full_stack: simulated MID360 + IMU -> lidar_ingest -> odometry -> controller (the real odometry);
+/// otherwise the controller reads the simulator's true pose (sim/odom).
+RunResult run_figure8(const std::string& controller_params, int laps = 2, std::uint64_t seed = 1,
+                      bool full_stack = false) {
   peral::testing::HarnessOptions opt;
   opt.seed = seed;
   Harness h(opt);
-  h.add("sim", "sim", kSim);
+  if (full_stack) {
+    h.add("sim", "sim", "{world: lab, platform: sphere}");
+    h.add("lidar_ingest", "lidar_ingest", "{}");
+    h.add("odometry", "odometry", "{initial_pose: [-2.5, -1.6, 0.3, 0, 0, 0]}");
+  } else {
+    h.add("sim", "sim", kSim);
+  }
   h.add("planner", "planner",
         "{mode: trajectory, shape: figure8, speed: 0.5, accel: 0.2, laps: " + std::to_string(laps) +
-            ", origin_x: -2.5, origin_y: -1.6, heading: 0.0, start_delay: 1.0}");
-  h.add("controller", "controller", controller_params, "{odom: sim/odom}");
+            ", origin_x: -2.5, origin_y: -1.6, heading: 0.0, start_delay: " + (full_stack ? "2.0" : "1.0") + "}");
+  h.add("controller", "controller", controller_params, full_stack ? "{}" : "{odom: sim/odom}");
   auto& gt = h.record<peral::msg::GroundTruth>("sim/ground_truth");
   auto& ref = h.record<peral::msg::Reference>("reference", peral::Qos::latched());
   h.start();
@@ -93,6 +103,12 @@ TEST(ClosedLoopSim, DISABLED_Tune) {
   run_figure8(p ? p : "{}", 2, seed ? std::stoull(seed) : 1);
 }
 
+/// Real odometry: PERAL_CTL_FULL=1 with PERAL_CTL_PARAMS (e.g. pose_source: fast).
+TEST(ClosedLoopSim, DISABLED_TuneFullStack) {
+  const char* p = std::getenv("PERAL_CTL_PARAMS");
+  run_figure8(p ? p : "{}", 1, 1, true);
+}
+
 TEST(ClosedLoopSim, Figure8TracksWithinBoundsAndExcitationWidensPitch) {
   const RunResult off = run_figure8("{excitation: off}");
   const RunResult fixed = run_figure8("{excitation: fixed}");
@@ -101,6 +117,21 @@ TEST(ClosedLoopSim, Figure8TracksWithinBoundsAndExcitationWidensPitch) {
   EXPECT_LE(off.mean_err, 0.05);
   EXPECT_LE(fixed.mean_err, 0.06);
   EXPECT_GE(fixed.pitch_range, 3.0 * off.pitch_range);
+}
+
+TEST(ClosedLoopSim, Figure8WithRealOdometryBothPoseSources) {
+  // The stack under test end to end: simulated MID360 + IMU -> lidar_ingest -> odometry.
+  for (const char* type : {"lidar_ingest", "odometry"})
+    if (!std::filesystem::exists(std::string(PERAL_PLUGIN_DIR) + "/libperal_component_" + type + ".so"))
+      GTEST_SKIP() << "plugin '" << type << "' is not built (PERAL_AREAS)";
+  for (const std::string src : {"odom", "fast"}) {
+    const RunResult off = run_figure8("{excitation: off, pose_source: " + src + "}", 1, 1, true);
+    const RunResult fixed = run_figure8("{excitation: fixed, pose_source: " + src + "}", 1, 1, true);
+    ASSERT_GT(off.samples, 1000u);
+    EXPECT_LE(off.mean_err, 0.05) << src;
+    EXPECT_LE(fixed.mean_err, 0.06) << src;
+    EXPECT_GE(fixed.pitch_range, 3.0 * off.pitch_range) << src;
+  }
 }
 
 /// System identification of the sim's speed -> pitch response (prints; not a check).

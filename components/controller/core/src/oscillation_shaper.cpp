@@ -89,8 +89,9 @@ ExcitationOutput OscillationShaper::step(const ExcitationInput& in) {
   amplitude_ = target < amplitude_ ? target : std::min(target, amplitude_ + std::max(0.0, cfg_.amplitude_rise) * dt);
 
   // 2. Raw excitation; the phases run continuously so switching on/off never restarts a pattern.
-  const double sv = signal(phase_, dt);
-  const double sw = signal(phase_w_, dt);
+  const bool generate = cfg_.mode != ExcitationMode::Off;
+  const double sv = generate ? signal(phase_, dt) : 0.0;
+  const double sw = generate && cfg_.yaw_amplitude != 0.0 ? signal(phase_w_, dt) : 0.0;
   double added = on ? amplitude_ * sv : 0.0;
 
   // 3. Hard projection: |added| <= max_added_speed and one-step predicted pitch within max_pitch.

@@ -23,7 +23,7 @@ struct DriveConfig {
   double max_w{3.0};                      ///< [rad/s]
   double manual_timeout{0.5};             ///< cmd/manual older than this is ignored [s]
   bool manual_ignores_odometry{false};    ///< allow manual driving with stale odometry
-  bool extrapolate_pose{false};           ///< predict the pose from the odom stamp to now with the last command
+  bool extrapolate_pose{true};            ///< predict the pose from the odom stamp to now with the last command
   DiffDriveConfig drive;
   TrackingConfig tracking;
   PurePursuitConfig pursuit;
