@@ -97,6 +97,7 @@ class Odometry : public Component {
     auto fast = lio_->add_imu(s);
     last_imu_stamp_ = std::max(last_imu_stamp_, s.t);
     last_gyro_ = s.gyro;
+    last_imu_arrival_ = ctx_->now();
     if (!was_init && lio_->initialised())
       ctx_->log().info("IMU initialised at t={:.3f} s, gyro bias [{:.4f} {:.4f} {:.4f}] rad/s", s.t,
                        lio_->state().bg.x(), lio_->state().bg.y(), lio_->state().bg.z());
@@ -140,6 +141,13 @@ class Odometry : public Component {
       report_frame(nullptr);
     }
     reported_degraded_ = deg;
+    // No IMU at all: nothing is propagated or published; say so once per outage.
+    const bool imu_lost = lio_->initialised() && (ctx_->now() - last_imu_arrival_).sec() > cfg_.max_coast;
+    if (imu_lost && !reported_imu_lost_) {
+      ctx_->log().warn("degraded: no IMU sample for more than {:.2f} s", cfg_.max_coast);
+      report_frame(nullptr, "degraded: no IMU samples, pose not valid");
+    }
+    reported_imu_lost_ = imu_lost;
   }
 
   /// Process frames whose end the IMU has reached; with `timeout`, also frames waited on too long.
@@ -193,7 +201,7 @@ class Odometry : public Component {
       if (r->status != FrameResult::Status::Ok && r->status != FrameResult::Status::MapInitialised)
         level = DiagLevel::Warn;
     }
-    if (!problem.empty()) text = problem, level = DiagLevel::Warn;
+    if (!problem.empty()) text = problem, level = problem.rfind("degraded", 0) == 0 ? DiagLevel::Error : DiagLevel::Warn;
     if (!lio_->initialised()) text = "waiting for a stationary IMU interval", level = DiagLevel::Warn;
     if (lio_->degraded()) text = "degraded: no LiDAR update, pose not valid", level = DiagLevel::Error;
     ctx_->report(level, text, c);
@@ -243,7 +251,8 @@ class Odometry : public Component {
   Eigen::Vector3d last_gyro_{Eigen::Vector3d::Zero()};
   unsigned imu_count_{0};
   long rejected_malformed_{0}, dropped_queue_{0};
-  bool reported_degraded_{false};
+  bool reported_degraded_{false}, reported_imu_lost_{false};
+  Time last_imu_arrival_{};
   Publisher<nav_msgs::msg::Odometry> odom_pub_, fast_pub_;
   Publisher<sensor_msgs::msg::PointCloud2> cloud_pub_;
 };

@@ -185,3 +185,18 @@ TEST(OdometryComponent, ImuGapAndStaleFramesAreCountedNotFatal) {
   const Pose P = traj(from_msg(last.header().stamp()).sec());
   EXPECT_LT((to_eigen(last.pose().pose()).translation() - (P.p + P.R * Eigen::Vector3d(0, 0, -0.175))).norm(), 0.03);
 }
+
+TEST(OdometryComponent, ImuOutageIsReportedDegraded) {
+  const Trajectory traj = wobbly_figure8(1.0, 0.5, 0.5);
+  peral::testing::Harness h;
+  h.add("odometry", "odom", params_for(traj, "max_coast: 0.5\n"));
+  auto& diag = h.record<msg::Diagnostics>("diagnostics");
+  h.start();
+  drive(h, traj, 2.0);
+  h.run_for(1.0);  // nothing arrives any more
+  ASSERT_FALSE(h.failed("odom"));
+  bool reported = false;
+  for (const auto& d : diag)
+    reported = reported || (d.msg->level() == 2 && d.msg->text().find("no IMU") != std::string::npos);
+  EXPECT_TRUE(reported);
+}
