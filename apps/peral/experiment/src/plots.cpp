@@ -240,12 +240,12 @@ class PlotMaker {
   // blind), reference first, then each platform's map from its first successful run.
   void map_topdown(std::size_t w) {
     const double zlo = 0.05, zhi = 0.5;
-    auto panel = [&](const std::string& title, const std::vector<Eigen::Vector3f>& pts, plot::Color c) {
+    auto panel = [&](const std::string& title, const std::vector<Eigen::Vector3f>& pts, plot::Color c, int size = 2) {
       plot::LinePlot lp(title, "x [m]", "y [m]");
       lp.equal_aspect(true);
       plot::Series s;
       s.style = plot::Series::Style::Points;
-      s.width = 2;
+      s.width = size;
       s.color = c;
       for (const auto& p : pts)
         if (p.z() > zlo && p.z() <= zhi) s.x.push_back(p.x()), s.y.push_back(p.y());
@@ -274,7 +274,7 @@ class PlotMaker {
       for (const auto& p : ref) x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
       xr_ = {x0, x1};
       yr_ = {y0, y1};
-      panels.push_back(panel("Reference", ref, plot::Color{90, 90, 90}));
+      panels.push_back(panel("Reference", ref, plot::Color{90, 90, 90}, 4));  // coarser voxels
     }
     for (std::size_t p = 0; p < spec_.platforms.size(); ++p) {
       const auto* r = first(w, p, 0);
