@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
+
+#include <octomap/OcTree.h>
 
 #include "peral/component.hpp"
 #include "peral/convert.hpp"
@@ -53,18 +56,17 @@ class Station : public Component {
                      100 * stats_->completeness_near_ground(), maps_saved_);
   }
 
-  // OctoMap .bt = text header + OcTree::writeBinaryData bytes (what map/octomap carries).
+  // map/octomap carries OcTree::writeBinaryData bytes; rebuild the tree to write a proper .bt
+  // (its header holds the node count), to a temp file renamed into place.
   void save(const peral::msg::Octomap& m) {
-    if (cfg_.map_out.empty()) return;
+    if (cfg_.map_out.empty() || !(m.resolution() > 0)) return;
+    octomap::OcTree tree(m.resolution());
+    std::istringstream in(std::string(reinterpret_cast<const char*>(m.data().data()), m.data().size()));
+    tree.readBinaryData(in);
     auto tmp = cfg_.map_out + ".tmp";
-    {
-      std::ofstream f(tmp, std::ios::binary);
-      f << "# Octomap OcTree binary file\nid OcTree\nsize 0\nres " << m.resolution() << "\ndata\n";
-      f.write(reinterpret_cast<const char*>(m.data().data()), static_cast<std::streamsize>(m.data().size()));
-      if (!f) {
-        ctx_->log().error("cannot write {}", tmp);
-        return;
-      }
+    if (!tree.writeBinary(tmp)) {
+      ctx_->log().error("cannot write {}", tmp);
+      return;
     }
     std::filesystem::rename(tmp, cfg_.map_out);
     ++maps_saved_;
