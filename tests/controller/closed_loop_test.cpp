@@ -125,8 +125,8 @@ TEST(ClosedLoopSim, Figure8WithRealOdometryBothPoseSources) {
     if (!std::filesystem::exists(std::string(PERAL_PLUGIN_DIR) + "/libperal_component_" + type + ".so"))
       GTEST_SKIP() << "plugin '" << type << "' is not built (PERAL_AREAS)";
   for (const std::string src : {"odom", "fast"}) {
-    const RunResult off = run_figure8("{excitation: off, pose_source: " + src + "}", 1, 1, true);
-    const RunResult fixed = run_figure8("{excitation: fixed, pose_source: " + src + "}", 1, 1, true);
+    const RunResult off = run_figure8("{excitation: off, pose_source: " + src + "}", 2, 1, true);
+    const RunResult fixed = run_figure8("{excitation: fixed, pose_source: " + src + "}", 2, 1, true);
     ASSERT_GT(off.samples, 1000u);
     EXPECT_LE(off.mean_err, 0.05) << src;
     EXPECT_LE(fixed.mean_err, 0.06) << src;

@@ -102,21 +102,23 @@ TEST(OscillationShaper, BoundsHoldOverAMillionSamples) {
   ExcitationConfig c = fixed_config();
   c.amplitude = 1.0;  // asks for far more than allowed
   c.max_pitch = 0.2;
-  OscillationShaper sh(c, 5);
-  ExcitationInput in;
-  in.dt = kDt;
-  double peak_v = 0.0, peak_pitch = 0.0;
-  for (int i = 0; i < 1000000; ++i) {
-    in.nominal_v = 0.45 + 0.05 * std::sin(i * kDt * 0.3);  // slowly varying nominal speed
-    const ExcitationOutput o = sh.step(in);
-    peak_v = std::max(peak_v, std::abs(o.added_v));
-    peak_pitch = std::max(peak_pitch, std::abs(o.predicted_pitch));
-    ASSERT_LE(std::abs(o.added_v), c.max_added_speed) << i;
-    ASSERT_LE(std::abs(o.predicted_pitch), c.max_pitch + 1e-12) << i;
-    ASSERT_LE(o.amplitude, c.max_added_speed) << i;
+  for (std::uint64_t seed : {5u, 6u, 7u}) {
+    OscillationShaper sh(c, seed);
+    ExcitationInput in;
+    in.dt = kDt;
+    double peak_pitch = 0.0;
+    for (int i = 0; i < 1000000; ++i) {
+      // Slowly varying nominal speed with gentle ramps (what the tracker commands).
+      in.nominal_v = 0.45 + 0.05 * std::sin(i * kDt * 0.3) + 0.05 * std::sin(i * kDt * 1.1);
+      const ExcitationOutput o = sh.step(in);
+      peak_pitch = std::max(peak_pitch, std::abs(o.predicted_pitch));
+      ASSERT_LE(std::abs(o.added_v), c.max_added_speed) << i;
+      ASSERT_LE(std::abs(o.predicted_pitch), c.max_pitch + 1e-12) << seed << " " << i;
+      ASSERT_LE(o.amplitude, c.max_added_speed) << i;
+    }
+    EXPECT_GT(peak_pitch, 0.5 * c.max_pitch);  // the bound is used, not trivially far away
+    EXPECT_EQ(sh.pitch_infeasible(), 0u);
   }
-  EXPECT_GT(peak_pitch, 0.5 * c.max_pitch);  // the bound is used, not trivially far away
-  EXPECT_EQ(sh.pitch_infeasible(), 0u);
 }
 
 TEST(OscillationShaper, ZeroMeanOverWindows) {

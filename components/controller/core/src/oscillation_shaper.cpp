@@ -10,6 +10,11 @@ namespace peral::controller {
 
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kEnvelopeShare = 0.95;  ///< envelope bound as a share of max_pitch
+struct Interval {
+  double lo, hi;
+};
+Interval intersect(Interval a, Interval b) { return {std::max(a.lo, b.lo), std::min(a.hi, b.hi)}; }
 }
 
 OscillationShaper::OscillationShaper(ExcitationConfig cfg, std::uint64_t seed)
@@ -94,26 +99,42 @@ ExcitationOutput OscillationShaper::step(const ExcitationInput& in) {
   const double sw = generate && cfg_.yaw_amplitude != 0.0 ? signal(phase_w_, dt) : 0.0;
   double added = on ? amplitude_ * sv : 0.0;
 
-  // 3. Hard projection: |added| <= max_added_speed and one-step predicted pitch within max_pitch.
-  // The prediction is affine in `added`: theta = th0 + beta * added.
+  // 3. Hard projection. The next state is affine in `added`: theta = th0 + b_th * added,
+  // theta' = td0 + b_td * added. Two sets of admissible `added`:
+  //   one-step: |theta| <= max_pitch (the hard bound);
+  //   envelope: theta^2 + (theta'/wn)^2 <= (envelope_share * max_pitch)^2, so the unit's momentum
+  //             can never carry it past the bound later (a one-step clamp alone cannot see that).
+  // Use envelope within one-step within the speed bound; fall back outward when a set is empty.
   if (on) {
     const double a0 = (v_nom - prev_total_v_) / dt;
-    const double th0 = total_.peek(a0, dt);
-    const double beta = total_.peek(a0 + 1.0 / dt, dt) - th0;
-    double lo = -vmax, hi = vmax;
-    if (std::abs(th0) <= lim && beta != 0.0) {
-      double p1 = (-lim - th0) / beta, p2 = (lim - th0) / beta;
+    double th0, td0, th1, td1;
+    total_.peek_state(a0, dt, th0, td0);
+    total_.peek_state(a0 + 1.0 / dt, dt, th1, td1);
+    const double b_th = th1 - th0, b_td = td1 - td0;
+    Interval speed{-vmax, vmax};
+    Interval step = speed;
+    if (std::abs(th0) <= lim && b_th != 0.0) {
+      double p1 = (-lim - th0) / b_th, p2 = (lim - th0) / b_th;
       if (p1 > p2) std::swap(p1, p2);
-      lo = std::max(lo, p1);
-      hi = std::min(hi, p2);
-    } else if (beta != 0.0) {
+      step = intersect(speed, {p1, p2});
+    } else if (b_th != 0.0) {
       // The nominal command alone exceeds the bound: excitation may only reduce |theta|.
       ++pitch_infeasible_;
-      const double other = -2.0 * th0 / beta;
-      lo = std::max(lo, std::min(0.0, other));
-      hi = std::min(hi, std::max(0.0, other));
+      const double other = -2.0 * th0 / b_th;
+      step = intersect(speed, {std::min(0.0, other), std::max(0.0, other)});
     }
-    const double c = clampd(added, lo, hi);
+    const double wn2 = std::pow(2.0 * std::numbers::pi * cfg_.pitch.natural_freq, 2);
+    const double e_lim = kEnvelopeShare * lim;
+    const double qa = b_th * b_th + b_td * b_td / wn2, qb = 2.0 * (th0 * b_th + td0 * b_td / wn2),
+                 qc = th0 * th0 + td0 * td0 / wn2 - e_lim * e_lim;
+    Interval use = step;
+    const double disc = qb * qb - 4.0 * qa * qc;
+    if (qa > 0.0 && disc >= 0.0) {
+      const Interval env = intersect(step, {(-qb - std::sqrt(disc)) / (2 * qa), (-qb + std::sqrt(disc)) / (2 * qa)});
+      if (env.lo <= env.hi) use = env;
+    }
+    if (use.lo > use.hi) use = speed;
+    const double c = clampd(added, use.lo, use.hi);
     if (c != added) ++pitch_clamped_;
     added = c;
   }

@@ -30,6 +30,20 @@ double PitchPredictor::peek(double accel, double dt) const {
   return advance(m_, theta_, theta_dot_, accel, dt).theta;
 }
 
+void PitchPredictor::peek_state(double accel, double dt, double& theta, double& theta_dot) const {
+  if (!std::isfinite(accel) || !std::isfinite(dt) || dt <= 0.0) {
+    theta = theta_, theta_dot = theta_dot_;
+    return;
+  }
+  const Next n = advance(m_, theta_, theta_dot_, accel, dt);
+  theta = n.theta, theta_dot = n.theta_dot;
+}
+
+double PitchPredictor::envelope(double theta, double theta_dot) const {
+  const double wn = 2.0 * std::numbers::pi * m_.natural_freq;
+  return std::hypot(theta, theta_dot / wn);
+}
+
 double PitchPredictor::speed_gain(double freq_hz) const {
   // theta / v = -k wn^2 (j w) / (wn^2 - w^2 + 2 j zeta wn w)
   const double wn = 2.0 * std::numbers::pi * m_.natural_freq;

@@ -11,9 +11,11 @@
 // Bounds, in this order:
 //  1. amplitude <= max_added_speed, and amplitude * sum_i w_i |H(f_i)| <= pitch_margin * max_pitch
 //     - |predicted nominal pitch| (steady-state budget, H = speed -> pitch of PitchPredictor);
-//  2. per step, the added speed is projected onto {|dv| <= max_added_speed} and onto the set of dv
-//     for which the one-step predicted total pitch stays within max_pitch (a hard clamp; when both
-//     cannot hold at once, the speed bound wins and `pitch_infeasible` counts it).
+//  2. per step, the added speed is projected onto {|dv| <= max_added_speed}, onto the set of dv for
+//     which the one-step predicted total pitch stays within max_pitch (hard clamp), and inside that
+//     onto the set keeping the predictor's free-oscillation envelope within 0.95 max_pitch (so the
+//     unit's momentum cannot carry it past the bound on a later step). When the nominal command
+//     alone breaks the bound, excitation may only reduce |pitch| and `pitch_infeasible` counts it.
 // Adaptive mode: amplitude = min + (max - min) * need * f_err * f_curv with need from near-ground
 // coverage (1 when unknown), f_err = 1 - err/error_limit, f_curv = 1 - |kappa|/curvature_limit (clamped).
 #include <cstdint>

@@ -24,6 +24,10 @@ class PitchPredictor {
   double step(double accel, double dt);
   /// The pitch step() would return, without changing the state.
   double peek(double accel, double dt) const;
+  /// Pitch and pitch rate step() would produce.
+  void peek_state(double accel, double dt, double& theta, double& theta_dot) const;
+  /// Free-oscillation envelope sqrt(theta^2 + (theta_dot/wn)^2) of a state [rad].
+  double envelope(double theta, double theta_dot) const;
   double pitch() const { return theta_; }
   double rate() const { return theta_dot_; }
   void reset() { theta_ = theta_dot_ = 0.0; }
