@@ -59,7 +59,7 @@ const char* kGood =
     "platforms:\n"
     "  - name: fixed\n"
     "    label: Wheeled + fixed LiDAR\n"
-    "    overrides: {sim: {platform: wheeled}}\n"
+    "    overrides: {sim: {platform: wheeled, tag: 'seed${seed}'}}\n"
     "  - name: peral\n"
     "    overrides: {controller: {excitation: adaptive}}\n"
     "trajectories: [figure8, circle]\n";
@@ -106,6 +106,8 @@ TEST_F(ExperimentConfig, HostConfigHasOverridesPlaceholdersAndMetrics) {
   // Platform 0 overrides the sim platform.
   EXPECT_EQ(make_host_config(spec, jobs[0], "/o", "")["components"][0]["params"]["platform"].as<std::string>(),
             "wheeled");
+  // Placeholders are filled in override values too.
+  EXPECT_EQ(make_host_config(spec, jobs[1], "/o", "")["components"][0]["params"]["tag"].as<std::string>(), "seed2");
   // A per-trajectory start replaces the world's start for that trajectory only.
   auto spec2 = spec;
   spec2.worlds[0].starts["circle"] = {5, 6, 0};

@@ -107,7 +107,11 @@ YAML::Node make_host_config(const ExperimentSpec& spec, const Job& job, const st
   YAML::Node cfg = YAML::Clone(spec.stack);
   auto start = world.start;
   if (auto it = world.starts.find(spec.trajectories[job.trajectory].name); it != world.starts.end()) start = it->second;
-  // Step 1: placeholders, so the template can put these values wherever its params want them.
+  // Step 1: overrides, most general first.
+  apply(cfg, world.overrides);
+  apply(cfg, spec.platforms[job.platform].overrides);
+  apply(cfg, spec.trajectories[job.trajectory].overrides);
+  // Step 2: placeholders (in the template and in override values), wherever params want them.
   substitute(cfg, {{"world_file", world.file},
                    {"world", world.name},
                    {"experiment_dir", std::filesystem::path(spec.file).parent_path().string()},
@@ -122,10 +126,6 @@ YAML::Node make_host_config(const ExperimentSpec& spec, const Job& job, const st
                    {"start_y", fmt(start[1])},
                    {"start_yaw_deg", fmt(start[2])},
                    {"start_yaw_rad", fmt(start[2] * M_PI / 180.0)}});
-  // Step 2: overrides, most general first.
-  apply(cfg, world.overrides);
-  apply(cfg, spec.platforms[job.platform].overrides);
-  apply(cfg, spec.trajectories[job.trajectory].overrides);
   // Step 3: host settings that make runs deterministic and isolated from each other.
   YAML::Node host = cfg["host"];
   host["name"] = spec.name + "-" + std::to_string(job.index);
