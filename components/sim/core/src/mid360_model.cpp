@@ -6,13 +6,17 @@
 namespace peral::sim {
 
 namespace {
-constexpr int kTable = 2048;  // 8 KB per table: stays in L1; interpolation error ~1e-6 rad
+constexpr int kTable = 2048;  // 16 KB per cos/sin table: L1 resident; interpolation error ~1e-6 rad
+constexpr int kNoiseBits = 13;
 
-inline float lerp_table(const std::vector<float>& tab, double u) {  // u in [0, 1]
+struct Lerp {
+  int i;
+  float f;
+};
+inline Lerp locate(double u) {  // u in [0, 1]
   const double x = u * kTable;
   const int i = std::min(static_cast<int>(x), kTable - 1);
-  const float f = static_cast<float>(x - i);
-  return tab[i] + f * (tab[i + 1] - tab[i]);
+  return {i, static_cast<float>(x - i)};
 }
 }  // namespace
 
@@ -21,20 +25,18 @@ Mid360Model::Mid360Model(Mid360Config cfg) : cfg_(cfg) {
   el_mid_ = 0.5 * (hi + lo);
   el_amp_ = 0.5 * (hi - lo);
   inv_pps_ = 1.0 / cfg_.points_per_second;
-  sweep_.resize(kTable + 1);
-  el_cos_.resize(kTable + 1);
-  el_sin_.resize(kTable + 1);
-  az_cos_.resize(kTable + 1);
-  az_sin_.resize(kTable + 1);
+  elev_.resize(kTable + 1);
+  azim_.resize(kTable + 1);
   for (int i = 0; i <= kTable; ++i) {
-    const double u = double(i) / kTable;
-    sweep_[i] = static_cast<float>(std::sin(2.0 * M_PI * u));
-    const double el = el_mid_ + el_amp_ * (2.0 * u - 1.0);
-    el_cos_[i] = static_cast<float>(std::cos(el));
-    el_sin_[i] = static_cast<float>(std::sin(el));
-    az_cos_[i] = static_cast<float>(std::cos(2.0 * M_PI * u));
-    az_sin_[i] = static_cast<float>(std::sin(2.0 * M_PI * u));
+    const double a = 2.0 * M_PI * double(i) / kTable;
+    const double el = el_mid_ + el_amp_ * std::sin(a);  // sinusoidal sweep over the band
+    elev_[i] = {static_cast<float>(std::cos(el)), static_cast<float>(std::sin(el))};
+    azim_[i] = {static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a))};
   }
+  elev_[kTable].s = elev_[0].s;  // exact periodicity
+  noise_.resize(1u << kNoiseBits);
+  Rng r(0x5EED);
+  for (auto& v : noise_) v = static_cast<float>(r.gauss());
 }
 
 std::uint64_t Mid360Model::points_per_frame() const {
@@ -42,10 +44,15 @@ std::uint64_t Mid360Model::points_per_frame() const {
 }
 
 Eigen::Vector3f Mid360Model::from_phases(double rev, double ph) const {
-  const double u = 0.5 * (lerp_table(sweep_, ph) + 1.0);  // position in the elevation band [0, 1]
-  const float ce = lerp_table(el_cos_, u), se = lerp_table(el_sin_, u);
-  // Table interpolation keeps |d| within 1e-7 of 1: no normalisation needed.
-  return Eigen::Vector3f(ce * lerp_table(az_cos_, rev), ce * lerp_table(az_sin_, rev), se);
+  const Lerp e = locate(ph), a = locate(rev);
+  const CosSin& e0 = elev_[e.i];
+  const CosSin& e1 = elev_[e.i + 1];
+  const CosSin& a0 = azim_[a.i];
+  const CosSin& a1 = azim_[a.i + 1];
+  const float ce = e0.c + e.f * (e1.c - e0.c), se = e0.s + e.f * (e1.s - e0.s);
+  const float ca = a0.c + a.f * (a1.c - a0.c), sa = a0.s + a.f * (a1.s - a0.s);
+  // Interpolation keeps |d| within ~1e-6 of 1 (40 um at 40 m): no normalisation needed.
+  return Eigen::Vector3f(ce * ca, ce * sa, se);
 }
 
 Eigen::Vector3f Mid360Model::direction(std::uint64_t k) const {
@@ -87,7 +94,9 @@ void Mid360Model::directions(std::uint64_t k0, std::size_t n, Eigen::Vector3f* o
 
 float Mid360Model::measure(const RayHit& hit, Rng& rng) const {
   if (!hit.hit() || hit.range > cfg_.max_range || hit.range < cfg_.min_range) return -1.f;
-  const double r = hit.range + cfg_.range_noise * rng.gauss_fast();
+  // Gaussian noise from a fixed table of samples, picked by the seeded stream: one integer
+  // draw per point instead of a log + sqrt.
+  const double r = hit.range + cfg_.range_noise * noise_[rng.next() >> (64 - kNoiseBits)];
   if (r < cfg_.min_range || r > cfg_.max_range) return -1.f;
   return static_cast<float>(r);
 }

@@ -118,19 +118,23 @@ void Simulator::emit_rays(const PlatformState& a, const PlatformState& b, std::i
   const std::size_t n = k_end - next_emission_, base = rays_.size();
   dirs_.resize(base + n);
   lidar_.directions(next_emission_, n, dirs_.data() + base);
+  // Pose lerp factor and frame time advance linearly with the emission index.
   const double t0 = static_cast<double>(t0_ns) * 1e-9, inv_span = 1e9 / static_cast<double>(t1_ns - t0_ns);
   const double frame_t0 = static_cast<double>(frame_index_) / cfg_.lidar.frame_rate;
+  const double tk0 = lidar_.emission_time(next_emission_), dtk = 1.0 / cfg_.lidar.points_per_second;
+  const float s0 = static_cast<float>((tk0 - t0) * inv_span), ds = static_cast<float>(dtk * inv_span);
+  const float ft0 = static_cast<float>(tk0 - frame_t0), dft = static_cast<float>(dtk);
   const Eigen::Vector3f pa = a.lidar.translation().cast<float>(), dp = b.lidar.translation().cast<float>() - pa;
   const Eigen::Matrix3f Ra = a.lidar.linear().cast<float>(), dR = b.lidar.linear().cast<float>() - Ra;
   rays_.resize(base + n);
   times_.resize(base + n);
   for (std::size_t i = 0; i < n; ++i) {
-    const double tk = lidar_.emission_time(next_emission_ + i);
-    const float s = static_cast<float>(std::clamp((tk - t0) * inv_span, 0.0, 1.0));
-    // Within one 1 ms step rotations are tiny: lerp + normalise is exact to O(angle^2).
+    const float s = std::clamp(s0 + float(i) * ds, 0.f, 1.f);
+    // Within one 1 ms step rotations are tiny: the lerp of R*d is unit length to O(angle^2)
+    // (< 1e-6 at 3 rad/s), so no normalisation.
     const Eigen::Vector3f& d = dirs_[base + i];
-    rays_[base + i] = {pa + s * dp, (Ra * d + s * (dR * d)).normalized()};
-    times_[base + i] = static_cast<float>(tk - frame_t0);
+    rays_[base + i] = {pa + s * dp, Ra * d + s * (dR * d)};
+    times_[base + i] = ft0 + float(i) * dft;
   }
   next_emission_ = k_end;
 }

@@ -47,11 +47,14 @@ class Mid360Model {
   Eigen::Vector3f from_phases(double rev, double ph) const;
   Mid360Config cfg_;
   double el_mid_, el_amp_, inv_pps_;
-  // Lookup tables (linear interpolation, < 1e-6 rad error): the pattern is generated for
+  // Lookup tables (linear interpolation, ~1e-6 rad error): the pattern is generated for
   // 200k rays/s and libm trig would cost more than the ray casting itself.
-  std::vector<float> sweep_;          ///< sin(2 pi i / N), N + 1 entries
-  std::vector<float> el_cos_, el_sin_;  ///< elevation for sweep value s in [-1, 1]
-  std::vector<float> az_cos_, az_sin_;  ///< azimuth 2 pi i / N
+  struct CosSin {
+    float c, s;
+  };
+  std::vector<CosSin> elev_;   ///< cos/sin of the elevation at sweep phase i / N, N + 1 entries
+  std::vector<CosSin> azim_;   ///< cos/sin of the azimuth 2 pi i / N
+  std::vector<float> noise_;   ///< N(0, 1) samples for the range noise (2^13, cache resident)
 };
 
 }  // namespace peral::sim

@@ -3,7 +3,6 @@
 // standard library, which std::normal_distribution does not promise.
 #include <cmath>
 #include <cstdint>
-#include <vector>
 
 namespace peral::sim {
 
@@ -32,17 +31,6 @@ class Rng {
     spare_ = v * f;
     has_spare_ = true;
     return u * f;
-  }
-  /// N(0, 1) drawn from a fixed table of 2^13 polar-method samples (32 KB, cache resident; tails to ~3.8 sigma):
-  /// one integer draw per sample, for the per-point LiDAR range noise.
-  double gauss_fast() {
-    static const std::vector<float> table = [] {
-      std::vector<float> t(1u << 13);
-      Rng r(0x5EED);
-      for (auto& v : t) v = static_cast<float>(r.gauss());
-      return t;
-    }();
-    return table[next() >> 51];
   }
   /// Independent stream for a sub-model (LiDAR, IMU, ...).
   Rng fork(std::uint64_t salt) { return Rng(next() ^ (salt * 0xD1B54A32D192ED03ull)); }
