@@ -153,3 +153,36 @@ TEST(ControllerComponent, BadParamsAreConfigErrors) {
   EXPECT_THROW(h.add("controller", "c2", "{excitation: sometimes}"), std::exception);
   EXPECT_THROW(h.add("controller", "c3", "{band_low: 3.0, band_high: 1.0}"), std::exception);
 }
+
+TEST(ControllerComponent, AdaptiveExcitationFollowsNearGroundCoverage) {
+  // Adaptive amplitude: full while the near-ground map is poor, zero once it is complete.
+  Harness h;
+  h.add("controller", "controller", "{excitation: adaptive, coverage_source: stats}");
+  auto& exc = h.record<peral::msg::ExcitationState>("controller/excitation", peral::Qos::sensor(20));
+  auto& wheels = h.record<peral::msg::WheelCommand>("drive/wheels");
+  h.start();
+  h.inject("reference", circle_reference(0.0), peral::Qos::latched());
+  Plant p;
+  std::size_t seen = 0;
+  auto drive = [&](double seconds, double coverage) {
+    for (int i = 0; i < static_cast<int>(seconds * 100); ++i) {
+      if (i % 100 == 0) {
+        peral::msg::MapStats st;
+        st.completeness_near_ground(coverage);
+        h.inject("map/stats", st);
+      }
+      h.inject("odom", odom_at(h.now(), p.x, p.y, p.yaw));
+      h.run_for(0.01);
+      for (; seen < wheels.size(); ++seen) p.apply(*wheels[seen].msg, 0.01);
+    }
+  };
+  drive(4.0, 0.2);
+  ASSERT_FALSE(exc.empty());
+  const double low_cov = exc.back().msg->amplitude();
+  EXPECT_EQ(exc.back().msg->mode(), 2);
+  drive(2.0, 0.99);
+  const double high_cov = exc.back().msg->amplitude();
+  EXPECT_GT(low_cov, 0.02);
+  EXPECT_LT(high_cov, 1e-9);
+  for (const auto& e : exc) ASSERT_LE(std::abs(e.msg->added_v()), 0.08 + 1e-12);
+}

@@ -6,7 +6,10 @@
 #include <numbers>
 #include <random>
 
+#include <octomap/OcTree.h>
+
 #include "peral/controller/drive_controller.hpp"
+#include "peral/controller/ground_coverage.hpp"
 
 using namespace peral::controller;
 
@@ -260,4 +263,17 @@ TEST(PurePursuit, ReachesTheEndOfAnLShapedPath) {
   EXPECT_NEAR(u.p.x, 2.0, 0.15);
   EXPECT_NEAR(u.p.y, 2.0, 0.15);
   EXPECT_LT(max_cross, 0.3);
+}
+
+TEST(GroundCoverage, ShareOfTheAnnulusWithNearGroundVoxels) {
+  octomap::OcTree tree(0.05);
+  EXPECT_EQ(GroundCoverage::compute(tree, 0, 0), 0.0);
+  // Floor seen only in front of the robot (x > 0), plus a high shelf that must not count.
+  for (double x = 0.025; x < 3.0; x += 0.05)
+    for (double y = -2.975; y < 3.0; y += 0.05) tree.updateNode(octomap::point3d(x, y, 0.025), true);
+  for (double x = -3.0; x < 0.0; x += 0.05)
+    for (double y = -3.0; y < 3.0; y += 0.05) tree.updateNode(octomap::point3d(x, y, 1.5), true);
+  const double c = GroundCoverage::compute(tree, 0, 0);
+  EXPECT_NEAR(c, 0.5, 0.05);
+  EXPECT_NEAR(GroundCoverage::compute(tree, 20.0, 0), 0.0, 1e-12);
 }
