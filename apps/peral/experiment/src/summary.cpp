@@ -101,6 +101,22 @@ std::string energy_overhead(const ExperimentSpec& spec, const std::vector<RunRes
   return s;
 }
 
+// What a run costs: CPU seconds per run and simulated seconds per CPU second, per platform
+// (wall-clock realtime factors depend on how loaded the machine is; CPU time much less).
+std::string cost_table(const ExperimentSpec& spec, const std::vector<RunResult>& results) {
+  std::string s = "\n## Cost per run\n\n| platform | CPU s per run | sim s per CPU s | sim s per wall s |\n|---|---|---|---|\n";
+  for (std::size_t p = 0; p < spec.platforms.size(); ++p) {
+    std::vector<const RunResult*> runs;
+    for (const auto& r : results)
+      if (r.job.platform == p && r.cpu_s > 0) runs.push_back(&r);
+    if (runs.empty()) continue;
+    s += "| " + spec.platforms[p].label + " | " + pm(stat(runs, [](auto& r) { return r.cpu_s; }), 1, 1) + " | " +
+         pm(stat(runs, [](auto& r) { return r.m.duration_s / r.cpu_s; }), 1, 2) + " | " +
+         pm(stat(runs, [](auto& r) { return r.realtime_factor; }), 1, 2) + " |\n";
+  }
+  return s;
+}
+
 }  // namespace
 
 std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunResult>& results, std::size_t planned,
@@ -151,6 +167,7 @@ std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunRe
       if (r.m.status != "ok") s += "- `" + r.job.id + "` (" + r.m.status + "): " + r.m.reason + "\n";
   }
   if (!spec.energy_baseline.empty()) s += energy_overhead(spec, results);
+  s += cost_table(spec, results);
   if (!plots.empty()) {
     s += "\n## Plots\n\n";
     for (const auto& p : plots) s += "![" + p + "](" + p + ")\n";
