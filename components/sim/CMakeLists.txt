@@ -23,3 +23,6 @@ target_compile_definitions(peral_sim_core PRIVATE PERAL_SOURCE_DIR="${CMAKE_SOUR
 peral_warnings(peral_sim_core)
 
 peral_component(TYPE sim SOURCES sim_component.cpp LIBS peral::sim_core)
+# Embree (via TBB) keeps worker threads alive after its device is released; if the host
+# dlcloses the plugin, those threads would run unmapped code. Never unload this plugin.
+target_link_options(peral_component_sim PRIVATE -Wl,-z,nodelete)
