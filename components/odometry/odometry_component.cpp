@@ -62,6 +62,7 @@ class Odometry : public Component {
     ctx.param("downsample", c.downsample, "Voxel size of the points used in the update (0: all)", "m");
     ctx.param("max_iterations", c.max_iterations, "Iterations of the iterated update", "iterations");
     ctx.param("plane_searches", c.plane_searches, "Iterations that re-search map neighbours (later ones keep the planes)", "iterations");
+    ctx.param("research_step", c.research_step, "Re-search neighbours only if the iterate moved more than this since the last search (rotation counted at 10 m)", "m");
     ctx.param("converged_step", c.converged_step, "Stop iterating when the update is smaller", "m, rad");
     ctx.param("point_noise", c.point_noise, "Std of one point-to-plane residual", "m");
     ctx.param("min_points", c.min_points, "Fewer downsampled points: coast on the IMU", "points");

@@ -138,12 +138,18 @@ int LidarInertialOdometry::iterated_update(const std::vector<Eigen::Vector3f>& p
   const double w = 1.0 / (cfg_.point_noise * cfg_.point_noise);
   NavState x = prior;
   Cov A = Pinv;
-  int inliers = 0;
+  int inliers = 0, searches = 0;
+  NavState searched_at = x;
   for (int it = 0; it < cfg_.max_iterations; ++it) {
     res.iterations = it + 1;
-    // Search neighbours on the first `plane_searches` iterations; later ones refine on fixed planes.
+    // Search neighbours on the first `plane_searches` iterations, but only while the pose moved
+    // noticeably since the last search; otherwise refine on the planes already found.
+    const bool moved = (x.p - searched_at.p).norm() > cfg_.research_step ||
+                       so3_log(searched_at.R.transpose() * x.R).norm() * 10.0 > cfg_.research_step;
+    const bool search = it == 0 || (searches < cfg_.plane_searches && moved);
+    if (search) ++searches, searched_at = x;
     const auto t0 = Clock::now();
-    const PlaneSystem sys = p2p_.build(map_, pts, x.R, x.p, &planes_, it >= cfg_.plane_searches);
+    const PlaneSystem sys = p2p_.build(map_, pts, x.R, x.p, &planes_, !search);
     res.ms_search += ms_since(t0);
     inliers = sys.inliers;
     if (inliers < cfg_.min_inliers) return inliers;

@@ -21,7 +21,8 @@ struct LioConfig {
   PointToPlaneConfig plane{};
   double downsample{0.4};            ///< [m] voxel size of the points used in the update (0 = all)
   int max_iterations{4};             ///< iterated-update iterations
-  int plane_searches{2};             ///< iterations that re-search neighbours (then planes are kept)
+  int plane_searches{2};             ///< most iterations that search neighbours (then planes are kept)
+  double research_step{0.005};       ///< [m] re-search only if the pose moved more (rotation: x 10 m)
   double converged_step{1e-3};       ///< [m or rad] stop iterating below this update
   double point_noise{0.02};          ///< [m] std of one point-to-plane residual
   int min_points{50};                ///< fewer downsampled points: coast on IMU
