@@ -12,7 +12,7 @@ stations:
   - [28.0, 0.0, 1.4]
   - [34.0, 0.0, 1.4]
 objects:
-  # side walls with door gaps (doors recessed 0.25 m) at x = 7, 19 (north) and 13, 29 (south)
+  # side walls with door gaps (doors recessed 0.3 m) at x = 7, 19 (north) and 13 (south)
   - wall: {from: [0.0, 1.05], to: [6.5, 1.05], height: 2.6}
   - wall: {from: [7.5, 1.05], to: [18.5, 1.05], height: 2.6}
   - wall: {from: [19.5, 1.05], to: [36.0, 1.05], height: 2.6}
