@@ -1,5 +1,6 @@
 #include "peral/experiment/summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -42,12 +43,24 @@ struct Row {
   std::vector<std::string> cells;
 };
 
-const std::vector<std::string> kHeads{"runs ok", "completeness [%]", "near-ground [%]", "track err mean [m]",
+const std::vector<std::string> kBaseHeads{"runs ok", "completeness [%]", "near-ground [%]", "track err mean [m]",
                                       "track err max [m]", "ATE [m]", "energy [J]", "target found",
                                       "time to detect [s]", "realtime factor"};
 
+// The climb column only matters for slopes: shown when some run got 10 cm above its start.
+bool show_climb(const std::vector<RunResult>& results) {
+  return std::any_of(results.begin(), results.end(), [](const RunResult& r) { return r.m.reached_height_m > 0.1; });
+}
+
+std::vector<std::string> heads(const std::vector<RunResult>& results) {
+  auto h = kBaseHeads;
+  if (show_climb(results)) h.push_back("climbed [m]");
+  return h;
+}
+
 std::vector<Row> rows(const ExperimentSpec& spec, const std::vector<RunResult>& results) {
   std::vector<Row> out;
+  const bool climb = show_climb(results);
   for (std::size_t p = 0; p < spec.platforms.size(); ++p) {
     std::vector<const RunResult*> ok;
     Row row;
@@ -72,6 +85,7 @@ std::vector<Row> rows(const ExperimentSpec& spec, const std::vector<RunResult>& 
                  with_target ? std::to_string(found) + "/" + std::to_string(with_target) : "–",
                  pm(stat(ok, [](auto& r) { return r.m.time_to_detect_s; }), 1, 1),
                  pm(stat(ok, [](auto& r) { return r.realtime_factor; }), 1, 2)};
+    if (climb) row.cells.push_back(pm(stat(ok, [](auto& r) { return r.m.reached_height_m; }), 1, 2));
     out.push_back(row);
   }
   return out;
@@ -133,6 +147,7 @@ std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunRe
   std::snprintf(b, sizeof b, ". Map resolution %.2f m. Values: mean ± std over the successful runs.\n\n",
                 spec.reference.resolution);
   s += b;
+  const auto kHeads = heads(results);
   s += "| platform |";
   for (const auto& h : kHeads) s += " " + h + " |";
   s += "\n|---|";
@@ -177,6 +192,7 @@ std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunRe
 
 std::string summary_table(const ExperimentSpec& spec, const std::vector<RunResult>& results) {
   const auto rs = rows(spec, results);
+  const auto kHeads = heads(results);
   std::vector<std::size_t> w(kHeads.size() + 1, 8);
   w[0] = 8;
   for (const auto& r : rs) w[0] = std::max(w[0], r.label.size());
