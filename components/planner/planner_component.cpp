@@ -3,6 +3,7 @@
 // replans when the path gets blocked or the map changes, and publishes `plan` and a clear status.
 #include <octomap/OcTree.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -48,6 +49,15 @@ class PlannerComponent : public Component {
     ctx.param("start_delay", start_delay_, "Trajectory starts this long after the first tick", "s");
     ctx.param("finish_margin", finish_margin_, "FINISHED this long after the reference ends", "s");
     ctx.param("shutdown_when_done", shutdown_when_done_, "Ask the host to stop when the trajectory is finished");
+    ctx.param("origin_from_odom", origin_from_odom_, "Place the shape at the robot's first odom pose (overrides origin/heading)");
+    if (origin_from_odom_)
+      ctx.subscribe<nav_msgs::msg::Odometry>("odom", [this](const std::shared_ptr<const nav_msgs::msg::Odometry>& m) {
+        const auto& p = m->pose().pose();
+        const auto& q = p.orientation();
+        const double yaw = std::atan2(2.0 * (q.x() * q.y() + q.z() * q.w()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+        if (std::isfinite(p.position().x()) && std::isfinite(p.position().y()) && std::isfinite(yaw))
+          first_odom_ = {p.position().x(), p.position().y(), yaw}, has_odom_ = true;
+      });
     if (t.shape == "file" && t.file.empty()) ctx.fail_param("file", "shape is 'file' but no file is given");
     ref_pub_ = ctx.publish<peral::msg::Reference>("reference", Qos::latched());
     if (!ctx.dry_run()) {
@@ -65,6 +75,12 @@ class PlannerComponent : public Component {
 
   void tick_trajectory() {
     const Time now = ctx_->now();
+    if (!published_ && origin_from_odom_) {
+      if (!has_odom_) return publish_status(S::IDLE, "waiting for odom to place the trajectory", {0, 0});
+      traj_cfg_.origin_x = first_odom_[0], traj_cfg_.origin_y = first_odom_[1], traj_cfg_.heading = first_odom_[2];
+      traj_ = TrajectoryGenerator::generate(traj_cfg_);
+      if (!traj_.ok) return publish_status(S::IDLE, traj_.error, {0, 0});
+    }
     if (!published_) {
       start_ = now + Time::from_sec(start_delay_);
       peral::msg::Reference r;
@@ -247,7 +263,8 @@ class PlannerComponent : public Component {
   TrajectoryResult traj_;
   Publisher<peral::msg::Reference> ref_pub_;
   double start_delay_{1.0}, finish_margin_{1.0};
-  bool shutdown_when_done_{false}, published_{false}, shutdown_sent_{false};
+  bool shutdown_when_done_{false}, published_{false}, shutdown_sent_{false}, origin_from_odom_{false}, has_odom_{false};
+  std::array<double, 3> first_odom_{};
   Time start_{};
   // goal
   CostmapConfig cost_cfg_;

@@ -72,6 +72,25 @@ TEST(PlannerComponent, PublishesLatchedReferenceAndFinishes) {
   }
 }
 
+TEST(PlannerComponent, OriginFromOdomPlacesTheShapeAtTheRobot) {
+  Harness h;
+  h.add("planner", "planner", "{mode: trajectory, shape: circle, origin_from_odom: true, start_delay: 0}");
+  auto& ref = h.record<peral::msg::Reference>("reference", peral::Qos::latched());
+  h.start();
+  h.run_for(0.5);
+  EXPECT_TRUE(ref.empty());  // waits for the robot's pose
+  auto o = odom(-2.5, -1.6);
+  o.pose().pose().orientation().z(std::sin(M_PI / 4));  // yaw 90 deg
+  o.pose().pose().orientation().w(std::cos(M_PI / 4));
+  h.inject("odom", o);
+  h.run_for(0.5);
+  ASSERT_EQ(ref.size(), 1u);
+  const auto& s = ref[0].msg->samples();
+  EXPECT_NEAR(s.front().x(), -2.5, 1e-9);
+  EXPECT_NEAR(s.front().y(), -1.6, 1e-9);
+  EXPECT_NEAR(s[10].yaw(), M_PI / 2, 0.02);
+}
+
 TEST(PlannerComponent, BadTrajectoryParamsAreConfigErrors) {
   Harness h;
   EXPECT_THROW(h.add("planner", "p1", "{shape: hexagon}"), std::exception);
