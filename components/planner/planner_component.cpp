@@ -105,7 +105,7 @@ class PlannerComponent : public Component {
                    {traj_cfg_.origin_x, traj_cfg_.origin_y});
     if (st == S::FINISHED && shutdown_when_done_ && !shutdown_sent_) {
       shutdown_sent_ = true;
-      ctx_->request_shutdown("planner: trajectory finished");
+      ctx_->request_shutdown("trajectory finished");
     }
   }
 
