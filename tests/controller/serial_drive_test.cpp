@@ -99,7 +99,7 @@ TEST(SerialPort, FramesCrossAPseudoTerminal) {
   ASSERT_EQ(::write(pty.master, fb.data(), fb.size()), static_cast<ssize_t>(fb.size()));
   std::uint8_t buf[64];
   long n = 0;
-  for (int i = 0; i < 100 && n == 0; ++i) {
+  for (int i = 0; i < 2000 && n == 0; ++i) {  // the pty hands data over asynchronously
     n = port.read_some(buf, sizeof buf);
     if (n == 0) usleep(1000);
   }
@@ -133,8 +133,10 @@ TEST(SerialDriveComponent, SendsCommandsAndPublishesFeedback) {
   EXPECT_EQ(frames[0].flags, 1);
   const auto f = encode({kWheelFeedback, 1, 3.9f, 9.8f, 0});
   ASSERT_EQ(::write(pty.master, f.data(), f.size()), static_cast<ssize_t>(f.size()));
-  usleep(20000);
-  h.run_for(0.02);
+  for (int i = 0; i < 400 && fb.empty(); ++i) {  // the pty hands data over asynchronously
+    usleep(5000);
+    h.run_for(0.01);
+  }
   ASSERT_FALSE(fb.empty());
   EXPECT_FLOAT_EQ(static_cast<float>(fb.back().msg->left()), 3.9f);
   // Commands stop: the driver holds the wheels at zero.
