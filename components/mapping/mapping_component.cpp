@@ -115,8 +115,9 @@ class MappingComponent : public Component {
     if (!cfg_.completeness_csv.empty()) {
       std::string why;
       const bool ok = write_atomically(cfg_.completeness_csv, [&](std::ostream& o) {
-        o << "t,completeness,completeness_near_ground,occupied_voxels\n";
-        for (const auto& s : history_) o << s.t << ',' << s.c << ',' << s.c_near << ',' << s.occupied << '\n';
+        o << "t,completeness,completeness_near_ground,occupied_voxels,memory_bytes\n";
+        for (const auto& s : history_)
+          o << s.t << ',' << s.c << ',' << s.c_near << ',' << s.occupied << ',' << s.memory << '\n';
         return static_cast<bool>(o);
       }, &why);
       if (!ok) ctx_->log().error("completeness_csv: {}", why);
@@ -152,7 +153,7 @@ class MappingComponent : public Component {
   };
   struct HistoryRow {
     double t, c, c_near;
-    std::size_t occupied;
+    std::size_t occupied, memory;
   };
 
   void on_odom(const nav_msgs::msg::Odometry& msg) {
@@ -217,7 +218,8 @@ class MappingComponent : public Component {
         s.completeness_near_ground(c.completeness_near_ground);
       }
     }
-    history_.push_back({ctx_->now().ns * 1e-9, s.completeness(), s.completeness_near_ground(), counts.occupied});
+    history_.push_back({ctx_->now().ns * 1e-9, s.completeness(), s.completeness_near_ground(), counts.occupied,
+                        mapper_->memory_bytes()});
     stats_pub_.publish(std::move(s));
     const auto lvl = (bad_clouds_ + wrong_frame_ + no_origin_) > 0 ? DiagLevel::Warn : DiagLevel::Ok;
     ctx_->report(lvl, "mapping", {{"frames", double(mapper_->frames())}, {"bad_clouds", double(bad_clouds_)},
