@@ -3,6 +3,9 @@
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
+#include <string>
+
+#include <unistd.h>
 
 #include "peral/sim/simulator.hpp"
 
@@ -177,7 +180,8 @@ Recording cached_recording(const std::string& name) {
   }
   fs::create_directories(dir);
   Recording rec = simulate(scenario(name), 1);
-  const fs::path tmp = file.string() + ".tmp";
+  // Tests run as parallel processes: write privately, then rename atomically (same content).
+  const fs::path tmp = file.string() + "." + std::to_string(::getpid()) + ".tmp";
   rec.save(tmp.string());
   fs::rename(tmp, file);
   return rec;
