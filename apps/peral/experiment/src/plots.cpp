@@ -176,6 +176,9 @@ class PlotMaker {
       }
       lp.add(series(p, ts["truth_x_m"], ts["truth_y_m"]));
     }
+    if (spec_.worlds[w].target.size() >= 2 && lp.size() > 0)
+      lp.add({"true target", {spec_.worlds[w].target[0]}, {spec_.worlds[w].target[1]}, plot::Color{200, 0, 0},
+              plot::Series::Style::Points, 9});
     save(lp, "trajectory_" + slug(spec_.worlds[w].name) + "_" + slug(spec_.trajectories[t].name) + ".png");
   }
 
