@@ -14,11 +14,13 @@ components:
     type: lidar_ingest
   - name: odometry
     type: odometry
+    params:
+      initial_pose: [-2.5, -1.6, 0.3, 0, 0, 0]   # the lab's start pose; LiDAR 0.3 m above the floor
   - name: mapping
     type: mapping
   - name: planner
     type: planner
-    params: {mode: trajectory, shape: figure8, speed: 0.5, laps: 3}
+    params: {mode: trajectory, shape: figure8, speed: 0.5, laps: 3, origin_from_odom: true}
   - name: controller
     type: controller
-    params: {mode: trajectory, excitation: fixed}
+    params: {mode: trajectory, excitation: fixed, watch_components: [odometry, ingest]}

@@ -120,3 +120,33 @@ TEST(MultiProcess, SigtermRunsStopAndExitsZero) {
   ASSERT_TRUE(fs::exists(out)) << "listener.stop() did not run";
   EXPECT_GT(read_seqs(out).size(), 20u);
 }
+
+namespace {
+std::string run_capture(const std::string& cmd) {
+  std::string out;
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  char buf[512];
+  while (p && std::fgets(buf, sizeof buf, p)) out += buf;
+  if (p) ::pclose(p);
+  return out;
+}
+}  // namespace
+
+TEST(MultiProcess, TopicsAndEchoSeeALiveSimClockHost) {
+  const int d = domain_for(4);
+  auto p = tmp_dir() / "paced.yaml";
+  std::ofstream(p) << "host: {name: paced, domain_id: " << d << ", clock: sim, pace: 1.0}\ncomponents:\n"
+                   << "  - {name: tx, type: talker, params: {rate: 20}}\n";
+  auto a = spawn(p.string(), 12.0);
+  sleep_s(0.5);
+  const std::string peral = std::string(PERAL_BIN_DIR) + "/peral";
+  auto topics = run_capture(peral + " topics --domain " + std::to_string(d) + " --wait 1.5");
+  EXPECT_NE(topics.find("chatter"), std::string::npos) << topics;
+  EXPECT_NE(topics.find("peral::msg::dds_::Blob_"), std::string::npos) << topics;
+  EXPECT_NE(topics.find("clock"), std::string::npos) << topics;  // sim time for other processes
+  auto echo = run_capture(peral + " echo chatter --count 2 --domain " + std::to_string(d));
+  EXPECT_NE(echo.find("seq: "), std::string::npos) << echo;
+  auto clock = run_capture(peral + " echo clock --count 1 --domain " + std::to_string(d));
+  EXPECT_NE(clock.find("clock: "), std::string::npos) << clock;
+  EXPECT_EQ(wait_exit(a), 0);
+}

@@ -52,7 +52,8 @@ const ComponentInfo& PluginLoader::load(const std::string& type) {
     throw std::runtime_error("unknown component type '" + type + "' (plugin path " + dirs +
                              "); available: " + (avail.empty() ? "none" : avail));
   }
-  void* h = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  // NODELETE: libraries that keep worker threads (Embree via TBB) crash if unmapped at exit.
+  void* h = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
   if (!h) throw std::runtime_error("cannot load plugin " + file + ": " + ::dlerror());
   using InfoFn = const ComponentInfo* (*)();
   auto fn = reinterpret_cast<InfoFn>(::dlsym(h, "peral_component_info"));
