@@ -20,7 +20,7 @@ worlds:
     label: Lab
     file: ../worlds/lab.yaml
     start: [-2.5, -1.6, 0]
-    starts: {oval: [-1.5, 0.0, 90]}       # the 4 m oval along the room's long free strip
+    starts: {oval: [-1.5, -1.85, 0]}      # the 4 m oval along the south strip (passes under the island desk)
   - name: corridor
     label: Corridor
     file: ../worlds/corridor.yaml

@@ -113,6 +113,7 @@ class Runner {
     SignalGuard guard;
     build_references(jobs);
     run_jobs(jobs);
+    if (g_interrupted) out_.interrupted = true;  // also when stopped while building references
     finish();
     return out_;
   }
