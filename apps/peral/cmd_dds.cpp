@@ -19,6 +19,8 @@ struct DdsArgs {
   std::vector<std::string> peers{"127.0.0.1"};
   std::string topic;
   int count{0};
+  bool latched{false};
+  double timeout{0};
 };
 
 host::HostConfig station_config(const DdsArgs& a) {
@@ -85,12 +87,22 @@ int echo(const DdsArgs& a) {
       return 1;
     }
     std::atomic<int> n{0};
-    h.subscribe_external(a.topic, *mt->ops, Qos::state(), [&](const std::shared_ptr<const void>& m) {
+    // Best effort + volatile matches every writer (sensor, state, latched); --latched asks for
+    // the writer's stored sample as a late joiner (reliable writers only).
+    h.subscribe_external(a.topic, *mt->ops, a.latched ? Qos::latched() : Qos::sensor(10),
+                         [&](const std::shared_ptr<const void>& m) {
       if (a.count > 0 && n >= a.count) return;
       std::cout << mt->print(m.get()) << "---" << std::endl;
       ++n;
     });
-    while (!host::Host::signal_received() && (a.count <= 0 || n < a.count)) h.run_for(0.1);
+    auto t1 = std::chrono::steady_clock::now();
+    while (!host::Host::signal_received() && (a.count <= 0 || n < a.count)) {
+      if (a.timeout > 0 && std::chrono::steady_clock::now() - t1 > std::chrono::duration<double>(a.timeout)) {
+        std::cerr << "error: timeout after " << a.timeout << " s with " << n << " samples\n";
+        return 1;
+      }
+      h.run_for(0.1);
+    }
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
@@ -109,6 +121,8 @@ void add_dds_commands(CLI::App& app, Exit& exit) {
   e->add_option("topic", ea.topic, "Topic name, e.g. map/stats")->required();
   e->add_option("--domain", ea.domain, "DDS domain id");
   e->add_option("--count", ea.count, "Exit after N samples (0: until Ctrl-C)");
+  e->add_flag("--latched", ea.latched, "Subscribe as a late joiner of a latched topic (gets the stored sample)");
+  e->add_option("--timeout", ea.timeout, "Give up after SECONDS without enough samples (exit 1)");
   e->add_option("--peer", ea.peers, "Discovery peer address (default 127.0.0.1; repeatable)");
   e->callback([&exit] { exit.code = echo(ea); });
 }

@@ -144,9 +144,9 @@ TEST(MultiProcess, TopicsAndEchoSeeALiveSimClockHost) {
   EXPECT_NE(topics.find("chatter"), std::string::npos) << topics;
   EXPECT_NE(topics.find("peral::msg::dds_::Blob_"), std::string::npos) << topics;
   EXPECT_NE(topics.find("clock"), std::string::npos) << topics;  // sim time for other processes
-  auto echo = run_capture(peral + " echo chatter --count 2 --domain " + std::to_string(d));
+  auto echo = run_capture(peral + " echo chatter --count 2 --timeout 5 --domain " + std::to_string(d));
   EXPECT_NE(echo.find("seq: "), std::string::npos) << echo;
-  auto clock = run_capture(peral + " echo clock --count 1 --domain " + std::to_string(d));
+  auto clock = run_capture(peral + " echo clock --count 1 --timeout 5 --domain " + std::to_string(d));
   EXPECT_NE(clock.find("clock: "), std::string::npos) << clock;
   EXPECT_EQ(wait_exit(a), 0);
 }
