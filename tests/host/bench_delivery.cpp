@@ -26,9 +26,12 @@ std::int64_t wall_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
+bool g_shm_only = false;
+
 host::HostConfig cfg(bool dds, int domain) {
   host::HostConfig c;
   c.dds.enabled = dds;
+  c.dds.udp = !g_shm_only;
   c.domain_id = domain;
   c.plugin_path = {};
   return c;
@@ -71,7 +74,8 @@ std::vector<double> in_process(std::size_t bytes, int n) {
 
 // Subscriber side, run as a separate process (exec, not a bare fork: Fast DDS threads do not
 // survive fork).
-int subscriber_main(int domain, const std::string& file, double seconds) {
+int subscriber_main(int domain, const std::string& file, double seconds, bool shm_only) {
+  g_shm_only = shm_only;
   host::Host h(cfg(true, domain));
   h.configure();
   std::vector<double> lat;
@@ -91,7 +95,8 @@ std::vector<double> inter_process(std::size_t bytes, int n, int domain) {
   pid_t child = ::fork();
   if (child == 0) {
     auto d = std::to_string(domain), secs = std::to_string(3.0 + n * (bytes > 4096 ? 0.06 : 0.01));
-    ::execl(g_self.c_str(), g_self.c_str(), "--subscriber", d.c_str(), file.c_str(), secs.c_str(), (char*)nullptr);
+    ::execl(g_self.c_str(), g_self.c_str(), "--subscriber", d.c_str(), file.c_str(), secs.c_str(),
+            g_shm_only ? "shm" : "udp", (char*)nullptr);
     ::_exit(127);
   }
   {
@@ -121,7 +126,8 @@ std::vector<double> inter_process(std::size_t bytes, int n, int domain) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 5 && std::string(argv[1]) == "--subscriber") return subscriber_main(std::atoi(argv[2]), argv[3], std::atof(argv[4]));
+  if (argc == 6 && std::string(argv[1]) == "--subscriber")
+    return subscriber_main(std::atoi(argv[2]), argv[3], std::atof(argv[4]), std::string(argv[5]) == "shm");
   g_self = "/proc/self/exe";
   {
     char buf[4096];
@@ -135,10 +141,15 @@ int main(int argc, char** argv) {
     auto [p50, p99] = pct(in_process(bytes, n));
     std::printf("%-14s %-9s %10.1f %10.1f %8d\n", "in-process", bytes == 1024 ? "1 kB" : "320 kB", p50, p99, n);
   }
-  for (std::size_t bytes : {std::size_t{1024}, std::size_t{320 * 1024}}) {
-    auto lat = inter_process(bytes, bytes > 4096 ? 100 : 300, domain + (bytes > 1024));
-    auto [p50, p99] = pct(lat);
-    std::printf("%-14s %-9s %10.1f %10.1f %8zu\n", "inter-process", bytes == 1024 ? "1 kB" : "320 kB", p50, p99, lat.size());
+  int k = 0;
+  for (bool shm_only : {false, true}) {
+    g_shm_only = shm_only;
+    for (std::size_t bytes : {std::size_t{1024}, std::size_t{320 * 1024}}) {
+      auto lat = inter_process(bytes, bytes > 4096 ? 100 : 300, domain + k++);
+      auto [p50, p99] = pct(lat);
+      std::printf("%-14s %-9s %10.1f %10.1f %8zu\n", shm_only ? "DDS shm-only" : "DDS udp+shm",
+                  bytes == 1024 ? "1 kB" : "320 kB", p50, p99, lat.size());
+    }
   }
   return 0;
 }

@@ -22,10 +22,11 @@ fs::path tmp_dir() {
 
 int domain_for(int k) { return 20 + (::getpid() * 7 + k) % 200; }
 
-std::string write_config(const std::string& name, int domain, const std::string& components) {
+std::string write_config(const std::string& name, int domain, const std::string& components,
+                         const std::string& dds = "true") {
   auto p = tmp_dir() / (name + ".yaml");
-  std::ofstream(p) << "host: {name: " << name << ", domain_id: " << domain << ", clock: system}\ncomponents:\n"
-                   << components;
+  std::ofstream(p) << "host: {name: " << name << ", domain_id: " << domain << ", clock: system, dds: " << dds
+                   << "}\ncomponents:\n" << components;
   return p.string();
 }
 
@@ -149,4 +150,18 @@ TEST(MultiProcess, TopicsAndEchoSeeALiveSimClockHost) {
   auto clock = run_capture(peral + " echo clock --count 1 --timeout 5 --domain " + std::to_string(d));
   EXPECT_NE(clock.find("clock: "), std::string::npos) << clock;
   EXPECT_EQ(wait_exit(a), 0);
+}
+
+TEST(MultiProcess, SharedMemoryOnlyTransportDelivers) {
+  const int d = domain_for(5);
+  auto out = tmp_dir() / "shm.txt";
+  const std::string shm = "{udp: false}";
+  auto b = spawn(write_config("shm_sub", d, "  - {name: rx, type: listener, params: {out: " + out.string() + "}}\n", shm), 4.5);
+  sleep_s(0.5);
+  auto a = spawn(write_config("shm_pub", d, "  - {name: tx, type: talker, params: {rate: 50, count: 100, size: 327680}}\n", shm), 3.5);
+  EXPECT_EQ(wait_exit(a), 0);
+  EXPECT_EQ(wait_exit(b), 0);
+  auto got = read_seqs(out);
+  ASSERT_GE(got.size(), 60u);  // 320 kB samples, reliable, after discovery
+  for (std::size_t i = 1; i < got.size(); ++i) EXPECT_EQ(got[i], got[i - 1] + 1);
 }

@@ -146,22 +146,24 @@ DdsBridge::DdsBridge(int domain_id, const DdsConfig& cfg, const std::string& par
       shm->max_message_size(2 * 1024 * 1024);
       pq.transport().user_transports.push_back(shm);
     }
-    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-    for (const auto& i : cfg.interfaces) udp->interfaceWhiteList.push_back(i);
-    pq.transport().user_transports.push_back(udp);
-    // Unicast discovery towards the configured peers only (default: this machine).
-    for (const auto& peer : cfg.peers) {
-      eprosima::fastrtps::rtps::Locator_t loc;
-      loc.kind = LOCATOR_KIND_UDPv4;
-      eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, peer);
-      pq.wire_protocol().builtin.initialPeersList.push_back(loc);
-    }
-    if (!cfg.interfaces.empty()) {
-      eprosima::fastrtps::rtps::Locator_t meta;
-      meta.kind = LOCATOR_KIND_UDPv4;
-      eprosima::fastrtps::rtps::IPLocator::setIPv4(meta, cfg.interfaces.front());
-      pq.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(meta);
-      pq.wire_protocol().default_unicast_locator_list.push_back(meta);
+    if (cfg.udp) {
+      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+      for (const auto& i : cfg.interfaces) udp->interfaceWhiteList.push_back(i);
+      pq.transport().user_transports.push_back(udp);
+      // Unicast discovery towards the configured peers only (default: this machine).
+      for (const auto& peer : cfg.peers) {
+        eprosima::fastrtps::rtps::Locator_t loc;
+        loc.kind = LOCATOR_KIND_UDPv4;
+        eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, peer);
+        pq.wire_protocol().builtin.initialPeersList.push_back(loc);
+      }
+      if (!cfg.interfaces.empty()) {
+        eprosima::fastrtps::rtps::Locator_t meta;
+        meta.kind = LOCATOR_KIND_UDPv4;
+        eprosima::fastrtps::rtps::IPLocator::setIPv4(meta, cfg.interfaces.front());
+        pq.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(meta);
+        pq.wire_protocol().default_unicast_locator_list.push_back(meta);
+      }
     }
     impl_->participant = factory->create_participant(domain_id, pq, impl_.get(), mask);
   }

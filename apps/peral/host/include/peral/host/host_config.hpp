@@ -22,6 +22,7 @@ struct DdsConfig {
   std::vector<std::string> peers{"127.0.0.1"};       ///< unicast discovery peers
   std::vector<std::string> interfaces{"127.0.0.1"};  ///< UDP interface whitelist (empty: all)
   bool shared_memory{true};                          ///< SHM transport between processes on one host
+  bool udp{true};  ///< UDP transport; false = shared memory only (one host, no 64 kB fragmentation)
   std::string profile;                               ///< Fast DDS XML profile file (overrides the above)
   std::string participant_profile;                   ///< profile name inside `profile`
 };
