@@ -2,6 +2,7 @@
 # lidar_ingest (lidar/raw -> lidar/points) and mid360 (UDP driver -> lidar/raw + imu).
 add_library(peral_lidar_ingest_core STATIC
   core/src/cloud_filter.cpp
+  core/src/mount_derotator.cpp
   core/src/livox_packet.cpp
   core/src/livox_frame_assembler.cpp
   core/src/udp_socket.cpp)

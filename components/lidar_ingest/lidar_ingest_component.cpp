@@ -1,8 +1,12 @@
 // lidar_ingest: raw LiDAR frames (lidar/raw) -> cleaned, time-sorted frames (lidar/points).
+// With a rotating mount (mount_axis != 0) the points are first de-rotated into the fixed mount
+// frame (encoder model, MountDerotator), so self filters and the output are in that frame.
+#include <cmath>
 #include <map>
 
 #include "peral/component.hpp"
 #include "peral/lidar_ingest/cloud_filter.hpp"
+#include "peral/lidar_ingest/mount_derotator.hpp"
 #include "peral/msgs.hpp"
 #include "peral/pointcloud.hpp"
 
@@ -28,6 +32,9 @@ class LidarIngest : public Component {
     ctx.choice_param("downsample", c.downsample, {"none", "voxel", "skip"}, "Optional downsampling");
     ctx.param("voxel", c.voxel, "Voxel edge for downsample=voxel", "m");
     ctx.param("skip", c.skip, "Keep every n-th point for downsample=skip", "points");
+    ctx.param("mount_axis", mount_axis_, "Rotating mount: spin axis [x,y,z] in the fixed mount frame; [0,0,0] = none", "");
+    ctx.param("mount_rate", mount_.rate, "Rotating mount: spin rate, angle = mount_rate * (stamp + t)", "rad/s");
+    ctx.param("mount_frame", mount_frame_, "frame_id of the output when a rotating mount is set");
     ctx.param("min_points", min_points_, "Frames with fewer cleaned points are not published", "points");
     ctx.param("report_period", report_period_, "Diagnostics period", "s");
     const auto vec3 = [&](const char* key, const std::vector<double>& v, std::array<double, 3>& out) {
@@ -37,6 +44,11 @@ class LidarIngest : public Component {
     vec3("self_box_min", box_min_, c.self_box_min);
     vec3("self_box_max", box_max_, c.self_box_max);
     vec3("self_sphere_centre", sphere_c_, c.self_sphere_centre);
+    vec3("mount_axis", mount_axis_, mount_.axis);
+    for (double a : mount_.axis)
+      if (!std::isfinite(a)) ctx.fail_param("mount_axis", "must be finite");
+    if (!std::isfinite(mount_.rate)) ctx.fail_param("mount_rate", "must be finite");
+    derotator_ = MountDerotator(mount_);
     if (c.blind < 0 || c.max_range <= c.blind) ctx.fail_param("max_range", "must exceed blind (" + std::to_string(c.blind) + " m)");
     if (c.skip < 1) ctx.fail_param("skip", "must be >= 1");
     if (report_period_ <= 0) ctx.fail_param("report_period", "must be > 0 s");
@@ -68,6 +80,10 @@ class LidarIngest : public Component {
         raw_[i] = {p.x, p.y, p.z, p.intensity, p.t};
       }
     }
+    if (derotator_.enabled()) {
+      const double stamp = double(m.header().stamp().sec()) + 1e-9 * double(m.header().stamp().nanosec());
+      count_["points_derotated"] += derotator_.apply(stamp, raw_);
+    }
     const CloudFilterStats st = filter_.apply(raw_, clean_);
     count_["points_in"] += st.in;
     count_["points_out"] += st.out;
@@ -86,8 +102,10 @@ class LidarIngest : public Component {
     static_assert(sizeof(RawPoint) == sizeof(PointXYZIT));
     std::vector<PointXYZIT> out(clean_.size());
     std::memcpy(out.data(), clean_.data(), clean_.size() * sizeof(RawPoint));
-    auto msg = make_cloud(out, m.header().frame_id().empty() ? "lidar" : m.header().frame_id(),
-                          m.header().stamp().sec(), m.header().stamp().nanosec());
+    const std::string frame = derotator_.enabled() ? mount_frame_
+                              : m.header().frame_id().empty() ? "lidar"
+                                                              : m.header().frame_id();
+    auto msg = make_cloud(out, frame, m.header().stamp().sec(), m.header().stamp().nanosec());
     pub_.publish(std::move(msg));
     ++count_["frames_out"];
   }
@@ -109,6 +127,10 @@ class LidarIngest : public Component {
   Context* ctx_{nullptr};
   CloudFilterConfig cfg_;
   CloudFilter filter_;
+  MountConfig mount_;
+  MountDerotator derotator_;
+  std::vector<double> mount_axis_{0.0, 0.0, 0.0};
+  std::string mount_frame_{"lidar_mount"};
   std::string input_{"lidar/raw"}, output_{"lidar/points"};
   std::vector<double> box_min_{-0.06, -0.06, -0.20}, box_max_{0.06, 0.06, 0.0}, sphere_c_{0.0, 0.0, -0.175};
   int min_points_{10};

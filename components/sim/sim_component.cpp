@@ -1,6 +1,8 @@
 // sim component: the simulated robot (platform dynamics + MID360 + IMU) on the host clock.
 // Consumes drive/wheels; publishes lidar/raw, imu, sim/ground_truth, sim/odom. Thin glue over
-// peral::sim::Simulator (components/sim/core).
+// peral::sim::Simulator (components/sim/core). Stamps are start time + sim time; under the
+// lockstep clock the start is 0, so on `rotating` the mount angle is rotate_rate * stamp (what
+// lidar_ingest's encoder model mount_rate * (stamp + t_i) assumes).
 #include <cstring>
 #include <memory>
 #include <optional>
@@ -48,8 +50,8 @@ class SimComponent : public Component {
     ctx.param("lidar_offset", cfg_.lidar_offset, "LiDAR origin from the pivot, unit/base frame [x, y, z]", "m");
     ctx.param("base_height", sc.platform.base_height, "Wheeled bases: pivot height above the floor", "m");
     ctx.param("tilt_deg", sc.platform.tilt_deg, "static_tilt: LiDAR pitch, > 0 nose down", "deg");
-    ctx.param("rotate_axis", cfg_.rotate_axis, "rotating: spin axis in the base frame", "");
-    ctx.param("rotate_rate", sc.platform.rotate_rate, "rotating: spin rate", "rad/s");
+    ctx.param("rotate_axis", cfg_.rotate_axis, "rotating: spin axis in the base frame (IMU stays on the base)", "");
+    ctx.param("rotate_rate", sc.platform.rotate_rate, "rotating: spin rate; mount angle = rotate_rate * sim time", "rad/s");
     ctx.param("vibration", sc.platform.vibration, "Wheeled bases: chassis vibration at 0.5 m/s", "rad");
     ctx.param("lidar_enabled", cfg_.lidar_enabled, "Cast LiDAR rays (off: IMU + truth only)");
     ctx.param("points_per_second", sc.lidar.points_per_second, "MID360 emission rate", "1/s");
@@ -167,18 +169,19 @@ class SimComponent : public Component {
     m.motor_power(s.motor_power);
     gt_pub_.publish(std::move(m));
 
-    // sim/odom: same convention as odom (position = pivot, orientation = LiDAR attitude),
-    // twist in that (child) frame.
+    // sim/odom: same convention as odom (position = pivot, orientation = attitude of the frame
+    // the odometry tracks: the LiDAR's, or on `rotating` the fixed mount/IMU frame that
+    // lidar_ingest de-rotates into), twist in that (child) frame.
     nav_msgs::msg::Odometry o;
     o.header(make_header(stamp(g.t), "world"));
     o.child_frame_id(cfg_.lidar_frame);
-    Eigen::Isometry3d T = s.lidar;
+    Eigen::Isometry3d T = s.imu;
     T.translation() = s.robot.translation();
     o.pose().pose(to_msg(T));
-    const Eigen::Matrix3d Rt = s.lidar.linear().transpose();
+    const Eigen::Matrix3d Rt = s.imu.linear().transpose();
     const Eigen::Vector3d v_world = s.robot.linear() * Eigen::Vector3d(s.speed, 0, 0);
     o.twist().twist().linear(to_msg_vec(Rt * v_world));
-    o.twist().twist().angular(to_msg_vec(Rt * g.lidar_angular_velocity));
+    o.twist().twist().angular(to_msg_vec(Rt * g.imu_angular_velocity));
     odom_pub_.publish(std::move(o));
   }
 

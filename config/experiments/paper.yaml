@@ -42,7 +42,12 @@ platforms:
     overrides: {sim: {platform: static_tilt, tilt_deg: 10}, controller: {excitation: "off"}}
   - name: rotating
     label: Rotating LiDAR
-    overrides: {sim: {platform: rotating}, controller: {excitation: "off"}}
+    # Encoder model: the ingest de-rotates the points into the fixed mount frame (IMU on the base);
+    # mount_axis/mount_rate must equal the sim's rotate_axis/rotate_rate.
+    overrides:
+      sim: {platform: rotating, rotate_axis: [1, 0, 0], rotate_rate: 1.0}
+      ingest: {mount_axis: [1, 0, 0], mount_rate: 1.0}
+      controller: {excitation: "off"}
   - name: sphere_off
     label: Sphere, excitation off
     overrides: {sim: {platform: sphere}, controller: {excitation: "off"}}

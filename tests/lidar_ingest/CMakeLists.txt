@@ -1,6 +1,6 @@
 peral_test(test_lidar_ingest_core
-  SOURCES test_cloud_filter.cpp test_livox_packet.cpp
-  LIBS peral::lidar_ingest_core)
+  SOURCES test_cloud_filter.cpp test_livox_packet.cpp test_mount_derotator.cpp
+  LIBS peral::lidar_ingest_core Eigen3::Eigen)
 if(TARGET peral::test_support)
   peral_test(test_lidar_ingest_component
     SOURCES test_ingest_component.cpp

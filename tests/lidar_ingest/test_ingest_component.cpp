@@ -48,6 +48,29 @@ TEST(LidarIngestComponent, CleansFramesAndCountsMalformedOnes) {
   EXPECT_FALSE(h.failed("ingest"));
 }
 
+TEST(LidarIngestComponent, RotatingMountOutputsTheFixedMountFrame) {
+  peral::testing::Harness h;
+  // Sensor spinning at 0.5 rad/s about z: at stamp 3 s + t = 0.1 s it has turned 1.55 rad.
+  h.add("lidar_ingest", "ingest", "min_points: 1\nmount_axis: [0, 0, 2]\nmount_rate: 0.5\nmount_frame: base_mount");
+  auto& out = h.record<sensor_msgs::msg::PointCloud2>("lidar/points", Qos::sensor());
+  h.start();
+  const double a = 0.5 * 3.1;
+  // Fixed point (4, 1, 0.5) as seen by the turned sensor: R(z, -a) * P.
+  const float x = float(4 * std::cos(a) + 1 * std::sin(a)), y = float(-4 * std::sin(a) + 1 * std::cos(a));
+  std::vector<PointXYZIT> pts{{x, y, 0.5f, 1, 0.1f}};
+  h.inject("lidar/raw", make_cloud(pts, "lidar", 3, 0), Qos::sensor());
+  h.run_for(0.2);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].msg->header().frame_id(), "base_mount");
+  auto v = CloudView::make(*out[0].msg);
+  ASSERT_TRUE(v.has_value());
+  ASSERT_EQ(v->size(), 1u);
+  EXPECT_NEAR(v->point(0).x, 4.0, 1e-4);
+  EXPECT_NEAR(v->point(0).y, 1.0, 1e-4);
+  EXPECT_NEAR(v->point(0).z, 0.5, 1e-4);
+  EXPECT_FALSE(h.failed("ingest"));
+}
+
 TEST(Mid360Component, ReceivesCraftedUdpPacketsOnLoopback) {
   const int port = 42000 + static_cast<int>(::getpid() % 4000) * 2;
   peral::testing::Harness h;

@@ -67,6 +67,25 @@ TEST(Platform, RotatingMountSpinsAtTheConfiguredRate) {
   EXPECT_NEAR(std::abs(aa.axis().x()), 1.0, 1e-6);
 }
 
+TEST(Platform, RotatingMountKeepsTheImuOnTheBase) {
+  // Encoder model: mount angle = rotate_rate * t exactly; the IMU is at the LiDAR origin with the
+  // non-rotated LiDAR axes, so at rest it reads gravity on z and no rotation while the LiDAR spins.
+  SimOutput out;
+  auto sim = make(PlatformKind::Rotating, 2.0, 0.0, 0.0, out);
+  const auto& s = sim->truth();
+  EXPECT_NEAR(s.mount_angle, 1.0 * sim->time(), 1e-12);
+  EXPECT_NEAR((s.imu.translation() - s.lidar.translation()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(Eigen::AngleAxisd(s.imu.linear().transpose() * s.robot.linear()).angle(), 0.0, 1e-6);
+  const Eigen::Matrix3d spin = s.imu.linear().transpose() * s.lidar.linear();
+  EXPECT_TRUE(spin.isApprox(Eigen::AngleAxisd(s.mount_angle, Eigen::Vector3d::UnitX()).toRotationMatrix(), 1e-9));
+  ASSERT_GT(out.imu.size(), 300u);
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero(), acc = Eigen::Vector3d::Zero();
+  for (const auto& m : out.imu) gyro += m.gyro / double(out.imu.size()), acc += m.accel / double(out.imu.size());
+  EXPECT_LT(gyro.norm(), 0.01);  // bias only; a spinning IMU would read 1 rad/s
+  EXPECT_NEAR(acc.z(), 9.81, 0.1);
+  EXPECT_LT(acc.head<2>().norm(), 0.1);
+}
+
 TEST(Platform, SphereRollsIntoALeftTurn) {
   SimOutput out;
   auto sim = make(PlatformKind::Sphere, 4.0, 0.4, 0.8, out);

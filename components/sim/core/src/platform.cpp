@@ -107,9 +107,16 @@ void Platform::update_state(double t, const GroundSample& g) {
   Eigen::Isometry3d lidar_in_mount = Eigen::Isometry3d::Identity();
   lidar_in_mount.translation() = cfg_.lidar_offset;
   if (cfg_.kind == PlatformKind::StaticTilt) lidar_in_mount.linear() = Ry(cfg_.tilt_deg * M_PI / 180.0).toRotationMatrix();
-  if (cfg_.kind == PlatformKind::Rotating)
-    lidar_in_mount.linear() = Eigen::AngleAxisd(cfg_.rotate_rate * t, cfg_.rotate_axis).toRotationMatrix();
-  s.lidar = s.robot * mount * lidar_in_mount;
+  const Eigen::Isometry3d fixed_lidar = s.robot * mount * lidar_in_mount;  // LiDAR frame before any spin
+  s.mount_angle = 0;
+  if (cfg_.kind == PlatformKind::Rotating) {
+    // Deterministic encoder angle: rotate_rate * t (t = sim time, 0 at start).
+    s.mount_angle = cfg_.rotate_rate * t;
+    s.lidar = fixed_lidar * Eigen::AngleAxisd(s.mount_angle, cfg_.rotate_axis);
+    s.imu = fixed_lidar;  // IMU on the base, at the pivot of the spin
+  } else {
+    s.lidar = s.imu = fixed_lidar;
+  }
 }
 
 }  // namespace peral::sim

@@ -90,15 +90,20 @@ void Simulator::step_once(SimOutput& out) {
     emit_rays(ring_[0], ring_[1], tp - h_ns_, tp);
     if (tp % frame_ns_ == 0) finish_frame(out);
   }
-  // 3. IMU: central differences of the true LiDAR trajectory around tp.
-  const Eigen::Matrix3d R0 = ring_[0].lidar.linear(), R1 = ring_[1].lidar.linear(), R2 = ring_[2].lidar.linear();
-  const Eigen::AngleAxisd d(R2 * R0.transpose());
-  const Eigen::Vector3d w_world = d.axis() * d.angle() / (2 * h);
+  // 3. IMU: central differences of the true IMU trajectory around tp (= the LiDAR's, except on
+  //    the rotating platform, whose IMU is on the base).
+  const auto rate_of = [h](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) -> Eigen::Vector3d {
+    const Eigen::AngleAxisd d(b.linear() * a.linear().transpose());
+    return d.axis() * d.angle() / (2 * h);
+  };
+  const Eigen::Vector3d w_world = rate_of(ring_[0].lidar, ring_[2].lidar);
+  const Eigen::Vector3d w_imu_world = rate_of(ring_[0].imu, ring_[2].imu);
   if (tp > 0 && tp % imu_ns_ == 0) {
+    const Eigen::Matrix3d R1 = ring_[1].imu.linear();
     const Eigen::Vector3d a_world =
-        (ring_[2].lidar.translation() - 2 * ring_[1].lidar.translation() + ring_[0].lidar.translation()) / (h * h);
+        (ring_[2].imu.translation() - 2 * ring_[1].imu.translation() + ring_[0].imu.translation()) / (h * h);
     const Eigen::Vector3d f = R1.transpose() * (a_world + Eigen::Vector3d(0, 0, cfg_.imu.gravity));
-    out.imu.push_back(imu_.measure(tps, R1.transpose() * w_world, f));
+    out.imu.push_back(imu_.measure(tps, R1.transpose() * w_imu_world, f));
   }
   // 4. Ground truth.
   if (tp % gt_ns_ == 0) {
@@ -107,6 +112,7 @@ void Simulator::step_once(SimOutput& out) {
     g.state = ring_[1];
     g.lidar_velocity = (ring_[2].lidar.translation() - ring_[0].lidar.translation()) / (2 * h);
     g.lidar_angular_velocity = w_world;
+    g.imu_angular_velocity = w_imu_world;
     out.truth.push_back(g);
   }
 }

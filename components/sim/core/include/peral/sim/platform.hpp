@@ -25,7 +25,10 @@ struct PlatformConfig {
   Eigen::Vector3d lidar_offset{0.0, 0.0, 0.175};
   double base_height{0.125};      ///< [m] pivot height of the wheeled bases (sphere: R_s)
   double tilt_deg{20.0};          ///< static_tilt: LiDAR pitch, > 0 = nose down [deg]
-  Eigen::Vector3d rotate_axis{1.0, 0.0, 0.0};  ///< rotating: spin axis in the base frame
+  /// rotating: spin axis in the base frame, through the LiDAR origin. Mount angle at sim time t
+  /// [s] (0 at start) is exactly rotate_rate * t, so an encoder model (lidar_ingest mount_axis /
+  /// mount_rate) reproduces it from the frame stamps.
+  Eigen::Vector3d rotate_axis{1.0, 0.0, 0.0};
   double rotate_rate{1.0};        ///< rotating: [rad/s]
   double vibration{0.003};        ///< wheeled bases: chassis vibration amplitude at 0.5 m/s [rad]
 };
@@ -42,6 +45,11 @@ using ClearanceQuery = std::function<double(const Eigen::Vector3d& from, double 
 struct PlatformState {
   Eigen::Isometry3d robot{Eigen::Isometry3d::Identity()};  ///< pivot, yaw-only frame, in world
   Eigen::Isometry3d lidar{Eigen::Isometry3d::Identity()};  ///< LiDAR frame in world
+  /// IMU frame in world: the LiDAR's built-in IMU (= lidar), except on the rotating platform,
+  /// whose IMU sits on the base at the LiDAR origin with the axes of the non-rotated LiDAR frame
+  /// (a spinning IMU never looks stationary to the odometry's initialisation).
+  Eigen::Isometry3d imu{Eigen::Isometry3d::Identity()};
+  double mount_angle{0};  ///< [rad] rotating: rotate_rate * t; else 0
   double speed{0};        ///< [m/s] forward, horizontal
   double yaw_rate{0};     ///< [rad/s]
   double unit_pitch{0};   ///< [rad] LiDAR/unit pitch about the robot y axis, > 0 = nose down

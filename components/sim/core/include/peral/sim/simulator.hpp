@@ -14,7 +14,10 @@
 // Time starts at 0 at the start pose. Dynamics run at `dynamics_rate` (RK4); each LiDAR point
 // is cast from the LiDAR pose interpolated at its emission time (so frames carry real motion
 // distortion). Every output for time t is produced once the dynamics have reached t + 1 step
-// (the IMU is a central difference of the true LiDAR trajectory). Same seed = same output.
+// (the IMU is a central difference of the true IMU trajectory, state.imu). Same seed = same
+// output. Platform `rotating`: the LiDAR spins on its mount by rotate_rate * t (t = sim time,
+// 0 at start) while the IMU stays on the base, axes = the non-rotated LiDAR frame; points are
+// in the spinning LiDAR frame (de-rotate them with lidar_ingest's mount_axis / mount_rate).
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
@@ -56,6 +59,7 @@ struct GroundTruthSample {
   PlatformState state;
   Eigen::Vector3d lidar_velocity{Eigen::Vector3d::Zero()};  ///< [m/s] world
   Eigen::Vector3d lidar_angular_velocity{Eigen::Vector3d::Zero()};  ///< [rad/s] world
+  Eigen::Vector3d imu_angular_velocity{Eigen::Vector3d::Zero()};    ///< [rad/s] world (state.imu)
 };
 
 struct SimOutput {
