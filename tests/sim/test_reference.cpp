@@ -1,4 +1,5 @@
 // Reference scan (terrestrial scanner stand-in) and the world preview picture.
+#include <unistd.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -26,7 +27,7 @@ TEST(ReferenceScan, LabScanCoversFloorWallsAndFurniture) {
   }
   EXPECT_GT(floor, 2500u);
   EXPECT_GT(desk, 100u);
-  const fs::path dir = fs::temp_directory_path() / "peral_sim_ref_test";
+  const fs::path dir = fs::temp_directory_path() / ("peral_sim_ref_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::string why;
   ASSERT_TRUE(write_pcd((dir / "lab.pcd").string(), res.voxel_points, &why)) << why;
@@ -46,7 +47,7 @@ TEST(ReferenceScan, WorldWithoutStationsIsAnError) {
 }
 
 TEST(WorldPreview, WritesAPngForEveryShippedWorld) {
-  const fs::path dir = fs::temp_directory_path() / "peral_sim_preview_test";
+  const fs::path dir = fs::temp_directory_path() / ("peral_sim_preview_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   for (const char* name : {"lab", "corridor", "tactical"}) {
     const World w = World::load(World::resolve(name));

@@ -1,5 +1,6 @@
 // The sim component in the lead's lockstep harness: 1 s of the lab world, message counts,
 // drive/wheels moves the robot, bad params are config errors.
+#include <unistd.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -57,14 +58,14 @@ TEST(SimComponent, BadParamsAreConfigErrors) {
   Harness h2;
   EXPECT_ANY_THROW(h2.add("sim", "b", "platform: hovercraft\n"));
   // A broken world file: the error names the file and line.
-  const auto bad = std::filesystem::temp_directory_path() / "peral_sim_component_bad_world.yaml";
+  const auto bad = std::filesystem::temp_directory_path() / ("peral_sim_component_bad_world_" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(bad) << "name: x\nfloor: {x: [0, 1], y: [0, 1]}\nobjects:\n  - box: {center: [0, 0, 0], size: [1, -1, 1]}\n";
   Harness h3;
   try {
     h3.add("sim", "c", "world: " + bad.string() + "\n");
     ADD_FAILURE() << "no error for a negative box size";
   } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("peral_sim_component_bad_world.yaml:4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(bad.filename().string() + ":4"), std::string::npos) << e.what();
   }
 }
 

@@ -1,5 +1,6 @@
 // World files: the shipped worlds load and match their description; bad files give a clear
 // error with file and line, never a crash.
+#include <unistd.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -13,7 +14,7 @@ namespace fs = std::filesystem;
 
 namespace {
 std::string error_of(const std::string& yaml, const std::string& name = "bad.yaml") {
-  const fs::path dir = fs::temp_directory_path() / "peral_sim_world_test";
+  const fs::path dir = fs::temp_directory_path() / ("peral_sim_world_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path p = dir / name;
   std::ofstream(p) << yaml;
@@ -111,7 +112,7 @@ TEST(World, OtherMistakesAreReportedNotCrashed) {
 }
 
 TEST(World, LoadsObjAndPlyMeshes) {
-  const fs::path dir = fs::temp_directory_path() / "peral_sim_world_test";
+  const fs::path dir = fs::temp_directory_path() / ("peral_sim_world_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::ofstream(dir / "tri.ply") << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
                                     "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"

@@ -1,5 +1,6 @@
 // `peral world ...` end to end: info, preview, reference (PCD + .bt), and a clear error for a
 // broken world file (exit code 2, file:line on stderr).
+#include <unistd.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -11,7 +12,7 @@ namespace fs = std::filesystem;
 
 namespace {
 const fs::path kPeral = fs::path(PERAL_BIN_DIR) / "peral";
-const fs::path kTmp = fs::temp_directory_path() / "peral_sim_cli_test";
+const fs::path kTmp = fs::temp_directory_path() / ("peral_sim_cli_test_" + std::to_string(::getpid()));
 
 int run(const std::string& args, std::string* err = nullptr) {
   fs::create_directories(kTmp);
