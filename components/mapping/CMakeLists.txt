@@ -7,7 +7,6 @@ add_library(peral_mapping_core STATIC
   core/src/completeness_evaluator.cpp
   core/src/occupancy_mapper.cpp
   core/src/map_files.cpp
-  core/src/atomic_file.cpp
   core/src/ground_target_detector.cpp
   core/src/target_tracker.cpp)
 add_library(peral::mapping_core ALIAS peral_mapping_core)
@@ -16,7 +15,7 @@ target_include_directories(peral_mapping_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DI
 # PCL stays private: only ground_target_detector.cpp includes it.
 target_include_directories(peral_mapping_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(peral_mapping_core PRIVATE ${PCL_DEFINITIONS})
-target_link_libraries(peral_mapping_core PUBLIC ${OCTOMAP_LIBRARIES} Eigen3::Eigen
+target_link_libraries(peral_mapping_core PUBLIC peral::util ${OCTOMAP_LIBRARIES} Eigen3::Eigen
                       PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
                       ${PCL_KDTREE_LIBRARIES})
 peral_warnings(peral_mapping_core)

@@ -13,7 +13,7 @@ add_library(peral_metrics_core STATIC
   core/src/atomic_file.cpp)
 add_library(peral::metrics_core ALIAS peral_metrics_core)
 target_include_directories(peral_metrics_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
-target_link_libraries(peral_metrics_core PUBLIC Eigen3::Eigen yaml-cpp)
+target_link_libraries(peral_metrics_core PUBLIC peral::util Eigen3::Eigen yaml-cpp)
 peral_warnings(peral_metrics_core)
 
 peral_component(TYPE metrics SOURCES metrics_component.cpp LIBS peral::metrics_core)

@@ -1,15 +1,7 @@
 #pragma once
-// Write a file so that a crash or kill mid-write never leaves a truncated file behind:
-// write `<path>.tmp.<pid>`, flush + fsync, then rename() over `path` (atomic on POSIX).
-#include <functional>
-#include <ostream>
-#include <string>
+// Maps are saved with the shared atomic writer (temp file, fsync, rename).
+#include "peral/util/atomic_file.hpp"
 
 namespace peral::mapping {
-
-/// `writer` fills the stream and returns false on failure. Returns false with `why` on error
-/// (the temp file is removed; an existing `path` is left untouched).
-bool write_atomically(const std::string& path, const std::function<bool(std::ostream&)>& writer,
-                      std::string* why = nullptr);
-
+using peral::util::write_atomically;
 }  // namespace peral::mapping

@@ -1,11 +1,13 @@
 #pragma once
-// Results are written atomically (temp file in the same directory, then rename), so a reader
+// Results are written atomically with the shared writer (temp file, fsync, rename), so a reader
 // or an interrupted run never sees half a file.
 #include <string>
 
+#include "peral/util/atomic_file.hpp"
+
 namespace peral::metrics {
 
-bool write_file_atomic(const std::string& path, const std::string& content, std::string* why = nullptr);
+using peral::util::write_file_atomic;
 bool read_file(const std::string& path, std::string& content, std::string* why = nullptr);
 
 }  // namespace peral::metrics

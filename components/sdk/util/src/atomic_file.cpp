@@ -1,4 +1,4 @@
-#include "peral/mapping/atomic_file.hpp"
+#include "peral/util/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <cstring>
 #include <fstream>
 
-namespace peral::mapping {
+namespace peral::util {
 
 bool write_atomically(const std::string& path, const std::function<bool(std::ostream&)>& writer,
                       std::string* why) {
@@ -36,4 +36,10 @@ bool write_atomically(const std::string& path, const std::function<bool(std::ost
   return true;
 }
 
-}  // namespace peral::mapping
+bool write_file_atomic(const std::string& path, const std::string& content, std::string* why) {
+  return write_atomically(
+      path, [&](std::ostream& out) { return static_cast<bool>(out.write(content.data(), static_cast<std::streamsize>(content.size()))); },
+      why);
+}
+
+}  // namespace peral::util
