@@ -25,7 +25,7 @@ std::string error_of(const std::string& yaml) {
   auto f = write_tmp("c.yaml", yaml);
   try {
     auto cfg = load_host_config(f);
-    cfg.plugin_path = {PERAL_PLUGIN_DIR};
+    cfg.plugin_path = {PERAL_PLUGIN_DIR, PERAL_TEST_PLUGIN_DIR};
     Host h(cfg);
     h.configure(true);
   } catch (const ConfigProblem& e) {
@@ -72,7 +72,7 @@ TEST(Config, MissingRequiredParam) {
   // Dry run does not enforce required values (describe/check of partial configs), a real configure does.
   auto f = write_tmp("r.yaml", std::string(kHead) + "  - {name: r, type: test_required}\n");
   auto cfg = load_host_config(f);
-  cfg.plugin_path = {PERAL_PLUGIN_DIR};
+  cfg.plugin_path = {PERAL_PLUGIN_DIR, PERAL_TEST_PLUGIN_DIR};
   Host h(cfg);
   try {
     h.configure(false);
