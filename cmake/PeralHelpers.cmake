@@ -20,12 +20,13 @@ function(peral_component)
   add_dependencies(peral_plugins ${target})
 endfunction()
 
-# peral_test(<name> SOURCES ... [LIBS ...]): a GoogleTest executable discovered by ctest.
+# peral_test(<name> [SERIAL] SOURCES ... [LIBS ...]): a GoogleTest executable discovered by ctest.
+# SERIAL: its tests never run beside others (multi-process timing-sensitive tests).
 function(peral_test name)
   if(NOT BUILD_TESTING)
     return()
   endif()
-  cmake_parse_arguments(PT "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(PT "SERIAL" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${PT_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${PT_LIBS})
   target_compile_definitions(${name} PRIVATE
@@ -34,7 +35,11 @@ function(peral_test name)
     PERAL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   peral_warnings(${name})
   add_dependencies(${name} peral_plugins)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  set(serial FALSE)
+  if(PT_SERIAL)
+    set(serial TRUE)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL ${serial})
 endfunction()
 
 # peral_benchmark(<name> SOURCES ... [LIBS ...]): a Google Benchmark executable (not a test).

@@ -4,6 +4,6 @@ set_target_properties(peral_component_test_required PROPERTIES LIBRARY_OUTPUT_DI
 peral_test(host_tests SOURCES test_config.cpp test_harness.cpp test_faults.cpp test_cloud_view.cpp
            LIBS peral::test_support)
 target_compile_definitions(host_tests PRIVATE PERAL_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/lib/peral-test")
-peral_test(host_multiprocess_tests SOURCES test_multiprocess.cpp LIBS peral::host)
+peral_test(host_multiprocess_tests SERIAL SOURCES test_multiprocess.cpp LIBS peral::host)
 add_dependencies(host_multiprocess_tests peral)
 peral_benchmark(bench_delivery SOURCES bench_delivery.cpp LIBS peral::host)
