@@ -29,6 +29,7 @@ function(peral_test name)
   cmake_parse_arguments(PT "SERIAL" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${PT_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${PT_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)  # header-only helpers
   target_compile_definitions(${name} PRIVATE
     PERAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     PERAL_PLUGIN_DIR="${PERAL_PLUGIN_DIR}"

@@ -14,18 +14,14 @@
 #include <thread>
 
 #include "peral/experiment/run_result.hpp"
+#include "process.hpp"
 
 namespace fs = std::filesystem;
 using peral::experiment::parse_csv;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using peral::testing::slurp;
 
 class ExperimentE2E : public ::testing::Test {
  protected:

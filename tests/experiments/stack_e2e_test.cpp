@@ -10,17 +10,13 @@
 #include <sstream>
 
 #include "peral/experiment/run_result.hpp"
+#include "process.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using peral::testing::slurp;
 
 class StackE2E : public ::testing::Test {
  protected:

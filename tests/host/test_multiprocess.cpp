@@ -10,6 +10,8 @@
 #include <set>
 #include <thread>
 
+#include "process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -30,31 +32,14 @@ std::string write_config(const std::string& name, int domain, const std::string&
   return p.string();
 }
 
+// `peral run CONFIG [--for SECONDS]`, log next to the config.
 pid_t spawn(const std::string& config, double seconds) {
-  auto log = tmp_dir() / (fs::path(config).stem().string() + ".log");
-  pid_t pid = ::fork();
-  if (pid == 0) {
-    FILE* f = std::fopen(log.c_str(), "w");
-    if (f) {
-      ::dup2(fileno(f), 1);
-      ::dup2(fileno(f), 2);
-    }
-    std::string bin = std::string(PERAL_BIN_DIR) + "/peral";
-    std::string secs = std::to_string(seconds);
-    if (seconds > 0)
-      ::execl(bin.c_str(), bin.c_str(), "run", config.c_str(), "--for", secs.c_str(), (char*)nullptr);
-    else
-      ::execl(bin.c_str(), bin.c_str(), "run", config.c_str(), (char*)nullptr);
-    ::_exit(127);
-  }
-  return pid;
+  std::vector<std::string> args{std::string(PERAL_BIN_DIR) + "/peral", "run", config};
+  if (seconds > 0) args.insert(args.end(), {"--for", std::to_string(seconds)});
+  return peral::testing::spawn(args, tmp_dir() / (fs::path(config).stem().string() + ".log"));
 }
 
-int wait_exit(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
+using peral::testing::wait_exit;
 
 std::vector<std::uint64_t> read_seqs(const fs::path& p) {
   std::vector<std::uint64_t> out;

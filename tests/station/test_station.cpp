@@ -10,33 +10,16 @@
 #include <fstream>
 #include <thread>
 
+#include "process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 const fs::path kDir = fs::temp_directory_path() / ("peral_station_" + std::to_string(::getpid()));
 
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  pid_t pid = ::fork();
-  if (pid == 0) {
-    FILE* f = std::fopen(log.c_str(), "w");
-    if (f) ::dup2(fileno(f), 1), ::dup2(fileno(f), 2);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-int wait_exit(pid_t p) {
-  int st = 0;
-  ::waitpid(p, &st, 0);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-}
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  return {std::istreambuf_iterator<char>(f), {}};
-}
+using peral::testing::slurp;
+using peral::testing::spawn;
+using peral::testing::wait_exit;
 }  // namespace
 
 TEST(Station, FollowsSimulatedRobotOverDds) {
