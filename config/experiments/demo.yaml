@@ -14,7 +14,11 @@ worlds:
 platforms:
   - name: fixed_horizontal
     label: Wheeled + fixed horizontal LiDAR
-    overrides: {sim: {platform: wheeled}, controller: {excitation: "off"}}
+    overrides:
+      sim: {platform: wheeled}
+      controller: {excitation: "off"}
+      # odometry starts at the wheeled base's LiDAR height (stack.yaml has the sphere's)
+      odometry: {initial_pose: ["${start_x}", "${start_y}", 0.207, 0.0, 0.0, "${start_yaw_rad}"], pivot_in_lidar: [0.0, 0.0, -0.082]}
   - name: peral
     label: PERAL (adaptive)
     overrides: {sim: {platform: sphere}, controller: {excitation: adaptive}}

@@ -42,12 +42,21 @@ worlds:
     start: [0.0, -1.5, 0]
     target: [3.2, 2.8, 0.15]
 platforms:
+  # Odometry starts at each platform's LiDAR height at rest (`peral world info lab --platform all`,
+  # components/sim/PLATFORMS.md); stack.yaml carries the sphere's (0.172 m, pivot -0.047).
   - name: wheeled_fixed
     label: Wheeled + fixed LiDAR
-    overrides: {sim: {platform: wheeled}, controller: {excitation: "off"}}
+    overrides:
+      sim: {platform: wheeled}
+      controller: {excitation: "off"}
+      odometry: {initial_pose: ["${start_x}", "${start_y}", 0.207, 0.0, 0.0, "${start_yaw_rad}"], pivot_in_lidar: [0.0, 0.0, -0.082]}
   - name: static_tilt
     label: Static tilt 10 deg
-    overrides: {sim: {platform: static_tilt, tilt_deg: 10}, controller: {excitation: "off"}}
+    overrides:
+      sim: {platform: static_tilt, tilt_deg: 10}
+      controller: {excitation: "off"}
+      odometry: {initial_pose: ["${start_x}", "${start_y}", 0.207, 0.0, 0.0, "${start_yaw_rad}"], pivot_in_lidar: [0.0, 0.0, -0.082]}
+
   - name: rotating
     label: Rotating LiDAR
     # Encoder model: the ingest de-rotates the points into the fixed mount frame (IMU on the base);
@@ -56,6 +65,7 @@ platforms:
       sim: {platform: rotating, rotate_axis: [1, 0, 0], rotate_rate: 1.0}
       ingest: {mount_axis: [1, 0, 0], mount_rate: 1.0}
       controller: {excitation: "off"}
+      odometry: {initial_pose: ["${start_x}", "${start_y}", 0.70, 0.0, 0.0, "${start_yaw_rad}"], pivot_in_lidar: [0.0, 0.0, -0.40]}
   - name: sphere_off
     label: Sphere, excitation off
     overrides: {sim: {platform: sphere}, controller: {excitation: "off"}}
