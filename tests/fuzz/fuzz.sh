@@ -4,7 +4,8 @@
 #   fuzz.sh run DIR TARGET SECONDS       fuzz one target, seeds from tests/fuzz/corpus/TARGET; new
 #                                        inputs go to DIR/corpus/TARGET, crashes to DIR/artifacts/
 #   fuzz.sh list                         the targets
-# Exit code: 0 no finding, 1 a finding (crash input and stack printed), 2 usage / build error.
+# Exit code: 0 no finding, 1 a finding (crash input and stack printed), 2 usage / build error,
+# 3 interrupted by a signal (no finding).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 targets=$(sed -n 's/^set(PERAL_FUZZ_TARGETS \(.*\))$/\1/p' "$here/CMakeLists.txt")
@@ -34,6 +35,10 @@ case "${1:-}" in
       -print_final_stats=1 -artifact_prefix="$dir/artifacts/$t-" "$dir/corpus/$t" $seeds \
       >"$dir/$t.log" 2>&1 && rc=0 || rc=$?
     grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb|INFO: Loaded|#[0-9]+ +DONE)" "$dir/$t.log" || true
+    if [ $rc -eq 72 ]; then  # libFuzzer's exit code for SIGINT/SIGTERM from outside: no finding
+      echo "fuzz: $t interrupted by a signal before ${secs}s (no finding); log $dir/$t.log"
+      exit 3
+    fi
     if [ $rc -ne 0 ]; then
       echo "fuzz: $t FOUND A PROBLEM (exit $rc); log $dir/$t.log:"
       grep -E -A40 "ERROR: (AddressSanitizer|libFuzzer|UndefinedBehaviorSanitizer)|runtime error|deadly signal" "$dir/$t.log" | head -80
