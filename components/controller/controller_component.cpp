@@ -94,6 +94,8 @@ class ControllerComponent : public Component {
     ctx.param("max_added_yaw_rate", e.max_added_yaw_rate, "Hard bound on the added yaw rate", "rad/s");
     ctx.param("max_pitch", e.max_pitch, "Hard bound on the predicted drive-unit pitch", "rad");
     ctx.param("pitch_margin", e.pitch_margin, "Share of max_pitch the worst-case steady-state excitation pitch may use");
+    ctx.param("envelope_share", e.envelope_share, "Share of max_pitch the predicted free-oscillation envelope may reach (margin for the unmodelled drive lag)");
+    if (!(e.envelope_share > 0.0 && e.envelope_share <= 1.0)) ctx.fail_param("envelope_share", "must be in (0, 1]");
     ctx.param("band_low", e.band_low, "Excitation band, low edge (0: the pitch model's half-power band)", "Hz");
     ctx.param("band_high", e.band_high, "Excitation band, high edge (0: the pitch model's half-power band)", "Hz");
     ctx.param("components", e.components, "Number of sinusoids");

@@ -11,6 +11,8 @@ add_library(peral_sim_core STATIC
   core/src/mid360_model.cpp
   core/src/return_model.cpp
   core/src/imu_model.cpp
+  core/src/command_link.cpp
+  core/src/wheel_encoder.cpp
   core/src/sphere_dynamics.cpp
   core/src/mecanum_base.cpp
   core/src/quadruped_base.cpp

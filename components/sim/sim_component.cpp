@@ -1,9 +1,12 @@
 // sim component: the simulated robot (platform dynamics + MID360 + IMU) on the host clock.
-// Consumes drive/wheels; publishes lidar/raw, imu, sim/ground_truth, sim/odom. Thin glue over
+// Consumes drive/wheels; publishes lidar/raw, imu, drive/feedback (what the robot's sensors and
+// drive board deliver, each after its latency) and sim/ground_truth, sim/odom (metrics only,
+// undelayed). Thin glue over
 // peral::sim::Simulator (components/sim/core). Stamps are start time + sim time; under the
 // lockstep clock the start is 0, so on `rotating` the mount angle is rotate_rate * stamp (what
 // lidar_ingest's encoder model mount_rate * (stamp + t_i) assumes).
 #include <cstring>
+#include <deque>
 #include <memory>
 #include <optional>
 
@@ -52,7 +55,20 @@ class SimComponent : public Component {
     ctx.param("speed_loop_gain", sp.speed_loop_gain, "Wheel-speed loop gain (shell torque per rad/s)", "N m s/rad");
     ctx.param("max_torque", sp.max_torque, "Sphere: shell torque saturation", "N m");
     ctx.param("motor_lag", sp.motor_lag, "First-order lag of the wheel-speed set points", "s");
-    ctx.param("max_wheel_speed", sp.max_wheel_speed, "Wheel-speed command saturation", "rad/s");
+    ctx.param("max_wheel_speed", sp.max_wheel_speed, "Sphere: set-point clamp = motor no-load speed at the battery", "rad/s");
+    // Drive as built (PLATFORMS.md "Drive as built"): on by default, as the real robots have them.
+    ctx.param("deadband", sp.deadband, "Sphere: set points below this are not driven (motor start speed)", "rad/s");
+    ctx.param("motor_stall_torque", sp.motor_stall_torque, "Sphere: per motor at the battery (speed-torque line; 0 = none)", "N m");
+    ctx.param("firmware_period", sp.firmware_period, "Sphere: board speed-loop period on encoder counts (0 = continuous)", "s");
+    ctx.param("encoder_cpr", sp.encoder_cpr, "Sphere: encoder counts per wheel revolution (0 = exact)", "counts");
+    ctx.param("traction_mu", sp.traction_mu, "Sphere: wheel-shell friction coefficient (0 = rigid wheels)");
+    ctx.param("slip_stiffness", sp.slip_stiffness, "Sphere: creep slip s = F / (slip_stiffness N)");
+    ctx.param("command_latency", sc.link.latency, "drive/wheels -> board: serial frame + USB", "s");
+    ctx.param("feedback_rate", sc.feedback_rate, "drive/feedback (WHEEL_FB) rate", "Hz");
+    ctx.param("feedback_latency", feedback_latency_, "board -> host delay of drive/feedback", "s");
+    ctx.param("lidar_latency", lidar_latency_, "Frame end -> lidar/raw delivery (last packet + the odometry's processing)", "s");
+    ctx.param("imu_latency", imu_latency_, "IMU sample -> imu delivery (UDP)", "s");
+    ctx.param("ideal_drive", ideal_drive_, "No drive effects or latencies (deadband, slip, quantisation, loop period, delays): for comparisons only");
     cfg_.lidar_offset = {sc.platform.lidar_offset.x(), sc.platform.lidar_offset.y(), sc.platform.lidar_offset.z()};
     ctx.param("lidar_offset", cfg_.lidar_offset, "LiDAR optical centre from the pivot, unit/base frame [x, y, z]", "m");
     ctx.param("base_height", sc.platform.base_height, "Mecanum: pivot height above the floor", "m");
@@ -61,6 +77,7 @@ class SimComponent : public Component {
     ctx.param("mecanum_yaw_efficiency", mc.yaw_efficiency, "Mecanum: yaw rate / kinematic yaw rate");
     ctx.param("mecanum_friction", mc.friction, "Mecanum: roller-floor friction coefficient (slope limit atan(mu/sqrt 2))");
     ctx.param("mecanum_motor_lag", mc.motor_lag, "Mecanum: wheel speed-loop time constant", "s");
+    ctx.param("mecanum_deadband", mc.deadband, "Mecanum: wheel set points below this are not driven", "rad/s");
     auto& qc = sc.platform.quadruped;
     ctx.param("gait_frequency", qc.gait_frequency, "Quadruped: trot cycle frequency", "Hz");
     ctx.param("gait_bob", qc.bob_amplitude, "Quadruped: body height bob amplitude (at 2 x gait frequency)", "m");
@@ -122,6 +139,28 @@ class SimComponent : public Component {
     auto positive = [&](const char* key, double v) {
       if (!(v > 0)) ctx.fail_param(key, "must be > 0, got " + std::to_string(v));
     };
+    auto in_range = [&](const char* key, double v, double lo, double hi) {
+      if (!(v >= lo && v <= hi))
+        ctx.fail_param(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+    };
+    auto& sp = sc.platform.sphere;
+    in_range("deadband", sp.deadband, 0.0, sp.max_wheel_speed);
+    in_range("mecanum_deadband", sc.platform.mecanum.deadband, 0.0, sc.platform.mecanum.max_wheel_speed);
+    in_range("motor_stall_torque", sp.motor_stall_torque, 0.0, 100.0);
+    in_range("firmware_period", sp.firmware_period, 0.0, 0.1);
+    in_range("encoder_cpr", sp.encoder_cpr, 0.0, 1e7);
+    in_range("traction_mu", sp.traction_mu, 0.0, 3.0);
+    positive("slip_stiffness", sp.slip_stiffness);
+    for (auto [key, v] : {std::pair<const char*, double>{"command_latency", sc.link.latency}, {"feedback_latency", feedback_latency_},
+                          {"lidar_latency", lidar_latency_}, {"imu_latency", imu_latency_}})
+      in_range(key, v, 0.0, 1.0);
+    in_range("feedback_rate", sc.feedback_rate, 0.0, 1000.0);
+    if (ideal_drive_) {
+      sp = sim::ideal_drive(sp);
+      sc.platform.mecanum.deadband = 0;
+      sc.platform.encoder_cpr = 0;
+      sc.link.latency = feedback_latency_ = lidar_latency_ = imu_latency_ = 0;
+    }
     positive("points_per_second", sc.lidar.points_per_second);
     positive("frame_rate", sc.lidar.frame_rate);
     positive("imu_rate", sc.imu.rate);
@@ -141,6 +180,7 @@ class SimComponent : public Component {
     imu_pub_ = ctx.publish<sensor_msgs::msg::Imu>("imu", Qos::sensor(200));
     gt_pub_ = ctx.publish<msg::GroundTruth>("sim/ground_truth", Qos::state());
     odom_pub_ = ctx.publish<nav_msgs::msg::Odometry>("sim/odom", Qos::state());
+    fb_pub_ = ctx.publish<msg::WheelCommand>("drive/feedback", Qos::sensor(20));
     ctx.subscribe<msg::WheelCommand>("drive/wheels", [this](const std::shared_ptr<const msg::WheelCommand>& m) {
       if (sim_) sim_->set_wheels(m->left(), m->right());  // held until the next command
       ++commands_;
@@ -152,16 +192,46 @@ class SimComponent : public Component {
       ctx.fail_param("world", e.what());
     }
     sim_ = std::make_unique<sim::Simulator>(*world_, sc, ctx.seed());
-    ctx.timer(1.0 / sc.imu.rate, [this] { tick(); });
+    // With delayed outputs the tick runs at the dynamics rate so every delay holds to 1 step.
+    const bool delayed = lidar_latency_ > 0 || imu_latency_ > 0 || feedback_latency_ > 0;
+    ctx.timer(delayed ? 1.0 / sc.dynamics_rate : 1.0 / sc.imu.rate, [this] { tick(); });
     ctx.timer(1.0, [this] { report(); });
   }
 
   void tick() {
     out_.clear();
-    sim_->advance_to((ctx_->now() - t0_).sec(), out_);
-    for (const auto& s : out_.imu) publish_imu(s);
+    const double t = (ctx_->now() - t0_).sec();
+    sim_->advance_to(t, out_);
     for (const auto& g : out_.truth) publish_truth(g);
-    for (const auto& f : out_.frames) publish_frame(f);
+    // Robot-side outputs are delivered when they would reach the host on the real robot.
+    for (auto& s : out_.imu) imu_q_.push_back({t + imu_latency_, s});
+    for (auto& f : out_.frames) frame_q_.push_back({t + lidar_latency_, std::move(f)});
+    for (auto& f : out_.feedback) fb_q_.push_back({t + feedback_latency_, f});
+    release(imu_q_, t, [this](const sim::ImuSample& s) { publish_imu(s); });
+    release(frame_q_, t, [this](const sim::LidarFrame& f) { publish_frame(f); });
+    release(fb_q_, t, [this](const sim::WheelFeedback& f) { publish_feedback(f); });
+  }
+
+  template <class T>
+  struct Delayed {
+    double release;  ///< [s] sim time of delivery
+    T item;
+  };
+  template <class T, class F>
+  static void release(std::deque<Delayed<T>>& q, double t, F&& publish) {
+    while (!q.empty() && q.front().release <= t + 1e-9) {
+      publish(q.front().item);
+      q.pop_front();
+    }
+  }
+
+  void publish_feedback(const sim::WheelFeedback& f) {
+    msg::WheelCommand m;
+    m.header(make_header(stamp(f.t), "base"));
+    m.left(f.left);
+    m.right(f.right);
+    m.mode(0);  // board status ok
+    fb_pub_.publish(std::move(m));
   }
 
   Time stamp(double t) const { return t0_ + Time::from_sec(t); }
@@ -242,12 +312,19 @@ class SimComponent : public Component {
   std::unique_ptr<sim::World> world_;
   std::unique_ptr<sim::Simulator> sim_;
   sim::SimOutput out_;
-  bool ideal_returns_{false};
+  bool ideal_returns_{false}, ideal_drive_{false};
+  // Latencies (PLATFORMS.md "Drive as built"): MID360 UDP ~1 ms; the odometry's processing 2.0 ms
+  // per frame (components/odometry/README.md); board feedback over the same serial/USB link.
+  double lidar_latency_{0.003}, imu_latency_{0.001}, feedback_latency_{0.0025};
+  std::deque<Delayed<sim::ImuSample>> imu_q_;
+  std::deque<Delayed<sim::LidarFrame>> frame_q_;
+  std::deque<Delayed<sim::WheelFeedback>> fb_q_;
   Time t0_{};
   Publisher<sensor_msgs::msg::PointCloud2> cloud_pub_;
   Publisher<sensor_msgs::msg::Imu> imu_pub_;
   Publisher<msg::GroundTruth> gt_pub_;
   Publisher<nav_msgs::msg::Odometry> odom_pub_;
+  Publisher<msg::WheelCommand> fb_pub_;
   std::uint64_t frames_{0}, points_{0}, commands_{0};
 };
 

@@ -12,7 +12,7 @@ function(sim_core_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-sim_core_test(test_sim_dynamics test_sphere_dynamics.cpp test_platform.cpp)
+sim_core_test(test_sim_dynamics test_sphere_dynamics.cpp test_platform.cpp test_drive_effects.cpp)
 sim_core_test(test_sim_lidar test_mid360.cpp test_return_model.cpp)
 sim_core_test(test_sim_imu test_imu.cpp)
 sim_core_test(test_sim_world test_world.cpp test_reference.cpp)

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "harness.hpp"
+#include "peral/convert.hpp"
 #include "peral/pointcloud.hpp"
 
 using peral::testing::Harness;
@@ -51,7 +52,11 @@ TEST(SimComponent, WheelCommandsDriveTheRobot) {
   const auto& p = gt.back().msg->robot().position();
   EXPECT_GT(p.x(), -2.5 + 0.5);
   EXPECT_NEAR(p.y(), -1.6, 0.05);
-  EXPECT_GT(gt.back().msg->motor_power(), 0.0);
+  // The board's P loop on coarse encoder counts alternates driving and braking ticks at steady
+  // speed, so the power is positive on average, not at every sample.
+  double power = 0;
+  for (const auto& g : gt) power += g.msg->motor_power();
+  EXPECT_GT(power / double(gt.size()), 0.0);
 }
 
 TEST(SimComponent, BadParamsAreConfigErrors) {
@@ -86,4 +91,37 @@ TEST(SimComponent, EveryPlatformRuns) {
     EXPECT_NEAR(gt.back().msg->lidar().position().z(), height.at(p), 0.005) << p;
     EXPECT_FALSE(h.failed("sim")) << p;
   }
+}
+
+TEST(SimComponent, SensorsAndFeedbackArriveAfterTheirLatency) {
+  // Each robot-side output is delivered `latency` after the time it describes (to one 1 ms
+  // dynamics step); ground truth, for metrics only, is not delayed.
+  Harness h;
+  h.add("sim", "sim",
+        "world: lab\nplatform: sphere\nlidar_latency: 0.040\nimu_latency: 0.007\nfeedback_latency: 0.012\n");
+  auto& clouds = h.record<sensor_msgs::msg::PointCloud2>("lidar/raw", peral::Qos::sensor());
+  auto& imu = h.record<sensor_msgs::msg::Imu>("imu", peral::Qos::sensor(200));
+  auto& fb = h.record<peral::msg::WheelCommand>("drive/feedback", peral::Qos::sensor(20));
+  auto& gt = h.record<peral::msg::GroundTruth>("sim/ground_truth");
+  h.start();
+  h.run_for(1.0);
+  auto age = [](const auto& r) { return (r.at - peral::from_msg(r.msg->header().stamp())).sec(); };
+  ASSERT_GE(clouds.size(), 8u);
+  for (const auto& c : clouds) EXPECT_NEAR(age(c), 0.100 + 0.040, 1.1e-3);  // stamp = frame start, 0.1 s frames
+  ASSERT_GE(imu.size(), 150u);
+  for (const auto& s : imu) EXPECT_NEAR(age(s), 0.007, 1.1e-3);
+  ASSERT_GE(fb.size(), 80u);
+  for (const auto& f : fb) EXPECT_NEAR(age(f), 0.012, 1.1e-3);
+  ASSERT_FALSE(gt.empty());
+  for (const auto& g : gt) EXPECT_NEAR(age(g), 0.0, 1.1e-3);
+}
+
+TEST(SimComponent, IdealDriveTurnsTheLatenciesOff) {
+  Harness h;
+  h.add("sim", "sim", "world: lab\nplatform: sphere\nideal_drive: true\n");
+  auto& clouds = h.record<sensor_msgs::msg::PointCloud2>("lidar/raw", peral::Qos::sensor());
+  h.start();
+  h.run_for(0.5);
+  ASSERT_FALSE(clouds.empty());
+  EXPECT_NEAR((clouds.back().at - peral::from_msg(clouds.back().msg->header().stamp())).sec(), 0.1, 1e-6);
 }

@@ -90,7 +90,7 @@ TEST(SphereDynamics, LockedJointPitchFrequencyMatchesRigidRocking) {
 }
 
 TEST(SphereDynamics, StiffWheelLoopBehavesLikeLockedJoint) {
-  SphereConfig c = undamped(JointMode::Motor);
+  SphereConfig c = ideal_drive(undamped(JointMode::Motor));
   SphereDynamics s(c);
   s.state().theta = 0.02;
   const double w = measured_frequency(s, 1e-3, 10.0);
@@ -145,8 +145,9 @@ TEST(SphereDynamics, RollingConstraintAndSteadyStateMapping) {
 TEST(SphereDynamics, SlopeLimitFromPendulum) {
   SphereDynamics s;
   const auto& c = s.config();
-  EXPECT_NEAR(std::sin(s.max_slope()), c.unit_mass * c.unit_com_offset / ((c.shell_mass + c.unit_mass) * c.shell_radius),
+  EXPECT_NEAR(std::sin(s.pendulum_slope_limit()), c.unit_mass * c.unit_com_offset / ((c.shell_mass + c.unit_mass) * c.shell_radius),
               1e-12);
+  EXPECT_LE(s.max_slope(), s.pendulum_slope_limit());
   EXPECT_GT(s.max_slope(), 14.0 * M_PI / 180.0);
   // On a constant slope steeper than the limit the sphere cannot hold position, let alone climb.
   const double steep = s.max_slope() + 3.0 * M_PI / 180.0;
@@ -190,7 +191,10 @@ TEST(SphereDynamics, ClimbsThe14DegreeRampOfTheTacticalWorld) {
   const double u = 0.3 / cfg.platform.sphere.wheel_radius;
   sim.set_wheels(u, u);
   SimOutput out;
-  sim.advance_to(16.0, out);
+  // Up the ramp the creep slip (~7 %) and the speed loop's droop slow it to ~0.1 m/s: drive until
+  // it is 0.2 m onto the platform (or 30 s).
+  for (double t = 0.1; t <= 30.0 && sim.truth().robot.translation().x() <= r.foot.x + r.length + 0.2; t += 0.1)
+    sim.advance_to(t, out);
   const double top = r.length * std::tan(r.angle);
   const auto p = sim.truth().robot.translation();
   EXPECT_GT(p.x(), r.foot.x + r.length + 0.2) << "stuck at x = " << p.x();

@@ -10,12 +10,14 @@ namespace peral::controller {
 
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-// Envelope bound as a share of max_pitch. The margin covers what the second-order predictor does
-// not model: the wheel-speed loop applies a commanded acceleration with a lag, so commands
-// already sent keep pushing after the bound reacts (measured with the true attitude fed back:
-// 0.95 let the real pitch reach 0.308 rad against 0.26 on a figure-8, 0.80 keeps it at <= 0.252
-// over figure-8 / circle / oval x 2 seeds; ExcitationPitchLimitBoundsTheActualLidarPitch).
-constexpr double kEnvelopeShare = 0.80;
+// Envelope bound (ExcitationConfig::envelope_share of max_pitch). The margin covers what the
+// second-order predictor does not model: the wheel-speed loop applies a commanded acceleration
+// with a lag, the serial link and the board's 10 ms speed loop delay it further, and the deadband
+// and creep slip distort it, so commands already sent keep pushing after the bound reacts
+// (measured with the true attitude fed back, figure-8 / circle / oval x 2 seeds,
+// ExcitationPitchLimitBoundsTheActualLidarPitch: with an ideal drive 0.95 let the real pitch
+// reach 0.308 rad against 0.26 and 0.80 kept it <= 0.252; with the drive as built,
+// components/sim/PLATFORMS.md, 0.80 reaches 0.284, 0.75 0.287, 0.70 <= 0.237).
 struct Interval {
   double lo, hi;
 };
@@ -145,7 +147,7 @@ ExcitationOutput OscillationShaper::step(const ExcitationInput& in) {
       step = intersect(speed, {std::min(0.0, other), std::max(0.0, other)});
     }
     const double wn2 = std::pow(2.0 * std::numbers::pi * cfg_.pitch.natural_freq, 2);
-    const double e_lim = kEnvelopeShare * lim;
+    const double e_lim = std::clamp(cfg_.envelope_share, 0.0, 1.0) * lim;
     const double qa = b_th * b_th + b_td * b_td / wn2, qb = 2.0 * (th0 * b_th + td0 * b_td / wn2),
                  qc = th0 * th0 + td0 * td0 / wn2 - e_lim * e_lim;
     Interval use = step;

@@ -13,21 +13,27 @@ void MecanumBase::set_command(double left, double right) {
   cmd_w_ = cfg_.command_radius * (right - left) / cfg_.command_track;
 }
 
-double MecanumBase::wheel_left() const {
-  return (v_ - 0.5 * w_ * cfg_.command_track) / cfg_.command_radius;
+namespace {
+/// The wheels' kinematic (v, omega) as the command convention's left/right speeds.
+double command_wheel(const MecanumConfig& c, double wl, double wr, double side) {
+  const double v = 0.5 * c.wheel_radius * (wl + wr), w = c.wheel_radius * (wr - wl) / (2.0 * (c.half_wheelbase + c.half_track));
+  return (v + side * 0.5 * w * c.command_track) / c.command_radius;
 }
-double MecanumBase::wheel_right() const {
-  return (v_ + 0.5 * w_ * cfg_.command_track) / cfg_.command_radius;
-}
+}  // namespace
+
+double MecanumBase::wheel_left() const { return command_wheel(cfg_, wl_, wr_, -1.0); }
+double MecanumBase::wheel_right() const { return command_wheel(cfg_, wl_, wr_, 1.0); }
 
 double MecanumBase::max_slope() const { return std::atan(cfg_.friction / std::sqrt(2.0)); }
 
 void MecanumBase::step(double dt, double slope) {
   constexpr double g = 9.81;
   const double r = cfg_.wheel_radius, k = cfg_.half_wheelbase + cfg_.half_track;
-  // 1. Mecanum inverse kinematics (no strafing): both wheels of a side turn at the same speed.
+  // 1. Mecanum inverse kinematics (no strafing): both wheels of a side turn at the same speed;
+  //    the board drops set points below the motors' start speed and clamps at the no-load speed.
   const double lim = cfg_.max_wheel_speed;
-  const double tl = std::clamp((cmd_v_ - cmd_w_ * k) / r, -lim, lim), tr = std::clamp((cmd_v_ + cmd_w_ * k) / r, -lim, lim);
+  auto shape = [&](double u) { return std::abs(u) < cfg_.deadband ? 0.0 : std::clamp(u, -lim, lim); };
+  const double tl = shape((cmd_v_ - cmd_w_ * k) / r), tr = shape((cmd_v_ + cmd_w_ * k) / r);
   // 2. Wheel speed loops: exact first-order lag.
   const double a = 1.0 - std::exp(-dt / std::max(cfg_.motor_lag, 1e-4));
   wl_ += a * (tl - wl_);

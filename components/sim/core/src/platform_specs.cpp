@@ -15,6 +15,38 @@ double shell_mass() { return 4.0 * M_PI * kShellRadius * kShellRadius * kPeralSh
 
 }  // namespace
 
+GearmotorSpec peral_gearmotor() { return GearmotorSpec{}; }
+
+namespace {
+double armature_resistance(const GearmotorSpec& g) { return g.rated_voltage / g.stall_current; }
+double back_emf_constant(const GearmotorSpec& g) {  // [V per rad/s] at the output shaft
+  return (g.rated_voltage - g.no_load_current * armature_resistance(g)) / (g.no_load_rpm * 2 * M_PI / 60.0);
+}
+/// The mecanum base's motors: the same 25D HP 12 V motor with the 34.014:1 gearbox (speed and
+/// torque scale with the ratio, counts 48 x 34.014).
+GearmotorSpec mecanum_gearmotor() {
+  GearmotorSpec g;
+  const double k = 34.014 / 46.85;
+  g.no_load_rpm /= k;
+  g.stall_torque *= k;
+  g.counts_per_rev = 48.0 * 34.014;
+  return g;
+}
+}  // namespace
+
+double gearmotor_no_load_speed(const GearmotorSpec& g) {
+  return (g.battery_voltage - g.no_load_current * armature_resistance(g)) / back_emf_constant(g);
+}
+
+double gearmotor_stall_torque(const GearmotorSpec& g) {
+  return g.stall_torque * (g.battery_voltage / armature_resistance(g) - g.no_load_current) /
+         (g.stall_current - g.no_load_current);
+}
+
+double gearmotor_deadband(const GearmotorSpec& g) {
+  return g.no_load_current * armature_resistance(g) / back_emf_constant(g);
+}
+
 std::vector<Part> peral_drive_unit_parts() {
   // Unit frame: origin at the shell centre, z up, x forward. The MID360 stands on the unit's top
   // plate at the shell's equator; battery, motors and ballast hang below. PLATFORMS.md lists
@@ -50,6 +82,16 @@ PlatformConfig platform_defaults(PlatformKind kind) {
   s.unit_inertia = u.inertia(1, 1);
   s.unit_roll_inertia = u.inertia(0, 0);
   s.unit_yaw_inertia = u.inertia(2, 2);
+  // Drive as built: the gearmotors' catalogue line on the 3S battery.
+  const GearmotorSpec gm = peral_gearmotor();
+  s.max_wheel_speed = gearmotor_no_load_speed(gm);
+  s.motor_stall_torque = gearmotor_stall_torque(gm);
+  s.deadband = gearmotor_deadband(gm);
+  s.encoder_cpr = gm.counts_per_rev;
+  c.encoder_cpr = gm.counts_per_rev;
+  const GearmotorSpec mm = mecanum_gearmotor();
+  c.mecanum.max_wheel_speed = gearmotor_no_load_speed(mm);
+  c.mecanum.deadband = gearmotor_deadband(mm);
   switch (kind) {
     case PlatformKind::Sphere:
       c.lidar_offset = {0, 0, kMid360OpticalHeight};  // base on the top plate at the equator
@@ -60,10 +102,13 @@ PlatformConfig platform_defaults(PlatformKind kind) {
       c.base_height = 0.125;
       c.lidar_offset = {0, 0, 0.16 + kMid360OpticalHeight - c.base_height};
       c.tilt_deg = kind == PlatformKind::StaticTilt ? 10.0 : 0.0;
+      // Reports in the drive/wheels convention: a command-convention wheel turns r_m / r_c as fast.
+      c.encoder_cpr = mm.counts_per_rev * c.mecanum.command_radius / c.mecanum.wheel_radius;
       break;
     case PlatformKind::Rotating:
       // Quadruped: trunk reference point at body_height, LiDAR optical centre at 0.70 m.
       c.lidar_offset = {0, 0, 0.70 - c.quadruped.body_height};
+      c.encoder_cpr = 0;  // the gait controller reports body velocity, not counts
       break;
   }
   return c;

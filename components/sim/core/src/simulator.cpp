@@ -15,8 +15,12 @@ Simulator::Simulator(const World& world, SimConfig cfg, std::uint64_t seed)
       platform_(cfg.platform, start_of(world, cfg), Rng(seed).fork(1)),
       lidar_(cfg.lidar),
       imu_(cfg.imu, Rng(seed).fork(2)),
-      lidar_rng_(Rng(seed).fork(3)) {
+      lidar_rng_(Rng(seed).fork(3)),
+      link_(cfg.link),
+      fb_left_(cfg.platform.encoder_cpr),
+      fb_right_(cfg.platform.encoder_cpr) {
   h_ns_ = std::llround(1e9 / cfg_.dynamics_rate);
+  fb_ns_ = cfg_.feedback_rate > 0 ? std::max<std::int64_t>(h_ns_, std::llround(1e9 / cfg_.feedback_rate)) : 0;
   imu_ns_ = std::llround(1e9 / cfg_.imu.rate);
   imu_place_.linear() = (Eigen::AngleAxisd(cfg_.imu.rpy.z(), Eigen::Vector3d::UnitZ()) *
                          Eigen::AngleAxisd(cfg_.imu.rpy.y(), Eigen::Vector3d::UnitY()) *
@@ -36,7 +40,7 @@ Simulator::Simulator(const World& world, SimConfig cfg, std::uint64_t seed)
 
 Simulator::~Simulator() = default;
 
-void Simulator::set_wheels(double left, double right) { platform_.set_wheels(left, right); }
+void Simulator::set_wheels(double left, double right) { link_.send(time(), left, right); }
 
 double Simulator::time() const { return static_cast<double>(std::max<std::int64_t>(step_ - 1, 0) * h_ns_) * 1e-9; }
 
@@ -62,8 +66,10 @@ void Simulator::advance_to(double t, SimOutput& out) {
 }
 
 void Simulator::step_once(SimOutput& out) {
-  // 1. Dynamics one step ahead: the outputs for tp = (step-1)h need the state at tp + h.
+  // 1. Dynamics one step ahead: the outputs for tp = (step-1)h need the state at tp + h. The
+  //    step runs from step*h; commands that reached the board by then apply to it.
   const double z_hint = ring_[2].robot.translation().z();
+  if (WheelSetPoint sp; link_.receive(static_cast<double>(step_ * h_ns_) * 1e-9, sp)) platform_.set_wheels(sp.left, sp.right);
   const double t1 = static_cast<double>((step_ + 1) * h_ns_) * 1e-9;
   platform_.step(
       t1, static_cast<double>(h_ns_) * 1e-9, [&](double x, double y, double yaw) { return ground(x, y, yaw, z_hint); },
@@ -89,6 +95,13 @@ void Simulator::step_once(SimOutput& out) {
   ++step_;
   const std::int64_t tp = (step_ - 1) * h_ns_;
   const double tps = static_cast<double>(tp) * 1e-9, h = static_cast<double>(h_ns_) * 1e-9;
+  // Encoders of the board's reports turn with the wheels of the step ending at tp.
+  fb_left_.turn(ring_[1].wheel_left * h);
+  fb_right_.turn(ring_[1].wheel_right * h);
+  if (fb_ns_ > 0 && tp > 0 && tp % fb_ns_ == 0) {
+    const double T = static_cast<double>(fb_ns_) * 1e-9;
+    out.feedback.push_back({tps, fb_left_.sample(T), fb_right_.sample(T)});
+  }
 
   // 2. LiDAR rays emitted in [tp - h, tp), then close the frame on its boundary.
   if (cfg_.lidar_enabled && tp > 0) {

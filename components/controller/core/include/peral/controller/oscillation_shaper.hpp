@@ -14,7 +14,7 @@
 //     - |predicted nominal pitch| (steady-state budget, H = speed -> pitch of PitchPredictor);
 //  2. per step, the added speed is projected onto {|dv| <= max_added_speed}, onto the set of dv for
 //     which the one-step predicted total pitch stays within max_pitch (hard clamp), and inside that
-//     onto the set keeping the predictor's free-oscillation envelope within 0.95 max_pitch (so the
+//     onto the set keeping the predictor's free-oscillation envelope within envelope_share * max_pitch (so the
 //     unit's momentum cannot carry it past the bound on a later step). When the nominal command
 //     alone breaks the bound, excitation may only reduce |pitch| and `pitch_infeasible` counts it.
 //     The predictor's state is reset to the measured pitch whenever one arrives (observe_pitch),
@@ -40,6 +40,7 @@ struct ExcitationConfig {
   double max_added_yaw_rate{0.5};  ///< hard bound on |added w| [rad/s]
   double max_pitch{0.26};          ///< hard bound on predicted unit pitch [rad]
   double pitch_margin{1.0};        ///< fraction of max_pitch the worst-case steady-state budget may use
+  double envelope_share{0.70};     ///< fraction of max_pitch the predictor's free-oscillation envelope may reach
   double band_low{0.0};            ///< [Hz]; <= 0 (with band_high <= 0): half_power_band(pitch)
   double band_high{0.0};           ///< [Hz]
   int components{5};               ///< number of sinusoids

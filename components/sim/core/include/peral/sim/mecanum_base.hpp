@@ -24,6 +24,7 @@ struct MecanumConfig {
   double com_height{0.075};        ///< [m] COM above the floor
   double motor_lag{0.08};          ///< [s] wheel speed-loop time constant
   double max_wheel_speed{30.0};    ///< [rad/s] (≈ 290 rpm at the wheel)
+  double deadband{2.0};            ///< [rad/s] |wheel set point| below this is not driven (motor start speed); 0 = none
   double roller_efficiency{0.95};  ///< η_v forward speed / r_m w (roller slip)
   double yaw_efficiency{0.85};     ///< η_ω yaw rate / kinematic yaw rate (rollers scrub when turning)
   double slip_variation{0.02};     ///< relative 1σ of the slow slip variation [-]
@@ -46,7 +47,8 @@ class MecanumBase {
   double speed() const { return v_; }          ///< [m/s] body, along the slope
   double yaw_rate() const { return w_; }       ///< [rad/s]
   double pitch() const { return pitch_; }      ///< [rad] body pitch from load transfer, > 0 nose up
-  /// Measured wheel speeds in the command convention (what a wheel-odometry driver reports).
+  /// Wheel speeds the encoders measure, in the command convention (kinematic v, omega of the
+  /// wheels, so roller slip makes wheel odometry and the body's motion diverge by eta).
   double wheel_left() const;
   double wheel_right() const;
   double motor_power() const { return power_; }

@@ -37,6 +37,9 @@ struct PlatformConfig {
   Eigen::Vector3d rotate_axis{1.0, 0.0, 0.0};
   double rotate_rate{1.0};        ///< rotating: [rad/s]
   double vibration{0.003};        ///< mecanum: chassis vibration (roller passes) at 0.5 m/s [rad]
+  /// Encoder counts per revolution of a drive/wheels-convention wheel, for the board's reports
+  /// (sphere: its wheels' counts; mecanum: its wheels' scaled by r_c / r_m); 0 = exact speeds.
+  double encoder_cpr{2248.86};
 };
 
 /// Ground under a point: height [m] and incline along `yaw` [rad] (uphill > 0).

@@ -13,7 +13,8 @@
 //
 // Time starts at 0 at the start pose. Dynamics run at `dynamics_rate` (RK4); each LiDAR point
 // is cast from the LiDAR pose interpolated at its emission time (so frames carry real motion
-// distortion). Every output for time t is produced once the dynamics have reached t + 1 step
+// distortion). Wheel commands reach the platform through the CommandLink (latency), and the
+// board's encoder reports come out as `feedback`. Every output for time t is produced once the dynamics have reached t + 1 step
 // (the IMU is a central difference of the true IMU trajectory, state.imu). Same seed = same
 // output. Platform `rotating`: the LiDAR spins on its mount by rotate_rate * t (t = sim time,
 // 0 at start) while the IMU stays on the base, axes = the non-rotated LiDAR frame; points are
@@ -24,10 +25,12 @@
 #include <memory>
 #include <vector>
 
+#include "peral/sim/command_link.hpp"
 #include "peral/sim/imu_model.hpp"
 #include "peral/sim/mid360_model.hpp"
 #include "peral/sim/platform.hpp"
 #include "peral/sim/ray_caster.hpp"
+#include "peral/sim/wheel_encoder.hpp"
 #include "peral/sim/world.hpp"
 
 namespace peral::sim {
@@ -40,6 +43,8 @@ struct SimConfig {
   double ground_truth_rate{100.0};  ///< [Hz]
   bool lidar_enabled{true};
   std::optional<Pose2D> start;      ///< overrides the world's start pose
+  CommandLinkConfig link;           ///< host -> board latency of set_wheels
+  double feedback_rate{100.0};      ///< [Hz] board -> host wheel-speed reports (WHEEL_FB; SERIAL_PROTOCOL.md: >= 50 Hz)
 };
 
 struct LidarPoint {  ///< same memory layout as peral::PointXYZIT
@@ -62,14 +67,23 @@ struct GroundTruthSample {
   Eigen::Vector3d imu_angular_velocity{Eigen::Vector3d::Zero()};    ///< [rad/s] world (state.imu)
 };
 
+/// What the drive board reports (drive/feedback): wheel speeds from encoder counts over one
+/// report period, in the drive/wheels convention.
+struct WheelFeedback {
+  double t{0};               ///< [s] end of the counting period
+  double left{0}, right{0};  ///< [rad/s]
+};
+
 struct SimOutput {
   std::vector<ImuSample> imu;
   std::vector<GroundTruthSample> truth;
   std::vector<LidarFrame> frames;
+  std::vector<WheelFeedback> feedback;
   void clear() {
     imu.clear();
     truth.clear();
     frames.clear();
+    feedback.clear();
   }
 };
 
@@ -77,7 +91,9 @@ class Simulator {
  public:
   Simulator(const World& world, SimConfig cfg, std::uint64_t seed);
   ~Simulator();
-  void set_wheels(double left, double right);  ///< [rad/s], held until changed
+  /// [rad/s], held until changed; reaches the board link.latency after time() (at the next
+  /// dynamics step when shorter).
+  void set_wheels(double left, double right);
   /// Run until time t [s]; appends everything stamped in (previous t, t] to `out`.
   void advance_to(double t, SimOutput& out);
   double time() const;                          ///< [s] last output time
@@ -99,7 +115,9 @@ class Simulator {
   Mid360Model lidar_;
   ImuModel imu_;
   Rng lidar_rng_;
-  std::int64_t h_ns_, imu_ns_, gt_ns_, frame_ns_;
+  CommandLink link_;
+  WheelEncoder fb_left_, fb_right_;
+  std::int64_t h_ns_, imu_ns_, gt_ns_, frame_ns_, fb_ns_;
   Eigen::Isometry3d imu_place_{Eigen::Isometry3d::Identity()};  ///< IMU chip in its mount frame
   std::int64_t step_{0};                  ///< dynamics steps done; ring_[2] is at step_ * h
   std::array<PlatformState, 3> ring_;     ///< states at (step-2, step-1, step) * h
