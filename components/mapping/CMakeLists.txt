@@ -1,6 +1,6 @@
 # Mapping: OctoMap occupancy map, completeness against a reference, ground-target detector.
 find_package(octomap REQUIRED)
-find_package(PCL 1.13 REQUIRED COMPONENTS common search segmentation kdtree)
+find_package(PCL 1.13 REQUIRED COMPONENTS common search segmentation)
 
 add_library(peral_mapping_core STATIC
   core/src/voxel_set.cpp
@@ -12,17 +12,16 @@ add_library(peral_mapping_core STATIC
   core/src/map_files.cpp
   core/src/body_shape.cpp
   core/src/ground_target_detector.cpp
+  core/src/voxel_hash_search.cpp
   core/src/target_tracker.cpp)
 add_library(peral::mapping_core ALIAS peral_mapping_core)
 target_include_directories(peral_mapping_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_include_directories(peral_mapping_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
-# PCL stays private: only ground_target_detector.cpp includes it.
+# PCL stays private: only ground_target_detector.cpp and voxel_hash_search.cpp include it.
 target_include_directories(peral_mapping_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(peral_mapping_core PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(peral_mapping_core PUBLIC peral::util ${OCTOMAP_LIBRARIES} Eigen3::Eigen
-                      PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
-                      ${PCL_KDTREE_LIBRARIES})
+                      PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES})
 peral_warnings(peral_mapping_core)
 
-find_package(OpenMP REQUIRED)  # only to pin PCL's OpenMP regions to one thread (mapping_component.cpp)
-peral_component(TYPE mapping SOURCES mapping_component.cpp LIBS peral::mapping_core OpenMP::OpenMP_CXX)
+peral_component(TYPE mapping SOURCES mapping_component.cpp LIBS peral::mapping_core)

@@ -7,8 +7,6 @@
 // scanners). Clouds must be in "world" (or carry an empty frame_id).
 // Saving: on stop, every `save_period` s (0 = off), and on demand by a std_msgs/Header on
 // `map/save` (frame_id: optional output base path overriding `output`).
-#include <omp.h>
-
 #include <Eigen/Geometry>
 #include <cmath>
 #include <deque>
@@ -260,9 +258,6 @@ class MappingComponent : public Component {
 
   void detect() {
     if (!mapper_ || mapper_->frames() == 0) return;
-    // PCL's kd-tree / clustering open OpenMP regions: with one thread no worker pool exists to
-    // busy-wait after each region (parallel runs are separate processes; lockstep is serial).
-    omp_set_num_threads(1);
     // The box around the robot snaps to a 1 m grid, so that it stays the same while the robot
     // moves within a tile: the detector is a function of the map inside it, and a pass whose box
     // holds no voxel that changed state since the last one reuses that pass's detections.

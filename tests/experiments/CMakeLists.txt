@@ -12,6 +12,7 @@ if(TARGET peral::experiment_core)
 
   peral_test(experiment_config_test SOURCES experiment_config_test.cpp plot_test.cpp LIBS peral::experiment_core)
   peral_test(experiment_e2e_test SOURCES experiment_e2e_test.cpp LIBS peral::experiment_core)
+  peral_test(child_env_test SOURCES child_env_test.cpp LIBS peral::experiment_core)
   peral_test(deploy_test SOURCES deploy_test.cpp LIBS yaml-cpp)
   add_dependencies(deploy_test peral)
   target_compile_definitions(experiment_e2e_test PRIVATE EXP_TEST_PLUGIN_DIR="${EXP_TEST_PLUGIN_DIR}")

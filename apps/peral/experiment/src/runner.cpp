@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "peral/experiment/child_env.hpp"
 #include "peral/experiment/plots.hpp"
 #include "peral/experiment/progress.hpp"
 #include "peral/experiment/run_scorer.hpp"
@@ -53,8 +54,16 @@ class SignalGuard {
 };
 
 // Start `args` as a child in its own process group (so a terminal Ctrl-C reaches only the
-// runner, which then stops children in order), output to `log`. Returns the pid or -1.
+// runner, which then stops children in order), output to `log`, environment child_environment()
+// (built before fork: the child only execs). Returns the pid or -1.
 pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
+  const std::vector<std::string> env = child_environment(environ);
+  std::vector<char*> envp;
+  for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid != 0) return pid;
   ::setpgid(0, 0);
@@ -63,10 +72,7 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
   const int null = ::open("/dev/null", O_RDONLY);
   if (fd >= 0) ::dup2(fd, 1), ::dup2(fd, 2);
   if (null >= 0) ::dup2(null, 0);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  ::execv(argv[0], argv.data());
+  ::execve(argv[0], argv.data(), envp.data());
   std::fprintf(stderr, "exec %s failed\n", argv[0]);
   ::_exit(127);
 }

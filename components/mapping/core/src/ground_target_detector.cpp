@@ -3,7 +3,6 @@
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 
 #include <Eigen/Eigenvalues>
@@ -13,6 +12,8 @@
 #include <limits>
 #include <set>
 #include <unordered_map>
+
+#include "voxel_hash_search.hpp"
 
 namespace peral::mapping {
 
@@ -296,9 +297,9 @@ DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& 
   r.band_voxels = band.cloud->size();
   if (band.cloud->empty()) return r;
 
-  // 3. Euclidean clustering.
-  auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
-  tree->setInputCloud(band.cloud);
+  // 3. Euclidean clustering (PCL's, over a hash-grid neighbour search: same clusters as with
+  //    its kd-tree, see voxel_hash_search.hpp).
+  auto tree = std::make_shared<VoxelHashSearch>(cfg_.cluster_tolerance);
   std::vector<pcl::PointIndices> clusters;
   pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
   ec.setClusterTolerance(cfg_.cluster_tolerance);
