@@ -1,14 +1,15 @@
-// libFuzzer: a PointCloud2 DDS sample as it arrives on the wire (CDR bytes, the way Fast DDS hands
-// them to the type support), then CloudView over it. Whatever decodes and validates must be
+// libFuzzer: a PointCloud2 DDS sample as it arrives on the wire (CDR bytes, handed to the type
+// support the host registers with Fast DDS), then CloudView over it. Whatever decodes and validates must be
 // readable point by point without leaving the data buffer (ASan checks every access).
 #include <cstdint>
 #include <cstring>
 
+#include "peral/message_traits.hpp"
 #include "peral/pointcloud.hpp"
 #include "sensor_msgsPubSubTypes.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static sensor_msgs::msg::PointCloud2PubSubType type;
+  static peral::TotalTypeSupport<sensor_msgs::msg::PointCloud2PubSubType> type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
   if (size) std::memcpy(payload.data, data, size);
   payload.length = static_cast<std::uint32_t>(size);

@@ -115,6 +115,22 @@ TEST(HostileCloud, SerializedSampleWithHostileOffsetIsRejectedAfterDecoding) {
   EXPECT_NE(why.find("'x'"), std::string::npos) << why;
 }
 
+// Found by fuzz_cloud_view: the generated type support lets BadParamException escape (it catches
+// only NotEnoughMemoryException), which would terminate the DDS reading thread.
+TEST(HostileCloud, BadEncapsulationIsARejectedSampleNotAnException) {
+  auto m = make_cloud(some_points(2), "lidar", 1, 2);
+  sensor_msgs::msg::PointCloud2PubSubType raw;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(raw.getSerializedSizeProvider(&m)());
+  ASSERT_TRUE(raw.serialize(&m, &payload));
+  payload.data[1] = 0x7F;  // encapsulation kind nobody defined
+  sensor_msgs::msg::PointCloud2 back;
+  EXPECT_ANY_THROW(raw.deserialize(&payload, &back));
+  TotalTypeSupport<sensor_msgs::msg::PointCloud2PubSubType> total;
+  EXPECT_FALSE(total.deserialize(&payload, &back));
+  std::unique_ptr<eprosima::fastdds::dds::TopicDataType> host_type(type_ops<sensor_msgs::msg::PointCloud2>().make_type_support());
+  EXPECT_FALSE(host_type->deserialize(&payload, &back));  // what the host registers with Fast DDS
+}
+
 TEST(HostileCloud, LidarIngestCountsTheRejectAndKeepsRunning) {
   peral::testing::Harness h;
   h.add("lidar_ingest", "ingest", "report_period: 0.5\nmin_points: 1");

@@ -8,6 +8,9 @@
 namespace eprosima::fastdds::dds {
 class TopicDataType;
 }
+namespace eprosima::fastrtps::rtps {
+struct SerializedPayload_t;
+}
 
 namespace peral {
 
@@ -21,10 +24,25 @@ struct TypeOps {
   std::function<std::shared_ptr<void>()> make_sample;
 };
 
+/// fastddsgen's type support catches only NotEnoughMemoryException while decoding; a sample
+/// from another participant with a bad encapsulation header throws BadParamException through
+/// Fast DDS into the reading thread (std::terminate). Decoding outside bytes is total here: any
+/// exception is a rejected sample (Fast DDS drops it).
+template <class Base>
+struct TotalTypeSupport final : Base {
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return Base::deserialize(payload, data);
+    } catch (...) {
+      return false;
+    }
+  }
+};
+
 template <class T>
 const TypeOps& type_ops() {
   static const TypeOps ops{MessageTraits<T>::name,
-                           [] { return new typename MessageTraits<T>::PubSubType(); },
+                           [] { return new TotalTypeSupport<typename MessageTraits<T>::PubSubType>(); },
                            [] { return std::static_pointer_cast<void>(std::make_shared<T>()); }};
   return ops;
 }
