@@ -70,12 +70,7 @@ if(PERAL_FUZZ_SECONDS GREATER 0 AND PERAL_CLANGXX AND EXISTS "${libfuzzer}")
   set(fuzz_dir ${CMAKE_BINARY_DIR}/fuzz)
   add_test(NAME fuzz.build COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.sh build ${fuzz_dir})
   set_tests_properties(fuzz.build PROPERTIES FIXTURES_SETUP fuzz_binaries TIMEOUT 3600)
-  # cloud_view is left out of ctest: it has a known, unfixed finding (fastcdr throws on an invalid
-  # bool while deserializing a PointCloud2 sample; the fix, a total type support, is on branch
-  # hostile-dds and did not make session 2's freeze). `./dev fuzz` still runs it.
-  set(ctest_fuzz ${PERAL_FUZZ_TARGETS})
-  list(REMOVE_ITEM ctest_fuzz cloud_view)
-  foreach(t ${ctest_fuzz})
+  foreach(t ${PERAL_FUZZ_TARGETS})
     add_test(NAME fuzz.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.sh run ${fuzz_dir} ${t} ${PERAL_FUZZ_SECONDS})
     set_tests_properties(fuzz.${t} PROPERTIES FIXTURES_REQUIRED fuzz_binaries TIMEOUT 300)
   endforeach()

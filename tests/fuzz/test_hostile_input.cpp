@@ -131,6 +131,21 @@ TEST(HostileCloud, BadEncapsulationIsARejectedSampleNotAnException) {
   EXPECT_FALSE(host_type->deserialize(&payload, &back));  // what the host registers with Fast DDS
 }
 
+// Found by the final CI's fuzz.cloud_view (session 2): fastcdr throws BadParamException on a bool
+// byte other than 0/1. is_dense is the sample's last member, so its byte is the payload's last.
+TEST(HostileCloud, InvalidBoolByteIsARejectedSampleNotAnException) {
+  auto m = make_cloud(some_points(2), "lidar", 1, 2);
+  sensor_msgs::msg::PointCloud2PubSubType raw;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(raw.getSerializedSizeProvider(&m)());
+  ASSERT_TRUE(raw.serialize(&m, &payload));
+  ASSERT_GT(payload.length, 4u);
+  payload.data[payload.length - 1] = 0x05;  // is_dense: neither false nor true
+  sensor_msgs::msg::PointCloud2 back;
+  EXPECT_ANY_THROW(raw.deserialize(&payload, &back));
+  std::unique_ptr<eprosima::fastdds::dds::TopicDataType> host_type(type_ops<sensor_msgs::msg::PointCloud2>().make_type_support());
+  EXPECT_FALSE(host_type->deserialize(&payload, &back));
+}
+
 TEST(HostileCloud, LidarIngestCountsTheRejectAndKeepsRunning) {
   peral::testing::Harness h;
   h.add("lidar_ingest", "ingest", "report_period: 0.5\nmin_points: 1");
