@@ -124,9 +124,14 @@ TEST(MultiProcess, TopicsAndEchoSeeALiveSimClockHost) {
   std::ofstream(p) << "host: {name: paced, domain_id: " << d << ", clock: sim, pace: 1.0}\ncomponents:\n"
                    << "  - {name: tx, type: talker, params: {rate: 20}}\n";
   auto a = spawn(p.string(), 12.0);
-  sleep_s(0.5);
   const std::string peral = std::string(PERAL_BIN_DIR) + "/peral";
-  auto topics = run_capture(peral + " topics --domain " + std::to_string(d) + " --wait 1.5");
+  // Discovery of both topics can take longer than one listing's wait on a loaded machine: list
+  // again until both are seen (each listing waits 1.5 s; at most ~8 s of the host's 12).
+  std::string topics;
+  for (int i = 0; i < 5; ++i) {
+    topics = run_capture(peral + " topics --domain " + std::to_string(d) + " --wait 1.5");
+    if (topics.find("chatter") != std::string::npos && topics.find("clock") != std::string::npos) break;
+  }
   EXPECT_NE(topics.find("chatter"), std::string::npos) << topics;
   EXPECT_NE(topics.find("peral::msg::dds_::Blob_"), std::string::npos) << topics;
   EXPECT_NE(topics.find("clock"), std::string::npos) << topics;  // sim time for other processes
