@@ -18,6 +18,7 @@
 #include "peral/metrics/energy.hpp"
 #include "peral/metrics/false_targets.hpp"
 #include "peral/metrics/run_metrics.hpp"
+#include "peral/metrics/run_verdict.hpp"
 #include "peral/metrics/tracking_error.hpp"
 #include "peral/metrics/tum_writer.hpp"
 #include "peral/msgs.hpp"
@@ -31,9 +32,7 @@ struct MetricsConfig {
   double detection_radius{0.75};       ///< [m] planar match radius for the target
   double sample_rate{20.0};            ///< [Hz] time-series rows
   std::string ate_align{"none"};       ///< none | se3
-  double divergence_ate_m{2.0};        ///< [m] ATE above this marks the run failed (odometry diverged)
-  bool fail_on_component_error{true};  ///< a component reporting ERROR fails the run
-  bool require_odometry{false};        ///< no odom at all fails the run (the stack has odometry)
+  metrics::VerdictConfig verdict;      ///< when a run counts as failed (run_verdict.hpp)
 };
 
 std::string num(double v, const char* fmt = "%.6f") {
@@ -61,13 +60,22 @@ class MetricsComponent : public Component {
     ctx.param("detection_radius", cfg_.detection_radius, "Planar radius for matching a detection", "m");
     ctx.param("sample_rate", cfg_.sample_rate, "Time-series sample rate", "Hz");
     ctx.choice_param("ate_align", cfg_.ate_align, {"none", "se3"}, "Alignment before ATE");
-    ctx.param("divergence_ate_m", cfg_.divergence_ate_m, "ATE above which odometry counts as diverged", "m");
-    ctx.param("fail_on_component_error", cfg_.fail_on_component_error, "A component ERROR fails the run");
-    ctx.param("require_odometry", cfg_.require_odometry, "Fail the run when no odom arrives at all");
+    auto& v = cfg_.verdict;
+    ctx.param("divergence_ate_m", v.divergence_ate_m, "ATE above which odometry counts as diverged", "m");
+    ctx.param("divergence_tracking_m", v.divergence_tracking_m,
+              "Tracking error that, held for divergence_hold_s, fails the run (robot lost its path)", "m");
+    ctx.param("divergence_hold_s", v.divergence_hold_s, "How long the tracking error must stay beyond divergence_tracking_m", "s");
+    ctx.param("flip_pitch_rad", v.flip_pitch_rad, "|Unit pitch| beyond which the drive unit has flipped over", "rad");
+    ctx.param("fail_on_component_error", v.fail_on_component_error, "A component ERROR fails the run");
+    ctx.param("require_odometry", v.require_odometry, "Fail the run when no odom arrives at all");
     const auto nt = cfg_.target.size();
     if (nt != 0 && nt != 2 && nt % 3 != 0)
       ctx.fail_param("target", "expected [x, y], [x, y, z] or several [x, y, z, ...], got " + std::to_string(nt) + " values");
     if (cfg_.sample_rate <= 0.0) ctx.fail_param("sample_rate", "must be > 0");
+    if (!(v.divergence_tracking_m > 0.0)) ctx.fail_param("divergence_tracking_m", "must be > 0");
+    if (!(v.divergence_hold_s >= 0.0)) ctx.fail_param("divergence_hold_s", "must be >= 0");
+    if (!(v.flip_pitch_rad > 0.0)) ctx.fail_param("flip_pitch_rad", "must be > 0");
+    tracking_beyond_ = metrics::ExceedanceTimer(v.divergence_tracking_m);
     std::vector<Eigen::Vector3d> truths;
     if (nt == 2) truths.emplace_back(cfg_.target[0], cfg_.target[1], 0.0);
     for (std::size_t i = 0; nt != 2 && i + 2 < nt; i += 3)
@@ -118,6 +126,7 @@ class MetricsComponent : public Component {
     pitch_max_ = std::max(pitch_max_, std::abs(pitch));
     ++pitch_n_;
     const auto err = tracking_.add(ref_, t, robot.translation());
+    tracking_beyond_.add(t, err ? *err : std::nan(""));
     if (t + 1e-9 >= next_row_t_) {
       next_row_t_ = t + 1.0 / cfg_.sample_rate;
       add_row(t, robot.translation(), m, err, pitch_of(Eigen::Quaterniond(lidar.rotation())));
@@ -214,23 +223,18 @@ class MetricsComponent : public Component {
                   {"odom_nonfinite", double(odom_nonfinite_)},     {"map_stats", double(completeness_.samples().size())},
                   {"targets_msgs", double(targets_msgs_)},         {"tracking_samples", double(te.samples)},
                   {"reference_samples", double(ref_.samples().size())}};
-    // Failure verdicts, most specific first.
-    if (cfg_.fail_on_component_error && !first_error_.empty()) {
-      r.status = "failed";
-      r.reason = first_error_;
-    } else if (odom_nonfinite_ > 0) {
-      r.status = "failed";
-      r.reason = "odometry diverged (non-finite pose)";
-    } else if (ate.valid() && ate.rmse > cfg_.divergence_ate_m) {
-      r.status = "failed";
-      r.reason = "odometry diverged (ATE " + num(ate.rmse, "%.2f") + " m > " + num(cfg_.divergence_ate_m, "%.2f") + " m)";
-    } else if (cfg_.require_odometry && est_.empty()) {
-      r.status = "failed";
-      r.reason = "no odometry received (odometry never initialised)";
-    } else if (truth_.empty()) {
-      r.status = "failed";
-      r.reason = "no ground truth received (is the sim running?)";
-    }
+    metrics::VerdictEvidence ev;
+    ev.first_error = first_error_;
+    ev.odom_nonfinite = odom_nonfinite_;
+    if (ate.valid()) ev.ate_rmse_m = ate.rmse;
+    ev.odom_samples = est_.size();
+    ev.truth_samples = truth_.size();
+    ev.unit_pitch_max_rad = pitch_max_;
+    ev.tracking_beyond_s = tracking_beyond_.longest_s();
+    ev.tracking_beyond_at_s = tracking_beyond_.longest_start_s();
+    const auto verdict = metrics::judge_run(cfg_.verdict, ev);
+    r.status = verdict.status;
+    r.reason = verdict.reason;
 
     ::mkdir(cfg_.out_dir.c_str(), 0755);
     const std::string d = cfg_.out_dir + "/";
@@ -273,6 +277,7 @@ class MetricsComponent : public Component {
   metrics::ReferencePath ref_;
   std::string ref_name_;
   metrics::TrackingError tracking_;
+  metrics::ExceedanceTimer tracking_beyond_;
   metrics::EnergyIntegral energy_;
   metrics::DetectionTracker detection_;
   metrics::FalseTargetCounter false_targets_{{}, 0.75};

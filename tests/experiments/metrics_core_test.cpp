@@ -7,6 +7,7 @@
 #include "peral/metrics/detection.hpp"
 #include "peral/metrics/energy.hpp"
 #include "peral/metrics/run_metrics.hpp"
+#include "peral/metrics/run_verdict.hpp"
 #include "peral/metrics/tracking_error.hpp"
 #include "peral/metrics/tum_writer.hpp"
 
@@ -147,4 +148,62 @@ TEST(RunMetrics, YamlRoundTrip) {
   EXPECT_EQ(back.target_detected, 1);
   EXPECT_DOUBLE_EQ(back.counters["odom_samples"], 42);
   EXPECT_FALSE(from_yaml("[1, 2", back, &why));
+}
+
+namespace {
+peral::metrics::VerdictEvidence healthy_run() {
+  peral::metrics::VerdictEvidence ev;
+  ev.truth_samples = 1200;
+  ev.odom_samples = 600;
+  ev.ate_rmse_m = 0.05;
+  ev.unit_pitch_max_rad = 0.3;
+  return ev;
+}
+}  // namespace
+
+TEST(RunVerdict, HealthyRunIsOk) {
+  const auto v = peral::metrics::judge_run({}, healthy_run());
+  EXPECT_TRUE(v.ok()) << v.reason;
+  EXPECT_TRUE(v.reason.empty());
+}
+
+TEST(RunVerdict, FlippedDriveUnitFailsAsRolledBack) {
+  auto ev = healthy_run();
+  ev.unit_pitch_max_rad = 1.7;  // past horizontal
+  ev.tracking_beyond_s = 5.0;   // the roll-back that follows is explained by the flip
+  const auto v = peral::metrics::judge_run({}, ev);
+  EXPECT_EQ(v.status, "failed");
+  EXPECT_NE(v.reason.find("flipped"), std::string::npos) << v.reason;
+}
+
+TEST(RunVerdict, LostPathFailsOnlyWhenHeldLongEnough) {
+  auto ev = healthy_run();
+  ev.tracking_beyond_s = 1.9;
+  EXPECT_TRUE(peral::metrics::judge_run({}, ev).ok());
+  ev.tracking_beyond_s = 2.5;
+  ev.tracking_beyond_at_s = 31.0;
+  const auto v = peral::metrics::judge_run({}, ev);
+  EXPECT_EQ(v.status, "failed");
+  EXPECT_NE(v.reason.find("lost its path"), std::string::npos) << v.reason;
+  EXPECT_NE(v.reason.find("t = 31.0"), std::string::npos) << v.reason;
+}
+
+TEST(RunVerdict, MostSpecificReasonFirst) {
+  auto ev = healthy_run();
+  ev.unit_pitch_max_rad = 2.0;
+  ev.ate_rmse_m = 3.0;
+  EXPECT_NE(peral::metrics::judge_run({}, ev).reason.find("ATE 3.00"), std::string::npos);
+  ev.first_error = "component odometry: boom";
+  EXPECT_EQ(peral::metrics::judge_run({}, ev).reason, "component odometry: boom");
+  peral::metrics::VerdictConfig lenient;
+  lenient.fail_on_component_error = false;
+  EXPECT_NE(peral::metrics::judge_run(lenient, ev).reason.find("ATE"), std::string::npos);
+}
+
+TEST(ExceedanceTimer, LongestContinuousStretchAboveThreshold) {
+  peral::metrics::ExceedanceTimer timer(1.0);
+  const double err[] = {0.2, 1.5, 1.6, 0.5, 1.2, 1.3, 1.4, 1.5, std::nan(""), 2.0};
+  for (int i = 0; i < 10; ++i) timer.add(0.5 * i, err[i]);
+  EXPECT_DOUBLE_EQ(timer.longest_s(), 1.5);        // t = 2.0 .. 3.5
+  EXPECT_DOUBLE_EQ(timer.longest_start_s(), 2.0);  // NaN (no reference) ended the last stretch
 }
