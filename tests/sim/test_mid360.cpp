@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <set>
 
 #include "peral/sim/simulator.hpp"
@@ -138,4 +139,35 @@ TEST(Mid360, BatchDirectionsMatchSingle) {
   const std::uint64_t k0 = 123456789;
   m.directions(k0, batch.size(), batch.data());
   for (std::size_t i = 0; i < batch.size(); i += 7) EXPECT_LT((batch[i] - m.direction(k0 + i)).norm(), 1e-5f) << i;
+}
+
+// Embree selects AVX2/AVX-512 kernels at run time; their hit distances differ from SSE's in the
+// last bits, which the closed loop amplifies into different experiment numbers on different CPUs.
+// The default device is pinned so that every x86-64 CPU with AVX2 computes the same bits.
+TEST(RayCaster, DefaultDeviceGivesTheSameBitsAsTheBaselineIsa) {
+#if !(defined(__x86_64__) && defined(__GNUC__))
+  GTEST_SKIP() << "ISA pinning applies to x86-64 only";
+#else
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) GTEST_SKIP() << "CPU without AVX2/FMA";
+  const World w = World::load(World::resolve("lab"));
+  RayCaster pinned(w.mesh);
+  RayCaster baseline(w.mesh, {}, "threads=1,set_affinity=0,isa=avx2");
+  std::vector<Ray> rays;
+  std::uint64_t s = 12345;
+  auto u = [&] {  // LCG in [-1, 1): no library RNG, so the rays themselves are portable
+    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+    return float((s >> 11) * 0x1.0p-53) * 2.f - 1.f;
+  };
+  for (int i = 0; i < 50000; ++i) {
+    const Eigen::Vector3f o(2.f * u(), 2.f * u(), 0.17f + 0.05f * u());
+    rays.push_back({o, Eigen::Vector3f(u(), u(), 0.4f * u()).normalized()});
+  }
+  std::vector<RayHit> a(rays.size()), b(rays.size());
+  pinned.cast(rays, 0.1f, 70.f, a);
+  baseline.cast(rays, 0.1f, 70.f, b);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i)
+    if (std::memcmp(&a[i].range, &b[i].range, sizeof(float)) != 0 || a[i].primitive != b[i].primitive) ++differ;
+  EXPECT_EQ(differ, 0u) << "of " << rays.size() << " rays";
+#endif
 }

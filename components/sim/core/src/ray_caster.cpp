@@ -20,11 +20,24 @@ struct RayCaster::Impl {
   }
 };
 
-RayCaster::RayCaster(const TriangleMesh& mesh, const std::function<bool(SurfaceKind)>& include)
-    : impl_(std::make_unique<Impl>()) {
+std::string RayCaster::default_device_config() {
   // One build thread: the machine is shared and our scenes are small; also keeps builds deterministic.
-  impl_->device = rtcNewDevice("threads=1,set_affinity=0");
-  if (!impl_->device) throw std::runtime_error("Embree: rtcNewDevice failed (error " +
+#if defined(__x86_64__) && defined(__GNUC__)
+  // AVX2 (with FMA) exists on x86-64 CPUs since 2013; older ones get SSE4.2, whose hits differ
+  // from AVX2's in the last bits (tests/sim RayCaster.DefaultDevice...).
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return "threads=1,set_affinity=0,isa=avx2";
+  return "threads=1,set_affinity=0,isa=sse4.2";
+#else
+  return "threads=1,set_affinity=0";
+#endif
+}
+
+RayCaster::RayCaster(const TriangleMesh& mesh, const std::function<bool(SurfaceKind)>& include,
+                     const std::string& device_config)
+    : impl_(std::make_unique<Impl>()) {
+  const std::string cfg = device_config.empty() ? default_device_config() : device_config;
+  impl_->device = rtcNewDevice(cfg.c_str());
+  if (!impl_->device) throw std::runtime_error("Embree: rtcNewDevice(\"" + cfg + "\") failed (error " +
                                                std::to_string(rtcGetDeviceError(nullptr)) + ")");
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);

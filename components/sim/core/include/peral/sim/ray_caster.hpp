@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <span>
+#include <string>
 
 #include "peral/sim/triangle_mesh.hpp"
 
@@ -29,7 +30,15 @@ struct RayHit {
 class RayCaster {
  public:
   /// `include` (optional) selects which surfaces enter the scene (e.g. no ceiling for a top view).
-  explicit RayCaster(const TriangleMesh& mesh, const std::function<bool(SurfaceKind)>& include = {});
+  /// `device_config`: Embree device string; empty = default_device_config().
+  explicit RayCaster(const TriangleMesh& mesh, const std::function<bool(SurfaceKind)>& include = {},
+                     const std::string& device_config = {});
+  /// One build thread, and on x86-64 Embree's kernels pinned to AVX2: Embree otherwise picks
+  /// SSE, AVX2 or AVX-512 kernels at run time, and these differ in the last bits of hit distances
+  /// (measured on the lab: 10 % of 200k rays AVX2 vs AVX-512, 30 % SSE vs AVX-512, up to 2e-6 m),
+  /// which the closed loop turns into different experiment numbers on different CPUs. AVX2
+  /// costs ~30 % of coherent casting against AVX-512 here, SSE4.2 2.6x (bench_sim).
+  static std::string default_device_config();
   ~RayCaster();
   RayCaster(RayCaster&&) noexcept;
   RayCaster& operator=(RayCaster&&) noexcept;
