@@ -4,9 +4,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <set>
 #include <filesystem>
 #include <unistd.h>
 
+#include "peral/plot/figure.hpp"
 #include "peral/plot/line_plot.hpp"
 #include "peral/plot/ticks.hpp"
 
@@ -23,18 +27,6 @@ TEST(Ticks, NiceSteps) {
   EXPECT_GE(d.values.size(), 2u);
 }
 
-TEST(Canvas, TextAndLinesTouchPixels) {
-  Canvas c(60, 20);
-  c.text(1, 1, "A1", kBlack);
-  int dark = 0;
-  for (int y = 0; y < 20; ++y)
-    for (int x = 0; x < 60; ++x) dark += c.get(x, y) == kBlack;
-  EXPECT_GT(dark, 10);
-  c.line(0, 19, 59, 19, Color{255, 0, 0}, 1);
-  EXPECT_EQ(c.get(30, 19), (Color{255, 0, 0}));
-  c.line(0, 0, 1e12, 5, kBlack);  // absurd coordinates are ignored, not looped over
-}
-
 TEST(LinePlot, WritesValidPng) {
   LinePlot lp("Test plot", "x [m]", "y [m]");
   Series s;
@@ -46,7 +38,7 @@ TEST(LinePlot, WritesValidPng) {
   lp.add(s);
   const auto path = (std::filesystem::temp_directory_path() / ("peral_plot_" + std::to_string(::getpid()) + ".png")).string();
   std::string why;
-  ASSERT_TRUE(lp.save_png(path, 320, 240, &why)) << why;
+  ASSERT_TRUE(lp.save(path, 320, 240, &why)) << why;
   // Read it back with libpng: signature, size, colour type, and some non-white pixels.
   std::FILE* f = std::fopen(path.c_str(), "rb");
   ASSERT_NE(f, nullptr);
@@ -69,7 +61,80 @@ TEST(LinePlot, WritesValidPng) {
       coloured += (p[0] != p[1] || p[1] != p[2]);  // the series colour is not grey
     }
   EXPECT_GT(coloured, 100);
+  // Antialiased text and lines: many distinct grey levels (a bitmap font has two).
+  std::set<int> greys;
+  for (int y = 0; y < 240; ++y)
+    for (int x = 0; x < 320; ++x) {
+      const png_bytep p = rows[y] + 3 * x;
+      if (p[0] == p[1] && p[1] == p[2]) greys.insert(p[0]);
+    }
+  EXPECT_GT(greys.size(), 30u);
   png_destroy_read_struct(&png, &info, nullptr);
   std::fclose(f);
   std::filesystem::remove(path);
+}
+
+namespace {
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+std::string temp(const char* ext) {
+  return (std::filesystem::temp_directory_path() / ("peral_plot_" + std::to_string(::getpid()) + ext)).string();
+}
+}  // namespace
+
+TEST(Figure, VectorFormatsAndPanels) {
+  LinePlot a("Left panel", "t [s]", "v [m/s]"), b("Right panel with a long title that must shrink to fit", "x", "y");
+  a.add({"a", {0, 1, 2}, {0, 1, 0}, kBlack, Series::Style::Line, 2});
+  b.add({"b", {0, 1, 2}, {1, 0, 1}, kBlack, Series::Style::Dashed, 2});
+  Figure f(640, 300 + Figure::title_height());
+  f.title("Two panels");
+  f.add(a, {0, Figure::title_height(), 320, 300});
+  f.add(b, {320, Figure::title_height(), 320, 300});
+  std::string why;
+  const auto svg = temp(".svg"), pdf = temp(".pdf");
+  ASSERT_TRUE(f.save(svg, &why)) << why;
+  ASSERT_TRUE(f.save(pdf, &why)) << why;
+  const std::string s = slurp(svg), p = slurp(pdf);
+  EXPECT_NE(s.find("<svg"), std::string::npos);
+  EXPECT_NE(s.find("640pt"), std::string::npos) << s.substr(0, 300);
+  EXPECT_NE(s.find("glyph"), std::string::npos);  // text as font glyphs, not pixels
+  EXPECT_EQ(p.rfind("%PDF", 0), 0u);
+  std::filesystem::remove(svg);
+  std::filesystem::remove(pdf);
+  EXPECT_FALSE(f.save(temp(".bmp"), &why));
+  EXPECT_NE(why.find("unknown plot format"), std::string::npos) << why;
+  EXPECT_FALSE(f.save("/nonexistent-dir/x.png", &why));
+}
+
+TEST(LinePlot, LegendAvoidsTheData) {
+  // Data fill the top-right corner (where a legend goes first); the legend moves elsewhere, so
+  // the rendered series keeps its colour in the top-right area of the frame.
+  LinePlot lp("Legend placement", "x", "y");
+  Series s{"data in the top right", {}, {}, Color{213, 94, 0}, Series::Style::Points, 6};
+  for (int i = 0; i <= 20; ++i)
+    for (int j = 0; j <= 20; ++j) s.x.push_back(0.7 + 0.015 * i), s.y.push_back(0.7 + 0.015 * j);
+  s.x.push_back(0), s.y.push_back(0);
+  lp.add(s);
+  const auto path = temp(".png");
+  std::string why;
+  ASSERT_TRUE(lp.save(path, 400, 300, &why)) << why;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  ASSERT_NE(f, nullptr);
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  png_init_io(png, f);
+  png_read_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
+  png_bytepp rows = png_get_rows(png, info);
+  int orange = 0;  // in the top-right quarter of the image, where the data are
+  for (int y = 40; y < 120; ++y)
+    for (int x = 260; x < 390; ++x) {
+      const png_bytep p = rows[y] + 3 * x;
+      orange += (p[0] == 213 && p[1] == 94 && p[2] == 0);
+    }
+  png_destroy_read_struct(&png, &info, nullptr);
+  std::fclose(f);
+  std::filesystem::remove(path);
+  EXPECT_GT(orange, 2000);
 }

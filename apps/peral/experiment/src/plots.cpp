@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "peral/metrics/atomic_file.hpp"
+#include "peral/plot/figure.hpp"
 #include "peral/plot/line_plot.hpp"
 
 namespace fs = std::filesystem;
@@ -151,10 +152,13 @@ class PlotMaker {
       if (notes_) notes_->push_back("no data for " + name);
       return;
     }
-    std::string why;
+    // PNG for summary.md, SVG (vector, same layout) for papers.
     const std::string rel = "plots/" + name;
-    if (lp.save_png((fs::path(out_) / rel).string(), 900, 600, &why)) written_.push_back(rel);
+    std::string why;
+    if (lp.save((fs::path(out_) / rel).string(), 900, 600, &why)) written_.push_back(rel);
     else if (notes_) notes_->push_back(why);
+    const std::string svg = (fs::path(out_) / rel).replace_extension(".svg").string();
+    if (!lp.save(svg, 900, 600, &why) && notes_) notes_->push_back(why);
   }
 
   plot::Series series(std::size_t p, std::vector<double> x, std::vector<double> y) const {
@@ -260,11 +264,9 @@ class PlotMaker {
         if (p.z() > zlo && p.z() <= zhi) s.x.push_back(p.x()), s.y.push_back(p.y());
       if (!s.x.empty()) lp.add(s);
       if (xr_) lp.x_range(xr_->first, xr_->second), lp.y_range(yr_->first, yr_->second);
-      plot::Canvas c2(480, 380);
-      lp.render(c2);
-      return c2;
+      return lp;
     };
-    std::vector<plot::Canvas> panels;
+    std::vector<plot::LinePlot> panels;
     std::vector<Eigen::Vector3f> ref;
     const RunResult* any = nullptr;
     for (const auto& r : results_)
@@ -296,13 +298,15 @@ class PlotMaker {
     }
     const int cols = std::min<int>(4, static_cast<int>(panels.size()));
     const int rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
-    plot::Canvas all(cols * 480, rows * 380 + 30);
-    all.text(10, 8, "Top-down map, occupied " + std::string("0.05-0.5 m: ") + spec_.worlds[w].label, plot::kBlack, 2);
+    const double pw = 480, ph = 380, top = plot::Figure::title_height();
+    plot::Figure all(cols * pw, rows * ph + top);
+    all.title("Top-down map, occupied 0.05-0.5 m: " + spec_.worlds[w].label);
     for (std::size_t i = 0; i < panels.size(); ++i)
-      all.blit(panels[i], static_cast<int>(i % cols) * 480, 30 + static_cast<int>(i / cols) * 380);
+      all.add(panels[i], {static_cast<double>(i % cols) * pw, top + static_cast<double>(i / cols) * ph, pw, ph});
+    // PNG only: up to 200k points per panel make an SVG of many megabytes.
     const std::string rel = "plots/map_" + slug(spec_.worlds[w].name) + ".png";
     std::string why;
-    if (all.write_png((fs::path(out_) / rel).string(), &why)) written_.push_back(rel);
+    if (all.save((fs::path(out_) / rel).string(), &why)) written_.push_back(rel);
     else if (notes_) notes_->push_back(why);
   }
 

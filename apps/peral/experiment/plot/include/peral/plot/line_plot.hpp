@@ -1,14 +1,18 @@
 #pragma once
-// A 2-D plot: series as lines or points, axes with nice ticks, grid, title, labels, legend.
-// NaN values split a line (gaps).
+// A 2-D plot: series as lines, dashed lines or points, axes with nice ticks, grid, title,
+// labels, legend. NaN values split a line (gaps). Rendered through cairo by Figure.
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "peral/plot/canvas.hpp"
+#include "peral/plot/color.hpp"
+
+typedef struct _cairo cairo_t;
 
 namespace peral::plot {
+
+struct Rect;
 
 struct Series {
   enum class Style { Line, Points, Dashed };
@@ -16,7 +20,7 @@ struct Series {
   std::vector<double> x, y;
   Color color{kBlack};
   Style style{Style::Line};
-  int width{2};             ///< [px] line width or point size
+  double width{2};          ///< [px] line width or point diameter
 };
 
 class LinePlot {
@@ -30,8 +34,11 @@ class LinePlot {
   /// Same scale on both axes (maps, trajectories).
   void equal_aspect(bool on) { equal_ = on; }
   std::size_t size() const { return series_.size(); }
-  void render(Canvas& c) const;
-  bool save_png(const std::string& path, int width = 900, int height = 600, std::string* why = nullptr) const;
+  const std::vector<Series>& series() const { return series_; }
+  /// Draw into `area` of a cairo context (Figure calls this for each panel).
+  void render(cairo_t* cr, const Rect& area) const;
+  /// One-panel figure: .png, .svg or .pdf by extension.
+  bool save(const std::string& path, double width = 900, double height = 600, std::string* why = nullptr) const;
 
  private:
   std::string title_, xlabel_, ylabel_;
