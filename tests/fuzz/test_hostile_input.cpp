@@ -4,6 +4,7 @@
 #include <octomap/OcTree.h>
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -253,6 +254,84 @@ TEST(HostilePcd, OtherFieldTypesAndCountsAreSkippedCorrectly) {
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(r.points.size(), 1u);
   EXPECT_EQ(r.points[0], Eigen::Vector3f(1.5f, -7.0f, 300.0f));
+}
+
+// A survey reference (x y z label height): the one reader gives the extra fields back by name,
+// one value per kept point, in every encoding; non-finite points drop their extras with them.
+TEST(HostilePcd, ExtraFieldsRoundTripByNameInEveryEncoding) {
+  std::vector<Eigen::Vector3f> pts;
+  util::PcdWriteOptions opt;
+  opt.comment = "label = category, height = m above the floor";
+  opt.extra = {{"label", {}}, {"height", {}}};
+  for (int i = 0; i < 500; ++i) {
+    pts.emplace_back(0.1f * i, -0.2f * i, i == 7 ? NAN : 0.05f * i);  // point 7 is not finite
+    opt.extra[0].values.push_back(float(i % 7));
+    opt.extra[1].values.push_back(0.01f * i);
+  }
+  for (auto enc : {util::PcdEncoding::Ascii, util::PcdEncoding::Binary, util::PcdEncoding::BinaryCompressed}) {
+    opt.encoding = enc;
+    ASSERT_EQ(util::check_pcd_write(pts, opt), "");
+    const std::string bytes = util::encode_pcd(pts, opt);
+    EXPECT_NE(bytes.find("FIELDS x y z label height\n"), std::string::npos);
+    EXPECT_NE(bytes.find("# label = category"), std::string::npos);
+    const auto r = parse(bytes);
+    ASSERT_TRUE(r.ok) << r.error;
+    ASSERT_EQ(r.points.size(), 499u);
+    EXPECT_EQ(r.non_finite, 1u);
+    ASSERT_EQ(r.extra.size(), 2u);
+    const auto& lab = r.extra.at("label");
+    const auto& h = r.extra.at("height");
+    ASSERT_EQ(lab.size(), 499u);
+    ASSERT_EQ(h.size(), 499u);
+    for (std::size_t k = 0; k < 499; ++k) {
+      const int i = k < 7 ? int(k) : int(k) + 1;  // file index of the k-th kept point
+      ASSERT_EQ(lab[k], float(i % 7)) << k;
+      ASSERT_EQ(h[k], 0.01f * i) << k;
+      ASSERT_EQ(r.points[k].x(), 0.1f * i) << k;
+    }
+  }
+}
+
+TEST(HostilePcd, ExtraFieldsOfOtherTypesAndAmbiguousNames) {
+  // x y z float, label U1, intensity F8, PCL padding '_' twice, a COUNT 3 normal: only the
+  // named scalar fields come back; a name given twice cannot be read by name and is refused.
+  std::string s = "FIELDS x y z label _ intensity _ normal\nSIZE 4 4 4 1 1 8 2 4\nTYPE F F F U U F U F\n"
+                  "COUNT 1 1 1 1 1 1 1 3\nPOINTS 1\nDATA binary\n";
+  const float xyz[3] = {1, 2, 3};
+  const std::uint8_t label = 200, pad1 = 0;
+  const double inten = 0.25;
+  const std::uint16_t pad2 = 0;
+  const float nrm[3] = {0, 0, 1};
+  s.append(reinterpret_cast<const char*>(xyz), 12).append(reinterpret_cast<const char*>(&label), 1);
+  s.append(reinterpret_cast<const char*>(&pad1), 1).append(reinterpret_cast<const char*>(&inten), 8);
+  s.append(reinterpret_cast<const char*>(&pad2), 2).append(reinterpret_cast<const char*>(nrm), 12);
+  auto r = parse(s);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.extra.size(), 2u);
+  EXPECT_EQ(r.extra.at("label"), std::vector<float>{200.0f});
+  EXPECT_EQ(r.extra.at("intensity"), std::vector<float>{0.25f});
+  r = parse("FIELDS x y z label label\nSIZE 4 4 4 4 4\nTYPE F F F F F\nPOINTS 0\nDATA ascii\n");
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error, "hostile.pcd:1: field 'label' appears twice");
+}
+
+TEST(HostilePcd, WriterRefusesFieldsItCannotDescribe) {
+  const std::vector<Eigen::Vector3f> pts(3, Eigen::Vector3f::Zero());
+  util::PcdWriteOptions opt;
+  opt.extra = {{"label", {1, 2}}};
+  EXPECT_EQ(util::check_pcd_write(pts, opt), "PCD field 'label' has 2 values for 3 points");
+  opt.extra = {{"z", {1, 2, 3}}};
+  EXPECT_EQ(util::check_pcd_write(pts, opt), "PCD field 'z' given twice");
+  opt.extra = {{"two words", {1, 2, 3}}};
+  EXPECT_NE(util::check_pcd_write(pts, opt).find("not one printable word"), std::string::npos);
+  opt.extra.clear();
+  opt.comment = "line\nbreak";
+  EXPECT_EQ(util::check_pcd_write(pts, opt), "PCD comment must be one line");
+  std::string why;
+  const auto path = (std::filesystem::temp_directory_path() / "peral_bad_fields.pcd").string();
+  EXPECT_FALSE(util::write_pcd(path, pts, opt, &why));
+  EXPECT_EQ(why, path + ": PCD comment must be one line");
+  EXPECT_FALSE(std::filesystem::exists(path));
 }
 
 TEST(HostilePcd, RealScanFromSharedDataReads) {

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <string_view>
 
 #include "peral/util/atomic_file.hpp"
@@ -33,6 +34,7 @@ struct Header {
   std::size_t data_line{0};  ///< line number of DATA
   std::size_t body{0};       ///< byte offset of the first data byte
   int xyz[3]{-1, -1, -1};    ///< field index of x, y, z
+  std::vector<std::size_t> extra;  ///< field indices read into PcdCloud::extra (COUNT 1, named)
 };
 
 // Line cursor over a byte buffer; numbers lines from 1.
@@ -137,7 +139,10 @@ class Reader {
       : d_(d), n_(n), name_(name), opt_(opt) {}
 
   PcdCloud run() {
-    if (!header() || !body()) return std::move(out_);
+    if (!header()) return std::move(out_);
+    for (std::size_t i : h_.extra) extra_out_.push_back(&out_.extra[h_.fields[i].name]);
+    extra_val_.assign(h_.extra.size(), 0.0);
+    if (!body()) return std::move(out_);
     out_.ok = true;
     return std::move(out_);
   }
@@ -146,6 +151,7 @@ class Reader {
   bool fail(std::size_t line, const std::string& what) {
     out_.ok = false;
     out_.points.clear();
+    out_.extra.clear();
     std::string e = name_;  // built by appends: GCC 12 -O3 flags the one-expression form (-Wrestrict)
     if (line) {
       e += ':';
@@ -252,6 +258,14 @@ class Reader {
       }
       if (h_.xyz[a] < 0) return fail(fields_line, "missing field '" + want + "'");
     }
+    // Other fields are read by name: a name must be unambiguous ('_' is PCL's padding, skipped).
+    for (std::size_t i = 0; i < nf; ++i) {
+      const Field& f = h_.fields[i];
+      if (f.count != 1 || f.name == "_" || f.name == "x" || f.name == "y" || f.name == "z") continue;
+      for (std::size_t j : h_.extra)
+        if (h_.fields[j].name == f.name) return fail(fields_line, "field '" + shown(f.name) + "' appears twice");
+      h_.extra.push_back(i);
+    }
     // 3. Point count: POINTS, else WIDTH * HEIGHT; both given must agree.
     if (have_width && height != 0 && width > UINT64_MAX / height) return fail(0, "WIDTH * HEIGHT overflows");
     if (!have_points && !have_width) return fail(0, "neither POINTS nor WIDTH in the header");
@@ -274,6 +288,7 @@ class Reader {
         reserve(avail / h_.point_bytes);
         for (std::uint64_t i = 0; i < h_.points; i += keep_every_) {
           const std::uint8_t* p = d_ + h_.body + i * h_.point_bytes;
+          for (std::size_t k = 0; k < h_.extra.size(); ++k) extra_val_[k] = value(p + extra(k).offset, extra(k));
           push(value(p + field(0).offset, field(0)), value(p + field(1).offset, field(1)), value(p + field(2).offset, field(2)));
         }
         return true;
@@ -306,9 +321,13 @@ class Reader {
     reserve(h_.points);
     const std::uint8_t* col[3];
     for (int a = 0; a < 3; ++a) col[a] = buf.data() + h_.points * field(a).offset;
-    for (std::uint64_t i = 0; i < h_.points; i += keep_every_)
+    std::vector<const std::uint8_t*> ecol;
+    for (std::size_t k = 0; k < h_.extra.size(); ++k) ecol.push_back(buf.data() + h_.points * extra(k).offset);
+    for (std::uint64_t i = 0; i < h_.points; i += keep_every_) {
+      for (std::size_t k = 0; k < ecol.size(); ++k) extra_val_[k] = value(ecol[k] + i * extra(k).size, extra(k));
       push(value(col[0] + i * field(0).size, field(0)), value(col[1] + i * field(1).size, field(1)),
            value(col[2] + i * field(2).size, field(2)));
+    }
     return true;
   }
 
@@ -318,6 +337,10 @@ class Reader {
     std::uint64_t rows = 0;
     reserve((n_ - h_.body) / (2 * h_.columns));  // a row needs at least 2 bytes per column
     double xyz[3] = {0, 0, 0};
+    // What each column feeds: -1 nothing, 0..2 x/y/z, 3 + k extra field k.
+    std::vector<int> role(h_.columns, -1);
+    for (int a = 0; a < 3; ++a) role[field(a).column] = a;
+    for (std::size_t k = 0; k < h_.extra.size(); ++k) role[extra(k).column] = 3 + static_cast<int>(k);
     while (lines.next(line)) {
       const std::size_t L = h_.data_line + lines.line_no();
       const auto tok = split(line);
@@ -328,8 +351,8 @@ class Reader {
       for (std::size_t c = 0; c < tok.size(); ++c) {
         double v = 0;
         if (!parse_real(tok[c], v)) return fail(L, "field '" + field_of_column(c) + "' value '" + shown(tok[c]) + "' is not a number");
-        for (int a = 0; a < 3; ++a)
-          if (c == field(a).column) xyz[a] = v;
+        if (role[c] >= 3) extra_val_[static_cast<std::size_t>(role[c] - 3)] = v;
+        else if (role[c] >= 0) xyz[role[c]] = v;
       }
       if (rows % keep_every_ == 0) push(xyz[0], xyz[1], xyz[2]);
       ++rows;
@@ -345,14 +368,19 @@ class Reader {
     return "?";
   }
   const Field& field(int a) const { return h_.fields[static_cast<std::size_t>(h_.xyz[a])]; }
+  const Field& extra(std::size_t k) const { return h_.fields[h_.extra[k]]; }
   void reserve(std::uint64_t bound) {
-    out_.points.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(bound, h_.points / keep_every_ + 1)));
+    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(bound, h_.points / keep_every_ + 1));
+    out_.points.reserve(n);
+    for (auto* e : extra_out_) e->reserve(n);
   }
   void push(double x, double y, double z) {
-    if (std::isfinite(x) && std::isfinite(y) && std::isfinite(z))
+    if (std::isfinite(x) && std::isfinite(y) && std::isfinite(z)) {
       out_.points.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
-    else
+      for (std::size_t k = 0; k < extra_out_.size(); ++k) extra_out_[k]->push_back(static_cast<float>(extra_val_[k]));
+    } else {
       ++out_.non_finite;
+    }
   }
 
   const std::uint8_t* d_;
@@ -362,6 +390,8 @@ class Reader {
   Header h_;
   std::uint64_t keep_every_{1};
   PcdCloud out_;
+  std::vector<std::vector<float>*> extra_out_;  ///< out_.extra's vector of each h_.extra field
+  std::vector<double> extra_val_;               ///< the current point's extra values
 };
 
 const char* kind(PcdEncoding e) {
@@ -401,31 +431,62 @@ PcdCloud read_pcd(const std::string& path, const PcdReadOptions& opt) {
   return parse_pcd(bytes.data(), bytes.size(), path, opt);
 }
 
-std::string encode_pcd(const std::vector<Eigen::Vector3f>& pts, PcdEncoding enc) {
+std::string check_pcd_write(const std::vector<Eigen::Vector3f>& pts, const PcdWriteOptions& opt) {
+  if (opt.comment.find_first_of("\r\n") != std::string::npos) return "PCD comment must be one line";
+  if (opt.encoding == PcdEncoding::BinaryCompressed && pts.size() > UINT32_MAX / (4 * (3 + opt.extra.size())))
+    return "too many points for binary_compressed (its sizes are 32-bit)";
+  std::vector<std::string> names{"x", "y", "z"};
+  for (const auto& f : opt.extra) {
+    const bool token = !f.name.empty() && std::all_of(f.name.begin(), f.name.end(), [](unsigned char c) {
+      return std::isgraph(c) != 0;
+    });
+    if (!token) return "PCD field name '" + shown(f.name) + "' is not one printable word";
+    if (std::find(names.begin(), names.end(), f.name) != names.end()) return "PCD field '" + f.name + "' given twice";
+    if (f.values.size() != pts.size())
+      return "PCD field '" + f.name + "' has " + std::to_string(f.values.size()) + " values for " +
+             std::to_string(pts.size()) + " points";
+    names.push_back(f.name);
+  }
+  return "";
+}
+
+std::string encode_pcd(const std::vector<Eigen::Vector3f>& pts, const PcdWriteOptions& opt) {
   const std::string n = std::to_string(pts.size());
-  std::string s = "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
-                  "COUNT 1 1 1\nWIDTH " + n + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + n + "\nDATA " + kind(enc) + "\n";
-  switch (enc) {
+  std::string names = "x y z", sizes = "4 4 4", types = "F F F", counts = "1 1 1";
+  for (const auto& f : opt.extra) names += " " + f.name, sizes += " 4", types += " F", counts += " 1";
+  std::string s = "# .PCD v0.7 - Point Cloud Data file format\n";
+  if (!opt.comment.empty()) s += "# " + opt.comment + "\n";
+  s += "VERSION 0.7\nFIELDS " + names + "\nSIZE " + sizes + "\nTYPE " + types + "\nCOUNT " + counts + "\nWIDTH " + n +
+       "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + n + "\nDATA " + kind(opt.encoding) + "\n";
+  const std::size_t nf = 3 + opt.extra.size();
+  // Field j of point i (a missing extra value, which check_pcd_write refuses, is NaN).
+  auto at = [&](std::size_t i, std::size_t j) {
+    if (j < 3) return pts[i][static_cast<int>(j)];
+    const auto& v = opt.extra[j - 3].values;
+    return i < v.size() ? v[i] : std::numeric_limits<float>::quiet_NaN();
+  };
+  switch (opt.encoding) {
     case PcdEncoding::Ascii: {
       char buf[64];
-      for (const auto& p : pts) {
-        for (int a = 0; a < 3; ++a) {
-          const auto r = std::to_chars(buf, buf + sizeof buf, p[a]);  // shortest text that reads back exactly
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        for (std::size_t j = 0; j < nf; ++j) {
+          const auto r = std::to_chars(buf, buf + sizeof buf, at(i, j));  // shortest text that reads back exactly
           s.append(buf, r.ptr);
-          s.push_back(a < 2 ? ' ' : '\n');
+          s.push_back(j + 1 < nf ? ' ' : '\n');
         }
       }
       break;
     }
     case PcdEncoding::Binary:
-      s.reserve(s.size() + 12 * pts.size());
-      for (const auto& p : pts) append(s, p.x()), append(s, p.y()), append(s, p.z());
+      s.reserve(s.size() + 4 * nf * pts.size());
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        for (std::size_t j = 0; j < nf; ++j) append(s, at(i, j));
       break;
     case PcdEncoding::BinaryCompressed: {
-      std::string raw;  // column by column: all x, then all y, then all z
-      raw.reserve(12 * pts.size());
-      for (int a = 0; a < 3; ++a)
-        for (const auto& p : pts) append(raw, p[a]);
+      std::string raw;  // column by column: all x, then all y, all z, then each extra field
+      raw.reserve(4 * nf * pts.size());
+      for (std::size_t j = 0; j < nf; ++j)
+        for (std::size_t i = 0; i < pts.size(); ++i) append(raw, at(i, j));
       const auto comp = lzf::compress(reinterpret_cast<const std::uint8_t*>(raw.data()), raw.size());
       append(s, static_cast<std::uint32_t>(comp.size()));
       append(s, static_cast<std::uint32_t>(raw.size()));
@@ -436,8 +497,25 @@ std::string encode_pcd(const std::vector<Eigen::Vector3f>& pts, PcdEncoding enc)
   return s;
 }
 
+std::string encode_pcd(const std::vector<Eigen::Vector3f>& pts, PcdEncoding enc) {
+  PcdWriteOptions opt;
+  opt.encoding = enc;
+  return encode_pcd(pts, opt);
+}
+
+bool write_pcd(const std::string& path, const std::vector<Eigen::Vector3f>& pts, const PcdWriteOptions& opt,
+               std::string* why) {
+  if (const std::string bad = check_pcd_write(pts, opt); !bad.empty()) {
+    if (why) *why = path + ": " + bad;
+    return false;
+  }
+  return write_file_atomic(path, encode_pcd(pts, opt), why);
+}
+
 bool write_pcd(const std::string& path, const std::vector<Eigen::Vector3f>& pts, std::string* why, PcdEncoding enc) {
-  return write_file_atomic(path, encode_pcd(pts, enc), why);
+  PcdWriteOptions opt;
+  opt.encoding = enc;
+  return write_pcd(path, pts, opt, why);
 }
 
 }  // namespace peral::util
