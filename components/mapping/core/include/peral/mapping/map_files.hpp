@@ -1,5 +1,5 @@
 #pragma once
-// Map and reference files: PCD (ascii / binary, float or double x y z) and OctoMap .bt/.ot.
+// Map and reference files: PCD (peral::util) and OctoMap .bt/.ot (checked before OctoMap reads them).
 // Every failure returns a message naming the file and what is wrong; nothing throws.
 #include <octomap/OcTree.h>
 
@@ -10,22 +10,14 @@
 #include <vector>
 
 #include "peral/mapping/voxel_set.hpp"
+#include "peral/util/pcd.hpp"
 
 namespace peral::mapping {
 
-struct PcdReadResult {
-  bool ok{false};
-  std::string error;
-  std::vector<Eigen::Vector3f> points;  ///< finite points only
-  std::size_t non_finite{0};            ///< points skipped (NaN / inf)
-  /// Other scalar fields (COUNT 1, e.g. `label`, `height` of a survey reference), one value
-  /// per entry of `points`, by field name.
-  std::map<std::string, std::vector<float>> extra;
-};
-
-PcdReadResult read_pcd(const std::string& path);
-/// Binary PCD with fields x y z (float32). Atomic (temp + rename).
-bool write_pcd(const std::string& path, const std::vector<Eigen::Vector3f>& pts, std::string* why = nullptr);
+/// PCD files: peral::util's one hardened reader / writer (ascii, binary, binary_compressed).
+using PcdReadResult = util::PcdCloud;
+using util::read_pcd;
+using util::write_pcd;
 
 /// Load an OctoMap .bt (binary) or .ot file. nullptr with `why` on failure.
 std::unique_ptr<octomap::OcTree> read_octree(const std::string& path, std::string* why);
