@@ -25,7 +25,7 @@ add_library(peral_sim_core STATIC
 add_library(peral::sim_core ALIAS peral_sim_core)
 target_include_directories(peral_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_include_directories(peral_sim_core SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(peral_sim_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp embree ${OCTOMAP_LIBRARIES} PNG::PNG)
+target_link_libraries(peral_sim_core PUBLIC Eigen3::Eigen peral::util PRIVATE yaml-cpp embree ${OCTOMAP_LIBRARIES} PNG::PNG)
 target_compile_definitions(peral_sim_core PRIVATE PERAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 peral_warnings(peral_sim_core)
 

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <fstream>
 #include <stdexcept>
 #include <tuple>
 #include <unordered_map>
@@ -179,44 +178,19 @@ ReferenceScanResult make_reference_scan(const World& world, const ReferenceScanC
   return res;
 }
 
-bool write_pcd(const std::string& path, const std::vector<Eigen::Vector3f>& pts, std::string* why) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) {
-    if (why) *why = "cannot write '" + path + "'";
-    return false;
-  }
-  out << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-      << "WIDTH " << pts.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << pts.size() << "\nDATA binary\n";
-  for (const auto& p : pts) out.write(reinterpret_cast<const char*>(p.data()), 3 * sizeof(float));
-  if (!out) {
-    if (why) *why = "write failed for '" + path + "'";
-    return false;
-  }
-  return true;
-}
-
 bool write_survey_pcd(const std::string& path, const ReferenceScanResult& scan, std::string* why) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) {
-    if (why) *why = "cannot write '" + path + "'";
-    return false;
-  }
   const auto n = scan.voxel_points.size();
-  out << "# .PCD v0.7 - peral survey reference: label = category (0 floor, 1 wall, 2 ceiling, 3 furniture, "
-         "4 low object, 5 target, 6 unknown), height = m above the local floor\nVERSION 0.7\n"
-         "FIELDS x y z label height\nSIZE 4 4 4 4 4\nTYPE F F F F F\nCOUNT 1 1 1 1 1\n"
-      << "WIDTH " << n << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA binary\n";
+  util::PcdWriteOptions opt;
+  opt.comment = "peral survey reference: label = category (0 floor, 1 wall, 2 ceiling, 3 furniture, "
+                "4 low object, 5 target, 6 unknown), height = m above the local floor";
+  util::PcdField label{"label", {}}, height{"height", {}};
+  label.values.reserve(n), height.values.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const float v[5] = {scan.voxel_points[i].x(), scan.voxel_points[i].y(), scan.voxel_points[i].z(),
-                        i < scan.labels.size() ? float(scan.labels[i]) : float(kUnknown),
-                        i < scan.heights.size() ? scan.heights[i] : scan.voxel_points[i].z()};
-    out.write(reinterpret_cast<const char*>(v), sizeof v);
+    label.values.push_back(i < scan.labels.size() ? float(scan.labels[i]) : float(kUnknown));
+    height.values.push_back(i < scan.heights.size() ? scan.heights[i] : scan.voxel_points[i].z());
   }
-  if (!out) {
-    if (why) *why = "write failed for '" + path + "'";
-    return false;
-  }
-  return true;
+  opt.extra = {std::move(label), std::move(height)};
+  return util::write_pcd(path, scan.voxel_points, opt, why);
 }
 
 bool write_octomap_bt(const std::string& path, const std::vector<Eigen::Vector3f>& pts, double resolution,

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "peral/util/pcd.hpp"
+
 #include "peral/sim/world.hpp"
 
 namespace peral::sim {
@@ -51,9 +53,10 @@ struct ReferenceScanResult {
 
 /// Throws std::runtime_error when there is no station (none listed and none placeable).
 ReferenceScanResult make_reference_scan(const World& world, const ReferenceScanConfig& cfg, std::uint64_t seed);
-/// Binary PCD (FIELDS x y z, float32). False with `why` on I/O errors.
-bool write_pcd(const std::string& path, const std::vector<Eigen::Vector3f>& pts, std::string* why);
-/// Binary PCD with FIELDS x y z label height (float32 each): what the experiments score against.
+/// Binary PCD (FIELDS x y z, float32), peral::util's one writer (atomic). False with `why` on I/O errors.
+using util::write_pcd;
+/// Binary PCD with FIELDS x y z label height (float32 each), by the same writer: what the
+/// experiments score against (peral::util::read_pcd gives label and height back in `extra`).
 bool write_survey_pcd(const std::string& path, const ReferenceScanResult& scan, std::string* why);
 /// OctoMap binary tree with every point's voxel marked occupied.
 bool write_octomap_bt(const std::string& path, const std::vector<Eigen::Vector3f>& pts, double resolution,
