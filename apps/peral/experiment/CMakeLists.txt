@@ -23,5 +23,5 @@ add_library(peral_experiment_core STATIC
   src/child_env.cpp)
 add_library(peral::experiment_core ALIAS peral_experiment_core)
 target_include_directories(peral_experiment_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(peral_experiment_core PUBLIC yaml-cpp Eigen3::Eigen peral::metrics_core peral::mapping_core peral::plot Threads::Threads)
+target_link_libraries(peral_experiment_core PUBLIC yaml-cpp Eigen3::Eigen peral::metrics_core peral::mapping_core peral::plot peral::util Threads::Threads)
 peral_warnings(peral_experiment_core)

@@ -13,6 +13,7 @@
 #include "peral/metrics/atomic_file.hpp"
 #include "peral/plot/figure.hpp"
 #include "peral/plot/line_plot.hpp"
+#include "peral/util/pcd.hpp"
 
 namespace fs = std::filesystem;
 
@@ -44,58 +45,12 @@ bool load_table(const std::string& path, Table& t) {
   return true;
 }
 
-// x, y, z of a PCD file (ascii or binary, float fields x y z first or anywhere); max_points
+// x, y, z of a PCD file (peral::util's reader: any encoding, finite points only); max_points
 // keeps every n-th point so huge maps stay cheap to draw.
 bool load_pcd_xyz(const std::string& path, std::vector<Eigen::Vector3f>& out, std::size_t max_points = 200000) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::string line, data;
-  std::vector<std::string> fields;
-  std::vector<int> sizes;
-  std::size_t n = 0;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string key;
-    ls >> key;
-    if (key == "FIELDS") for (std::string f; ls >> f;) fields.push_back(f);
-    else if (key == "SIZE") for (int s; ls >> s;) sizes.push_back(s);
-    else if (key == "POINTS") ls >> n;
-    else if (key == "DATA") {
-      ls >> data;
-      break;
-    }
-  }
-  if (fields.size() != sizes.size() || n == 0) return false;
-  int ix = -1, iy = -1, iz = -1, stride = 0;
-  std::vector<int> offs;
-  for (std::size_t i = 0; i < fields.size(); ++i) {
-    offs.push_back(stride);
-    stride += sizes[i];
-    if (fields[i] == "x") ix = static_cast<int>(i);
-    if (fields[i] == "y") iy = static_cast<int>(i);
-    if (fields[i] == "z") iz = static_cast<int>(i);
-  }
-  if (ix < 0 || iy < 0 || iz < 0 || sizes[ix] != 4 || sizes[iy] != 4 || sizes[iz] != 4) return false;
-  const std::size_t step = std::max<std::size_t>(1, n / max_points);
-  if (data == "ascii") {
-    for (std::size_t i = 0; i < n && std::getline(in, line); ++i) {
-      std::istringstream ls(line);
-      std::vector<float> v(fields.size());
-      for (auto& x : v) ls >> x;
-      if (i % step == 0) out.emplace_back(v[ix], v[iy], v[iz]);
-    }
-    return true;
-  }
-  if (data != "binary") return false;
-  std::vector<char> buf(static_cast<std::size_t>(stride));
-  for (std::size_t i = 0; i < n && in.read(buf.data(), stride); ++i) {
-    if (i % step) continue;
-    float x, y, z;
-    std::memcpy(&x, &buf[offs[ix]], 4);
-    std::memcpy(&y, &buf[offs[iy]], 4);
-    std::memcpy(&z, &buf[offs[iz]], 4);
-    out.emplace_back(x, y, z);
-  }
+  auto r = util::read_pcd(path, {max_points});
+  if (!r.ok || r.points.empty()) return false;
+  out.insert(out.end(), r.points.begin(), r.points.end());
   return true;
 }
 
