@@ -6,7 +6,7 @@ peral_warnings(peral_odometry_testdata)
 peral_test(test_odometry_core
   SOURCES test_propagation.cpp test_deskew.cpp test_scan_pair.cpp test_voxel_map.cpp test_lio_synthetic.cpp
     test_lio_faults.cpp
-  LIBS peral_odometry_testdata)
+  LIBS peral_odometry_testdata peral::util)
 
 if(TARGET peral::test_support)
   peral_test(test_odometry_component
@@ -33,6 +33,6 @@ endif()
 
 # Real scan pair: what the registration error is made of (prints a table; not a test).
 add_executable(scan_pair_analysis scan_pair_analysis.cpp)
-target_link_libraries(scan_pair_analysis PRIVATE peral::odometry_core)
+target_link_libraries(scan_pair_analysis PRIVATE peral::odometry_core peral::util)
 target_compile_definitions(scan_pair_analysis PRIVATE PERAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 peral_warnings(scan_pair_analysis)

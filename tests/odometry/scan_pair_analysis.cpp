@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "pcd_reader.hpp"
 #include "peral/odometry/scan_registration.hpp"
 #include "peral/odometry/so3.hpp"
 #include "peral/odometry/voxel_downsample.hpp"
+#include "peral/util/pcd.hpp"
 
 using namespace peral::odom;
 
@@ -81,8 +81,15 @@ int main(int argc, char** argv) {
     std::printf("real scan pair not found at %s: nothing to analyse\n", dir.c_str());
     return 0;
   }
-  const auto target = test::read_pcd_xyz((dir / "251370668.pcd").string());
-  const auto source = test::read_pcd_xyz((dir / "251371071.pcd").string());
+  const auto target_file = peral::util::read_pcd((dir / "251370668.pcd").string());
+  const auto source_file = peral::util::read_pcd((dir / "251371071.pcd").string());
+  for (const auto* f : {&target_file, &source_file})
+    if (!f->ok) {
+      std::fprintf(stderr, "%s\n", f->error.c_str());
+      return 2;
+    }
+  const auto& target = target_file.points;
+  const auto& source = source_file.points;
   Eigen::Matrix4d M;
   std::ifstream rel(dir / "relative.txt");
   for (int i = 0; i < 16; ++i) rel >> M(i / 4, i % 4);

@@ -7,7 +7,7 @@
 
 #include "peral/odometry/scan_registration.hpp"
 #include "peral/odometry/voxel_downsample.hpp"
-#include "pcd_reader.hpp"
+#include "peral/util/pcd.hpp"
 
 using namespace peral::odom;
 
@@ -26,8 +26,12 @@ TEST(ScanRegistration, RealScanPairMatchesGroundTruth) {
   const std::filesystem::path dir = std::filesystem::path(PERAL_SOURCE_DIR) / ".." / "shared" / "data" / "real_scan_pair";
   if (!std::filesystem::exists(dir / "relative.txt"))
     GTEST_SKIP() << "real scan pair not found at " << dir << " (needs ../shared next to the repo)";
-  const auto target = test::read_pcd_xyz((dir / "251370668.pcd").string());
-  const auto source = test::read_pcd_xyz((dir / "251371071.pcd").string());
+  const auto target_file = peral::util::read_pcd((dir / "251370668.pcd").string());
+  const auto source_file = peral::util::read_pcd((dir / "251371071.pcd").string());
+  ASSERT_TRUE(target_file.ok) << target_file.error;
+  ASSERT_TRUE(source_file.ok) << source_file.error;
+  const auto& target = target_file.points;
+  const auto& source = source_file.points;
   ASSERT_GT(target.size(), 10000u);
   Eigen::Matrix4d T_true;
   std::ifstream rel(dir / "relative.txt");
