@@ -153,7 +153,7 @@ void BM_TrajectoryRun(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(1)) * 10;  // range(1) [s] at 10 Hz
   std::vector<double> first, steady;
   std::vector<double> mb_at_minute;
-  double points = 0, driven = 0, end_mb = 0;
+  double points = 0, driven = 0, end_mb = 0, updates = 0, skips = 0;
   for (auto _ : state) {
     state.PauseTiming();
     peral::mapping::testing::TrajectoryFrames drive("tactical", 1);
@@ -167,8 +167,10 @@ void BM_TrajectoryRun(benchmark::State& state) {
       const auto& f = drive.next();
       state.ResumeTiming();
       const double c0 = cpu_ms();
-      m.insert(f.pts, f.origin);
+      const auto r = m.insert(f.pts, f.origin);
       (i < 600 ? first : steady).push_back(cpu_ms() - c0);
+      updates += double(r.occupied_updates + r.free_updates);
+      skips += double(r.clamped_skips);
       points += double(f.pts.size());
       if ((i + 1) % 600 == 0) mb_at_minute.push_back(double(m.memory_bytes()) / 1e6);
     }
@@ -181,15 +183,17 @@ void BM_TrajectoryRun(benchmark::State& state) {
   state.counters["max_cpu_ms"] = percentile(v, 1.0);
   state.counters["first_minute_median_cpu_ms"] = median(first);
   state.counters["points_per_frame"] = points / frames;
+  state.counters["voxel_updates_per_frame"] = updates / frames;  // distinct voxels hit or carved
+  state.counters["clamped_fraction"] = updates > 0 ? skips / updates : 0;  // of those, already clamped
   state.counters["driven_m"] = driven;
   state.counters["octree_MB_1min"] = mb_at_minute.empty() ? 0 : mb_at_minute.front();
   state.counters["octree_MB_end"] = end_mb;
   if (mb_at_minute.size() >= 6)  // growth over the last 5 minutes
     state.counters["octree_MB_per_min_last5"] = (mb_at_minute.back() - mb_at_minute[mb_at_minute.size() - 6]) / 5;
 }
-// /0/600: the 10-minute run. /0/6 vs /1/6: fast path vs insertPointCloud on the same first 6 s
+// /0/600: the 10-minute run (/0/120: its first 2 minutes, steady = the second). /0/6 vs /1/6: fast path vs insertPointCloud on the same first 6 s
 // (insertPointCloud takes ~2 s per frame at 0.05 m and 12 m range). /2/60: with see_through.
-BENCHMARK(BM_TrajectoryRun)->Args({0, 600})->Args({0, 6})->Args({1, 6})->Args({2, 60})->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_TrajectoryRun)->Args({0, 600})->Args({0, 120})->Args({0, 6})->Args({1, 6})->Args({2, 60})->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

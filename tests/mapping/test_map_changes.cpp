@@ -2,10 +2,12 @@
 // completeness tracker must equal what a full walk of the tree gives, at every step.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 #include "peral/mapping/completeness_evaluator.hpp"
 #include "peral/mapping/completeness_tracker.hpp"
+#include "peral/mapping/morton.hpp"
 #include "peral/mapping/occupancy_mapper.hpp"
 #include "synthetic_scene.hpp"
 
@@ -135,4 +137,59 @@ TEST(MapChanges, TrackerEqualsTheFullEvaluatorAtMapAndCoarserResolution) {
   CompletenessTracker finer(VoxelSet::from_points(ref_pts, 0.02), 0.05, {});
   EXPECT_FALSE(finer.result().ok);
   EXPECT_NE(finer.result().error.find("finer"), std::string::npos);
+}
+
+// The detector's input: occupied voxels in a box, from the index, must be exactly the occupied
+// voxels a tree walk finds in the box's key range, in the octree's depth-first (Morton) order,
+// and must not change when the tree is pruned.
+TEST(MapChanges, OccupiedCentresInABoxEqualATreeWalkWhetherPrunedOrNot) {
+  Sequence seq;
+  OccupancyMapper m(dense_carving());
+  const Eigen::Vector3f lo(-1.3f, -2.1f, -0.2f), hi(2.2f, 1.7f, 1.1f);
+  octomap::OcTreeKey klo, khi;
+  ASSERT_TRUE(m.tree().coordToKeyChecked(lo.x(), lo.y(), lo.z(), klo));
+  ASSERT_TRUE(m.tree().coordToKeyChecked(hi.x(), hi.y(), hi.z(), khi));
+  std::size_t checked = 0, pruned_occupied = 0;
+  auto check = [&](const std::string& what) {
+    const auto before = m.occupied_centres(lo, hi);
+    m.finish();
+    EXPECT_EQ(m.occupied_centres(lo, hi), before) << what << ": pruning changed the result";
+    // Walk: every occupied leaf, expanded to map-resolution keys, filtered to the key box.
+    std::vector<std::pair<std::uint64_t, Eigen::Vector3f>> walked;
+    const unsigned depth = m.tree().getTreeDepth();
+    for (auto it = m.tree().begin_leafs(), end = m.tree().end_leafs(); it != end; ++it) {
+      if (!m.tree().isNodeOccupied(*it)) continue;
+      const int n = 1 << (depth - it.getDepth());
+      pruned_occupied += n > 1;
+      const auto k0 = it.getIndexKey();
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b)
+          for (int c = 0; c < n; ++c) {
+            const octomap::OcTreeKey k(k0[0] + a, k0[1] + b, k0[2] + c);
+            bool in = true;
+            for (int ax = 0; ax < 3; ++ax) in = in && k[ax] >= klo[ax] && k[ax] <= khi[ax];
+            if (!in) continue;
+            const auto p = m.tree().keyToCoord(k);
+            walked.push_back({morton::encode(k), Eigen::Vector3f(p.x(), p.y(), p.z())});
+          }
+    }
+    std::sort(walked.begin(), walked.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    ASSERT_EQ(before.size(), walked.size()) << what;
+    for (std::size_t j = 0; j < walked.size(); ++j) ASSERT_EQ(before[j], walked[j].second) << what << " voxel " << j;
+    checked += walked.size();
+  };
+  for (int i = 0; i < 8; ++i) {
+    auto [pts, o] = seq.frame(i);
+    m.insert(pts, o);
+    if (i % 3 == 2) check("frame " + std::to_string(i));
+  }
+  // A solid block hit until clamped prunes into large occupied leaves, cut by the box's edge.
+  std::vector<Eigen::Vector3f> block;
+  for (float x = 1.6f; x < 2.8f; x += 0.05f)
+    for (float y = -0.4f; y < 0.4f; y += 0.05f)
+      for (float z = 0.0f; z < 0.8f; z += 0.05f) block.emplace_back(x + 0.025f, y + 0.025f, z + 0.025f);
+  for (int i = 0; i < 8; ++i) m.insert(block, Eigen::Vector3f(-3.0f, 0.0f, 0.4f));
+  check("solid block");
+  EXPECT_GT(checked, 10000u);
+  EXPECT_GT(pruned_occupied, 10u);  // the walk did expand pruned leaves
 }

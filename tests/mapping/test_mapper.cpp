@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <tuple>
+
 #include "peral/mapping/occupancy_mapper.hpp"
 #include "synthetic_scene.hpp"
 
@@ -125,4 +128,73 @@ TEST(OccupancyMapper, RoomScansGiveOnlyFloorAndWallVoxels) {
   auto* air = m.tree().search(1.0, 1.0, 0.5);
   ASSERT_NE(air, nullptr);
   EXPECT_FALSE(m.tree().isNodeOccupied(air));
+}
+
+namespace {
+struct Leaf {
+  octomap::OcTreeKey key;
+  unsigned depth;
+  float log_odds;
+  bool operator==(const Leaf& o) const { return key == o.key && depth == o.depth && log_odds == o.log_odds; }
+};
+std::vector<Leaf> leaves(const octomap::OcTree& t) {
+  std::vector<Leaf> out;
+  for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it)
+    out.push_back({it.getKey(), it.getDepth(), it->getLogOdds()});
+  std::sort(out.begin(), out.end(), [](const Leaf& a, const Leaf& b) {
+    return a.depth != b.depth ? a.depth < b.depth
+                              : std::make_tuple(a.key[0], a.key[1], a.key[2]) < std::make_tuple(b.key[0], b.key[1], b.key[2]);
+  });
+  return out;
+}
+}  // namespace
+
+// The fast path (one descent per distinct voxel, skipping voxels known to be clamped) builds the
+// tree OcTree::updateNode builds from the same distinct hit and carved keys: same leaves, depths
+// and log-odds, frame after frame, with pruning in between (pruned leaves get expanded again).
+TEST(OccupancyMapper, FastPathBuildsTheTreeUpdateNodeBuilds) {
+  Scene s;
+  s.lab();
+  MapperConfig cfg;
+  cfg.carve_rays = 0;  // every ray, so that the reference can recompute the carved keys
+  OccupancyMapper m(cfg);
+  octomap::OcTree ref(cfg.resolution);
+  ref.setProbHit(cfg.prob_hit);
+  ref.setProbMiss(cfg.prob_miss);
+  ref.setClampingThresMin(cfg.clamp_min);
+  ref.setClampingThresMax(cfg.clamp_max);
+  std::mt19937 rng(5);
+  std::size_t skips = 0;
+  for (int f = 0; f < 12; ++f) {
+    const Eigen::Vector3f o(-1.0f + 0.05f * float(f % 4), 0.5f, 0.3f);  // revisits: voxels clamp
+    const auto pts = s.scan(o.cast<double>(), 2500, rng, -30, 52, 0.01);
+    const auto r = m.insert(pts, o);
+    skips += r.clamped_skips;
+    octomap::KeySet hits, carved;
+    octomap::KeyRay ray;
+    for (const auto& p : pts) {
+      const float range = (p - o).norm();
+      if (!p.allFinite() || range < cfg.min_range) continue;
+      octomap::OcTreeKey k;
+      if (range <= cfg.max_range && ref.coordToKeyChecked(p.x(), p.y(), p.z(), k)) hits.insert(k);
+      const float len = std::min(range - float(cfg.carve_end_margin), float(std::min(cfg.carve_range, cfg.max_range)));
+      if (len <= cfg.resolution) continue;
+      const Eigen::Vector3f e = o + (p - o) * (len / range);
+      if (ref.computeRayKeys(octomap::point3d(o.x(), o.y(), o.z()), octomap::point3d(e.x(), e.y(), e.z()), ray))
+        for (const auto& k : ray) carved.insert(k);
+    }
+    for (const auto& k : hits) ref.updateNode(k, true, true);
+    for (const auto& k : carved)
+      if (!hits.count(k)) ref.updateNode(k, false, true);
+    if (f % 4 == 3) {
+      m.finish();
+      ref.updateInnerOccupancy();
+      ref.prune();
+    }
+    ASSERT_EQ(r.occupied_updates, hits.size()) << "frame " << f;
+    if (f % 3 == 2) {
+      ASSERT_TRUE(leaves(m.tree()) == leaves(ref)) << "frame " << f;
+    }
+  }
+  EXPECT_GT(skips, 5000u);  // the clamped-voxel shortcut was taken
 }

@@ -4,35 +4,13 @@
 #include <cmath>
 #include <utility>
 
+#include "peral/mapping/morton.hpp"
 #include "peral/mapping/see_through_walker.hpp"
 #include "peral/mapping/voxel_set.hpp"
 
 namespace peral::mapping {
 
 namespace {
-
-// Morton (Z-order) code of a key: sorting by it makes consecutive keys share tree ancestors.
-std::uint64_t spread(std::uint64_t x) {
-  x &= 0xffff;
-  x = (x | x << 16) & 0x0000ff0000ffULL;
-  x = (x | x << 8) & 0x00f00f00f00fULL;
-  x = (x | x << 4) & 0x0c30c30c30c3ULL;
-  x = (x | x << 2) & 0x249249249249ULL;
-  return x;
-}
-std::uint64_t compact(std::uint64_t x) {
-  x &= 0x249249249249ULL;
-  x = (x ^ (x >> 2)) & 0x0c30c30c30c3ULL;
-  x = (x ^ (x >> 4)) & 0x00f00f00f00fULL;
-  x = (x ^ (x >> 8)) & 0x0000ff0000ffULL;
-  x = (x ^ (x >> 16)) & 0xffffULL;
-  return x;
-}
-std::uint64_t morton(const octomap::OcTreeKey& k) { return spread(k[0]) | spread(k[1]) << 1 | spread(k[2]) << 2; }
-octomap::OcTreeKey unmorton(std::uint64_t m) {
-  return octomap::OcTreeKey(static_cast<octomap::key_type>(compact(m)), static_cast<octomap::key_type>(compact(m >> 1)),
-                            static_cast<octomap::key_type>(compact(m >> 2)));
-}
 
 VoxelState state_of(float log_odds, float occ_thres) {
   return log_odds >= occ_thres ? VoxelState::Occupied : VoxelState::Free;  // as OcTree::isNodeOccupied
@@ -94,7 +72,7 @@ InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points,
     valid_.push_back(i);
     if (range > max_r) { ++r.out_of_range; continue; }
     octomap::OcTreeKey k;
-    if (tree_.coordToKeyChecked(p.x(), p.y(), p.z(), k)) occ_.push_back(morton(k));
+    if (tree_.coordToKeyChecked(p.x(), p.y(), p.z(), k)) occ_.push_back(morton::encode(k));
     else ++r.out_of_range;
   }
   // 2. Free keys along an evenly spaced, per-frame rotating subset of the rays, each ray
@@ -112,7 +90,7 @@ InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points,
       const Eigen::Vector3f e = origin + d * (len / range);
       if (!tree_.computeRayKeys(o, octomap::point3d(e.x(), e.y(), e.z()), ray_)) continue;
       ++r.rays;
-      for (const auto& k : ray_) free_.push_back(morton(k));
+      for (const auto& k : ray_) free_.push_back(morton::encode(k));
     }
   }
   // 3. Each distinct voxel once; a voxel hit in this frame is never also carved.
@@ -137,7 +115,7 @@ InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points,
       const Eigen::Vector3f e = range > st_r ? Eigen::Vector3f(origin + d * (st_r / range)) : points[i];
       r.see_through_steps += walker.walk(origin, e, margin, through_);
     }
-    for (auto& k : through_) k = morton(VoxelSet::unpack(k));
+    for (auto& k : through_) k = morton::encode(VoxelSet::unpack(k));
     sort_unique(through_, sort_tmp_);
     subtract(through_, occ_);
     subtract(free_, through_);
@@ -187,12 +165,21 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
   octomap::OcTreeNode* path[17]{};
   octomap::OcTreeKey prev(0, 0, 0);
   int reached = -1;  // path[0..reached] valid for `prev`
+  // Voxels known to be clamped in this update's direction are skipped without a descent (the
+  // bits are exact: set and cleared below from every value this mapper writes).
+  const OccupiedIndex* known = op == Update::Hit ? &clamped_hit_ : op == Update::Miss ? &clamped_miss_ : nullptr;
+  auto remember = [&](const octomap::OcTreeKey& k, float v) {
+    clamped_hit_.set(k, v >= lmax);
+    clamped_miss_.set(k, v <= lmin);
+  };
   for (const auto m : keys) {
-    const auto k = unmorton(m);
+    const auto k = morton::decode(m);
+    if (known && known->contains(k)) { ++r.clamped_skips; continue; }
     if (!tree_.getRoot()) {  // first voxel of the map: let OcTree create the root
       auto* leaf = tree_.updateNode(k, delta, true);  // (SeenThrough never sees an empty tree)
       inner_nodes_ = 16;
       note(k, VoxelState::Unknown, state_of(leaf->getLogOdds(), thres), 1);
+      remember(k, leaf->getLogOdds());
       continue;
     }
     int d = 0;
@@ -234,6 +221,7 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
     if (op == Update::SeenThrough) node->setLogOdds(miss);
     else tree_.updateNodeLogOdds(node, delta);
     note(k, before, state_of(node->getLogOdds(), thres), 1);
+    remember(k, node->getLogOdds());
   }
 }
 
@@ -312,10 +300,22 @@ std::vector<Eigen::Vector3f> OccupancyMapper::occupied_centres() const {
 
 std::vector<Eigen::Vector3f> OccupancyMapper::occupied_centres(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) const {
   std::vector<Eigen::Vector3f> out;
-  const double res = tree_.getResolution();
   octomap::OcTreeKey klo, khi;
   if (!tree_.coordToKeyChecked(lo.x(), lo.y(), lo.z(), klo) || !tree_.coordToKeyChecked(hi.x(), hi.y(), hi.z(), khi))
     return occupied_centres();
+  if (!cfg_.plain) {
+    // From the occupied-voxel index (kept from the journal): no tree walk, and the voxels and
+    // their order do not depend on how the octree happens to be pruned.
+    std::vector<octomap::OcTreeKey> keys;
+    index_.keys_in(klo, khi, keys);
+    out.reserve(keys.size());
+    for (const auto& k : keys) {
+      const auto c = tree_.keyToCoord(k);
+      out.emplace_back(c.x(), c.y(), c.z());
+    }
+    return out;
+  }
+  const double res = tree_.getResolution();
   for (auto it = tree_.begin_leafs_bbx(klo, khi), end = tree_.end_leafs_bbx(); it != end; ++it) {
     if (!tree_.isNodeOccupied(*it)) continue;
     const double size = it.getSize();

@@ -66,6 +66,7 @@ class OccupancyMapper {
   void finish();
 
   const octomap::OcTree& tree() const { return tree_; }
+  /// Writing voxels through this bypasses the counts, the journal and the voxel indices.
   octomap::OcTree& tree() { return tree_; }
   const MapperConfig& config() const { return cfg_; }
   std::size_t frames() const { return frames_; }
@@ -81,7 +82,8 @@ class OccupancyMapper {
   ChangeBatch changes_since(std::uint64_t cursor) const;
   std::uint64_t change_cursor() const { return journal_base_ + journal_.size(); }
   bool records_changes() const { return !cfg_.plain; }
-  /// Occupied leaf centres (pruned leaves expanded), optionally inside an axis-aligned box.
+  /// Occupied voxel centres (pruned leaves expanded). The box version holds the voxels whose key
+  /// lies in the box's key range, in Morton order (plain mode: octree leaves overlapping the box).
   std::vector<Eigen::Vector3f> occupied_centres() const;
   std::vector<Eigen::Vector3f> occupied_centres(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) const;
 
@@ -102,7 +104,9 @@ class OccupancyMapper {
   std::uint64_t journal_base_{0};  ///< cursor of journal_[0]
   // Scratch buffers reused across frames (no per-frame allocation once warm).
   std::vector<std::uint64_t> occ_, free_, through_, sort_tmp_;
-  OccupiedIndex index_;  ///< occupied voxels, for the seen-through walk
+  OccupiedIndex index_;  ///< occupied voxels (seen-through walk, detector box queries)
+  /// Voxels whose log-odds sit at the upper / lower clamp: a hit / miss would change nothing.
+  OccupiedIndex clamped_hit_, clamped_miss_;
   std::vector<std::uint32_t> valid_;
   octomap::KeyRay ray_;
 };

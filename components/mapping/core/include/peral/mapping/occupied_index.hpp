@@ -1,7 +1,8 @@
 #pragma once
-// Which map voxels are occupied, as 8x8x8-voxel blocks of 512-bit masks: the seen-through
-// carving asks it for every voxel every ray crosses, so a lookup must cost a few ns, not an
-// octree descent. Kept in step with the map from the mapper's occupancy flips.
+// A set of map voxels (which are occupied; which are clamped) as 8x8x8-voxel blocks of 512-bit
+// masks: the seen-through carving asks it for every voxel every ray crosses and the map update
+// for every voxel it would update, so a lookup must cost a few ns, not an octree descent. The
+// mapper keeps it in step with the map.
 #include <octomap/OcTree.h>  // (OcTreeKey.h alone does not compile)
 
 #include <array>
@@ -25,7 +26,14 @@ class OccupiedIndex {
   static bool test(const Mask& m, std::uint32_t x, std::uint32_t y, std::uint32_t z) {
     return (m[z & 7] >> ((y & 7) * 8 + (x & 7))) & 1u;
   }
+  bool contains(const octomap::OcTreeKey& k) const {
+    const auto b = find(k[0] >> kShift, k[1] >> kShift, k[2] >> kShift);
+    return b != kNone && test(masks_[b], k[0], k[1], k[2]);
+  }
   std::size_t blocks() const { return masks_.size(); }
+  /// Occupied voxel keys with lo <= key <= hi on every axis, appended to `out` in Morton order
+  /// (morton.hpp: the octree's depth-first leaf order). Cost ~ the blocks the box spans.
+  void keys_in(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi, std::vector<octomap::OcTreeKey>& out) const;
   void clear();
 
  private:
