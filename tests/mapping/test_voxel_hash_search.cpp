@@ -46,8 +46,10 @@ std::vector<int> sorted(std::vector<int> v) {
 }
 
 TEST(VoxelHashSearch, RadiusNeighboursEqualTheKdTrees) {
-  for (const double radius : {0.11, 0.05, 0.3}) {
+  for (const double radius : {0.11, 0.05, 0.3, -1.0}) {
     const auto cloud = random_cloud(3000, 1.0f, 7);
+    if (radius < 0) cloud->push_back(pcl::PointXYZ(4000.f, -3000.f, 900.f));  // too wide for the dense grid: hash map
+    const double r = radius < 0 ? 0.11 : radius;
     pcl::search::KdTree<pcl::PointXYZ> kd(false);
     kd.setInputCloud(cloud);
     VoxelHashSearch grid(0.11);
@@ -56,8 +58,8 @@ TEST(VoxelHashSearch, RadiusNeighboursEqualTheKdTrees) {
     std::vector<float> da, db;
     std::size_t total = 0;
     for (std::size_t i = 0; i < cloud->size(); ++i) {
-      kd.radiusSearch((*cloud)[i], radius, a, da);
-      grid.radiusSearch((*cloud)[i], radius, b, db);
+      kd.radiusSearch((*cloud)[i], r, a, da);
+      grid.radiusSearch((*cloud)[i], r, b, db);
       ASSERT_EQ(sorted(a), sorted(b)) << "point " << i << " radius " << radius;
       total += b.size();
     }
