@@ -137,21 +137,32 @@ struct Leaf {
   float log_odds;
   bool operator==(const Leaf& o) const { return key == o.key && depth == o.depth && log_odds == o.log_odds; }
 };
-std::vector<Leaf> leaves(const octomap::OcTree& t) {
-  std::vector<Leaf> out;
-  for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it)
-    out.push_back({it.getKey(), it.getDepth(), it->getLogOdds()});
+std::vector<Leaf> sorted(std::vector<Leaf> out) {
   std::sort(out.begin(), out.end(), [](const Leaf& a, const Leaf& b) {
     return a.depth != b.depth ? a.depth < b.depth
                               : std::make_tuple(a.key[0], a.key[1], a.key[2]) < std::make_tuple(b.key[0], b.key[1], b.key[2]);
   });
   return out;
 }
+std::vector<Leaf> leaves(const octomap::OcTree& t) {
+  std::vector<Leaf> out;
+  for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it)
+    out.push_back({it.getKey(), it.getDepth(), it->getLogOdds()});
+  return sorted(std::move(out));
+}
+std::vector<Leaf> all_nodes(const octomap::OcTree& t) {  // inner nodes too
+  std::vector<Leaf> out;
+  for (auto it = t.begin_tree(), end = t.end_tree(); it != end; ++it)
+    out.push_back({it.getKey(), it.getDepth(), it->getLogOdds()});
+  return sorted(std::move(out));
+}
 }  // namespace
 
 // The fast path (one descent per distinct voxel, skipping voxels known to be clamped) builds the
 // tree OcTree::updateNode builds from the same distinct hit and carved keys: same leaves, depths
-// and log-odds, frame after frame, with pruning in between (pruned leaves get expanded again).
+// and log-odds, frame after frame, with pruning in between (pruned leaves get expanded again);
+// and finish() (inner values + prune along the touched paths) gives the tree, inner nodes and
+// memory of OcTree::updateInnerOccupancy() + prune().
 TEST(OccupancyMapper, FastPathBuildsTheTreeUpdateNodeBuilds) {
   Scene s;
   s.lab();
@@ -186,10 +197,13 @@ TEST(OccupancyMapper, FastPathBuildsTheTreeUpdateNodeBuilds) {
     for (const auto& k : hits) ref.updateNode(k, true, true);
     for (const auto& k : carved)
       if (!hits.count(k)) ref.updateNode(k, false, true);
-    if (f % 4 == 3) {
+    if (f % 4 == 3) {  // finish() (only the touched paths) = the full walks
       m.finish();
       ref.updateInnerOccupancy();
       ref.prune();
+      ASSERT_EQ(m.tree().size(), ref.size()) << "frame " << f;
+      ASSERT_TRUE(all_nodes(m.tree()) == all_nodes(ref)) << "frame " << f;
+      EXPECT_EQ(m.memory_bytes(), ref.memoryUsage()) << "frame " << f;
     }
     ASSERT_EQ(r.occupied_updates, hits.size()) << "frame " << f;
     if (f % 3 == 2) {

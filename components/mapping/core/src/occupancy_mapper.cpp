@@ -180,6 +180,7 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
       inner_nodes_ = 16;
       note(k, VoxelState::Unknown, state_of(leaf->getLogOdds(), thres), 1);
       remember(k, leaf->getLogOdds());
+      touched_.push_back(m);
       continue;
     }
     int d = 0;
@@ -222,6 +223,7 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
     else tree_.updateNodeLogOdds(node, delta);
     note(k, before, state_of(node->getLogOdds(), thres), 1);
     remember(k, node->getLogOdds());
+    touched_.push_back(m);
   }
 }
 
@@ -264,12 +266,42 @@ ChangeBatch OccupancyMapper::changes_since(std::uint64_t cursor) const {
 
 void OccupancyMapper::finish() {
   if (!dirty_) return;
-  tree_.updateInnerOccupancy();
   const std::size_t before = tree_.size();
-  tree_.prune();
+  if (cfg_.plain) {
+    tree_.updateInnerOccupancy();
+    tree_.prune();
+  } else {
+    finish_touched();
+  }
   dirty_ = false;
   // Each pruned node lost its 8 leaf children and became a leaf itself.
   inner_nodes_ -= (before - tree_.size()) / 8;
+}
+
+// OcTree::updateInnerOccupancy() + prune() restricted to the ancestors of the voxels updated
+// since the last finish(): every other subtree is unchanged since then, so its inner values are
+// current and it holds nothing collapsible (prune() leaves none). Bottom-up, level by level as
+// prune() goes: at each level a node's value becomes its children's maximum, then it is
+// collapsed if its 8 children are equal leaves. Same tree as the full walks (tested), at the
+// cost of the touched paths instead of the whole tree.
+void OccupancyMapper::finish_touched() {
+  auto& codes = touched_;
+  sort_unique(codes, sort_tmp_);
+  for (int d = 15; d >= 0 && !codes.empty(); --d) {
+    for (auto& c : codes) c >>= 3;  // Morton code of the depth-d ancestor (order is kept)
+    codes.erase(std::unique(codes.begin(), codes.end()), codes.end());
+    for (const auto c : codes) {
+      octomap::OcTreeNode* node = tree_.getRoot();
+      for (int i = 0; node && i < d; ++i) {
+        const unsigned pos = static_cast<unsigned>(c >> (3 * (d - 1 - i))) & 7u;
+        node = tree_.nodeChildExists(node, pos) ? tree_.getNodeChild(node, pos) : nullptr;
+      }
+      if (!node || !tree_.nodeHasChildren(node)) continue;
+      node->updateOccupancyChildren();
+      if (d > 0) tree_.pruneNode(node);  // prune() never collapses the root
+    }
+  }
+  codes.clear();
 }
 
 std::size_t OccupancyMapper::memory_bytes() const {

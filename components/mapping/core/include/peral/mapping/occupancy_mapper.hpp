@@ -93,6 +93,7 @@ class OccupancyMapper {
   void update_sorted(const std::vector<std::uint64_t>& morton_keys, Update op, InsertResult& r);
   void note(const octomap::OcTreeKey& k, VoxelState from, VoxelState to, std::size_t voxels);
   void trim_journal();
+  void finish_touched();
 
   MapperConfig cfg_;
   octomap::OcTree tree_;
@@ -104,6 +105,7 @@ class OccupancyMapper {
   std::uint64_t journal_base_{0};  ///< cursor of journal_[0]
   // Scratch buffers reused across frames (no per-frame allocation once warm).
   std::vector<std::uint64_t> occ_, free_, through_, sort_tmp_;
+  std::vector<std::uint64_t> touched_;  ///< Morton codes of voxels updated since the last finish()
   OccupiedIndex index_;  ///< occupied voxels (seen-through walk, detector box queries)
   /// Voxels whose log-odds sit at the upper / lower clamp: a hit / miss would change nothing.
   OccupiedIndex clamped_hit_, clamped_miss_;
