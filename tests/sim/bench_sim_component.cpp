@@ -1,5 +1,6 @@
 // The sim plugin in the lockstep host (harness, DDS off): realtime factor for the lab world,
-// including message construction and delivery.
+// including message construction and delivery. Arg 0: drive as built (latencies: 1 kHz tick);
+// arg 1: ideal_drive (200 Hz tick), the cost of the real-robot effects.
 #include <benchmark/benchmark.h>
 
 #include <ctime>
@@ -8,7 +9,7 @@
 
 static void BM_SimComponentLabLockstep(benchmark::State& st) {
   peral::testing::Harness h;
-  h.add("sim", "sim", "world: lab\n");
+  h.add("sim", "sim", st.range(0) ? "world: lab\nideal_drive: true\n" : "world: lab\n");
   auto& clouds = h.record<sensor_msgs::msg::PointCloud2>("lidar/raw", peral::Qos::sensor());
   h.start();
   peral::msg::WheelCommand cmd;
@@ -24,6 +25,6 @@ static void BM_SimComponentLabLockstep(benchmark::State& st) {
   st.counters["sim_s_per_s"] = benchmark::Counter(double(st.iterations()), benchmark::Counter::kIsRate);
   st.counters["sim_s_per_process_cpu_s"] = double(st.iterations()) / cpu;
 }
-BENCHMARK(BM_SimComponentLabLockstep)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SimComponentLabLockstep)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
