@@ -193,3 +193,18 @@ TEST(MapChanges, OccupiedCentresInABoxEqualATreeWalkWhetherPrunedOrNot) {
   EXPECT_GT(checked, 10000u);
   EXPECT_GT(pruned_occupied, 10u);  // the walk did expand pruned leaves
 }
+
+// VoxelSet::assign sorts by radix (48-bit keys) and falls back to std::sort for wider values.
+TEST(MapChanges, VoxelSetAssignSortsAndDeduplicates) {
+  std::mt19937_64 rng(9);
+  for (const std::uint64_t mask : {(std::uint64_t{1} << 48) - 1, ~std::uint64_t{0}}) {
+    std::vector<std::uint64_t> keys;
+    for (int i = 0; i < 50000; ++i) keys.push_back(rng() & mask & (i % 3 ? ~std::uint64_t{0} : 0xfff));  // many repeats
+    std::vector<std::uint64_t> expect = keys;
+    std::sort(expect.begin(), expect.end());
+    expect.erase(std::unique(expect.begin(), expect.end()), expect.end());
+    VoxelSet s(0.1);
+    s.assign(keys);
+    EXPECT_EQ(s.keys(), expect);
+  }
+}

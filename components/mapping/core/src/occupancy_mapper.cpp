@@ -6,6 +6,7 @@
 
 #include "peral/mapping/morton.hpp"
 #include "peral/mapping/see_through_walker.hpp"
+#include "sort_unique.hpp"
 #include "peral/mapping/voxel_set.hpp"
 
 namespace peral::mapping {
@@ -14,24 +15,6 @@ namespace {
 
 VoxelState state_of(float log_odds, float occ_thres) {
   return log_odds >= occ_thres ? VoxelState::Occupied : VoxelState::Free;  // as OcTree::isNodeOccupied
-}
-
-// LSD radix sort of 48-bit Morton codes (4 passes of 12 bits), then unique: 20k keys per frame
-// cost a fraction of std::sort's. `tmp` is scratch (reused across frames).
-void sort_unique(std::vector<std::uint64_t>& v, std::vector<std::uint64_t>& tmp) {
-  constexpr int kBits = 12, kBuckets = 1 << kBits;
-  tmp.resize(v.size());
-  std::vector<std::uint32_t> count(kBuckets);
-  for (int pass = 0; pass < 4; ++pass) {
-    const int shift = pass * kBits;
-    std::fill(count.begin(), count.end(), 0u);
-    for (auto x : v) ++count[(x >> shift) & (kBuckets - 1)];
-    std::uint32_t sum = 0;
-    for (auto& c : count) sum += std::exchange(c, sum);
-    for (auto x : v) tmp[count[(x >> shift) & (kBuckets - 1)]++] = x;
-    v.swap(tmp);
-  }
-  v.erase(std::unique(v.begin(), v.end()), v.end());
 }
 
 /// a -= b (both sorted, unique).
@@ -122,6 +105,12 @@ InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points,
   }
   update_sorted(free_, Update::Miss, r);
   update_sorted(through_, Update::SeenThrough, r);
+  // Without finish() for long (no octomap reader, no save) the touched paths would pile up:
+  // de-duplicate them, and past the cap let the next finish() walk the whole tree instead.
+  if (touched_.size() > kMaxTouched) {
+    sort_unique(touched_, sort_tmp_);
+    if (touched_.size() > kMaxTouched / 2) touched_.clear(), finish_all_ = true;
+  }
   r.seen_through = through_.size();
   r.free_updates = free_.size();
   r.occupied_updates = occ_.size();
@@ -267,9 +256,11 @@ ChangeBatch OccupancyMapper::changes_since(std::uint64_t cursor) const {
 void OccupancyMapper::finish() {
   if (!dirty_) return;
   const std::size_t before = tree_.size();
-  if (cfg_.plain) {
+  if (cfg_.plain || finish_all_) {
     tree_.updateInnerOccupancy();
     tree_.prune();
+    touched_.clear();
+    finish_all_ = false;
   } else {
     finish_touched();
   }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sort_unique.hpp"
+
 namespace peral::mapping {
 
 namespace {
@@ -23,8 +25,8 @@ bool VoxelSet::key_of(double res, double x, double y, double z, std::uint64_t& k
 }
 
 void VoxelSet::assign(std::vector<std::uint64_t> keys) {
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  std::vector<std::uint64_t> tmp;
+  sort_unique(keys, tmp);  // radix: a reference map holds millions of keys
   keys_ = std::move(keys);
 }
 

@@ -106,6 +106,8 @@ class OccupancyMapper {
   // Scratch buffers reused across frames (no per-frame allocation once warm).
   std::vector<std::uint64_t> occ_, free_, through_, sort_tmp_;
   std::vector<std::uint64_t> touched_;  ///< Morton codes of voxels updated since the last finish()
+  static constexpr std::size_t kMaxTouched = std::size_t{1} << 22;  ///< 32 MB
+  bool finish_all_{false};  ///< touched_ overflowed: the next finish() walks the whole tree
   OccupiedIndex index_;  ///< occupied voxels (seen-through walk, detector box queries)
   /// Voxels whose log-odds sit at the upper / lower clamp: a hit / miss would change nothing.
   OccupiedIndex clamped_hit_, clamped_miss_;
