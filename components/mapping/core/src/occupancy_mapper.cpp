@@ -157,9 +157,10 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
   // Voxels known to be clamped in this update's direction are skipped without a descent (the
   // bits are exact: set and cleared below from every value this mapper writes).
   const OccupiedIndex* known = op == Update::Hit ? &clamped_hit_ : op == Update::Miss ? &clamped_miss_ : nullptr;
-  auto remember = [&](const octomap::OcTreeKey& k, float v) {
-    clamped_hit_.set(k, v >= lmax);
-    clamped_miss_.set(k, v <= lmin);
+  // Bits change only when a voxel enters or leaves a clamp (most updates do neither).
+  auto remember = [&](const octomap::OcTreeKey& k, float was, float v) {
+    if ((was >= lmax) != (v >= lmax)) clamped_hit_.set(k, v >= lmax);
+    if ((was <= lmin) != (v <= lmin)) clamped_miss_.set(k, v <= lmin);
   };
   for (const auto m : keys) {
     const auto k = morton::decode(m);
@@ -168,7 +169,7 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
       auto* leaf = tree_.updateNode(k, delta, true);  // (SeenThrough never sees an empty tree)
       inner_nodes_ = 16;
       note(k, VoxelState::Unknown, state_of(leaf->getLogOdds(), thres), 1);
-      remember(k, leaf->getLogOdds());
+      remember(k, 0.0f, leaf->getLogOdds());  // a new voxel starts at log-odds 0
       touched_.push_back(m);
       continue;
     }
@@ -208,10 +209,11 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
       if (clamped(node->getLogOdds())) { ++r.clamped_skips; continue; }
       before = state_of(node->getLogOdds(), thres);
     }
+    const float was = node->getLogOdds();  // new: 0; expanded: the pruned value it copied
     if (op == Update::SeenThrough) node->setLogOdds(miss);
     else tree_.updateNodeLogOdds(node, delta);
     note(k, before, state_of(node->getLogOdds(), thres), 1);
-    remember(k, node->getLogOdds());
+    remember(k, was, node->getLogOdds());
     touched_.push_back(m);
   }
 }
