@@ -133,6 +133,34 @@ TEST(CostmapBuilder, SlopesAboveTheClimbableLimitAreObstacles) {
   }
 }
 
+// Issue 13: a structurally valid tree from outside may span 2^16 voxels per axis (4e9 cells)
+// or hold one pruned leaf of 2^45 voxels; both are refused with a reason, not bad_alloc/hang.
+TEST(CostmapBuilder, HostileExtentsAreRefusedWithAReason) {
+  octomap::OcTree wide(kRes);
+  wide.updateNode(octomap::point3d(-1600.0f, -1600.0f, 0.0f), true);
+  wide.updateNode(octomap::point3d(1600.0f, 1600.0f, 0.0f), true);
+  CostmapStats st;
+  Costmap m = CostmapBuilder::build(wide, cfg(), &st);
+  EXPECT_TRUE(m.empty());
+  EXPECT_NE(st.rejected.find("more than max_cells"), std::string::npos) << st.rejected;
+
+  // Root with one child, an occupied leaf at depth 1: OctoMap's binary node stream, 2 bytes.
+  std::stringstream ss(std::string("\x01\x00", 2), std::ios::in | std::ios::binary);
+  octomap::OcTree block(kRes);
+  ASSERT_TRUE(block.readBinaryData(ss));
+  ASSERT_EQ(block.getNumLeafNodes(), 1u);
+  CostmapConfig coarse = cfg();
+  coarse.resolution = 200.0;  // few cells: only the voxel walk is too large
+  m = CostmapBuilder::build(block, coarse, &st);
+  EXPECT_TRUE(m.empty());
+  EXPECT_NE(st.rejected.find("max_voxel_visits"), std::string::npos) << st.rejected;
+
+  // A normal map still builds and reports nothing rejected.
+  m = CostmapBuilder::build(room(true), cfg(), &st);
+  EXPECT_FALSE(m.empty());
+  EXPECT_EQ(st.rejected, "");
+}
+
 TEST(CostmapBuilder, ParsesOctomapMessagesAndRejectsGarbage) {
   const auto tree = room(true);
   std::stringstream ss;

@@ -45,8 +45,26 @@ Costmap CostmapBuilder::build(const octomap::OcTree& tree, const CostmapConfig& 
   tree.getMetricMin(x0, y0, z0);
   tree.getMetricMax(x1, y1, z1);
   const double ox = x0 - cfg.padding, oy = y0 - cfg.padding;
-  Costmap map(ox, oy, static_cast<int>(std::ceil((x1 - x0 + 2 * cfg.padding) / res)),
-              static_cast<int>(std::ceil((y1 - y0 + 2 * cfg.padding) / res)), res);
+  const double cols = std::ceil((x1 - x0 + 2 * cfg.padding) / res), rows = std::ceil((y1 - y0 + 2 * cfg.padding) / res);
+  auto reject = [&](const std::string& why) {
+    if (stats) *stats = CostmapStats{}, stats->rejected = why;
+    return Costmap{};
+  };
+  if (!(cols * rows <= cfg.max_cells))  // also NaN
+    return reject("map spans " + std::to_string(x1 - x0) + " x " + std::to_string(y1 - y0) + " m = " +
+                  std::to_string(cols) + " x " + std::to_string(rows) + " cells at " + std::to_string(res) +
+                  " m, more than max_cells " + std::to_string(cfg.max_cells));
+  // The loops below visit every tree-resolution voxel of occupied leafs and the xy footprint of
+  // free ones near the floor: count them first (a pruned leaf of a hostile tree is huge).
+  double visits = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end && visits <= cfg.max_voxel_visits; ++it) {
+    const double n = std::max(1.0, std::round(it.getSize() / tres));
+    visits += tree.isNodeOccupied(*it) ? n * n * n : n * n;
+  }
+  if (visits > cfg.max_voxel_visits)
+    return reject("map leafs expand to more than max_voxel_visits " + std::to_string(cfg.max_voxel_visits) +
+                  " voxels at " + std::to_string(tres) + " m (pruned blocks too large)");
+  Costmap map(ox, oy, static_cast<int>(cols), static_cast<int>(rows), res);
   const int w = map.width(), h = map.height();
   const float inf = std::numeric_limits<float>::infinity();
   std::vector<float> ground(static_cast<std::size_t>(w) * h, inf);

@@ -30,10 +30,15 @@ struct CostmapConfig {
   bool unknown_is_obstacle{false};
   double padding{0.5};           ///< grid margin around the map bounds [m]
   double floor_z{0.0};           ///< floor height used where no ground was seen [m]
+  /// Bounds on what a map may cost (the tree comes from outside: a valid OctoMap can span 2^16
+  /// voxels per axis, i.e. 4e9 cells, or hold one pruned leaf of 2^45 voxels).
+  double max_cells{4e6};         ///< grid cells: 100 m x 100 m at 5 cm, ~60 MB [cells]
+  double max_voxel_visits{5e7};  ///< tree-resolution voxels of the leafs expanded [voxels]
 };
 
 struct CostmapStats {
   int lethal{0}, slope{0}, free{0}, unknown{0};
+  std::string rejected;  ///< non-empty: the map was refused (an empty costmap is returned), and why
 };
 
 class CostmapBuilder {
