@@ -111,13 +111,13 @@ int components(const std::string& describe) {
     c.name = describe;
     c.type = describe;
     c.params = YAML::Node(YAML::NodeType::Map);
-    h.configure(/*dry_run=*/true);
+    h.configure(/*dry_run=*/true, /*partial=*/true);
     h.add_component(c);
     auto& info = h.plugins().load(describe);
     std::cout << describe << ": " << info.summary << "\n\nparams:\n";
     for (auto& p : h.params_of(describe)) {
       std::cout << "  " << p.key << " (" << p.type << (p.unit.empty() ? "" : ", " + p.unit) << ")"
-                << (p.required ? " REQUIRED" : "") << "\n      " << p.doc << "\n      default: " << p.default_value;
+                << (p.range ? " in " + p.range->text() : "") << (p.required ? " REQUIRED" : "") << "\n      " << p.doc << "\n      default: " << p.default_value;
       if (!p.choices.empty()) {
         std::cout << "; choices:";
         for (auto& ch : p.choices) std::cout << " " << ch;

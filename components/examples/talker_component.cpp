@@ -17,13 +17,12 @@ class Talker : public Component {
 
   void configure(Context& ctx) override {
     ctx_ = &ctx;
-    ctx.param("rate", cfg_.rate, "Publish rate", "Hz");
-    ctx.param("size", cfg_.size, "Payload size", "bytes");
+    // A rate of 1e12 Hz would never let a lockstep host advance, 1e-12 Hz overflows the clock.
+    ctx.param("rate", cfg_.rate, "Publish rate", "Hz", Range::closed(1e-3, 1e4));
+    ctx.param("size", cfg_.size, "Payload size", "bytes", Range::closed(0, 64 << 20));
     ctx.param("topic", cfg_.topic, "Topic to publish on");
     ctx.param("latched", cfg_.latched, "Use latched QoS");
-    ctx.param("count", cfg_.count, "Samples to publish (0: unlimited)");
-    if (cfg_.rate <= 0) ctx.fail_param("rate", "must be > 0 Hz, got " + std::to_string(cfg_.rate));
-    if (cfg_.size < 0) ctx.fail_param("size", "must be >= 0, got " + std::to_string(cfg_.size));
+    ctx.param("count", cfg_.count, "Samples to publish (0: unlimited)", "", Range::at_least(0));
     pub_ = ctx.publish<peral::msg::Blob>(cfg_.topic, cfg_.latched ? Qos::latched() : Qos::state());
     ctx.timer(1.0 / cfg_.rate, [this] { tick(); });
   }

@@ -10,7 +10,7 @@ class Thrower : public Component {
  public:
   void configure(Context& ctx) override {
     ctx.param("after_ticks", after_, "Throw on this tick", "ticks");
-    ctx.param("period", period_, "Timer period", "s");
+    ctx.param("period", period_, "Timer period", "s", Range::closed(1e-4, 3600));
     ctx.timer(period_, [this] {
       if (++ticks_ >= after_) throw std::runtime_error("thrower: deliberate failure at tick " + std::to_string(ticks_));
     });

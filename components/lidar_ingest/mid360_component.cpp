@@ -21,27 +21,22 @@ class Mid360 : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     ctx.param("bind_ip", bind_ip_, "Local IPv4 address to receive on (0.0.0.0: all)");
-    ctx.param("point_port", point_port_, "Host port of the point-cloud stream", "UDP port");
-    ctx.param("imu_port", imu_port_, "Host port of the IMU stream (0: no IMU)", "UDP port");
-    ctx.param("frame_period", frame_period_, "Integration window per published frame", "s");
+    ctx.param("point_port", point_port_, "Host port of the point-cloud stream", "UDP port", Range::closed(0, 65535));
+    ctx.param("imu_port", imu_port_, "Host port of the IMU stream (0: no IMU)", "UDP port", Range::closed(0, 65535));
+    ctx.param("frame_period", frame_period_, "Integration window per published frame", "s", Range::positive(1));
     ctx.param("frame_id", frame_id_, "frame_id of lidar/raw and imu");
     ctx.choice_param("time_source", time_source_, {"host", "sensor"},
                      "host: shift sensor time to the host clock at the first packet; sensor: use it as is (PTP/GPS)");
     ctx.param("check_crc", check_crc_, "Verify the packet CRC-32 over timestamp + data (off only for broken firmware)");
-    ctx.param("max_frame_points", max_frame_points_, "Points kept per frame; more in one window are dropped (counted)");
-    ctx.param("max_frame_open", max_frame_open_, "Host time an open frame may outlive its window before it is published as is", "s");
+    ctx.param("max_frame_points", max_frame_points_, "Points kept per frame; more in one window are dropped (counted)", "points",
+              Range::closed(1000, 2e7));
+    ctx.param("max_frame_open", max_frame_open_, "Host time an open frame may outlive its window before it is published as is", "s",
+              Range::positive(60));
     ctx.param("max_clock_jump", max_clock_jump_, "Sensor-time step between packets treated as a clock jump (confirmed by a second packet) or an outlier", "s");
-    ctx.param("poll_period", poll_period_, "Socket polling period", "s");
-    ctx.param("acc_scale", acc_scale_, "Accelerometer unit conversion (Mid-360 reports g)", "m/s^2 per g");
+    ctx.param("poll_period", poll_period_, "Socket polling period", "s", Range::positive(1));
+    ctx.param("acc_scale", acc_scale_, "Accelerometer unit conversion (Mid-360 reports g)", "m/s^2 per g", Range::positive(1e3));
     ctx.param("points_topic", points_topic_, "Output cloud topic");
     ctx.param("imu_topic", imu_topic_, "Output IMU topic");
-    if (!(frame_period_ > 0 && frame_period_ <= 1)) ctx.fail_param("frame_period", "must be in (0, 1] s");
-    if (!(poll_period_ > 0 && poll_period_ <= 1)) ctx.fail_param("poll_period", "must be in (0, 1] s");
-    if (!std::isfinite(acc_scale_) || acc_scale_ <= 0) ctx.fail_param("acc_scale", "must be finite and > 0");
-    if (point_port_ < 0 || point_port_ > 65535) ctx.fail_param("point_port", "must be a UDP port (0..65535)");
-    if (imu_port_ < 0 || imu_port_ > 65535) ctx.fail_param("imu_port", "must be a UDP port (0..65535)");
-    if (max_frame_points_ < 1000 || max_frame_points_ > 20'000'000) ctx.fail_param("max_frame_points", "must be in [1000, 2e7]");
-    if (!(max_frame_open_ > 0 && max_frame_open_ <= 60)) ctx.fail_param("max_frame_open", "must be in (0, 60] s");
     if (!(max_clock_jump_ > frame_period_ && max_clock_jump_ <= 3600)) ctx.fail_param("max_clock_jump", "must be in (frame_period, 3600] s");
     assembler_ = LivoxFrameAssembler({frame_period_, static_cast<std::size_t>(max_frame_points_), max_frame_open_, max_clock_jump_});
     cloud_pub_ = ctx.publish<sensor_msgs::msg::PointCloud2>(points_topic_, Qos::sensor());

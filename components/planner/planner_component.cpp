@@ -34,20 +34,21 @@ class PlannerComponent : public Component {
   void configure_trajectory(Context& ctx) {
     auto& t = traj_cfg_;
     ctx.choice_param("shape", t.shape, {"figure8", "circle", "oval", "file"}, "Reference shape");
-    ctx.param("speed", t.speed, "Cruise speed (0.4-0.6 in the experiments)", "m/s");
-    ctx.param("accel", t.accel, "Peak acceleration of the smooth start/stop", "m/s^2");
-    ctx.param("laps", t.laps, "Laps of a closed shape");
+    // Bounds as TrajectoryGenerator validates them, declared so that `peral check` sees them too.
+    ctx.param("speed", t.speed, "Cruise speed (0.4-0.6 in the experiments)", "m/s", Range::positive(2.0));
+    ctx.param("accel", t.accel, "Peak acceleration of the smooth start/stop", "m/s^2", Range::positive(10.0));
+    ctx.param("laps", t.laps, "Laps of a closed shape", "", Range::closed(1, 1000));
     ctx.param("origin_x", t.origin_x, "Start point x", "m");
     ctx.param("origin_y", t.origin_y, "Start point y", "m");
     ctx.param("heading", t.heading, "Start heading", "rad");
-    ctx.param("figure8_diameter", t.figure8_diameter, "Diameter of each figure-8 circle", "m");
-    ctx.param("circle_radius", t.circle_radius, "Circle radius", "m");
-    ctx.param("oval_length", t.oval_length, "Oval (ellipse) length", "m");
-    ctx.param("oval_width", t.oval_width, "Oval (ellipse) width", "m");
-    ctx.param("sample_dt", t.sample_dt, "Reference sample spacing", "s");
+    ctx.param("figure8_diameter", t.figure8_diameter, "Diameter of each figure-8 circle", "m", Range::positive(1e3));
+    ctx.param("circle_radius", t.circle_radius, "Circle radius", "m", Range::positive(1e3));
+    ctx.param("oval_length", t.oval_length, "Oval (ellipse) length", "m", Range::positive(1e3));
+    ctx.param("oval_width", t.oval_width, "Oval (ellipse) width", "m", Range::positive(1e3));
+    ctx.param("sample_dt", t.sample_dt, "Reference sample spacing", "s", Range::positive(1.0));
     ctx.param("file", t.file, "shape=file: CSV of x,y world points");
-    ctx.param("start_delay", start_delay_, "Trajectory starts this long after the first tick", "s");
-    ctx.param("finish_margin", finish_margin_, "FINISHED this long after the reference ends", "s");
+    ctx.param("start_delay", start_delay_, "Trajectory starts this long after the first tick", "s", Range::closed(0, 3600));
+    ctx.param("finish_margin", finish_margin_, "FINISHED this long after the reference ends", "s", Range::closed(0, 3600));
     ctx.param("shutdown_when_done", shutdown_when_done_, "Ask the host to stop when the trajectory is finished");
     ctx.param("origin_from_odom", origin_from_odom_, "Place the shape at the robot's first odom pose (overrides origin/heading)");
     if (origin_from_odom_)
@@ -60,15 +61,14 @@ class PlannerComponent : public Component {
       });
     if (t.shape == "file" && t.file.empty()) ctx.fail_param("file", "shape is 'file' but no file is given");
     ref_pub_ = ctx.publish<peral::msg::Reference>("reference", Qos::latched());
-    if (!ctx.dry_run()) {
-      traj_ = TrajectoryGenerator::generate(t);
-      if (!traj_.ok) {
-        const auto colon = traj_.error.find(':');
-        const std::string key = colon != std::string::npos && colon < 12 && traj_.error.find('/') > colon
-                                    ? traj_.error.substr(0, colon)
-                                    : "file";
-        ctx.fail_param(key, traj_.error);
-      }
+    // Also in a dry run: `peral check` validates what `peral run` does (it only reads `file`).
+    traj_ = TrajectoryGenerator::generate(t);
+    if (!traj_.ok) {
+      const auto colon = traj_.error.find(':');
+      const std::string key = colon != std::string::npos && colon < 12 && traj_.error.find('/') > colon
+                                  ? traj_.error.substr(0, colon)
+                                  : "file";
+      ctx.fail_param(key, traj_.error);
     }
     ctx.timer(0.1, [this] { tick_trajectory(); });
   }
@@ -123,10 +123,11 @@ class PlannerComponent : public Component {
     ctx.param("unknown_cost", c.unknown_cost, "Extra cost of unobserved cells");
     ctx.param("goal_tolerance", goal_tolerance_, "REACHED within this distance", "m");
     ctx.param("replan_period", replan_period_, "Replan at most this often on map changes (always when blocked)", "s");
-    ctx.param("plan_rate", plan_rate_, "Planning loop rate", "Hz");
+    ctx.param("plan_rate", plan_rate_, "Planning loop rate", "Hz", Range::positive(50.0));
+    ctx.param("max_cells", c.max_cells, "Largest costmap grid built from a map (larger maps are refused, reported)", "cells",
+              Range::closed(1e4, 1e8));
     ctx.param("goal", initial_goal_, "Optional initial goal [x, y] (else wait for the goal topic)", "m");
     if (!initial_goal_.empty() && initial_goal_.size() != 2) ctx.fail_param("goal", "must be [x, y]");
-    if (!(plan_rate_ > 0.0 && plan_rate_ <= 50.0)) ctx.fail_param("plan_rate", "must be in (0, 50] Hz");
     if (initial_goal_.size() == 2) set_goal({initial_goal_[0], initial_goal_[1]});
     plan_pub_ = ctx.publish<nav_msgs::msg::Path>("plan", Qos::latched());
     ctx.subscribe<geometry_msgs::msg::PoseStamped>("goal", [this](const std::shared_ptr<const geometry_msgs::msg::PoseStamped>& m) {
@@ -163,7 +164,12 @@ class PlannerComponent : public Component {
     }
     const auto t0 = std::chrono::steady_clock::now();
     CostmapStats st;
-    costmap_ = CostmapBuilder::build(*tree, cost_cfg_, &st);
+    Costmap built = CostmapBuilder::build(*tree, cost_cfg_, &st);
+    if (!st.rejected.empty()) {  // keep planning on the previous costmap
+      ctx_->report(DiagLevel::Warn, "map/octomap ignored: " + st.rejected);
+      return;
+    }
+    costmap_ = std::move(built);
     build_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     map_changed_ = true;
     stats_ = st;

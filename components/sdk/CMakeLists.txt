@@ -1,5 +1,5 @@
 # The kit every component links: Component/Context contract, message traits, cloud view.
-add_library(peral_sdk SHARED src/pointcloud.cpp src/qos.cpp)
+add_library(peral_sdk SHARED src/pointcloud.cpp src/qos.cpp src/param_range.cpp)
 add_library(peral::sdk ALIAS peral_sdk)
 target_include_directories(peral_sdk PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 set_target_properties(peral_sdk PROPERTIES EXPORT_NAME sdk)

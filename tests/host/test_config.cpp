@@ -1,7 +1,13 @@
 // Config errors: each names file, line, key and what would be valid.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
+#include <iterator>
+#include <utility>
+#include <vector>
 #include <fstream>
 
 #include "peral/host/host.hpp"
@@ -65,11 +71,86 @@ TEST(Config, WrongTypeNamesExpectedType) {
 TEST(Config, ComponentValidationErrorNamesKey) {
   auto e = error_of(std::string(kHead) + "  - name: a\n    type: talker\n    params: {rate: -1}\n");
   EXPECT_NE(e.find("params.rate"), std::string::npos) << e;
-  EXPECT_NE(e.find("must be > 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("must be in [0.001, 10000] Hz, got -1"), std::string::npos) << e;
+}
+
+namespace {
+// The error of configuring `yaml` for real (what `peral run` does before running) and in a dry
+// run (`peral check`): one validation path means the two are the same.
+std::pair<std::string, std::string> run_and_check_errors(const std::string& yaml) {
+  auto f = write_tmp("c.yaml", yaml);
+  std::string errs[2];
+  for (int dry = 0; dry < 2; ++dry) {
+    try {
+      auto cfg = load_host_config(f);
+      cfg.plugin_path = {PERAL_PLUGIN_DIR, PERAL_TEST_PLUGIN_DIR};
+      Host h(cfg);
+      h.configure(dry == 1);
+    } catch (const ConfigProblem& e) {
+      errs[dry] = e.what();
+    }
+  }
+  return {errs[0], errs[1]};
+}
+}  // namespace
+
+// Issue 13: values `peral check` used to accept (or only `run` refused), each an error with
+// file:line:key in both.
+TEST(Config, CheckRefusesWhatRunRefusesWithFileLineKey) {
+  struct Case {
+    std::string yaml, where, what;
+  };
+  const std::string comp = "components:\n  - name: a\n";
+  const std::vector<Case> cases = {
+      {std::string(kHead) + "  - name: a\n    type: talker\n    params:\n      rate: 1e12\n", "c.yaml:6: components.a.params.rate",
+       "must be in [0.001, 10000] Hz, got 1e+12"},
+      {std::string(kHead) + "  - name: a\n    type: talker\n    params:\n      rate: 1e-12\n", "c.yaml:6: components.a.params.rate",
+       "got 1e-12"},
+      {std::string(kHead) + "  - name: a\n    type: talker\n    params:\n      size: -3\n", "c.yaml:6: components.a.params.size",
+       "must be in [0, 6.71089e+07] bytes, got -3"},
+      {"host: {name: t, clock: sim, dds: false, pace: -3}\n" + comp + "    type: talker\n", "c.yaml:1: host.pace",
+       "must be in [0, 10000] x real time, got -3"},
+      {"host: {name: t, clock: sim, dds: false, clock_period: .nan}\n" + comp + "    type: talker\n", "c.yaml:1: host.clock_period",
+       "NaN is not a valid value"},
+      {std::string(kHead) + "  - name: a\n    type: lidar_ingest\n    params:\n      voxel: -1\n", "c.yaml:6: components.a.params.voxel",
+       "must be in [0, 100] m, got -1"},
+      {std::string(kHead) + "  - name: a\n    type: lidar_ingest\n    params:\n      blind: .nan\n", "c.yaml:6: components.a.params.blind",
+       "NaN is not a valid value"},
+      {std::string(kHead) + "  - name: a\n    type: planner\n    params:\n      speed: -0.5\n", "c.yaml:6: components.a.params.speed",
+       "must be in (0, 2] m/s, got -0.5"},
+      {std::string(kHead) + "  - name: a\n    type: planner\n    params:\n      shape: file\n      file: /nonexistent.csv\n",
+       "components.a.params.file", "nonexistent.csv"},  // run used to be the only one to read it
+      {std::string(kHead) + "  - name: a\n    type: talker\n    params:\n      rate: 5\n      rate: 6\n",
+       "c.yaml:7: components[0].params.rate", "duplicate key (first given at line 6)"},
+      {"host: {name: t, clock: sim, dds: false}\nhost: {name: u}\ncomponents: []\n", "c.yaml:2: host",
+       "duplicate key (first given at line 1)"},
+      {std::string(kHead) + "  - {name: r, type: test_required}\n", "components.r.params.path", "missing required value"},
+  };
+  for (const auto& c : cases) {
+    const auto [run, check] = run_and_check_errors(c.yaml);
+    EXPECT_EQ(run, check) << c.yaml;
+    EXPECT_NE(check.find(c.where + ": "), std::string::npos) << check << "\n--- for ---\n" << c.yaml;
+    EXPECT_NE(check.find(c.what), std::string::npos) << check << "\n--- for ---\n" << c.yaml;
+  }
+  // Bounds include their documented edges; infinities only where a bound allows them.
+  EXPECT_EQ(run_and_check_errors(std::string(kHead) + "  - {name: a, type: talker, params: {rate: 10000}}\n").second, "");
+  EXPECT_NE(run_and_check_errors(std::string(kHead) + "  - {name: a, type: talker, params: {rate: .inf}}\n").second, "");
+}
+
+// `peral check` itself: the message on stderr, exit code 2.
+TEST(Config, CheckCommandExitsTwoWithTheLocation) {
+  auto f = write_tmp("bad.yaml", std::string(kHead) + "  - name: a\n    type: lidar_ingest\n    params:\n      blind: .nan\n");
+  auto out = write_tmp("check.out", "");
+  const int rc = std::system((std::string(PERAL_BIN_DIR) + "/peral check " + f + " > " + out + " 2>&1").c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("bad.yaml:6: components.a.params.blind: NaN is not a valid value"), std::string::npos) << text;
 }
 
 TEST(Config, MissingRequiredParam) {
-  // Dry run does not enforce required values (describe/check of partial configs), a real configure does.
+  // `run` and `check` both enforce required values (only `components describe` does not).
   auto f = write_tmp("r.yaml", std::string(kHead) + "  - {name: r, type: test_required}\n");
   auto cfg = load_host_config(f);
   cfg.plugin_path = {PERAL_PLUGIN_DIR, PERAL_TEST_PLUGIN_DIR};

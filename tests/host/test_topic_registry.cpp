@@ -39,8 +39,8 @@ TEST(TopicRegistry, DeliversToEachLiveSubscriberOnce) {
   int got = 0;
   auto cb = std::make_shared<const peral::detail::ErasedCallback>([&](const std::shared_ptr<const void>&) { ++got; });
   auto& t = r.entry("x", peral::type_ops<peral::msg::Blob>(), peral::Qos::state(), "a");
-  t.subs.push_back({&live, cb});
-  t.subs.push_back({&dead, cb});
+  t.add_subscriber({&live, cb});
+  t.add_subscriber({&dead, cb});
   TopicRegistry::deliver(t, std::make_shared<const peral::msg::Blob>());
   EXPECT_EQ(live.box.size(), 1u);
   EXPECT_EQ(dead.box.size(), 0u);

@@ -41,6 +41,8 @@ struct HarnessOptions {
 
 class Harness {
  public:
+  static constexpr int kRecordDepth = 10000;  ///< the host's largest subscription depth
+
   explicit Harness(HarnessOptions opts = {});
   ~Harness();
   Harness(const Harness&) = delete;
@@ -57,9 +59,11 @@ class Harness {
   void inject(const std::string& topic, T msg, Qos qos = Qos::state()) {
     inject_erased(topic, type_ops<T>(), qos, std::make_shared<const T>(std::move(msg)));
   }
-  /// Record every message on `topic` (call before start()); the reference stays valid.
+  /// Record every message on `topic` (call before start()); the reference stays valid. The
+  /// recorder's queue is as deep as the host allows, so it sees every sample of a burst.
   template <class T>
   Recorder<T>& record(const std::string& topic, Qos qos = Qos::state()) {
+    qos.depth = kRecordDepth;
     auto rec = std::make_shared<Recorder<T>>();
     subscribe_erased(topic, type_ops<T>(), qos, [this, rec](const std::shared_ptr<const void>& m) {
       rec->push_back({now(), std::static_pointer_cast<const T>(m)});

@@ -26,7 +26,7 @@ class ContextImpl : public Context {
 
  protected:
   void declare_param(ParamDecl d) override {
-    ParamBinder(s_->cfg.params, !h_->dry_run).declare(std::move(d), s_->params);
+    ParamBinder(s_->cfg.params, !h_->partial).declare(std::move(d), s_->params);
   }
   std::shared_ptr<detail::PublisherBase> make_publisher(const std::string& topic, const TypeOps& ops,
                                                         const Qos& qos) override {

@@ -71,8 +71,12 @@ void Host::Impl::make_subscription(Slot* s, const std::string& topic_in, const T
   std::string topic = resolve(s, topic_in);
   std::lock_guard lk(topics.mutex());
   if (started && s != &external) throw std::runtime_error("subscribe after start is not supported (topic " + topic + ")");
+  if (qos.depth < 1 || qos.depth > kMaxQueueDepth)
+    throw ConfigError("topic " + topic, "subscription to '" + topic + "': QoS depth must be in [1, " +
+                                            std::to_string(kMaxQueueDepth) + "], got " + std::to_string(qos.depth));
   auto& t = topics.entry(topic, ops, qos, s->name);
-  t.subs.push_back({s, std::make_shared<const detail::ErasedCallback>(std::move(cb)), stats_for(s, "sub " + topic)});
+  t.add_subscriber({s, std::make_shared<const detail::ErasedCallback>(std::move(cb)), stats_for(s, "sub " + topic),
+                    static_cast<std::size_t>(qos.depth)});
   t.subscribers.push_back(s->name);
   if (bridge && !t.dds_reader) {
     TopicEntry* tp = &t;
@@ -82,7 +86,10 @@ void Host::Impl::make_subscription(Slot* s, const std::string& topic_in, const T
 }
 
 void Host::Impl::add_timer(Slot* s, double period_s, std::function<void()> cb) {
-  if (!(period_s > 0)) throw ConfigError("timer", "timer period must be > 0 s, got " + std::to_string(period_s));
+  // Bounded both ways: a period of 1e-12 s never lets a lockstep run advance, one of 1e12 s
+  // overflows the nanosecond clock. Components bound their rate params tighter (Range).
+  if (!kTimerPeriods.contains(period_s))
+    throw std::invalid_argument("timer period " + kTimerPeriods.violation(period_s, "s") + " (a rate or period param out of bounds?)");
   if (dry_run) return;
   // Sim clock, or added while running: armed now. System clock before start: armed by start().
   const bool arm = started || cfg.sim_clock;
@@ -91,6 +98,26 @@ void Host::Impl::add_timer(Slot* s, double period_s, std::function<void()> cb) {
   std::ostringstream label;
   label << "timer " << period_s * 1e3 << "ms";
   timers.add(s, period, std::move(cb), arm ? &first : nullptr, stats_for(s, label.str()));
+}
+
+void Host::Impl::report_drops() {
+  // Only when something changed: a run without drops publishes nothing extra.
+  const auto drops = topics.drops();
+  std::uint64_t total = 0;
+  for (const auto& d : drops) total += d.dropped;
+  if (total == drops_reported) return;
+  drops_reported = total;
+  bool reliable = false;
+  std::string text = "in-process keep-last drops (slow subscribers):";
+  std::vector<std::pair<std::string, double>> counters;
+  for (const auto& d : drops) {
+    if (!d.dropped) continue;
+    reliable = reliable || d.kind != Qos::Kind::Sensor;
+    text += " " + d.topic + " " + std::to_string(d.dropped) + " (" + Qos{d.kind, 1}.name() + ")";
+    counters.emplace_back("dropped/" + d.topic, static_cast<double>(d.dropped));
+  }
+  // Sensor topics drop by design; a reliable topic dropping means a subscriber cannot keep up.
+  supervisor.report_as("host", reliable ? DiagLevel::Warn : DiagLevel::Ok, text, counters);
 }
 
 Host::Host(HostConfig cfg) : cfg_(std::move(cfg)), impl_(std::make_unique<Impl>(cfg_)) {
@@ -107,13 +134,15 @@ Host::~Host() {
   impl_.reset();
 }
 
-void Host::configure(bool dry_run) {
+void Host::configure(bool dry_run, bool partial) {
   impl_->dry_run = dry_run;
+  impl_->partial = partial;
   if (!dry_run && cfg_.dds.enabled && !impl_->bridge)
     impl_->bridge = std::make_unique<DdsBridge>(cfg_.domain_id, cfg_.dds, cfg_.name);
   if (!impl_->diag_pub) {
     impl_->diag_pub = impl_->make_publisher(nullptr, "diagnostics", type_ops<peral::msg::Diagnostics>(), Qos::state(50));
     impl_->supervisor.set_diagnostics(impl_->diag_pub);
+    impl_->add_timer(&impl_->external, Impl::kDropReportPeriod, [this] { impl_->report_drops(); });
     if (cfg_.sim_clock) {
       impl_->clock_pub = impl_->make_publisher(nullptr, "clock", type_ops<peral::msg::Clock>(), Qos::sensor(1));
       impl_->add_timer(&impl_->external, cfg_.clock_period, [this] {
@@ -148,7 +177,7 @@ void Host::add_component(const ComponentConfig& c) {
   impl_->slots.push_back(std::move(s));
   try {
     sp->comp->configure(*sp->ctx);
-    ParamBinder(c.params, !impl_->dry_run).reject_undeclared(sp->params, c.type);  // every key given was declared
+    ParamBinder(c.params, !impl_->partial).reject_undeclared(sp->params, c.type);  // every key given was declared
   } catch (const ConfigError& e) {
     impl_->slots.pop_back();
     throw ConfigProblem(locate.param(c, e.key()) + ": " + e.what());
@@ -229,6 +258,8 @@ std::vector<ParamDecl> Host::params_of(const std::string& name) const {
 }
 
 std::vector<Host::TopicInfo> Host::topics() const { return impl_->topics.info(); }
+
+std::vector<TopicProfile> Host::topic_counters() const { return impl_->topics.counters(); }
 
 void Host::publish_external(const std::string& topic, const TypeOps& ops, const Qos& qos,
                             std::shared_ptr<const void> msg) {

@@ -3,10 +3,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
+
+#include "peral/param_range.hpp"
 
 namespace peral::host {
 namespace {
@@ -43,6 +47,32 @@ T get(const std::string& src, const YAML::Node& n, const std::string& key, const
     return n.as<T>();
   } catch (const YAML::Exception&) {
     problem(src, n, key, std::string("expected ") + type + ", got '" + YAML::Dump(n) + "'");
+  }
+}
+
+// A number of the host section within `range` (NaN never is).
+double number(const std::string& src, const YAML::Node& n, const std::string& key, const Range& range,
+              const std::string& unit) {
+  const double v = get<double>(src, n, key, "double");
+  if (std::isnan(v)) problem(src, n, key, "NaN is not a valid value");
+  if (!range.contains(v)) problem(src, n, key, range.violation(v, unit));
+  return v;
+}
+
+// yaml-cpp keeps both entries of a repeated key and answers lookups with the first, so a
+// repeated key would silently lose one of the two values: refuse it, anywhere in the file.
+void reject_duplicate_keys(const std::string& src, const YAML::Node& n, const std::string& path) {
+  if (n.IsMap()) {
+    std::map<std::string, int> first_line;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string key = it->first.IsScalar() ? it->first.Scalar() : YAML::Dump(it->first);
+      const std::string at = path.empty() ? key : path + "." + key;
+      const auto [pos, fresh] = first_line.emplace(key, it->first.Mark().line + 1);
+      if (!fresh) problem(src, it->first, at, "duplicate key (first given at line " + std::to_string(pos->second) + ")");
+      reject_duplicate_keys(src, it->second, at);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) reject_duplicate_keys(src, n[i], path + "[" + std::to_string(i) + "]");
   }
 }
 
@@ -92,8 +122,11 @@ void parse_host(HostConfig& cfg, const YAML::Node& h) {
     if (c != "sim" && c != "system") problem(src, h["clock"], "host.clock", "'" + c + "' is not valid; valid: system, sim");
     cfg.sim_clock = c == "sim";
   }
-  if (h["pace"]) cfg.pace = get<double>(src, h["pace"], "host.pace", "double");
-  if (h["clock_period"]) cfg.clock_period = get<double>(src, h["clock_period"], "host.clock_period", "double");
+  // pace: 0 = as fast as possible, else a multiple of real time; clock_period within the
+  // host's timer bounds (10 us .. 1 h is all a Clock topic needs).
+  if (h["pace"]) cfg.pace = number(src, h["pace"], "host.pace", Range::closed(0.0, 1e4), "x real time");
+  if (h["clock_period"])
+    cfg.clock_period = number(src, h["clock_period"], "host.clock_period", Range::closed(1e-5, 3600.0), "s");
   if (h["seed"]) cfg.seed = get<std::uint64_t>(src, h["seed"], "host.seed", "unsigned int");
   if (h["plugin_path"]) {
     cfg.plugin_path.clear();
@@ -163,6 +196,7 @@ HostConfig parse_host_config(const YAML::Node& root, const std::string& source, 
   cfg.base_dir = base_dir;
   cfg.plugin_path = default_plugin_path();
   if (!root.IsMap()) throw ConfigProblem(source + ":1: expected a map with 'host' and 'components'");
+  reject_duplicate_keys(source, root, "");
   check_keys(source, root, "", {"host", "components"});
   if (root["host"]) parse_host(cfg, root["host"]);
   if (!root["components"]) throw ConfigProblem(source + ":1: components: missing required list");

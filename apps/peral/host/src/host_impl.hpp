@@ -24,8 +24,17 @@ namespace peral::host {
 struct Host::Impl {
   explicit Impl(const HostConfig& cfg);
 
+  /// Most samples one subscription may keep waiting (Qos depth): bounds a host's memory.
+  static constexpr int kMaxQueueDepth = 10000;
+  /// [s] timer periods a host accepts: 10 us .. 11.6 days.
+  static constexpr Range kTimerPeriods{1e-5, 1e6, false, false};
+  /// [s] how often the host reports in-process drops (only when they changed).
+  static constexpr double kDropReportPeriod = 1.0;
+
   const HostConfig& cfg;
   bool dry_run{false};
+  bool partial{false};                  ///< required params may be missing (describe)
+  std::uint64_t drops_reported{0};      ///< total drops at the last report
   bool started{false}, stopped{false};
   std::vector<std::unique_ptr<Slot>> slots;  // config order
   Slot external;                             // harness/CLI endpoints
@@ -58,6 +67,8 @@ struct Host::Impl {
   void make_subscription(Slot* s, const std::string& topic, const TypeOps& ops, const Qos& qos,
                          detail::ErasedCallback cb);
   void add_timer(Slot* s, double period_s, std::function<void()> cb);
+  /// Publish the per-topic drop counts on `diagnostics` (component "host") when they changed.
+  void report_drops();
   /// Create the DDS writer of `t` once (call with the registry's mutex held).
   void wire_dds_writer(TopicEntry& t, const TypeOps& ops, const Qos& qos);
 };

@@ -18,7 +18,8 @@ std::string join(const std::vector<std::string>& v) {
 void ParamBinder::declare(ParamDecl d, std::vector<ParamDecl>& declared) const {
   for (auto& p : declared)
     if (p.key == d.key) throw ConfigError(d.key, "param '" + d.key + "' declared twice by the component");
-  if (params_[d.key]) {
+  const bool given = static_cast<bool>(params_[d.key]);
+  if (given) {
     const YAML::Node v = params_[d.key];
     try {
       d.assign(v);
@@ -32,6 +33,14 @@ void ParamBinder::declare(ParamDecl d, std::vector<ParamDecl>& declared) const {
     }
   } else if (d.required && enforce_required_) {
     throw ConfigError(d.key, "missing required value (" + d.doc + ")");
+  }
+  if (d.validate) {
+    try {
+      d.validate();
+    } catch (const ConfigError& e) {
+      if (given) throw;
+      throw ConfigError(d.key, std::string(e.what()) + " (the component's default: a bug in the component)");
+    }
   }
   declared.push_back(std::move(d));
 }

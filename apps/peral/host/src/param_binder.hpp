@@ -13,8 +13,8 @@ namespace peral::host {
 
 class ParamBinder {
  public:
-  /// `params`: the component's YAML map. `enforce_required`: false in dry runs (check and
-  /// describe accept partial configs).
+  /// `params`: the component's YAML map. `enforce_required`: false only for `peral components
+  /// describe` (a type without a config); `peral check` enforces what `peral run` does.
   ParamBinder(const YAML::Node& params, bool enforce_required) : params_(params), enforce_required_(enforce_required) {}
 
   /// Assign the configured value (if any) through `d.assign` and remember the declaration.

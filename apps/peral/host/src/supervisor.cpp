@@ -35,10 +35,15 @@ void Supervisor::mark_failed(Slot& s, const std::string& what) {
 
 void Supervisor::report(const Slot& s, DiagLevel level, const std::string& text,
                         const std::vector<std::pair<std::string, double>>& counters) {
+  report_as(s.name, level, text, counters);
+}
+
+void Supervisor::report_as(const std::string& component, DiagLevel level, const std::string& text,
+                           const std::vector<std::pair<std::string, double>>& counters) {
   if (!diag_) return;
   auto d = std::make_shared<peral::msg::Diagnostics>();
-  d->header(make_header(clock_.now(), s.name));
-  d->component(s.name);
+  d->header(make_header(clock_.now(), component));
+  d->component(component);
   d->level(static_cast<std::uint8_t>(level));
   d->text(text);
   for (auto& [k, v] : counters) {

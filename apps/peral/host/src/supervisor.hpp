@@ -32,6 +32,9 @@ class Supervisor {
   void mark_failed(Slot& s, const std::string& what);
   void report(const Slot& s, DiagLevel level, const std::string& text,
               const std::vector<std::pair<std::string, double>>& counters);
+  /// The same for a reporter that is not a component (the host itself).
+  void report_as(const std::string& component, DiagLevel level, const std::string& text,
+                 const std::vector<std::pair<std::string, double>>& counters);
 
  private:
   const HostClock& clock_;

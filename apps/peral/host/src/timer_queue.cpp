@@ -6,7 +6,9 @@
 
 namespace peral::host {
 
-Job make_job(const Timer& t) { return Job{t.cb, t.stats, t.stats ? Profiler::steady_ns() : 0}; }
+// Depth 1: a call still waiting when the next is due is replaced (an overrunning component
+// skips periods instead of growing a backlog).
+Job make_job(const Timer& t) { return Job{t.cb, t.stats, t.stats ? Profiler::steady_ns() : 0, &t, 1}; }
 
 void TimerQueue::add(Slot* slot, std::int64_t period_ns, std::function<void()> cb, const std::int64_t* first_due,
                      CallbackStats* stats) {

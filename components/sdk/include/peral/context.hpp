@@ -5,15 +5,19 @@
 #include <spdlog/logger.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "peral/errors.hpp"
 #include "peral/message_traits.hpp"
+#include "peral/param_range.hpp"
 #include "peral/qos.hpp"
 #include "peral/time.hpp"
 
@@ -28,7 +32,9 @@ struct ParamDecl {
   std::string default_value;  ///< YAML text of the default
   bool required{false};
   std::vector<std::string> choices;                ///< non-empty for enumerations
-  std::function<void(const YAML::Node&)> assign;   ///< converts and stores; throws on bad type
+  std::optional<Range> range;                      ///< numeric params: valid values (each element of a list)
+  std::function<void(const YAML::Node&)> assign;   ///< converts and stores; throws on bad type, ConfigError on NaN
+  std::function<void()> validate;                  ///< with `range`: checks the stored value; throws ConfigError
 };
 
 enum class DiagLevel : std::uint8_t { Ok = 0, Warn = 1, Error = 2 };
@@ -44,6 +50,31 @@ template <> struct ParamTypeName<std::string> { static constexpr const char* val
 template <> struct ParamTypeName<std::vector<double>> { static constexpr const char* value = "list<double>"; };
 template <> struct ParamTypeName<std::vector<std::string>> { static constexpr const char* value = "list<string>"; };
 template <> struct ParamTypeName<YAML::Node> { static constexpr const char* value = "map"; };
+
+// A configured NaN is never a valid setting (it passes every `<` check and then poisons the math).
+template <class T>
+void reject_nan(const std::string& key, const T& v) {
+  if constexpr (std::is_floating_point_v<T>) {
+    if (std::isnan(v)) throw ConfigError(key, "NaN is not a valid value");
+  } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (std::isnan(v[i])) throw ConfigError(key, "element " + std::to_string(i) + " is NaN, not a valid value");
+  }
+}
+
+/// Param types a Range can bound: numbers (not bool) and lists of doubles (each element).
+template <class T>
+inline constexpr bool kRangeable = (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) || std::is_same_v<T, std::vector<double>>;
+
+template <class T>
+void check_range(const std::string& key, const T& v, const Range& r, const std::string& unit) {
+  if constexpr (std::is_same_v<T, std::vector<double>>) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!r.contains(v[i])) throw ConfigError(key, "element " + std::to_string(i) + " " + r.violation(v[i], unit));
+  } else {
+    if (!r.contains(static_cast<double>(v))) throw ConfigError(key, r.violation(static_cast<double>(v), unit));
+  }
+}
 
 /// Type-erased publisher handle, implemented by the host.
 class PublisherBase {
@@ -87,17 +118,24 @@ class Context {
   /// Optional parameter: `value` holds the default and receives the configured value.
   template <class T>
   void param(const std::string& key, T& value, const std::string& doc, const std::string& unit = "") {
-    declare_param(make_decl(key, value, doc, unit, false));
+    declare_param(make_decl(key, value, doc, unit, false, std::nullopt));
+  }
+  /// Numeric parameter with its valid values: the host refuses anything outside `range` (the
+  /// default included) in `run` and `check` alike, naming file, line, key, bounds and value.
+  template <class T>
+  void param(const std::string& key, T& value, const std::string& doc, const std::string& unit, const Range& range) {
+    static_assert(detail::kRangeable<T>, "a Range bounds numeric params (or lists of doubles) only");
+    declare_param(make_decl(key, value, doc, unit, false, range));
   }
   /// Required parameter: configuring without it is an error naming the key.
   template <class T>
   void required_param(const std::string& key, T& value, const std::string& doc, const std::string& unit = "") {
-    declare_param(make_decl(key, value, doc, unit, true));
+    declare_param(make_decl(key, value, doc, unit, true, std::nullopt));
   }
   /// String parameter restricted to `choices`.
   void choice_param(const std::string& key, std::string& value, std::vector<std::string> choices,
                     const std::string& doc) {
-    auto d = make_decl(key, value, doc, "", false);
+    auto d = make_decl(key, value, doc, "", false, std::nullopt);
     d.choices = std::move(choices);
     declare_param(std::move(d));
   }
@@ -149,7 +187,7 @@ class Context {
  private:
   template <class T>
   static ParamDecl make_decl(const std::string& key, T& value, const std::string& doc, const std::string& unit,
-                             bool required) {
+                             bool required, const std::optional<Range>& range) {
     ParamDecl d;
     d.key = key;
     d.type = detail::ParamTypeName<T>::value;
@@ -159,7 +197,14 @@ class Context {
     YAML::Emitter e;
     e << YAML::Flow << YAML::Node(value);
     d.default_value = e.c_str();
-    d.assign = [&value](const YAML::Node& n) { value = n.as<T>(); };
+    d.range = range;
+    d.assign = [&value, key](const YAML::Node& n) {
+      T v = n.as<T>();
+      detail::reject_nan(key, v);
+      value = std::move(v);
+    };
+    if constexpr (detail::kRangeable<T>)
+      if (range) d.validate = [&value, key, r = *range, unit] { detail::check_range(key, value, r, unit); };
     return d;
   }
 };

@@ -36,7 +36,10 @@ class Host {
 
   /// Load and configure every component of the config. Throws ConfigProblem naming file, line
   /// and key. With dry_run the components only declare (nothing opened, no DDS).
-  void configure(bool dry_run = false);
+  /// A dry run (`peral check`) validates exactly as a real one does (every param bound and
+  /// range-checked, required ones included) but opens nothing. `partial`: required params may
+  /// be missing (`peral components describe`, which has no config).
+  void configure(bool dry_run = false, bool partial = false);
   /// Add one more component (configured at once); for the test harness and tools.
   void add_component(const ComponentConfig& c);
   void start();
@@ -61,6 +64,9 @@ class Host {
     std::vector<std::string> publishers, subscribers;
   };
   std::vector<TopicInfo> topics() const;
+  /// Per topic since construction: published, delivered, dropped by full keep-last queues
+  /// (counted with or without profiling).
+  std::vector<TopicProfile> topic_counters() const;
   /// With `profile.enabled`: CPU and latency per callback, counts per topic, since start().
   /// Empty otherwise. stop() also writes it to `profile.path` when set.
   ProfileReport profile() const;
