@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iostream>
+#include <sstream>
 #include <limits>
 
 #include "peral/experiment/region.hpp"
@@ -71,7 +73,13 @@ bool RunScorer::score(const Job& job, const std::string& run_dir, const std::str
   if (!ev) return false;
   // 1. The robot's final map at its own resolution, scored against the survey.
   std::string err;
+  // Debian's OctoMap is built with debug output ("Reading binary octree type OcTree" on stderr
+  // for every read): kept out of the runner's progress lines, shown only if the read fails.
+  std::ostringstream octomap_chatter;
+  std::streambuf* const cerr_buf = std::cerr.rdbuf(octomap_chatter.rdbuf());
   auto tree = mapping::read_octree(run_dir + "/map.bt", &err);
+  std::cerr.rdbuf(cerr_buf);
+  if (!tree && !octomap_chatter.str().empty()) err += " (OctoMap: " + octomap_chatter.str() + ")";
   if (!tree) {
     if (why) *why = err;
     return false;

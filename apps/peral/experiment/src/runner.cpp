@@ -228,7 +228,12 @@ class Runner {
       running.erase(pid);
       const std::string ref = reference_file(w), tmp = part_file(ref);
       std::error_code ec;
-      if (WIFEXITED(st) && WEXITSTATUS(st) == 0 && fs::exists(tmp)) fs::rename(tmp, ref, ec);
+      if (WIFEXITED(st) && WEXITSTATUS(st) == 0 && fs::exists(tmp)) {
+        fs::rename(tmp, ref, ec);
+        // `peral world reference` also writes the survey as an octree beside the PCD.
+        const fs::path tmp_bt = fs::path(tmp).replace_extension(".bt");
+        if (fs::exists(tmp_bt)) fs::rename(tmp_bt, fs::path(ref).replace_extension(".bt"), ec);
+      }
       if (!fs::exists(ref))
         ref_error_[w] = "reference map for world " + spec_.worlds[w].name + " failed (" + describe_exit(st) +
                         "): " + log_hint(ref + ".log");
