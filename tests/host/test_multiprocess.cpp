@@ -58,34 +58,38 @@ TEST(MultiProcess, TypedMessagesCrossProcessesExactlyOnce) {
   const int d = domain_for(1);
   auto out = tmp_dir() / "remote.txt";
   auto local = tmp_dir() / "local.txt";
-  auto b = spawn(write_config("b", d, "  - {name: rx, type: listener, params: {out: " + out.string() + "}}\n"), 6.0);
+  // Generous margins instead of tight timing: on a loaded 2-core machine discovery has taken
+  // seconds, and a 3 s burst then reached the remote as 1 sample. The talker publishes 250
+  // samples over 5 s of its 8 s run; the remote (alive longer) must see a gap-free tail ending
+  // at the last one.
+  auto b = spawn(write_config("b", d, "  - {name: rx, type: listener, params: {out: " + out.string() + "}}\n"), 14.0);
   sleep_s(0.5);
   // The publishing process also has a local listener: it must get each sample once, not
   // once in-process and again over DDS.
   auto a = spawn(write_config("a", d,
-                              "  - {name: tx, type: talker, params: {rate: 50, count: 150, size: 1000}}\n"
+                              "  - {name: tx, type: talker, params: {rate: 50, count: 250, size: 1000}}\n"
                               "  - {name: rx_local, type: listener, params: {out: " + local.string() + "}}\n"),
-                 4.5);
+                 8.0);
   EXPECT_EQ(wait_exit(a), 0);
   EXPECT_EQ(wait_exit(b), 0);
   auto remote = read_seqs(out), loc = read_seqs(local);
-  ASSERT_EQ(loc.size(), 150u);
+  ASSERT_EQ(loc.size(), 250u);
   for (std::size_t i = 0; i < loc.size(); ++i) EXPECT_EQ(loc[i], i);
-  // Remote: reliable and ordered once matched; discovery may cost the first few samples.
-  ASSERT_GE(remote.size(), 100u);
+  // Remote: reliable and ordered once matched; discovery may cost the first samples.
+  ASSERT_GE(remote.size(), 50u) << "of " << loc.size() << " published";
   EXPECT_EQ(std::set<std::uint64_t>(remote.begin(), remote.end()).size(), remote.size()) << "duplicates";
   for (std::size_t i = 1; i < remote.size(); ++i) EXPECT_EQ(remote[i], remote[i - 1] + 1);
-  EXPECT_EQ(remote.back(), 149u);
+  EXPECT_EQ(remote.back(), 249u);
 }
 
 TEST(MultiProcess, LateJoinerGetsLatchedSample) {
   const int d = domain_for(2);
   auto out = tmp_dir() / "late.txt";
-  auto a = spawn(write_config("latch_pub", d, "  - {name: tx, type: talker, params: {rate: 20, count: 1, latched: true}}\n"), 6.0);
+  auto a = spawn(write_config("latch_pub", d, "  - {name: tx, type: talker, params: {rate: 20, count: 1, latched: true}}\n"), 12.0);
   sleep_s(2.0);  // the only sample is long published before the subscriber exists
   auto b = spawn(write_config("latch_sub", d,
                               "  - {name: rx, type: listener, params: {latched: true, out: " + out.string() + "}}\n"),
-                 3.0);
+                 8.0);  // discovery under load may take seconds
   EXPECT_EQ(wait_exit(b), 0);
   EXPECT_EQ(wait_exit(a), 0);
   auto got = read_seqs(out);
