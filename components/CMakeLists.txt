@@ -1,7 +1,7 @@
 # One folder per component; sdk/ is the kit every component links.
 add_custom_target(peral_plugins)
 add_subdirectory(sdk)
-foreach(dir examples sim lidar_ingest livox_replay odometry mapping planner controller metrics station soak)
+foreach(dir examples sim lidar_ingest livox_replay odometry mapping planner controller metrics station soak recording)
   if(NOT PERAL_AREAS STREQUAL "all" AND NOT dir IN_LIST PERAL_AREAS)
     continue()
   endif()

@@ -130,18 +130,11 @@ MessageType entry() {
 }  // namespace
 
 const std::vector<MessageType>& message_types() {
-  static const std::vector<MessageType> all = {
-      entry<std_msgs::msg::Header>(),          entry<geometry_msgs::msg::PoseStamped>(),
-      entry<geometry_msgs::msg::Twist>(),      entry<geometry_msgs::msg::TwistStamped>(),
-      entry<sensor_msgs::msg::PointCloud2>(),  entry<sensor_msgs::msg::Imu>(),
-      entry<nav_msgs::msg::Odometry>(),        entry<nav_msgs::msg::Path>(),
-      entry<peral::msg::WheelCommand>(),       entry<peral::msg::Clock>(),
-      entry<peral::msg::Diagnostics>(),        entry<peral::msg::GroundTruth>(),
-      entry<peral::msg::MapStats>(),           entry<peral::msg::GroundTargets>(),
-      entry<peral::msg::Octomap>(),            entry<peral::msg::ExcitationState>(),
-      entry<peral::msg::Reference>(),          entry<peral::msg::PlannerStatus>(),
-      entry<peral::msg::Blob>(),
-  };
+  static const std::vector<MessageType> all = [] {
+    std::vector<MessageType> v;
+    AllMessages::for_each([&](auto t) { v.push_back(entry<typename decltype(t)::type>()); });
+    return v;
+  }();
   return all;
 }
 

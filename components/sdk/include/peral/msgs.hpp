@@ -7,6 +7,8 @@
 #include <sensor_msgsPubSubTypes.h>
 #include <std_msgsPubSubTypes.h>
 
+#include <type_traits>
+
 #include "peral/message_traits.hpp"
 
 PERAL_MESSAGE(std_msgs::msg::Header)
@@ -28,3 +30,24 @@ PERAL_MESSAGE(peral::msg::ExcitationState)
 PERAL_MESSAGE(peral::msg::Reference)
 PERAL_MESSAGE(peral::msg::PlannerStatus)
 PERAL_MESSAGE(peral::msg::Blob)
+
+namespace peral {
+
+template <class... T>
+struct MessageList {
+  /// Calls f(std::type_identity<T>{}) for every type, in order.
+  template <class F>
+  static void for_each(F&& f) {
+    (f(std::type_identity<T>{}), ...);
+  }
+};
+/// Every topic type above, for tools that handle any of them (echo, record, play).
+using AllMessages =
+    MessageList<std_msgs::msg::Header, geometry_msgs::msg::PoseStamped, geometry_msgs::msg::Twist,
+                geometry_msgs::msg::TwistStamped, sensor_msgs::msg::PointCloud2, sensor_msgs::msg::Imu,
+                nav_msgs::msg::Odometry, nav_msgs::msg::Path, peral::msg::WheelCommand, peral::msg::Clock,
+                peral::msg::Diagnostics, peral::msg::GroundTruth, peral::msg::MapStats, peral::msg::GroundTargets,
+                peral::msg::Octomap, peral::msg::ExcitationState, peral::msg::Reference, peral::msg::PlannerStatus,
+                peral::msg::Blob>;
+
+}  // namespace peral

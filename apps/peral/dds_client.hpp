@@ -1,0 +1,60 @@
+#pragma once
+// The host config of a command-line DDS client (topics, echo, record, play, station): system
+// clock, default DDS settings (the same discovery as a robot host), domain from --domain, else
+// $ROS_DOMAIN_ID, else 0.
+#include <cstdlib>
+#include <exception>
+#include <iomanip>
+#include <iostream>
+#include <string>
+
+#include "peral/host/host.hpp"
+#include "peral/host/host_config.hpp"
+
+namespace peral::cli {
+
+inline int default_domain() {
+  for (const char* var : {"PERAL_DOMAIN_ID", "ROS_DOMAIN_ID"})
+    if (const char* v = std::getenv(var); v && *v) {
+      char* end = nullptr;
+      long d = std::strtol(v, &end, 10);
+      if (end && *end == '\0' && d >= 0 && d <= 232) return static_cast<int>(d);
+    }
+  return 0;
+}
+
+inline host::HostConfig dds_client_config(const std::string& name, int domain) {
+  host::HostConfig cfg;
+  cfg.name = name;
+  cfg.plugin_path = host::default_plugin_path();
+  cfg.domain_id = domain >= 0 ? domain : default_domain();
+  return cfg;
+}
+
+/// Exit code of a command body: its own, 2 for a config problem, 1 for any other error.
+template <class F>
+int guarded(F&& body) {
+  try {
+    return body();
+  } catch (const host::ConfigProblem& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+/// Configure, run for `seconds` (0: until a signal or shutdown), stop; print how it ended and
+/// which components failed. 0 when none failed.
+inline int run_host(host::Host& h, double seconds, const std::string& who) {
+  h.configure();
+  auto r = h.run_for(seconds);
+  h.stop();
+  std::cerr << who << ": stopped (" << r.stop_reason << ") after " << std::fixed << std::setprecision(2) << r.sim_seconds
+            << " s " << (h.config().sim_clock ? "sim" : "wall") << " time, " << r.wall_seconds << " s wall\n";
+  for (auto& f : r.failed) std::cerr << who << ": component '" << f << "' failed\n";
+  return r.failed.empty() ? 0 : 1;
+}
+
+}  // namespace peral::cli
