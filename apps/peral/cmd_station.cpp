@@ -1,0 +1,59 @@
+// station: the operator's ground station — joins a DDS domain (before or after the robot, and
+// across robot restarts) and serves the browser view on localhost.
+#include <filesystem>
+#include <iostream>
+
+#include "commands.hpp"
+#include "dds_client.hpp"
+#include "peral/host/host.hpp"
+
+namespace peral::cli {
+namespace {
+
+struct StationArgs {
+  int domain{-1};
+  int port{8080};
+  std::string bind{"127.0.0.1"};
+  bool teleop{false};
+  std::string map_out{"station_map.bt"};
+  double seconds{0};
+  std::vector<std::string> sets;
+};
+
+int station(const StationArgs& a) {
+  return guarded([&] {
+    host::Host::install_signal_handlers();
+    auto cfg = dds_client_config("peral_station", a.domain);
+    host::ComponentConfig c;
+    c.name = "station";
+    c.type = "station";
+    c.params = YAML::Node(YAML::NodeType::Map);
+    c.params["http_port"] = a.port;
+    c.params["http_bind"] = a.bind;
+    c.params["teleop"] = a.teleop;
+    c.params["map_out"] = a.map_out;
+    cfg.components.push_back(c);
+    for (auto& s : a.sets) host::apply_override(cfg, s);
+    host::Host h(cfg);
+    std::cerr << "peral station: domain " << cfg.domain_id << ", view on http://" << a.bind << ":" << a.port
+              << "/ (Ctrl-C to stop)\n";
+    return run_host(h, a.seconds, "peral station");
+  });
+}
+
+void add_station_command(CLI::App& app, Exit& exit) {
+  static StationArgs sa;
+  auto* s = app.add_subcommand("station", "Ground station: follow a robot over DDS, browser view on localhost");
+  s->add_option("--domain", sa.domain, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)");
+  s->add_option("--port", sa.port, "HTTP port of the browser view (0: any free port, printed in the log)");
+  s->add_option("--bind", sa.bind, "Address to serve the view on (default 127.0.0.1: this machine only)");
+  s->add_flag("--teleop", sa.teleop, "Accept drive commands from the page (publishes cmd/manual)");
+  s->add_option("--map-out", sa.map_out, "Keep the latest map here (.bt; empty: don't)");
+  s->add_option("--for", sa.seconds, "Stop after SECONDS (default: Ctrl-C)");
+  s->add_option("--set", sa.sets, "Override a station param: station.PARAM=VALUE");
+  s->callback([&exit] { exit.code = station(sa); });
+}
+
+}  // namespace
+PERAL_CLI_COMMAND(add_station_command)
+}  // namespace peral::cli
