@@ -40,7 +40,10 @@ function(peral_test name)
   if(PT_SERIAL)
     set(serial TRUE)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL ${serial})
+  # PERAL_LOCALHOST_ONLY: no test sends DDS discovery off this machine (a test that exercises the
+  # defaults unsets it inside a network namespace of its own).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL ${serial}
+                       ENVIRONMENT PERAL_LOCALHOST_ONLY=1)
 endfunction()
 
 # peral_benchmark(<name> SOURCES ... [LIBS ...]): a Google Benchmark executable (not a test).

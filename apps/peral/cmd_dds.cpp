@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "dds_client.hpp"
 #include "message_registry.hpp"
 #include "peral/host/dds_bridge.hpp"
 #include "peral/host/host.hpp"
@@ -14,9 +15,10 @@ namespace peral::cli {
 namespace {
 
 struct DdsArgs {
-  int domain{0};
+  int domain{-1};
   double wait{2.0};
-  std::vector<std::string> peers{"127.0.0.1"};
+  std::vector<std::string> peers;
+  bool localhost{false};
   std::string topic;
   int count{0};
   bool latched{false};
@@ -24,11 +26,9 @@ struct DdsArgs {
 };
 
 host::HostConfig station_config(const DdsArgs& a) {
-  host::HostConfig cfg;
-  cfg.name = "peral_station";
-  cfg.domain_id = a.domain;
+  auto cfg = dds_client_config("peral_cli", a.domain);
   cfg.dds.peers = a.peers;
-  if (a.peers.size() != 1 || a.peers[0] != "127.0.0.1") cfg.dds.interfaces.clear();
+  cfg.dds.localhost_only = a.localhost;
   return cfg;
 }
 
@@ -60,7 +60,8 @@ int topics(const DdsArgs& a) {
       else std::cout << "-";
       std::cout << "\n";
     }
-    if (found.empty()) std::cout << "(no topics seen on domain " << a.domain << " within " << a.wait << " s)\n";
+    if (found.empty())
+      std::cout << "(no topics seen on domain " << h.config().domain_id << " within " << a.wait << " s)\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
@@ -83,7 +84,8 @@ int echo(const DdsArgs& a) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     if (!mt) {
-      std::cerr << "error: no publisher of topic '" << a.topic << "' with a known type on domain " << a.domain << "\n";
+      std::cerr << "error: no publisher of topic '" << a.topic << "' with a known type on domain " << h.config().domain_id
+                << "\n";
       return 1;
     }
     std::atomic<int> n{0};
@@ -113,17 +115,19 @@ int echo(const DdsArgs& a) {
 void add_dds_commands(CLI::App& app, Exit& exit) {
   static DdsArgs ta, ea;
   auto* t = app.add_subcommand("topics", "List live DDS topics of a domain with type and rate");
-  t->add_option("--domain", ta.domain, "DDS domain id");
+  t->add_option("--domain", ta.domain, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)");
   t->add_option("--wait", ta.wait, "Seconds to discover, then seconds to measure rates");
-  t->add_option("--peer", ta.peers, "Discovery peer address (default 127.0.0.1; repeatable)");
+  t->add_option("--peer", ta.peers, "Unicast discovery peer besides multicast, e.g. the robot's address (repeatable)");
+  t->add_flag("--localhost", ta.localhost, "This machine only (127.0.0.1), like ROS_LOCALHOST_ONLY=1");
   t->callback([&exit] { exit.code = topics(ta); });
   auto* e = app.add_subcommand("echo", "Print samples of a topic received over DDS");
   e->add_option("topic", ea.topic, "Topic name, e.g. map/stats")->required();
-  e->add_option("--domain", ea.domain, "DDS domain id");
+  e->add_option("--domain", ea.domain, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)");
   e->add_option("--count", ea.count, "Exit after N samples (0: until Ctrl-C)");
   e->add_flag("--latched", ea.latched, "Subscribe as a late joiner of a latched topic (gets the stored sample)");
   e->add_option("--timeout", ea.timeout, "Give up after SECONDS without enough samples (exit 1)");
-  e->add_option("--peer", ea.peers, "Discovery peer address (default 127.0.0.1; repeatable)");
+  e->add_option("--peer", ea.peers, "Unicast discovery peer besides multicast, e.g. the robot's address (repeatable)");
+  e->add_flag("--localhost", ea.localhost, "This machine only (127.0.0.1), like ROS_LOCALHOST_ONLY=1");
   e->callback([&exit] { exit.code = echo(ea); });
 }
 

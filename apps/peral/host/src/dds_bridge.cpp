@@ -46,6 +46,42 @@ void apply_qos(const Qos& q, dds::DataReaderQos& r) {
   r.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 }
 
+// Participant QoS from the host's dds settings. Discovery as ROS 2 does it by default:
+// SPDP multicast (239.255.0.1, port 7400 + 250 * domain) on every interface, plus unicast to the
+// configured peers; `localhost_only` keeps everything on 127.0.0.1. User data may travel over
+// any transport both sides share; Fast DDS prefers shared memory between processes of one host.
+dds::DomainParticipantQos participant_qos(const DdsConfig& cfg, const std::string& name, int domain_id) {
+  dds::DomainParticipantQos pq;
+  pq.name(name);
+  pq.transport().use_builtin_transports = false;
+  if (cfg.shared_memory) {
+    // Large segments so a 20k-point cloud (~400 kB) travels as one message, not 64 kB fragments.
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(8 * 1024 * 1024);
+    shm->max_message_size(2 * 1024 * 1024);
+    pq.transport().user_transports.push_back(shm);
+  }
+  if (cfg.udp) {
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    if (cfg.localhost_only) udp->interfaceWhiteList.push_back("127.0.0.1");
+    else for (const auto& i : cfg.interfaces) udp->interfaceWhiteList.push_back(i);
+    pq.transport().user_transports.push_back(udp);
+    std::vector<std::string> peers = cfg.localhost_only ? std::vector<std::string>{"127.0.0.1"} : cfg.peers;
+    auto add_peer = [&](const std::string& ip, std::uint32_t port) {
+      eprosima::fastrtps::rtps::Locator_t loc;
+      loc.kind = LOCATOR_KIND_UDPv4;
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, ip);
+      if (port) loc.port = port;
+      pq.wire_protocol().builtin.initialPeersList.push_back(loc);
+    };
+    for (const auto& peer : peers) add_peer(peer, 0);
+    // Explicit peers replace Fast DDS's default initial peer (the SPDP multicast group); keep
+    // announcing there too, so multicast discovery still works beside them.
+    if (!peers.empty() && !cfg.localhost_only) add_peer("239.255.0.1", static_cast<std::uint32_t>(7400 + 250 * domain_id));
+  }
+  return pq;
+}
+
 }  // namespace
 
 struct DdsBridge::Impl : public dds::DomainParticipantListener {
@@ -125,10 +161,18 @@ struct DdsBridge::Impl : public dds::DomainParticipantListener {
   }
 };
 
-DdsBridge::DdsBridge(int domain_id, const DdsConfig& cfg, const std::string& participant_name)
+DdsConfig effective_dds_config(const DdsConfig& cfg) {
+  DdsConfig c = cfg;
+  for (const char* var : {"PERAL_LOCALHOST_ONLY", "ROS_LOCALHOST_ONLY"})
+    if (const char* v = std::getenv(var); v && std::string(v) == "1") c.localhost_only = true;
+  return c;
+}
+
+DdsBridge::DdsBridge(int domain_id, const DdsConfig& config, const std::string& participant_name)
     : impl_(std::make_unique<Impl>()) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::StatusMask mask = dds::StatusMask::none();
+  const DdsConfig cfg = effective_dds_config(config);
   if (!cfg.profile.empty()) {
     if (factory->load_XML_profiles_file(cfg.profile) != ReturnCode_t::RETCODE_OK)
       throw std::runtime_error("DDS profile " + cfg.profile + " could not be loaded");
@@ -136,36 +180,7 @@ DdsBridge::DdsBridge(int domain_id, const DdsConfig& cfg, const std::string& par
                              ? factory->create_participant(domain_id, factory->get_default_participant_qos(), impl_.get(), mask)
                              : factory->create_participant_with_profile(domain_id, cfg.participant_profile, impl_.get(), mask);
   } else {
-    dds::DomainParticipantQos pq;
-    pq.name(participant_name);
-    pq.transport().use_builtin_transports = false;
-    if (cfg.shared_memory) {
-      // Large segments so a 20k-point cloud (~400 kB) travels as one message, not 64 kB fragments.
-      auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-      shm->segment_size(8 * 1024 * 1024);
-      shm->max_message_size(2 * 1024 * 1024);
-      pq.transport().user_transports.push_back(shm);
-    }
-    if (cfg.udp) {
-      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-      for (const auto& i : cfg.interfaces) udp->interfaceWhiteList.push_back(i);
-      pq.transport().user_transports.push_back(udp);
-      // Unicast discovery towards the configured peers only (default: this machine).
-      for (const auto& peer : cfg.peers) {
-        eprosima::fastrtps::rtps::Locator_t loc;
-        loc.kind = LOCATOR_KIND_UDPv4;
-        eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, peer);
-        pq.wire_protocol().builtin.initialPeersList.push_back(loc);
-      }
-      if (!cfg.interfaces.empty()) {
-        eprosima::fastrtps::rtps::Locator_t meta;
-        meta.kind = LOCATOR_KIND_UDPv4;
-        eprosima::fastrtps::rtps::IPLocator::setIPv4(meta, cfg.interfaces.front());
-        pq.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(meta);
-        pq.wire_protocol().default_unicast_locator_list.push_back(meta);
-      }
-    }
-    impl_->participant = factory->create_participant(domain_id, pq, impl_.get(), mask);
+    impl_->participant = factory->create_participant(domain_id, participant_qos(cfg, participant_name, domain_id), impl_.get(), mask);
   }
   if (!impl_->participant) throw std::runtime_error("DDS: cannot create participant on domain " + std::to_string(domain_id));
   impl_->participant->set_listener(impl_.get(), dds::StatusMask::none());

@@ -88,10 +88,11 @@ void parse_dds(HostConfig& cfg, const YAML::Node& n) {
     return;
   }
   if (!n.IsMap()) problem(src, n, "host.dds", "expected bool or map");
-  check_keys(src, n, "host.dds.", {"enabled", "peers", "interfaces", "shared_memory", "udp", "profile", "participant_profile"});
+  check_keys(src, n, "host.dds.", {"enabled", "peers", "interfaces", "localhost_only", "shared_memory", "udp", "profile", "participant_profile"});
   if (n["enabled"]) cfg.dds.enabled = get<bool>(src, n["enabled"], "host.dds.enabled", "bool");
   if (n["peers"]) cfg.dds.peers = string_list(src, n["peers"], "host.dds.peers");
   if (n["interfaces"]) cfg.dds.interfaces = string_list(src, n["interfaces"], "host.dds.interfaces");
+  if (n["localhost_only"]) cfg.dds.localhost_only = get<bool>(src, n["localhost_only"], "host.dds.localhost_only", "bool");
   if (n["shared_memory"]) cfg.dds.shared_memory = get<bool>(src, n["shared_memory"], "host.dds.shared_memory", "bool");
   if (n["udp"]) cfg.dds.udp = get<bool>(src, n["udp"], "host.dds.udp", "bool");
   if (!cfg.dds.udp && !cfg.dds.shared_memory) problem(src, n, "host.dds", "udp and shared_memory cannot both be false");

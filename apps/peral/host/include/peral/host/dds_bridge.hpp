@@ -46,6 +46,10 @@ class DdsBridge {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The settings a bridge really uses: `cfg` with localhost_only forced on when the environment
+/// asks for it (PERAL_LOCALHOST_ONLY=1 or ROS 2's ROS_LOCALHOST_ONLY=1; tests set it).
+DdsConfig effective_dds_config(const DdsConfig& cfg);
+
 /// DDS wire name of a PERAL topic (ROS 2 convention).
 inline std::string dds_topic_name(const std::string& topic) { return "rt/" + topic; }
 

@@ -19,8 +19,9 @@ class ConfigProblem : public std::runtime_error {
 
 struct DdsConfig {
   bool enabled{true};
-  std::vector<std::string> peers{"127.0.0.1"};       ///< unicast discovery peers
-  std::vector<std::string> interfaces{"127.0.0.1"};  ///< UDP interface whitelist (empty: all)
+  std::vector<std::string> peers;       ///< unicast discovery peers, besides multicast discovery (ROS 2's default)
+  std::vector<std::string> interfaces;  ///< UDP interface whitelist (empty: all)
+  bool localhost_only{false};           ///< this machine only (127.0.0.1); also $PERAL_LOCALHOST_ONLY=1 / $ROS_LOCALHOST_ONLY=1
   bool shared_memory{true};                          ///< SHM transport between processes on one host
   bool udp{true};  ///< UDP transport; false = shared memory only (one host, no 64 kB fragmentation)
   std::string profile;                               ///< Fast DDS XML profile file (overrides the above)
