@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
     fprintf(stderr, "cyclone: create reader: %s\n", dds_strretcode(-reader));
     return 1;
   }
-  void* samples[1] = {nav_msgs_msg_Odometry__alloc()};
+  void* samples[1];
+  samples[0] = nav_msgs_msg_Odometry__alloc(); /* the generated macro ends in ';' */
   dds_sample_info_t info[1];
   int got = 0;
   dds_time_t end = dds_time() + (dds_time_t)(timeout * 1e9);

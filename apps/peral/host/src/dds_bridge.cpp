@@ -17,6 +17,7 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -75,9 +76,19 @@ dds::DomainParticipantQos participant_qos(const DdsConfig& cfg, const std::strin
       pq.wire_protocol().builtin.initialPeersList.push_back(loc);
     };
     for (const auto& peer : peers) add_peer(peer, 0);
-    // Explicit peers replace Fast DDS's default initial peer (the SPDP multicast group); keep
-    // announcing there too, so multicast discovery still works beside them.
-    if (!peers.empty() && !cfg.localhost_only) add_peer("239.255.0.1", static_cast<std::uint32_t>(7400 + 250 * domain_id));
+    // Explicit peers replace Fast DDS's default initial peers (the SPDP multicast group and the
+    // shared-memory discovery port); keep announcing there too, so multicast discovery and
+    // shared-memory-only hosts (`udp: false`) are still found.
+    const auto spdp_port = static_cast<std::uint32_t>(7400 + 250 * domain_id);
+    if (!peers.empty() && !cfg.localhost_only) add_peer("239.255.0.1", spdp_port);
+    if (!peers.empty() && cfg.shared_memory) {
+      eprosima::fastrtps::rtps::Locator_t shm;  // SHM multicast locator: kind SHM, address[0] = 'M'
+      shm.kind = LOCATOR_KIND_SHM;
+      shm.port = spdp_port;
+      std::fill(std::begin(shm.address), std::end(shm.address), 0);
+      shm.address[0] = 'M';
+      pq.wire_protocol().builtin.initialPeersList.push_back(shm);
+    }
   }
   return pq;
 }
