@@ -46,6 +46,17 @@ function(peral_test name)
                        ENVIRONMENT PERAL_LOCALHOST_ONLY=1)
 endfunction()
 
+# peral_pin_tests_to_loopback(): the tests this directory made with add_test() so far get
+# PERAL_LOCALHOST_ONLY=1, as peral_test() gives its own: no test sends DDS discovery off this
+# machine. Call it last in every CMakeLists.txt that uses add_test(); the ctest
+# Loopback.EveryTestPinsDdsToLoopback fails for any test without it.
+function(peral_pin_tests_to_loopback)
+  get_property(tests DIRECTORY PROPERTY TESTS)
+  if(tests)
+    set_property(TEST ${tests} APPEND PROPERTY ENVIRONMENT PERAL_LOCALHOST_ONLY=1)
+  endif()
+endfunction()
+
 # peral_benchmark(<name> SOURCES ... [LIBS ...]): a Google Benchmark executable (not a test).
 function(peral_benchmark name)
   if(NOT PERAL_BENCHMARKS)

@@ -21,3 +21,4 @@ add_test(NAME cli.check_example_config COMMAND ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
 add_test(NAME cli.bad_config_exits_2 COMMAND bash -c
   "out=$(\"$0\" run \"$1\" --set talker.rte=1 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q \"did you mean 'rate'\""
   ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/peral ${CMAKE_SOURCE_DIR}/config/examples/chatter.yaml)
+peral_pin_tests_to_loopback()

@@ -6,7 +6,7 @@ host:
   name: bench
   domain_id: 42
   clock: system
-  dds: {peers: [127.0.0.1], interfaces: [127.0.0.1]}
+  dds: {localhost_only: true}   # the soak never leaves this machine
 components:
   - name: board
     type: drive_board_emulator

@@ -9,7 +9,7 @@ host:
   domain_id: 42
   clock: system
   on_failure: continue
-  dds: {peers: [127.0.0.1], interfaces: [127.0.0.1]}   # the soak never leaves this machine
+  dds: {localhost_only: true}   # the soak never leaves this machine
 components:
   - name: sim
     type: sim

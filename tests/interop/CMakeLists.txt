@@ -36,3 +36,4 @@ add_test(NAME interop.remote_station_over_veth
 set_tests_properties(interop.cyclone_reads_odom_default_settings interop.remote_station_over_veth PROPERTIES
                      SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 300
                      ENVIRONMENT "PERAL_PLUGIN_PATH=${PERAL_PLUGIN_DIR}")
+peral_pin_tests_to_loopback()
