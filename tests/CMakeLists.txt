@@ -6,7 +6,7 @@ target_link_libraries(peral_test_support PUBLIC peral::host)
 target_compile_definitions(peral_test_support PUBLIC PERAL_PLUGIN_DIR="${PERAL_PLUGIN_DIR}")
 peral_warnings(peral_test_support)
 
-foreach(dir host sim lidar_ingest livox_replay odometry mapping planner controller experiments metrics station soak fuzz recording interop)
+foreach(dir host sim lidar_ingest livox_replay odometry mapping planner controller experiments metrics station soak fuzz recording interop security)
   if(NOT PERAL_AREAS STREQUAL "all" AND NOT dir IN_LIST PERAL_AREAS)
     continue()
   endif()

@@ -23,12 +23,14 @@ struct DdsArgs {
   int count{0};
   bool latched{false};
   double timeout{0};
+  SecureArgs secure;
 };
 
 host::HostConfig station_config(const DdsArgs& a) {
   auto cfg = dds_client_config("peral_cli", a.domain);
   cfg.dds.peers = a.peers;
   cfg.dds.localhost_only = a.localhost;
+  apply_secure(cfg, a.secure, "station");
   return cfg;
 }
 
@@ -63,6 +65,9 @@ int topics(const DdsArgs& a) {
     if (found.empty())
       std::cout << "(no topics seen on domain " << h.config().domain_id << " within " << a.wait << " s)\n";
     return 0;
+  } catch (const host::ConfigProblem& e) {  // also a DDS Security file that cannot be used
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;
@@ -106,6 +111,9 @@ int echo(const DdsArgs& a) {
       h.run_for(0.1);
     }
     return 0;
+  } catch (const host::ConfigProblem& e) {  // also a DDS Security file that cannot be used
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;
@@ -119,6 +127,7 @@ void add_dds_commands(CLI::App& app, Exit& exit) {
   t->add_option("--wait", ta.wait, "Seconds to discover, then seconds to measure rates");
   t->add_option("--peer", ta.peers, "Unicast discovery peer besides multicast, e.g. the robot's address (repeatable)");
   t->add_flag("--localhost", ta.localhost, "This machine only (127.0.0.1), like ROS_LOCALHOST_ONLY=1");
+  add_secure_options(t, ta.secure, "station");
   t->callback([&exit] { exit.code = topics(ta); });
   auto* e = app.add_subcommand("echo", "Print samples of a topic received over DDS");
   e->add_option("topic", ea.topic, "Topic name, e.g. map/stats")->required();
@@ -128,6 +137,7 @@ void add_dds_commands(CLI::App& app, Exit& exit) {
   e->add_option("--timeout", ea.timeout, "Give up after SECONDS without enough samples (exit 1)");
   e->add_option("--peer", ea.peers, "Unicast discovery peer besides multicast, e.g. the robot's address (repeatable)");
   e->add_flag("--localhost", ea.localhost, "This machine only (127.0.0.1), like ROS_LOCALHOST_ONLY=1");
+  add_secure_options(e, ea.secure, "station");
   e->callback([&exit] { exit.code = echo(ea); });
 }
 

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "dds_client.hpp"
 #include "peral/host/host.hpp"
 
 namespace peral::cli {
@@ -17,6 +18,7 @@ struct RunArgs {
   int domain{-1};            ///< --domain (-1: the config's)
   bool profile{false};       ///< --profile given
   std::string profile_file;  ///< its optional FILE
+  SecureArgs secure;         ///< --secure DIR [--identity NAME] (DDS Security; default identity robot)
 };
 
 host::HostConfig load(const RunArgs& a) {
@@ -26,6 +28,7 @@ host::HostConfig load(const RunArgs& a) {
     if (a.domain > 232) throw host::ConfigProblem("--domain " + std::to_string(a.domain) + ": must be in 0..232");
     cfg.domain_id = a.domain;
   }
+  apply_secure(cfg, a.secure, "robot");
   if (a.profile) {
     cfg.profile.enabled = true;
     if (!a.profile_file.empty()) cfg.profile.path = a.profile_file;
@@ -140,6 +143,7 @@ void add_host_commands(CLI::App& app, Exit& exit) {
   run_cmd->add_option("--for", ra.seconds, "Run for SECONDS (sim or wall time); default: until Ctrl-C");
   run_cmd->add_option("--set", ra.sets, "Override a param: COMPONENT.PARAM=VALUE (repeatable)");
   run_cmd->add_option("--domain", ra.domain, "DDS domain id (0..232), overrides host.domain_id");
+  add_secure_options(run_cmd, ra.secure, "robot, or host.security.identity");
   auto* prof = run_cmd->add_option("--profile", ra.profile_file,
                                    "Print CPU time and latency per component and callback, messages per topic; "
                                    "also write them to FILE (JSON for *.json, else CSV). Put it after the config file")
@@ -153,6 +157,7 @@ void add_host_commands(CLI::App& app, Exit& exit) {
   check_cmd->add_option("file", ca.file, "Host YAML")->required();
   check_cmd->add_option("--set", ca.sets, "Override a param: COMPONENT.PARAM=VALUE (repeatable)");
   check_cmd->add_option("--domain", ca.domain, "DDS domain id (0..232), overrides host.domain_id");
+  add_secure_options(check_cmd, ca.secure, "robot, or host.security.identity");
   check_cmd->callback([&exit] { exit.code = check(ca); });
 
   static std::string describe_name;

@@ -22,6 +22,7 @@ struct RecordArgs {
   double wait{2.0};
   double seconds{0};
   std::uint64_t chunk_size{1 << 20};
+  SecureArgs secure;
 };
 
 struct PlayArgs {
@@ -32,6 +33,7 @@ struct PlayArgs {
   int domain{-1};
   double rate{1.0};
   double seconds{0};
+  SecureArgs secure;
 };
 
 // Topics to record: explicit ones (type from the standard table, else from discovery), or every
@@ -44,6 +46,7 @@ std::vector<std::string> resolve_topics(const RecordArgs& a) {
     if (t.find(':') == std::string::npos && !recording::find_known_topic(t)) need_discovery = true;
   if (need_discovery) {
     auto cfg = dds_client_config("peral_record_discovery", a.domain);
+    apply_secure(cfg, a.secure, "station");
     host::Host h(cfg);
     h.configure();
     h.start();
@@ -86,6 +89,7 @@ int record(const RecordArgs& a) {
       return 1;
     }
     auto cfg = dds_client_config("peral_record", a.domain);
+    apply_secure(cfg, a.secure, "station");
     host::ComponentConfig c;
     c.name = "recorder";
     c.type = "recorder";
@@ -105,6 +109,7 @@ int play(const PlayArgs& a) {
     host::Host::install_signal_handlers();
     host::HostConfig cfg = a.config.empty() ? dds_client_config("peral_play", a.domain) : host::load_host_config(a.config);
     if (!a.config.empty() && a.domain >= 0) cfg.domain_id = a.domain;
+    apply_secure(cfg, a.secure, "robot");  // play publishes recorded telemetry, as the robot did
     host::ComponentConfig c;
     c.name = "player";
     c.type = "player";
@@ -129,6 +134,7 @@ void add_record_commands(CLI::App& app, Exit& exit) {
   r->add_option("--wait", ra.wait, "Seconds of discovery when topics must be discovered");
   r->add_option("--for", ra.seconds, "Stop after SECONDS (default: Ctrl-C)");
   r->add_option("--chunk-size", ra.chunk_size, "Chunk size in bytes");
+  add_secure_options(r, ra.secure, "station");
   r->callback([&exit] { exit.code = record(ra); });
   auto* p = app.add_subcommand("play", "Publish an MCAP recording over DDS, or into a host config (--config)");
   p->add_option("file", pa.file, "Recording (.mcap)")->required()->check(CLI::ExistingFile);
@@ -138,6 +144,7 @@ void add_record_commands(CLI::App& app, Exit& exit) {
   p->add_option("--domain", pa.domain, "DDS domain id");
   p->add_option("--rate", pa.rate, "System clock: playback speed factor");
   p->add_option("--for", pa.seconds, "Stop after SECONDS (default: end of the recording)");
+  add_secure_options(p, pa.secure, "robot");
   p->callback([&exit] { exit.code = play(pa); });
 }
 

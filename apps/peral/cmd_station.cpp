@@ -2,6 +2,7 @@
 // across robot restarts) and serves the browser view on localhost.
 #include <filesystem>
 #include <iostream>
+#include <random>
 
 #include "commands.hpp"
 #include "dds_client.hpp"
@@ -18,7 +19,20 @@ struct StationArgs {
   std::string map_out{"station_map.bt"};
   double seconds{0};
   std::vector<std::string> sets;
+  SecureArgs secure;
 };
+
+// The page's credential when DDS Security is on: 128 random bits, hex.
+std::string random_token() {
+  std::random_device rd;  // /dev/urandom on Linux
+  std::string t;
+  const char* hex = "0123456789abcdef";
+  for (int i = 0; i < 8; ++i) {
+    const unsigned v = rd();
+    for (int k = 0; k < 4; ++k) t += hex[(v >> (4 * k)) & 0xf];
+  }
+  return t;
+}
 
 int station(const StationArgs& a) {
   return guarded([&] {
@@ -32,11 +46,16 @@ int station(const StationArgs& a) {
     c.params["http_bind"] = a.bind;
     c.params["teleop"] = a.teleop;
     c.params["map_out"] = a.map_out;
+    // Secure: runs as `station` (telemetry only), or `teleop` with --teleop (may send cmd/manual);
+    // the page then needs the link with the token printed below.
+    apply_secure(cfg, a.secure, a.teleop ? "teleop" : "station");
+    if (cfg.dds.security.enabled()) c.params["http_token"] = random_token();
     cfg.components.push_back(c);
     for (auto& s : a.sets) host::apply_override(cfg, s);
     host::Host h(cfg);
-    std::cerr << "peral station: domain " << cfg.domain_id << ", view on http://" << a.bind << ":" << a.port
-              << "/ (Ctrl-C to stop)\n";
+    std::cerr << "peral station: domain " << cfg.domain_id << ", view on http://" << a.bind << ":" << a.port << "/"
+              << (cfg.dds.security.enabled() ? " (DDS Security: identity " + cfg.dds.security.identity + ", link with token below)" : "")
+              << " (Ctrl-C to stop)\n";
     return run_host(h, a.seconds, "peral station");
   });
 }
@@ -51,6 +70,7 @@ void add_station_command(CLI::App& app, Exit& exit) {
   s->add_option("--map-out", sa.map_out, "Keep the latest map here (.bt; empty: don't)");
   s->add_option("--for", sa.seconds, "Stop after SECONDS (default: Ctrl-C)");
   s->add_option("--set", sa.sets, "Override a station param: station.PARAM=VALUE");
+  add_secure_options(s, sa.secure, "station, or teleop with --teleop");
   s->callback([&exit] { exit.code = station(sa); });
 }
 

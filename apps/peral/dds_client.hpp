@@ -8,6 +8,8 @@
 #include <iostream>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 #include "peral/host/host.hpp"
 #include "peral/host/host_config.hpp"
 
@@ -29,6 +31,23 @@ inline host::HostConfig dds_client_config(const std::string& name, int domain) {
   cfg.plugin_path = host::default_plugin_path();
   cfg.domain_id = domain >= 0 ? domain : default_domain();
   return cfg;
+}
+
+/// `--secure DIR [--identity NAME]`: DDS Security for this participant with an identity of the
+/// keystore DIR (`peral security init`); the identity defaults per command.
+struct SecureArgs {
+  std::string dir;
+  std::string identity;
+};
+inline void add_secure_options(CLI::App* app, SecureArgs& a, const std::string& default_identity) {
+  app->add_option("--secure", a.dir, "DDS Security: keystore of `peral security init` (authenticated, encrypted)");
+  app->add_option("--identity", a.identity, "Identity in the --secure keystore (default: " + default_identity + ")");
+}
+/// Applies --secure/--identity over the config's host.security; --identity alone is an error.
+inline void apply_secure(host::HostConfig& cfg, const SecureArgs& a, const std::string& default_identity) {
+  if (!a.dir.empty()) cfg.dds.security = {a.dir, a.identity.empty() ? default_identity : a.identity};
+  else if (!a.identity.empty() && cfg.dds.security.enabled()) cfg.dds.security.identity = a.identity;
+  else if (!a.identity.empty()) throw host::ConfigProblem("--identity " + a.identity + ": needs --secure DIR (or host.security)");
 }
 
 /// Exit code of a command body: its own, 2 for a config problem, 1 for any other error.

@@ -49,6 +49,7 @@ class Station : public Component {
     double teleop_max_v{0.5};               ///< [m/s]
     double teleop_max_w{1.5};               ///< [rad/s]
     double teleop_hold{0.3};                ///< [s] a page command is repeated this long, then zero
+    std::string http_token;                 ///< when set, the page needs it (peral station sets one with --secure)
   };
 
   void configure(Context& ctx) override {
@@ -63,6 +64,7 @@ class Station : public Component {
     ctx.param("teleop_max_v", cfg_.teleop_max_v, "Largest page speed command", "m/s");
     ctx.param("teleop_max_w", cfg_.teleop_max_w, "Largest page turn-rate command", "rad/s");
     ctx.param("teleop_hold", cfg_.teleop_hold, "A page command is repeated this long, then stops", "s");
+    ctx.param("http_token", cfg_.http_token, "Credential the page requires (?token=, cookie or Bearer); empty: none");
     state_ = StationState({cfg_.stale_after});
     state_.set_info("teleop", cfg_.teleop ? "on" : "off");
 
@@ -146,13 +148,15 @@ class Station : public Component {
     HttpServerOptions o;
     o.bind = cfg_.http_bind;
     o.port = cfg_.http_port;
+    o.token = cfg_.http_token;
     server_ = std::make_unique<HttpServer>();
     std::string err;
     if (!server_->start(o, [this](const HttpRequest& r) { return handle(r); }, &err)) {
       server_.reset();
       throw std::runtime_error("station web server: " + err);
     }
-    ctx_->log().info("station view on http://{}:{}/ (teleop {})", cfg_.http_bind, server_->port(), cfg_.teleop ? "on" : "off");
+    ctx_->log().info("station view on http://{}:{}/{} (teleop {})", cfg_.http_bind, server_->port(),
+                     cfg_.http_token.empty() ? "" : "?token=" + cfg_.http_token, cfg_.teleop ? "on" : "off");
   }
 
   void stop() override {

@@ -1,11 +1,8 @@
 // Teleop from the browser view only with --teleop: without it the page's drive endpoint answers
 // 403; with it a POST becomes cmd/manual on DDS (seen by `peral echo` in another process), and
 // out-of-range or malformed commands get 400.
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
 #include <signal.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -13,31 +10,16 @@
 #include <regex>
 #include <thread>
 
+#include "http_client.hpp"
 #include "process.hpp"
 
 namespace fs = std::filesystem;
+using peral::testing::http;
 using peral::testing::slurp;
 using peral::testing::spawn;
 using peral::testing::wait_exit;
 
 namespace {
-std::string http(int port, const std::string& req) {
-  int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  ::inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
-  timeval tv{10, 0};
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  std::string out;
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) {
-    ::send(fd, req.data(), req.size(), MSG_NOSIGNAL);
-    char buf[4096];
-    for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) out.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fd);
-  return out;
-}
 int port_of(const fs::path& log) {
   for (int i = 0; i < 120; ++i) {
     std::smatch m;

@@ -19,6 +19,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+
+#include "peral/security/identity_check.hpp"
+#include "peral/security/security_error.hpp"
 #include <cstdlib>
 #include <stdexcept>
 
@@ -93,6 +97,31 @@ dds::DomainParticipantQos participant_qos(const DdsConfig& cfg, const std::strin
   return pq;
 }
 
+// DDS Security (OMG DDS Security 1.1 builtin plugins, as Fast DDS names them): PKI-DH
+// authentication, Access-Permissions, AES-GCM-GMAC. The files are checked first, so a bad one is
+// an error naming it rather than a participant that silently fails to authenticate.
+void apply_security(const SecurityConfig& sec, dds::DomainParticipantQos& pq) {
+  security::IdentityFiles f;
+  try {
+    f = security::identity_files(sec.dir, sec.identity);
+    security::check_identity(f);
+  } catch (const security::SecurityError& e) {
+    throw ConfigProblem(std::string("DDS Security: ") + e.what());
+  }
+  auto uri = [](const std::string& p) { return "file://" + std::filesystem::absolute(p).string(); };
+  auto& props = pq.properties().properties();
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(f.ca_cert));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(f.cert));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(f.key));
+  if (!f.crl.empty()) props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_crl", uri(f.crl));
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(f.ca_cert));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(f.permissions));
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 }  // namespace
 
 struct DdsBridge::Impl : public dds::DomainParticipantListener {
@@ -149,9 +178,14 @@ struct DdsBridge::Impl : public dds::DomainParticipantListener {
       it = types.emplace(ops.name, ts).first;
     }
     ep.topic = participant->create_topic(dds_topic_name(name), it->second.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!ep.topic && sec.enabled())
+      throw ConfigProblem("DDS Security: the permissions of identity '" + sec.identity + "' (" + permissions_file() +
+                          ") allow neither publishing nor subscribing to '" + name + "'");
     if (!ep.topic) throw std::runtime_error("DDS: cannot create topic " + name);
     return ep.topic;
   }
+  SecurityConfig sec;  // of this participant (off when sec.dir is empty)
+  std::string permissions_file() const { return security::identity_files(sec.dir, sec.identity).permissions; }
 
   void on_publisher_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     note(info.info.topicName().to_string(), info.info.typeName().to_string(),
@@ -184,6 +218,8 @@ DdsBridge::DdsBridge(int domain_id, const DdsConfig& config, const std::string& 
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::StatusMask mask = dds::StatusMask::none();
   const DdsConfig cfg = effective_dds_config(config);
+  if (!cfg.profile.empty() && cfg.security.enabled())
+    throw ConfigProblem("host.security cannot be combined with host.dds.profile (put the DDS Security properties in the profile)");
   if (!cfg.profile.empty()) {
     if (factory->load_XML_profiles_file(cfg.profile) != ReturnCode_t::RETCODE_OK)
       throw std::runtime_error("DDS profile " + cfg.profile + " could not be loaded");
@@ -191,8 +227,14 @@ DdsBridge::DdsBridge(int domain_id, const DdsConfig& config, const std::string& 
                              ? factory->create_participant(domain_id, factory->get_default_participant_qos(), impl_.get(), mask)
                              : factory->create_participant_with_profile(domain_id, cfg.participant_profile, impl_.get(), mask);
   } else {
-    impl_->participant = factory->create_participant(domain_id, participant_qos(cfg, participant_name, domain_id), impl_.get(), mask);
+    auto pq = participant_qos(cfg, participant_name, domain_id);
+    if (cfg.security.enabled()) apply_security(cfg.security, pq);
+    impl_->sec = cfg.security;
+    impl_->participant = factory->create_participant(domain_id, pq, impl_.get(), mask);
   }
+  if (!impl_->participant && cfg.security.enabled())
+    throw ConfigProblem("DDS Security: Fast DDS refused the participant of identity '" + cfg.security.identity + "' (keystore " +
+                        cfg.security.dir + ") although its files passed the checks; run with FASTDDS log output for details");
   if (!impl_->participant) throw std::runtime_error("DDS: cannot create participant on domain " + std::to_string(domain_id));
   impl_->participant->set_listener(impl_.get(), dds::StatusMask::none());
   impl_->publisher = impl_->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
@@ -221,6 +263,9 @@ void DdsBridge::add_writer(const std::string& topic, const TypeOps& ops, const Q
   ep.wl = std::make_unique<Impl::WriterListener>();
   ep.wl->self = impl_->participant->guid().guidPrefix;
   ep.writer = impl_->publisher->create_datawriter(t, wq, ep.wl.get(), dds::StatusMask::publication_matched());
+  if (!ep.writer && impl_->sec.enabled())
+    throw ConfigProblem("DDS Security: identity '" + impl_->sec.identity + "' may not publish '" + topic +
+                        "' (its permissions: " + impl_->permissions_file() + ")");
   if (!ep.writer) throw std::runtime_error("DDS: cannot create writer for " + topic);
 }
 
@@ -236,6 +281,13 @@ void DdsBridge::add_reader(const std::string& topic, const TypeOps& ops, const Q
   ep.rl->ops = &ops;
   ep.rl->on_sample = std::move(on_sample);
   ep.reader = impl_->subscriber->create_datareader(t, rq, ep.rl.get(), dds::StatusMask::data_available());
+  if (!ep.reader && impl_->sec.enabled()) {
+    // A robot's own components subscribe to its telemetry in-process; only commands come from
+    // outside, so a reader its permissions deny is not an error: the topic stays in-process.
+    std::fprintf(stderr, "DDS Security: identity '%s' may not subscribe to '%s' over DDS: in-process only\n",
+                 impl_->sec.identity.c_str(), topic.c_str());
+    return;
+  }
   if (!ep.reader) throw std::runtime_error("DDS: cannot create reader for " + topic);
 }
 

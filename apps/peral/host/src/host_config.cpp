@@ -106,12 +106,32 @@ void parse_dds(HostConfig& cfg, const YAML::Node& n) {
     cfg.dds.participant_profile = get<std::string>(src, n["participant_profile"], "host.dds.participant_profile", "string");
 }
 
+// host.security: DIR (identity "robot") or {dir: DIR, identity: NAME}; DIR relative to the file.
+void parse_security(HostConfig& cfg, const YAML::Node& n) {
+  const auto& src = cfg.source;
+  std::string dir, identity = "robot";
+  if (n.IsScalar()) {
+    dir = get<std::string>(src, n, "host.security", "keystore directory or {dir, identity}");
+  } else if (n.IsMap()) {
+    check_keys(src, n, "host.security.", {"dir", "identity"});
+    if (!n["dir"]) problem(src, n, "host.security.dir", "missing required value (the keystore of peral security init)");
+    dir = get<std::string>(src, n["dir"], "host.security.dir", "string");
+    if (n["identity"]) identity = get<std::string>(src, n["identity"], "host.security.identity", "string");
+  } else {
+    problem(src, n, "host.security", "expected a keystore directory or {dir, identity}");
+  }
+  if (dir.empty()) problem(src, n, "host.security", "empty keystore directory");
+  std::filesystem::path p = dir;
+  if (p.is_relative()) p = std::filesystem::path(cfg.base_dir) / p;
+  cfg.dds.security = {p.string(), identity};
+}
+
 void parse_host(HostConfig& cfg, const YAML::Node& h) {
   const auto& src = cfg.source;
   if (!h.IsMap()) problem(src, h, "host", "expected a map");
   check_keys(src, h, "host.",
              {"name", "domain_id", "clock", "pace", "clock_period", "seed", "plugin_path", "on_failure", "dds",
-              "profile"});
+              "profile", "security"});
   if (h["name"]) cfg.name = get<std::string>(src, h["name"], "host.name", "string");
   if (h["domain_id"]) {
     cfg.domain_id = get<int>(src, h["domain_id"], "host.domain_id", "int");
@@ -143,6 +163,7 @@ void parse_host(HostConfig& cfg, const YAML::Node& h) {
       problem(src, h["on_failure"], "host.on_failure", "'" + cfg.on_failure + "' is not valid; valid: continue, stop");
   }
   if (h["dds"]) parse_dds(cfg, h["dds"]);
+  if (h["security"]) parse_security(cfg, h["security"]);
   if (h["profile"]) {
     // A path (relative to the config file) or true (table only) / false.
     const YAML::Node p = h["profile"];

@@ -203,4 +203,37 @@ HttpRequestParser::State HttpRequestParser::feed(std::string_view bytes) {
   return state_;
 }
 
+namespace {
+bool same(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return d == 0;
+}
+}  // namespace
+
+bool request_has_token(const HttpRequest& r, const std::string& token, bool* via_query) {
+  if (via_query) *via_query = false;
+  if (token.empty()) return true;
+  if (auto q = r.query.find("token"); q != r.query.end() && same(q->second, token)) {
+    if (via_query) *via_query = true;
+    return true;
+  }
+  if (auto h = r.headers.find("authorization"); h != r.headers.end() && h->second.rfind("Bearer ", 0) == 0 &&
+                                                  same(h->second.substr(7), token))
+    return true;
+  if (auto c = r.headers.find("cookie"); c != r.headers.end()) {
+    std::string_view v = c->second;
+    while (!v.empty()) {
+      auto semi = v.find(';');
+      std::string_view kv = v.substr(0, semi);
+      while (!kv.empty() && kv.front() == ' ') kv.remove_prefix(1);
+      if (kv.rfind("peral_token=", 0) == 0 && same(std::string(kv.substr(12)), token)) return true;
+      if (semi == std::string_view::npos) break;
+      v.remove_prefix(semi + 1);
+    }
+  }
+  return false;
+}
+
 }  // namespace peral::station

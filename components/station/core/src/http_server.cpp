@@ -187,6 +187,13 @@ void HttpServer::on_readable(Client& c) {
       const HttpRequest& req = c.parser.request();
       std::lock_guard lk(mu_);
       ++stats_.requests;
+      bool token_in_query = false;
+      if (!request_has_token(req, opt_.token, &token_in_query)) {
+        HttpResponse r{401, "text/plain; charset=utf-8", "this station needs its access link (printed when it started)\n", {}};
+        c.out += format_response(r, false);
+        c.close_after = true;
+        return;
+      }
       if (req.path == opt_.events_path && req.method == "GET") {
         c.stream = true;
         c.out += "HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-store\r\n"
@@ -203,6 +210,7 @@ void HttpServer::on_readable(Client& c) {
         mu_.lock();
         r = {500, "text/plain; charset=utf-8", "internal error\n", {}};
       }
+      if (token_in_query) r.headers.emplace_back("Set-Cookie", "peral_token=" + opt_.token + "; Path=/; HttpOnly; SameSite=Strict");
       c.out += format_response(r, req.keep_alive);
       if (!req.keep_alive) c.close_after = true;
       c.parser.reset();

@@ -17,6 +17,13 @@ class ConfigProblem : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// `host.security` / `--secure DIR`: DDS Security for this participant (apps/peral/security).
+struct SecurityConfig {
+  std::string dir;       ///< keystore made by `peral security init`; empty = security off
+  std::string identity;  ///< identity in it (DIR/identities/NAME)
+  bool enabled() const { return !dir.empty(); }
+};
+
 struct DdsConfig {
   bool enabled{true};
   std::vector<std::string> peers;       ///< unicast discovery peers, besides multicast discovery (ROS 2's default)
@@ -26,6 +33,7 @@ struct DdsConfig {
   bool udp{true};  ///< UDP transport; false = shared memory only (one host, no 64 kB fragmentation)
   std::string profile;                               ///< Fast DDS XML profile file (overrides the above)
   std::string participant_profile;                   ///< profile name inside `profile`
+  SecurityConfig security;                           ///< from host.security (not host.dds)
 };
 
 /// `--profile` / `host.profile`: per-callback CPU and latency, per-topic counts.

@@ -61,6 +61,10 @@ class HttpRequestParser {
 bool percent_decode(std::string_view in, std::string& out, bool form);
 /// key=value&... (form-urlencoded); false on a bad escape.
 bool parse_query(std::string_view q, std::map<std::string, std::string>& out);
+/// Whether `r` carries `token` (query `token`, cookie `peral_token` or `Authorization: Bearer`),
+/// compared in constant time; `via_query` tells the caller to hand out the cookie.
+bool request_has_token(const HttpRequest& r, const std::string& token, bool* via_query = nullptr);
+
 /// A finite number in [lo, hi] parsed from the whole string, else false.
 bool parse_bounded_double(const std::string& s, double lo, double hi, double& out);
 

@@ -31,6 +31,9 @@ struct HttpServerOptions {
   std::size_t max_output{4u << 20};  ///< [B] per-client unsent bytes before it is dropped
   double idle_timeout{60.0};         ///< [s] a connection without a complete request is closed
   std::string events_path{"/api/events"};
+  /// When set (DDS Security on), every request must carry it: `?token=` (the link the station
+  /// prints; answered with a cookie), the cookie `peral_token`, or `Authorization: Bearer`. Else 401.
+  std::string token;
   HttpLimits limits;
 };
 
