@@ -42,8 +42,11 @@ function(peral_test name)
   endif()
   # PERAL_LOCALHOST_ONLY: no test sends DDS discovery off this machine (a test that exercises the
   # defaults unsets it inside a network namespace of its own).
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL ${serial}
-                       ENVIRONMENT PERAL_LOCALHOST_ONLY=1)
+  # ctest names start with the area (tests/<area>/): `ctest -R '^mapping\.'` runs the mapping tests.
+  file(RELATIVE_PATH rel ${CMAKE_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
+  string(REGEX REPLACE "/.*" "" area "${rel}")
+  gtest_discover_tests(${name} TEST_PREFIX "${area}." DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 RUN_SERIAL ${serial} ENVIRONMENT PERAL_LOCALHOST_ONLY=1)
 endfunction()
 
 # peral_pin_tests_to_loopback(): the tests this directory made with add_test() so far get

@@ -49,21 +49,26 @@ int topics(const DdsArgs& a) {
       if (!mt) continue;
       auto c = std::make_shared<std::atomic<int>>(0);
       counts[t.name] = c;
-      h.subscribe_external(t.name, *mt->ops, Qos::sensor(), [c](const std::shared_ptr<const void>&) { ++*c; });
+      h.subscribe_external(t.name, *mt->ops, Qos::sensor(),
+                           [c](const std::shared_ptr<const void>&) { ++*c; });
     }
     h.run_for(a.wait);
-    std::cout << std::left << std::setw(24) << "topic" << std::setw(42) << "type" << std::setw(9) << "writers"
-              << std::setw(9) << "readers" << "rate [Hz]\n";
+    std::cout << std::left << std::setw(24) << "topic" << std::setw(42) << "type" << std::setw(9)
+              << "writers" << std::setw(9) << "readers"
+              << "rate [Hz]\n";
     for (auto& t : found) {
-      std::cout << std::setw(24) << t.name << std::setw(42) << t.dds_type << std::setw(9) << t.writers << std::setw(9)
-                << t.readers;
+      std::cout << std::setw(24) << t.name << std::setw(42) << t.dds_type << std::setw(9)
+                << t.writers << std::setw(9) << t.readers;
       auto it = counts.find(t.name);
-      if (it != counts.end()) std::cout << std::fixed << std::setprecision(1) << *it->second / a.wait;
-      else std::cout << "-";
+      if (it != counts.end())
+        std::cout << std::fixed << std::setprecision(1) << *it->second / a.wait;
+      else
+        std::cout << "-";
       std::cout << "\n";
     }
     if (found.empty())
-      std::cout << "(no topics seen on domain " << h.config().domain_id << " within " << a.wait << " s)\n";
+      std::cout << "(no topics seen on domain " << h.config().domain_id << " within " << a.wait
+                << " s)\n";
     return 0;
   } catch (const host::ConfigProblem& e) {  // also a DDS Security file that cannot be used
     std::cerr << "error: " << e.what() << "\n";
@@ -83,14 +88,15 @@ int echo(const DdsArgs& a) {
     const MessageType* mt = nullptr;
     auto t0 = std::chrono::steady_clock::now();
     while (!mt && !host::Host::signal_received() &&
-           std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(std::max(a.wait, 5.0))) {
+           std::chrono::steady_clock::now() - t0 <
+               std::chrono::duration<double>(std::max(a.wait, 5.0))) {
       for (auto& t : h.dds()->discovered())
         if (t.name == a.topic && t.writers > 0) mt = find_message_type(t.dds_type);
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     if (!mt) {
-      std::cerr << "error: no publisher of topic '" << a.topic << "' with a known type on domain " << h.config().domain_id
-                << "\n";
+      std::cerr << "error: no publisher of topic '" << a.topic << "' with a known type on domain "
+                << h.config().domain_id << "\n";
       return 1;
     }
     std::atomic<int> n{0};
@@ -98,13 +104,14 @@ int echo(const DdsArgs& a) {
     // the writer's stored sample as a late joiner (reliable writers only).
     h.subscribe_external(a.topic, *mt->ops, a.latched ? Qos::latched() : Qos::sensor(10),
                          [&](const std::shared_ptr<const void>& m) {
-      if (a.count > 0 && n >= a.count) return;
-      std::cout << mt->print(m.get()) << "---" << std::endl;
-      ++n;
-    });
+                           if (a.count > 0 && n >= a.count) return;
+                           std::cout << mt->print(m.get()) << "---" << std::endl;
+                           ++n;
+                         });
     auto t1 = std::chrono::steady_clock::now();
     while (!host::Host::signal_received() && (a.count <= 0 || n < a.count)) {
-      if (a.timeout > 0 && std::chrono::steady_clock::now() - t1 > std::chrono::duration<double>(a.timeout)) {
+      if (a.timeout > 0 &&
+          std::chrono::steady_clock::now() - t1 > std::chrono::duration<double>(a.timeout)) {
         std::cerr << "error: timeout after " << a.timeout << " s with " << n << " samples\n";
         return 1;
       }
@@ -125,18 +132,23 @@ void add_dds_commands(CLI::App& app, Exit& exit) {
   auto* t = app.add_subcommand("topics", "List live DDS topics of a domain with type and rate");
   t->add_option("--domain", ta.domain, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)");
   t->add_option("--wait", ta.wait, "Seconds to discover, then seconds to measure rates");
-  t->add_option("--peer", ta.peers, "Unicast discovery peer besides multicast, e.g. the robot's address (repeatable)");
-  t->add_flag("--localhost", ta.localhost, "This machine only (127.0.0.1), like ROS_LOCALHOST_ONLY=1");
+  t->add_option("--peer", ta.peers,
+                "Unicast discovery peer besides multicast, e.g. the robot's address (repeatable)");
+  t->add_flag("--localhost", ta.localhost,
+              "This machine only (127.0.0.1), like ROS_LOCALHOST_ONLY=1");
   add_secure_options(t, ta.secure, "station");
   t->callback([&exit] { exit.code = topics(ta); });
   auto* e = app.add_subcommand("echo", "Print samples of a topic received over DDS");
   e->add_option("topic", ea.topic, "Topic name, e.g. map/stats")->required();
   e->add_option("--domain", ea.domain, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)");
   e->add_option("--count", ea.count, "Exit after N samples (0: until Ctrl-C)");
-  e->add_flag("--latched", ea.latched, "Subscribe as a late joiner of a latched topic (gets the stored sample)");
+  e->add_flag("--latched", ea.latched,
+              "Subscribe as a late joiner of a latched topic (gets the stored sample)");
   e->add_option("--timeout", ea.timeout, "Give up after SECONDS without enough samples (exit 1)");
-  e->add_option("--peer", ea.peers, "Unicast discovery peer besides multicast, e.g. the robot's address (repeatable)");
-  e->add_flag("--localhost", ea.localhost, "This machine only (127.0.0.1), like ROS_LOCALHOST_ONLY=1");
+  e->add_option("--peer", ea.peers,
+                "Unicast discovery peer besides multicast, e.g. the robot's address (repeatable)");
+  e->add_flag("--localhost", ea.localhost,
+              "This machine only (127.0.0.1), like ROS_LOCALHOST_ONLY=1");
   add_secure_options(e, ea.secure, "station");
   e->callback([&exit] { exit.code = echo(ea); });
 }

@@ -36,9 +36,11 @@ int run_experiment_cmd(const ExperimentArgs& a) {
   try {
     const auto spec = experiment::load_experiment(a.file);
     if (a.list) {
-      const auto shard = a.shard.empty() ? std::pair<int, int>{0, 1} : experiment::parse_shard(a.shard);
+      const auto shard =
+          a.shard.empty() ? std::pair<int, int>{0, 1} : experiment::parse_shard(a.shard);
       for (const auto& j : experiment::filter_jobs(experiment::expand_jobs(spec), a.filter))
-        if (static_cast<int>(j.index % shard.second) == shard.first) std::cout << j.id << "  (" << j.duration_s << " s)\n";
+        if (static_cast<int>(j.index % shard.second) == shard.first)
+          std::cout << j.id << "  (" << j.duration_s << " s)\n";
       return 0;
     }
     if (a.out.empty()) {
@@ -59,10 +61,11 @@ int run_experiment_cmd(const ExperimentArgs& a) {
       std::cout << "wrote " << r.planned << " host configs under " << a.out << "/runs/\n";
       return 0;
     }
-    std::cout << "\n" << r.summary_table << "\n"
+    std::cout << "\n"
+              << r.summary_table << "\n"
               << r.results.size() << "/" << r.planned << " runs, " << r.failed << " failed"
-              << (r.interrupted ? " (interrupted)" : "") << ". Results: " << a.out << "/runs.csv, " << a.out
-              << "/summary.md\n";
+              << (r.interrupted ? " (interrupted)" : "") << ". Results: " << a.out << "/runs.csv, "
+              << a.out << "/summary.md\n";
     if (r.interrupted) return 130;
     return r.failed == r.results.size() && !r.results.empty() ? 1 : 0;
   } catch (const experiment::ExperimentError& e) {
@@ -80,8 +83,8 @@ int merge_cmd(const ExperimentArgs& a) {
     const std::vector<std::string> dirs(a.merge.begin() + 1, a.merge.end());
     const auto r = experiment::merge_experiment(out, dirs, !a.no_plots);
     std::cout << r.summary_table << "\n"
-              << r.results.size() << "/" << r.planned << " runs from " << dirs.size() << " shards, " << r.failed
-              << " failed. Results: " << out << "/runs.csv, " << out << "/summary.md\n";
+              << r.results.size() << "/" << r.planned << " runs from " << dirs.size() << " shards, "
+              << r.failed << " failed. Results: " << out << "/runs.csv, " << out << "/summary.md\n";
     return r.results.size() == r.planned ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
@@ -91,16 +94,21 @@ int merge_cmd(const ExperimentArgs& a) {
 
 void add_experiment_command(CLI::App& app, Exit& exit) {
   static ExperimentArgs a;
-  auto* c = app.add_subcommand("experiment", "Run an experiment matrix (config/experiments/*.yaml) in parallel");
+  auto* c = app.add_subcommand("experiment",
+                               "Run an experiment matrix (config/experiments/*.yaml) in parallel");
   auto* m = c->add_subcommand("merge", "Combine shard outputs: peral experiment merge OUT DIR...");
-  m->add_option("out_and_dirs", a.merge, "Output directory, then the shard output directories")->required()->expected(2, -1);
+  m->add_option("out_and_dirs", a.merge, "Output directory, then the shard output directories")
+      ->required()
+      ->expected(2, -1);
   m->add_flag("--no-plots", a.no_plots, "Skip the PNG plots");
   m->callback([&exit] { exit.code = merge_cmd(a); });
   c->add_option("file", a.file, "Experiment YAML (required unless merging)");
-  c->add_option("--shard", a.shard, "Run only slice K of N (K/N, 0 <= K < N; runs with index % N == K)");
+  c->add_option("--shard", a.shard,
+                "Run only slice K of N (K/N, 0 <= K < N; runs with index % N == K)");
   c->add_option("--out", a.out, "Output directory (runs.csv, summary.md, plots/, runs/)");
   c->add_option("--jobs,-j", a.jobs, "Parallel runs (default: number of cores)");
-  c->add_option("--filter", a.filter, "Only runs whose id (world/platform/trajectory/sSEED) contains all of A,B,...");
+  c->add_option("--filter", a.filter,
+                "Only runs whose id (world/platform/trajectory/sSEED) contains all of A,B,...");
   c->add_flag("--dry-run", a.dry_run, "Write the per-run host configs, run nothing");
   c->add_flag("--list", a.list, "List the runs and exit");
   c->add_flag("--no-plots", a.no_plots, "Skip the PNG plots");
@@ -108,7 +116,8 @@ void add_experiment_command(CLI::App& app, Exit& exit) {
   c->callback([&exit, c, m] {
     if (c->got_subcommand(m)) return;
     if (a.file.empty()) {
-      std::cerr << "error: an experiment FILE is required (or: peral experiment merge OUT DIR...)\n";
+      std::cerr
+          << "error: an experiment FILE is required (or: peral experiment merge OUT DIR...)\n";
       exit.code = 2;
       return;
     }

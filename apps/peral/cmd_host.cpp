@@ -18,14 +18,15 @@ struct RunArgs {
   int domain{-1};            ///< --domain (-1: the config's)
   bool profile{false};       ///< --profile given
   std::string profile_file;  ///< its optional FILE
-  SecureArgs secure;         ///< --secure DIR [--identity NAME] (DDS Security; default identity robot)
+  SecureArgs secure;  ///< --secure DIR [--identity NAME] (DDS Security; default identity robot)
 };
 
 host::HostConfig load(const RunArgs& a) {
   auto cfg = host::load_host_config(a.file);
   for (auto& s : a.sets) host::apply_override(cfg, s);
   if (a.domain >= 0) {
-    if (a.domain > 232) throw host::ConfigProblem("--domain " + std::to_string(a.domain) + ": must be in 0..232");
+    if (a.domain > 232)
+      throw host::ConfigProblem("--domain " + std::to_string(a.domain) + ": must be in 0..232");
     cfg.domain_id = a.domain;
   }
   apply_secure(cfg, a.secure, "robot");
@@ -44,16 +45,18 @@ int run(const RunArgs& a) {
     h.configure();
     auto r = h.run_for(a.seconds);
     h.stop();
-    std::cerr << "peral run: stopped (" << r.stop_reason << ") after " << std::fixed << std::setprecision(2)
-              << r.sim_seconds << " s " << (cfg.sim_clock ? "sim" : "wall") << " time, " << r.wall_seconds
-              << " s wall";
-    if (cfg.sim_clock && r.wall_seconds > 0) std::cerr << " (" << r.sim_seconds / r.wall_seconds << "x real time)";
+    std::cerr << "peral run: stopped (" << r.stop_reason << ") after " << std::fixed
+              << std::setprecision(2) << r.sim_seconds << " s " << (cfg.sim_clock ? "sim" : "wall")
+              << " time, " << r.wall_seconds << " s wall";
+    if (cfg.sim_clock && r.wall_seconds > 0)
+      std::cerr << " (" << r.sim_seconds / r.wall_seconds << "x real time)";
     std::cerr << "\n";
     for (auto& f : r.failed) std::cerr << "peral run: component '" << f << "' failed\n";
     if (cfg.profile.enabled) {
       std::cout << "\n";
       host::print_profile(std::cout, h.profile());
-      if (!cfg.profile.path.empty()) std::cout << "\nprofile written to " << cfg.profile.path << "\n";
+      if (!cfg.profile.path.empty())
+        std::cout << "\nprofile written to " << cfg.profile.path << "\n";
     }
     return r.failed.empty() || cfg.on_failure == "continue" ? 0 : 1;
   } catch (const host::ConfigProblem& e) {
@@ -66,7 +69,8 @@ int run(const RunArgs& a) {
 }
 
 void print_topics(host::Host& h) {
-  std::cout << std::left << std::setw(24) << "topic" << std::setw(34) << "type" << std::setw(9) << "qos"
+  std::cout << std::left << std::setw(24) << "topic" << std::setw(34) << "type" << std::setw(9)
+            << "qos"
             << "publishers -> subscribers\n";
   for (auto& t : h.topics()) {
     std::string pubs, subs;
@@ -120,7 +124,8 @@ int components(const std::string& describe) {
     std::cout << describe << ": " << info.summary << "\n\nparams:\n";
     for (auto& p : h.params_of(describe)) {
       std::cout << "  " << p.key << " (" << p.type << (p.unit.empty() ? "" : ", " + p.unit) << ")"
-                << (p.range ? " in " + p.range->text() : "") << (p.required ? " REQUIRED" : "") << "\n      " << p.doc << "\n      default: " << p.default_value;
+                << (p.range ? " in " + p.range->text() : "") << (p.required ? " REQUIRED" : "")
+                << "\n      " << p.doc << "\n      default: " << p.default_value;
       if (!p.choices.empty()) {
         std::cout << "; choices:";
         for (auto& ch : p.choices) std::cout << " " << ch;
@@ -140,14 +145,18 @@ void add_host_commands(CLI::App& app, Exit& exit) {
   static RunArgs ra, ca;
   auto* run_cmd = app.add_subcommand("run", "Run a host config (components from YAML)");
   run_cmd->add_option("file", ra.file, "Host YAML")->required();
-  run_cmd->add_option("--for", ra.seconds, "Run for SECONDS (sim or wall time); default: until Ctrl-C");
+  run_cmd->add_option("--for", ra.seconds,
+                      "Run for SECONDS (sim or wall time); default: until Ctrl-C");
   run_cmd->add_option("--set", ra.sets, "Override a param: COMPONENT.PARAM=VALUE (repeatable)");
   run_cmd->add_option("--domain", ra.domain, "DDS domain id (0..232), overrides host.domain_id");
   add_secure_options(run_cmd, ra.secure, "robot, or host.security.identity");
-  auto* prof = run_cmd->add_option("--profile", ra.profile_file,
-                                   "Print CPU time and latency per component and callback, messages per topic; "
-                                   "also write them to FILE (JSON for *.json, else CSV). Put it after the config file")
-                   ->expected(0, 1);
+  auto* prof =
+      run_cmd
+          ->add_option(
+              "--profile", ra.profile_file,
+              "Print CPU time and latency per component and callback, messages per topic; "
+              "also write them to FILE (JSON for *.json, else CSV). Put it after the config file")
+          ->expected(0, 1);
   run_cmd->callback([&exit, prof] {
     ra.profile = prof->count() > 0;
     exit.code = run(ra);
@@ -162,7 +171,8 @@ void add_host_commands(CLI::App& app, Exit& exit) {
 
   static std::string describe_name;
   auto* comp = app.add_subcommand("components", "List component types, or describe one");
-  auto* desc = comp->add_subcommand("describe", "Print a component's params (type, unit, default, doc) and topics");
+  auto* desc = comp->add_subcommand(
+      "describe", "Print a component's params (type, unit, default, doc) and topics");
   desc->add_option("name", describe_name, "Component type")->required();
   desc->callback([&exit] { exit.code = components(describe_name); });
   comp->callback([&exit, desc] {

@@ -1,5 +1,6 @@
 // map: offline map metrics for maps from anywhere (.bt/.ot OctoMap or PCD).
-//   peral map completeness MAP REFERENCE [--resolution R] [--near-ground-max 0.3] [--floor-height 0]
+//   peral map completeness MAP REFERENCE [--resolution R] [--near-ground-max 0.3] [--floor-height
+//   0]
 // C = |V_ref ∩ V_map| / |V_ref| over occupied voxels keyed at R (OctoMap keys). Without
 // --resolution the resolution of whichever file is an octree is used (the map's first).
 #include <cstdio>
@@ -71,7 +72,8 @@ int completeness(const MapArgs& a) {
   std::printf("map_voxels: %zu\n", r.estimate_voxels);
   std::printf("matched_voxels: %zu\n", r.matched_voxels);
   std::printf("completeness: %.6f\n", r.completeness);
-  std::printf("near_ground_band_m: [%.3f, %.3f]\n", a.floor_height, a.floor_height + a.near_ground_max);
+  std::printf("near_ground_band_m: [%.3f, %.3f]\n", a.floor_height,
+              a.floor_height + a.near_ground_max);
   std::printf("reference_voxels_near_ground: %zu\n", r.reference_near_ground);
   std::printf("matched_voxels_near_ground: %zu\n", r.matched_near_ground);
   std::printf("completeness_near_ground: %.6f\n", r.completeness_near_ground);
@@ -81,14 +83,18 @@ int completeness(const MapArgs& a) {
 }
 
 void add_map(CLI::App& app, Exit& exit) {
-  auto* m = app.add_subcommand("map", "Map tools: completeness of any .bt/.ot/PCD map against a reference");
+  auto* m = app.add_subcommand(
+      "map", "Map tools: completeness of any .bt/.ot/PCD map against a reference");
   m->require_subcommand(1);
   auto args = std::make_shared<MapArgs>();
-  auto* c = m->add_subcommand("completeness", "C = |V_ref ∩ V_map| / |V_ref| over occupied voxels (also near-ground band)");
+  auto* c = m->add_subcommand(
+      "completeness", "C = |V_ref ∩ V_map| / |V_ref| over occupied voxels (also near-ground band)");
   c->add_option("MAP", args->map, "Map to score (.bt, .ot or .pcd)")->required();
   c->add_option("REFERENCE", args->reference, "Reference map (.bt, .ot or .pcd)")->required();
-  c->add_option("--resolution", args->resolution, "Evaluation resolution [m] (default: the octree file's)");
-  c->add_option("--near-ground-max", args->near_ground_max, "Top of the near-ground band above the floor [m]");
+  c->add_option("--resolution", args->resolution,
+                "Evaluation resolution [m] (default: the octree file's)");
+  c->add_option("--near-ground-max", args->near_ground_max,
+                "Top of the near-ground band above the floor [m]");
   c->add_option("--floor-height", args->floor_height, "World z of the floor [m]");
   c->callback([args, &exit] { exit.code = completeness(*args); });
 }

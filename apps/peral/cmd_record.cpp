@@ -73,8 +73,11 @@ std::vector<std::string> resolve_topics(const RecordArgs& a) {
       continue;
     }
     auto type = discovered_type(t);
-    if (type.empty()) throw host::ConfigProblem("topic '" + t + "' is not a standard PERAL topic and no publisher of it was seen within " +
-                                                std::to_string(a.wait) + " s; give its type as " + t + ":pkg/msg/Type");
+    if (type.empty())
+      throw host::ConfigProblem(
+          "topic '" + t +
+          "' is not a standard PERAL topic and no publisher of it was seen within " +
+          std::to_string(a.wait) + " s; give its type as " + t + ":pkg/msg/Type");
     specs.push_back(t + ":" + type);
   }
   return specs;
@@ -85,7 +88,8 @@ int record(const RecordArgs& a) {
     host::Host::install_signal_handlers();
     auto specs = resolve_topics(a);
     if (specs.empty()) {
-      std::cerr << "error: no topics of a known type seen within " << a.wait << " s; name them (peral record odom imu ...)\n";
+      std::cerr << "error: no topics of a known type seen within " << a.wait
+                << " s; name them (peral record odom imu ...)\n";
       return 1;
     }
     auto cfg = dds_client_config("peral_record", a.domain);
@@ -99,7 +103,8 @@ int record(const RecordArgs& a) {
     for (auto& s : specs) c.params["topics"].push_back(s);
     cfg.components.push_back(c);
     host::Host h(cfg);
-    std::cerr << "peral record: " << specs.size() << " topics -> " << a.out << " (Ctrl-C to stop)\n";
+    std::cerr << "peral record: " << specs.size() << " topics -> " << a.out
+              << " (Ctrl-C to stop)\n";
     return run_host(h, a.seconds, "peral record");
   });
 }
@@ -107,7 +112,8 @@ int record(const RecordArgs& a) {
 int play(const PlayArgs& a) {
   return guarded([&] {
     host::Host::install_signal_handlers();
-    host::HostConfig cfg = a.config.empty() ? dds_client_config("peral_play", a.domain) : host::load_host_config(a.config);
+    host::HostConfig cfg = a.config.empty() ? dds_client_config("peral_play", a.domain)
+                                            : host::load_host_config(a.config);
     if (!a.config.empty() && a.domain >= 0) cfg.domain_id = a.domain;
     apply_secure(cfg, a.secure, "robot");  // play publishes recorded telemetry, as the robot did
     host::ComponentConfig c;
@@ -127,8 +133,10 @@ int play(const PlayArgs& a) {
 void add_record_commands(CLI::App& app, Exit& exit) {
   static RecordArgs ra;
   static PlayArgs pa;
-  auto* r = app.add_subcommand("record", "Record live topics over DDS to an MCAP file (ros2msg schemas, CDR)");
-  r->add_option("topics", ra.topics, "Topics (default: every topic of a known type seen within --wait)");
+  auto* r = app.add_subcommand(
+      "record", "Record live topics over DDS to an MCAP file (ros2msg schemas, CDR)");
+  r->add_option("topics", ra.topics,
+                "Topics (default: every topic of a known type seen within --wait)");
   r->add_option("--out,-o", ra.out, "Output .mcap file")->required();
   r->add_option("--domain", ra.domain, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)");
   r->add_option("--wait", ra.wait, "Seconds of discovery when topics must be discovered");
@@ -136,9 +144,12 @@ void add_record_commands(CLI::App& app, Exit& exit) {
   r->add_option("--chunk-size", ra.chunk_size, "Chunk size in bytes");
   add_secure_options(r, ra.secure, "station");
   r->callback([&exit] { exit.code = record(ra); });
-  auto* p = app.add_subcommand("play", "Publish an MCAP recording over DDS, or into a host config (--config)");
+  auto* p = app.add_subcommand(
+      "play", "Publish an MCAP recording over DDS, or into a host config (--config)");
   p->add_option("file", pa.file, "Recording (.mcap)")->required()->check(CLI::ExistingFile);
-  p->add_option("--config", pa.config, "Host YAML to play into (sim clock: recorded instants, as fast as lockstep allows)");
+  p->add_option(
+      "--config", pa.config,
+      "Host YAML to play into (sim clock: recorded instants, as fast as lockstep allows)");
   p->add_option("--topics", pa.topics, "Play only these topics");
   p->add_option("--set", pa.sets, "Override a param of the --config host: COMPONENT.PARAM=VALUE");
   p->add_option("--domain", pa.domain, "DDS domain id");

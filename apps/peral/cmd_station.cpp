@@ -53,8 +53,12 @@ int station(const StationArgs& a) {
     cfg.components.push_back(c);
     for (auto& s : a.sets) host::apply_override(cfg, s);
     host::Host h(cfg);
-    std::cerr << "peral station: domain " << cfg.domain_id << ", view on http://" << a.bind << ":" << a.port << "/"
-              << (cfg.dds.security.enabled() ? " (DDS Security: identity " + cfg.dds.security.identity + ", link with token below)" : "")
+    std::cerr << "peral station: domain " << cfg.domain_id << ", view on http://" << a.bind << ":"
+              << a.port << "/"
+              << (cfg.dds.security.enabled()
+                      ? " (DDS Security: identity " + cfg.dds.security.identity +
+                            ", link with token below)"
+                      : "")
               << " (Ctrl-C to stop)\n";
     return run_host(h, a.seconds, "peral station");
   });
@@ -62,10 +66,13 @@ int station(const StationArgs& a) {
 
 void add_station_command(CLI::App& app, Exit& exit) {
   static StationArgs sa;
-  auto* s = app.add_subcommand("station", "Ground station: follow a robot over DDS, browser view on localhost");
+  auto* s = app.add_subcommand(
+      "station", "Ground station: follow a robot over DDS, browser view on localhost");
   s->add_option("--domain", sa.domain, "DDS domain id (default: $ROS_DOMAIN_ID, else 0)");
-  s->add_option("--port", sa.port, "HTTP port of the browser view (0: any free port, printed in the log)");
-  s->add_option("--bind", sa.bind, "Address to serve the view on (default 127.0.0.1: this machine only)");
+  s->add_option("--port", sa.port,
+                "HTTP port of the browser view (0: any free port, printed in the log)");
+  s->add_option("--bind", sa.bind,
+                "Address to serve the view on (default 127.0.0.1: this machine only)");
   s->add_flag("--teleop", sa.teleop, "Accept drive commands from the page (publishes cmd/manual)");
   s->add_option("--map-out", sa.map_out, "Keep the latest map here (.bt; empty: don't)");
   s->add_option("--for", sa.seconds, "Stop after SECONDS (default: Ctrl-C)");

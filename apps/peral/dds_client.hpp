@@ -40,14 +40,21 @@ struct SecureArgs {
   std::string identity;
 };
 inline void add_secure_options(CLI::App* app, SecureArgs& a, const std::string& default_identity) {
-  app->add_option("--secure", a.dir, "DDS Security: keystore of `peral security init` (authenticated, encrypted)");
-  app->add_option("--identity", a.identity, "Identity in the --secure keystore (default: " + default_identity + ")");
+  app->add_option("--secure", a.dir,
+                  "DDS Security: keystore of `peral security init` (authenticated, encrypted)");
+  app->add_option("--identity", a.identity,
+                  "Identity in the --secure keystore (default: " + default_identity + ")");
 }
 /// Applies --secure/--identity over the config's host.security; --identity alone is an error.
-inline void apply_secure(host::HostConfig& cfg, const SecureArgs& a, const std::string& default_identity) {
-  if (!a.dir.empty()) cfg.dds.security = {a.dir, a.identity.empty() ? default_identity : a.identity};
-  else if (!a.identity.empty() && cfg.dds.security.enabled()) cfg.dds.security.identity = a.identity;
-  else if (!a.identity.empty()) throw host::ConfigProblem("--identity " + a.identity + ": needs --secure DIR (or host.security)");
+inline void apply_secure(host::HostConfig& cfg, const SecureArgs& a,
+                         const std::string& default_identity) {
+  if (!a.dir.empty())
+    cfg.dds.security = {a.dir, a.identity.empty() ? default_identity : a.identity};
+  else if (!a.identity.empty() && cfg.dds.security.enabled())
+    cfg.dds.security.identity = a.identity;
+  else if (!a.identity.empty())
+    throw host::ConfigProblem("--identity " + a.identity +
+                              ": needs --secure DIR (or host.security)");
 }
 
 /// Exit code of a command body: its own, 2 for a config problem, 1 for any other error.
@@ -70,8 +77,10 @@ inline int run_host(host::Host& h, double seconds, const std::string& who) {
   h.configure();
   auto r = h.run_for(seconds);
   h.stop();
-  std::cerr << who << ": stopped (" << r.stop_reason << ") after " << std::fixed << std::setprecision(2) << r.sim_seconds
-            << " s " << (h.config().sim_clock ? "sim" : "wall") << " time, " << r.wall_seconds << " s wall\n";
+  std::cerr << who << ": stopped (" << r.stop_reason << ") after " << std::fixed
+            << std::setprecision(2) << r.sim_seconds << " s "
+            << (h.config().sim_clock ? "sim" : "wall") << " time, " << r.wall_seconds
+            << " s wall\n";
   for (auto& f : r.failed) std::cerr << who << ": component '" << f << "' failed\n";
   return r.failed.empty() ? 0 : 1;
 }

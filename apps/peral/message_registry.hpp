@@ -9,8 +9,8 @@ namespace peral::cli {
 
 struct MessageType {
   const TypeOps* ops;
-  std::string dds_name;                               ///< e.g. peral::msg::dds_::WheelCommand_
-  std::string (*print)(const void* msg);              ///< YAML-ish text of one sample
+  std::string dds_name;                   ///< e.g. peral::msg::dds_::WheelCommand_
+  std::string (*print)(const void* msg);  ///< YAML-ish text of one sample
 };
 
 const std::vector<MessageType>& message_types();

@@ -28,22 +28,31 @@ class ControllerComponent : public Component {
 
     const bool fast = pose_source_ == "fast";
     ctx.subscribe<nav_msgs::msg::Odometry>(
-        fast ? "odom/fast" : "odom", [this](const std::shared_ptr<const nav_msgs::msg::Odometry>& m) { on_odom(*m); },
+        fast ? "odom/fast" : "odom",
+        [this](const std::shared_ptr<const nav_msgs::msg::Odometry>& m) { on_odom(*m); },
         fast ? Qos::sensor(50) : Qos::state());
     ctx.subscribe<peral::msg::Reference>(
-        "reference", [this](const std::shared_ptr<const peral::msg::Reference>& m) { on_reference(*m); }, Qos::latched());
+        "reference",
+        [this](const std::shared_ptr<const peral::msg::Reference>& m) { on_reference(*m); },
+        Qos::latched());
     ctx.subscribe<nav_msgs::msg::Path>(
-        "plan", [this](const std::shared_ptr<const nav_msgs::msg::Path>& m) { on_plan(*m); }, Qos::latched());
-    ctx.subscribe<geometry_msgs::msg::Twist>("cmd/manual", [this](const std::shared_ptr<const geometry_msgs::msg::Twist>& m) {
-      if (!core_->manual(now(), {m->linear().x(), m->angular().z()})) ++bad_manual_;
-    });
+        "plan", [this](const std::shared_ptr<const nav_msgs::msg::Path>& m) { on_plan(*m); },
+        Qos::latched());
+    ctx.subscribe<geometry_msgs::msg::Twist>(
+        "cmd/manual", [this](const std::shared_ptr<const geometry_msgs::msg::Twist>& m) {
+          if (!core_->manual(now(), {m->linear().x(), m->angular().z()})) ++bad_manual_;
+        });
     ctx.subscribe<peral::msg::Diagnostics>(
-        "diagnostics", [this](const std::shared_ptr<const peral::msg::Diagnostics>& m) { on_diag(*m); }, Qos::state(100));
+        "diagnostics",
+        [this](const std::shared_ptr<const peral::msg::Diagnostics>& m) { on_diag(*m); },
+        Qos::state(100));
     // Adaptive need from the robot's own map only (never map/stats completeness, which is
     // scored against a reference survey the real robot does not have).
     if (cfg_.excitation.mode == ExcitationMode::Adaptive) {
       ctx.subscribe<peral::msg::Octomap>(
-          "map/octomap", [this](const std::shared_ptr<const peral::msg::Octomap>& m) { on_octomap(*m); }, Qos::latched());
+          "map/octomap",
+          [this](const std::shared_ptr<const peral::msg::Octomap>& m) { on_octomap(*m); },
+          Qos::latched());
       ctx.timer(0.5, [this] { update_coverage(); });
     }
     ctx.timer(1.0 / rate_, [this] { tick(); });
@@ -53,13 +62,15 @@ class ControllerComponent : public Component {
  private:
   void declare_params(Context& ctx) {
     std::string mode = "trajectory", exc = "off";
-    ctx.choice_param("mode", mode, {"trajectory", "goal"}, "Follow the reference trajectory or the planned path");
+    ctx.choice_param("mode", mode, {"trajectory", "goal"},
+                     "Follow the reference trajectory or the planned path");
     cfg_.mode = mode == "goal" ? DriveMode::Goal : DriveMode::Trajectory;
     ctx.param("rate", rate_, "Control rate", "Hz");
     if (!(rate_ >= 10.0 && rate_ <= 1000.0)) ctx.fail_param("rate", "must be in [10, 1000] Hz");
     ctx.choice_param("pose_source", pose_source_, {"odom", "fast"},
                      "odom: LiDAR-rate estimate held between frames; fast: IMU-rate odom/fast");
-    ctx.param("extrapolate_pose", cfg_.extrapolate_pose, "Predict the pose from its stamp to now with the last command");
+    ctx.param("extrapolate_pose", cfg_.extrapolate_pose,
+              "Predict the pose from its stamp to now with the last command");
     ctx.param("wheel_radius", cfg_.drive.wheel_radius, "Drive wheel radius r", "m");
     ctx.param("wheel_track", cfg_.drive.wheel_track, "Distance between the drive wheels d", "m");
     ctx.param("max_wheel_speed", cfg_.drive.max_wheel_speed, "Wheel speed limit", "rad/s");
@@ -83,46 +94,69 @@ class ControllerComponent : public Component {
     gains("heading", cfg_.tracking.heading);
     ctx.param("lookahead", cfg_.pursuit.lookahead, "Goal mode: pure-pursuit lookahead", "m");
     ctx.param("goal_speed", cfg_.pursuit.speed, "Goal mode: cruise speed", "m/s");
-    ctx.param("goal_tolerance", cfg_.pursuit.goal_tolerance, "Goal mode: stop this close to the goal", "m");
+    ctx.param("goal_tolerance", cfg_.pursuit.goal_tolerance,
+              "Goal mode: stop this close to the goal", "m");
     // Oscillation shaping.
     auto& e = cfg_.excitation;
     ctx.choice_param("excitation", exc, {"off", "fixed", "adaptive"}, "Oscillation shaping mode");
-    e.mode = exc == "fixed" ? ExcitationMode::Fixed : exc == "adaptive" ? ExcitationMode::Adaptive : ExcitationMode::Off;
-    ctx.param("excitation_amplitude", e.amplitude, "Fixed mode: excitation amplitude (peak added speed)", "m/s");
+    e.mode = exc == "fixed"      ? ExcitationMode::Fixed
+             : exc == "adaptive" ? ExcitationMode::Adaptive
+                                 : ExcitationMode::Off;
+    ctx.param("excitation_amplitude", e.amplitude,
+              "Fixed mode: excitation amplitude (peak added speed)", "m/s");
     ctx.param("max_added_speed", e.max_added_speed, "Hard bound on the added speed", "m/s");
-    ctx.param("yaw_amplitude", e.yaw_amplitude, "Added yaw-rate amplitude per unit speed amplitude", "rad/m");
-    ctx.param("max_added_yaw_rate", e.max_added_yaw_rate, "Hard bound on the added yaw rate", "rad/s");
+    ctx.param("yaw_amplitude", e.yaw_amplitude, "Added yaw-rate amplitude per unit speed amplitude",
+              "rad/m");
+    ctx.param("max_added_yaw_rate", e.max_added_yaw_rate, "Hard bound on the added yaw rate",
+              "rad/s");
     ctx.param("max_pitch", e.max_pitch, "Hard bound on the predicted drive-unit pitch", "rad");
-    ctx.param("pitch_margin", e.pitch_margin, "Share of max_pitch the worst-case steady-state excitation pitch may use");
-    ctx.param("envelope_share", e.envelope_share, "Share of max_pitch the predicted free-oscillation envelope may reach (margin for the unmodelled drive lag)");
-    if (!(e.envelope_share > 0.0 && e.envelope_share <= 1.0)) ctx.fail_param("envelope_share", "must be in (0, 1]");
-    ctx.param("band_low", e.band_low, "Excitation band, low edge (0: the pitch model's half-power band)", "Hz");
-    ctx.param("band_high", e.band_high, "Excitation band, high edge (0: the pitch model's half-power band)", "Hz");
+    ctx.param("pitch_margin", e.pitch_margin,
+              "Share of max_pitch the worst-case steady-state excitation pitch may use");
+    ctx.param("envelope_share", e.envelope_share,
+              "Share of max_pitch the predicted free-oscillation envelope may reach (margin for "
+              "the unmodelled drive lag)");
+    if (!(e.envelope_share > 0.0 && e.envelope_share <= 1.0))
+      ctx.fail_param("envelope_share", "must be in (0, 1]");
+    ctx.param("band_low", e.band_low,
+              "Excitation band, low edge (0: the pitch model's half-power band)", "Hz");
+    ctx.param("band_high", e.band_high,
+              "Excitation band, high edge (0: the pitch model's half-power band)", "Hz");
     ctx.param("components", e.components, "Number of sinusoids");
     ctx.param("linewidth", e.linewidth, "Phase-diffusion line width (non-periodicity)", "Hz");
     ctx.param("adaptive_min", e.adaptive_min, "Adaptive mode: amplitude at no need", "m/s");
     ctx.param("adaptive_max", e.adaptive_max, "Adaptive mode: amplitude at full need", "m/s");
-    ctx.param("coverage_target", e.coverage_target, "Adaptive: no excitation at or above this near-ground coverage");
-    ctx.param("coverage_full_need", e.coverage_full_need, "Adaptive: full excitation at or below this coverage");
-    ctx.param("error_limit", e.error_limit, "Adaptive: excitation fades to 0 at this tracking error", "m");
-    ctx.param("curvature_limit", e.curvature_limit, "Adaptive: excitation fades to 0 at this curvature", "1/m");
-    ctx.choice_param("coverage_source", coverage_source_, {"auto", "octomap"},
-                     "Adaptive: near-ground coverage of the robot's own map/octomap around it (auto = octomap)");
-    ctx.param("coverage_radius", coverage_cfg_.radius, "Adaptive/octomap: radius of the coverage annulus", "m");
-    // The robot's own model (PLATFORMS.md build): the pitch predictor and the excitation band follow
-    // from it unless pitch_gain / pitch_freq / band_* are given explicitly.
+    ctx.param("coverage_target", e.coverage_target,
+              "Adaptive: no excitation at or above this near-ground coverage");
+    ctx.param("coverage_full_need", e.coverage_full_need,
+              "Adaptive: full excitation at or below this coverage");
+    ctx.param("error_limit", e.error_limit,
+              "Adaptive: excitation fades to 0 at this tracking error", "m");
+    ctx.param("curvature_limit", e.curvature_limit,
+              "Adaptive: excitation fades to 0 at this curvature", "1/m");
+    ctx.choice_param(
+        "coverage_source", coverage_source_, {"auto", "octomap"},
+        "Adaptive: near-ground coverage of the robot's own map/octomap around it (auto = octomap)");
+    ctx.param("coverage_radius", coverage_cfg_.radius,
+              "Adaptive/octomap: radius of the coverage annulus", "m");
+    // The robot's own model (PLATFORMS.md build): the pitch predictor and the excitation band
+    // follow from it unless pitch_gain / pitch_freq / band_* are given explicitly.
     SphereModel robot;
     ctx.param("robot_shell_radius", robot.shell_radius, "Robot model: shell radius R", "m");
     ctx.param("robot_shell_mass", robot.shell_mass, "Robot model: shell mass M", "kg");
     ctx.param("robot_unit_mass", robot.unit_mass, "Robot model: drive-unit mass m", "kg");
-    ctx.param("robot_unit_com_offset", robot.unit_com_offset, "Robot model: unit COM below the shell centre l", "m");
-    ctx.param("robot_unit_inertia", robot.unit_inertia, "Robot model: unit pitch inertia about its COM", "kg m^2");
+    ctx.param("robot_unit_com_offset", robot.unit_com_offset,
+              "Robot model: unit COM below the shell centre l", "m");
+    ctx.param("robot_unit_inertia", robot.unit_inertia,
+              "Robot model: unit pitch inertia about its COM", "kg m^2");
     double pitch_gain = 0.0, pitch_freq = 0.0;
     ctx.param("pitch_damping", e.pitch.damping, "Pitch predictor: damping ratio");
-    ctx.param("pitch_gain", pitch_gain, "Pitch predictor: quasi-static pitch per acceleration k (0: from the robot model)", "rad/(m/s^2)");
-    ctx.param("pitch_freq", pitch_freq, "Pitch predictor: resonance (0: locked-wheel mode of the robot model)", "Hz");
-    if (!(robot.shell_radius > 0 && robot.unit_mass > 0 && robot.unit_com_offset > 0 && robot.shell_mass >= 0 &&
-          robot.unit_inertia >= 0))
+    ctx.param("pitch_gain", pitch_gain,
+              "Pitch predictor: quasi-static pitch per acceleration k (0: from the robot model)",
+              "rad/(m/s^2)");
+    ctx.param("pitch_freq", pitch_freq,
+              "Pitch predictor: resonance (0: locked-wheel mode of the robot model)", "Hz");
+    if (!(robot.shell_radius > 0 && robot.unit_mass > 0 && robot.unit_com_offset > 0 &&
+          robot.shell_mass >= 0 && robot.unit_inertia >= 0))
       ctx.fail_param("robot_unit_com_offset", "robot model needs R, m, l > 0 and M, I_p >= 0");
     e.pitch = pitch_model(robot, e.pitch.damping);
     if (pitch_gain > 0.0) e.pitch.gain = pitch_gain;
@@ -130,17 +164,25 @@ class ControllerComponent : public Component {
     if (!(e.max_added_speed >= 0.0)) ctx.fail_param("max_added_speed", "must be >= 0");
     const bool auto_band = e.band_low <= 0.0 && e.band_high <= 0.0;
     if (!auto_band && !(e.band_low > 0.0 && e.band_high >= e.band_low))
-      ctx.fail_param("band_high", "need 0 < band_low <= band_high (or both 0: derived from the pitch model)");
+      ctx.fail_param("band_high",
+                     "need 0 < band_low <= band_high (or both 0: derived from the pitch model)");
     if (e.components < 1 || e.components > 64) ctx.fail_param("components", "must be in [1, 64]");
     // Safety.
-    ctx.param("odom_timeout", cfg_.safety.odom_timeout, "Odometry older than this stops the wheels", "s");
-    ctx.param("max_position_var", cfg_.safety.max_position_var, "Odometry x/y variance above this = degraded", "m^2");
-    ctx.param("watchdog_max_speed", cfg_.safety.max_speed, "Odometry moving or reporting faster than this is implausible: stop", "m/s");
-    ctx.param("watchdog_max_rate", cfg_.safety.max_rate, "Odometry attitude changing faster than this is implausible: stop", "rad/s");
-    ctx.param("watchdog_healthy_for", cfg_.safety.healthy_for, "Plausible, valid odometry needed before resuming after an implausible jump", "s");
+    ctx.param("odom_timeout", cfg_.safety.odom_timeout, "Odometry older than this stops the wheels",
+              "s");
+    ctx.param("max_position_var", cfg_.safety.max_position_var,
+              "Odometry x/y variance above this = degraded", "m^2");
+    ctx.param("watchdog_max_speed", cfg_.safety.max_speed,
+              "Odometry moving or reporting faster than this is implausible: stop", "m/s");
+    ctx.param("watchdog_max_rate", cfg_.safety.max_rate,
+              "Odometry attitude changing faster than this is implausible: stop", "rad/s");
+    ctx.param("watchdog_healthy_for", cfg_.safety.healthy_for,
+              "Plausible, valid odometry needed before resuming after an implausible jump", "s");
     ctx.param("manual_timeout", cfg_.manual_timeout, "cmd/manual holds this long", "s");
-    ctx.param("manual_ignores_odometry", cfg_.manual_ignores_odometry, "Allow manual driving with stale/degraded odometry");
-    ctx.param("odometry_component", odometry_component_, "Component whose ERROR diagnostics mean degraded odometry");
+    ctx.param("manual_ignores_odometry", cfg_.manual_ignores_odometry,
+              "Allow manual driving with stale/degraded odometry");
+    ctx.param("odometry_component", odometry_component_,
+              "Component whose ERROR diagnostics mean degraded odometry");
     ctx.param("watch_components", watch_, "Components whose ERROR diagnostics stop the drive");
   }
 
@@ -149,7 +191,8 @@ class ControllerComponent : public Component {
   void on_odom(const nav_msgs::msg::Odometry& m) {
     const auto& p = m.pose().pose();
     const auto& q = p.orientation();
-    const Pose2 pose{p.position().x(), p.position().y(), yaw_from_quaternion(q.x(), q.y(), q.z(), q.w())};
+    const Pose2 pose{p.position().x(), p.position().y(),
+                     yaw_from_quaternion(q.x(), q.y(), q.z(), q.w())};
     const auto& c = m.pose().covariance();
     const double var = std::max(c[0], c[7]);
     if (!core_->odometry(now(), from_msg(m.header().stamp()).sec(), pose, var)) ++bad_odom_;
@@ -161,9 +204,10 @@ class ControllerComponent : public Component {
     core_->attitude(std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), m.twist().twist().angular().y(),
                     std::max(0.0, now() - from_msg(m.header().stamp()).sec()));
     const auto& v = m.twist().twist().linear();
-    if (!core_->safety().plausibility(now(), {from_msg(m.header().stamp()).sec(), p.position().x(), p.position().y(),
-                                              p.position().z(), q.w(), q.x(), q.y(), q.z(),
-                                              std::sqrt(v.x() * v.x() + v.y() * v.y() + v.z() * v.z())}))
+    if (!core_->safety().plausibility(
+            now(), {from_msg(m.header().stamp()).sec(), p.position().x(), p.position().y(),
+                    p.position().z(), q.w(), q.x(), q.y(), q.z(),
+                    std::sqrt(v.x() * v.x() + v.y() * v.y() + v.z() * v.z())}))
       ctx_->log().warn("odometry implausible: {}", core_->safety().implausible_reason());
   }
 
@@ -180,7 +224,8 @@ class ControllerComponent : public Component {
 
   void on_plan(const nav_msgs::msg::Path& m) {
     std::vector<Pose2> path;
-    for (const auto& p : m.poses()) path.push_back({p.pose().position().x(), p.pose().position().y(), 0.0});
+    for (const auto& p : m.poses())
+      path.push_back({p.pose().position().x(), p.pose().position().y(), 0.0});
     core_->set_plan(path);
   }
 
@@ -188,7 +233,8 @@ class ControllerComponent : public Component {
     if (d.component() == ctx_->name()) return;
     const bool error = d.level() == peral::msg::Diagnostics_Constants::ERROR;
     if (d.component() == odometry_component_) core_->safety().set_odometry_degraded(error);
-    if (std::find(watch_.begin(), watch_.end(), d.component()) != watch_.end()) core_->safety().diagnostics(d.component(), error);
+    if (std::find(watch_.begin(), watch_.end(), d.component()) != watch_.end())
+      core_->safety().diagnostics(d.component(), error);
   }
 
   void on_octomap(const peral::msg::Octomap& m) {
@@ -199,7 +245,8 @@ class ControllerComponent : public Component {
       return;
     }
     auto t = std::make_unique<octomap::OcTree>(m.resolution());
-    std::stringstream ss(std::string(m.data().begin(), m.data().end()), std::ios::in | std::ios::binary);
+    std::stringstream ss(std::string(m.data().begin(), m.data().end()),
+                         std::ios::in | std::ios::binary);
     if (!t->readBinaryData(ss)) {
       ++bad_map_;
       return;
@@ -247,14 +294,19 @@ class ControllerComponent : public Component {
 
   void report(bool changed) {
     const auto& c = core_->counters();
-    std::string text = last_stop_ != StopReason::None ? std::string("stopped: ") + to_string(last_stop_)
+    std::string text = last_stop_ != StopReason::None
+                           ? std::string("stopped: ") + to_string(last_stop_)
                        : last_mode_ == DriveMode::Manual ? "manual"
                        : last_finished_                  ? "done"
-                                                         : (cfg_.mode == DriveMode::Goal ? "goal" : "trajectory");
-    if (last_stop_ == StopReason::UpstreamFailed) text += " (" + core_->safety().failed_component() + ")";
-    if (last_stop_ == StopReason::OdometryImplausible) text += " (" + core_->safety().implausible_reason() + ")";
+                                        : (cfg_.mode == DriveMode::Goal ? "goal" : "trajectory");
+    if (last_stop_ == StopReason::UpstreamFailed)
+      text += " (" + core_->safety().failed_component() + ")";
+    if (last_stop_ == StopReason::OdometryImplausible)
+      text += " (" + core_->safety().implausible_reason() + ")";
     if (changed) ctx_->log().info("{}", text);
-    ctx_->report(last_stop_ == StopReason::None || last_stop_ == StopReason::NoOdometry ? DiagLevel::Ok : DiagLevel::Warn,
+    ctx_->report(last_stop_ == StopReason::None || last_stop_ == StopReason::NoOdometry
+                     ? DiagLevel::Ok
+                     : DiagLevel::Warn,
                  text,
                  {{"steps", static_cast<double>(c.steps)},
                   {"stops", static_cast<double>(c.stops)},
@@ -291,5 +343,6 @@ class ControllerComponent : public Component {
 
 }  // namespace peral::controller
 
-PERAL_REGISTER_COMPONENT(peral::controller::ControllerComponent, "controller",
-                         "100 Hz tracking PID + oscillation shaping -> drive/wheels, with watchdog and manual override")
+PERAL_REGISTER_COMPONENT(
+    peral::controller::ControllerComponent, "controller",
+    "100 Hz tracking PID + oscillation shaping -> drive/wheels, with watchdog and manual override")

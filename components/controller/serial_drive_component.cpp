@@ -24,35 +24,47 @@ class SerialDriveComponent : public Component {
     ctx_ = &ctx;
     ctx.required_param("device", device_, "Serial device of the motor board, e.g. /dev/ttyUSB0");
     ctx.param("baud", baud_, "Baud rate (9600 .. 921600)", "baud");
-    ctx.param("command_timeout", timeout_, "Send zero wheels when drive/wheels is older than this", "s");
+    ctx.param("command_timeout", timeout_, "Send zero wheels when drive/wheels is older than this",
+              "s");
     ctx.param("max_wheel_speed", max_speed_, "Clamp on the wheel speeds sent", "rad/s");
     ctx.param("poll_rate", poll_rate_, "Feedback read rate", "Hz");
     ctx.param("feedback_topic", feedback_topic_, "Topic of the measured wheel speeds");
-    ctx.param("heartbeat_rate", heartbeat_rate_, "HEARTBEAT frames per second (the board's liveness check of the host)", "Hz");
-    ctx.param("feedback_timeout", feedback_timeout_, "Report the board silent (WARN) when no WHEEL_FB came for this long", "s");
-    ctx.param("reconnect_hold", reconnect_hold_, "After reopening a lost port: zero wheels for this long before commands pass", "s");
-    ctx.param("reconnect_max_interval", backoff_max_, "Longest wait between attempts to reopen a lost port", "s");
-    ctx.param("wait_for_device", wait_for_device_, "Start even when the device is absent and keep retrying (default: a missing device is a start error)");
-    if (!(poll_rate_ > 0.0 && poll_rate_ <= 2000.0)) ctx.fail_param("poll_rate", "must be in (0, 2000] Hz");
+    ctx.param("heartbeat_rate", heartbeat_rate_,
+              "HEARTBEAT frames per second (the board's liveness check of the host)", "Hz");
+    ctx.param("feedback_timeout", feedback_timeout_,
+              "Report the board silent (WARN) when no WHEEL_FB came for this long", "s");
+    ctx.param("reconnect_hold", reconnect_hold_,
+              "After reopening a lost port: zero wheels for this long before commands pass", "s");
+    ctx.param("reconnect_max_interval", backoff_max_,
+              "Longest wait between attempts to reopen a lost port", "s");
+    ctx.param("wait_for_device", wait_for_device_,
+              "Start even when the device is absent and keep retrying (default: a missing device "
+              "is a start error)");
+    if (!(poll_rate_ > 0.0 && poll_rate_ <= 2000.0))
+      ctx.fail_param("poll_rate", "must be in (0, 2000] Hz");
     if (!(timeout_ > 0.0)) ctx.fail_param("command_timeout", "must be > 0 s");
     if (!(heartbeat_rate_ >= 1.0 && heartbeat_rate_ <= poll_rate_))
       ctx.fail_param("heartbeat_rate", "must be in [1, poll_rate] Hz (the board expects >= 10 Hz)");
     if (!(feedback_timeout_ > 0.0)) ctx.fail_param("feedback_timeout", "must be > 0 s");
-    if (!(reconnect_hold_ >= 0.0 && reconnect_hold_ <= 10.0)) ctx.fail_param("reconnect_hold", "must be in [0, 10] s");
-    if (!(backoff_max_ >= 0.1 && backoff_max_ <= 60.0)) ctx.fail_param("reconnect_max_interval", "must be in [0.1, 60] s");
+    if (!(reconnect_hold_ >= 0.0 && reconnect_hold_ <= 10.0))
+      ctx.fail_param("reconnect_hold", "must be in [0, 10] s");
+    if (!(backoff_max_ >= 0.1 && backoff_max_ <= 60.0))
+      ctx.fail_param("reconnect_max_interval", "must be in [0.1, 60] s");
     backoff_ = ReconnectBackoff({0.1, backoff_max_, 2.0});
     fb_pub_ = ctx.publish<peral::msg::WheelCommand>(feedback_topic_, Qos::sensor(20));
-    ctx.subscribe<peral::msg::WheelCommand>("drive/wheels", [this](const std::shared_ptr<const peral::msg::WheelCommand>& m) {
-      last_cmd_ = ctx_->now();
-      has_cmd_ = true;
-      if (holding(last_cmd_)) return;  // just reconnected: the poll loop sends zeros
-      send(kWheelCmd, m->left(), m->right(), m->mode());
-    });
+    ctx.subscribe<peral::msg::WheelCommand>(
+        "drive/wheels", [this](const std::shared_ptr<const peral::msg::WheelCommand>& m) {
+          last_cmd_ = ctx_->now();
+          has_cmd_ = true;
+          if (holding(last_cmd_)) return;  // just reconnected: the poll loop sends zeros
+          send(kWheelCmd, m->left(), m->right(), m->mode());
+        });
     ctx.timer(1.0 / poll_rate_, [this] { poll(); });
     if (ctx.dry_run()) return;
     std::string err;
     if (!port_.open(device_, baud_, &err)) {
-      if (!wait_for_device_) ctx.fail_param("device", err + " (set wait_for_device: true to start without it)");
+      if (!wait_for_device_)
+        ctx.fail_param("device", err + " (set wait_for_device: true to start without it)");
       last_error_ = err;
     }
   }
@@ -63,14 +75,18 @@ class SerialDriveComponent : public Component {
   }
 
  private:
-  bool holding(Time now) const { return reconnects_ > 0 && (now - reconnected_at_).sec() < reconnect_hold_; }
+  bool holding(Time now) const {
+    return reconnects_ > 0 && (now - reconnected_at_).sec() < reconnect_hold_;
+  }
 
   void send(std::uint8_t type, double left, double right, std::uint8_t flags) {
     if (!port_.is_open()) return;
     WheelFrame f;
     f.type = type;
     f.seq = seq_++;
-    auto clamp = [this](double u) { return std::isfinite(u) ? std::clamp(u, -max_speed_, max_speed_) : 0.0; };
+    auto clamp = [this](double u) {
+      return std::isfinite(u) ? std::clamp(u, -max_speed_, max_speed_) : 0.0;
+    };
     f.left = static_cast<float>(clamp(left));
     f.right = static_cast<float>(clamp(right));
     if (!std::isfinite(left) || !std::isfinite(right)) f.left = f.right = 0.0f;
@@ -105,7 +121,8 @@ class SerialDriveComponent : public Component {
     ++reconnects_;
     reconnected_at_ = now;
     last_fb_ = now;
-    ctx_->log().info("drive board on {} reconnected (#{}); wheels held at zero for {} s", device_, reconnects_, reconnect_hold_);
+    ctx_->log().info("drive board on {} reconnected (#{}); wheels held at zero for {} s", device_,
+                     reconnects_, reconnect_hold_);
     send(kWheelCmd, 0.0, 0.0, 0);  // the board's state is unknown: command a stop first
   }
 
@@ -118,7 +135,9 @@ class SerialDriveComponent : public Component {
     if ((stale || holding(now)) && (now - last_sent_).sec() >= 0.1) send(kWheelCmd, 0.0, 0.0, 0);
     if ((now - last_heartbeat_).sec() >= 1.0 / heartbeat_rate_) {
       last_heartbeat_ = now;
-      const HostState st = holding(now) ? HostState::Reconnected : stale ? HostState::Idle : HostState::Driving;
+      const HostState st = holding(now) ? HostState::Reconnected
+                           : stale      ? HostState::Idle
+                                        : HostState::Driving;
       send(kHeartbeat, 0.0, 0.0, static_cast<std::uint8_t>(st));
     }
     read_feedback(now);
@@ -154,9 +173,14 @@ class SerialDriveComponent : public Component {
     const bool connected = port_.is_open();
     const bool silent = connected && (now - last_fb_).sec() > feedback_timeout_;
     std::string text = "serial drive on " + device_;
-    if (!connected) text += ": disconnected (" + last_error_ + "), retrying";
-    else if (silent) text += ": board silent (no WHEEL_FB)";
-    ctx_->report(!connected ? DiagLevel::Error : (silent || write_errors_) ? DiagLevel::Warn : DiagLevel::Ok, text,
+    if (!connected)
+      text += ": disconnected (" + last_error_ + "), retrying";
+    else if (silent)
+      text += ": board silent (no WHEEL_FB)";
+    ctx_->report(!connected                  ? DiagLevel::Error
+                 : (silent || write_errors_) ? DiagLevel::Warn
+                                             : DiagLevel::Ok,
+                 text,
                  {{"connected", connected ? 1.0 : 0.0},
                   {"disconnects", static_cast<double>(disconnects_)},
                   {"reconnects", static_cast<double>(reconnects_)},
@@ -180,7 +204,8 @@ class SerialDriveComponent : public Component {
   FrameDecoder decoder_;
   ReconnectBackoff backoff_;
   Publisher<peral::msg::WheelCommand> fb_pub_;
-  Time last_cmd_{}, last_sent_{}, last_report_{}, last_heartbeat_{}, last_fb_{}, next_attempt_{}, reconnected_at_{};
+  Time last_cmd_{}, last_sent_{}, last_report_{}, last_heartbeat_{}, last_fb_{}, next_attempt_{},
+      reconnected_at_{};
   bool has_cmd_{false};
   std::uint16_t seq_{0};
   std::uint64_t write_errors_{0}, disconnects_{0}, reconnects_{0};
@@ -189,4 +214,5 @@ class SerialDriveComponent : public Component {
 }  // namespace peral::controller
 
 PERAL_REGISTER_COMPONENT(peral::controller::SerialDriveComponent, "serial_drive",
-                         "Drive-unit serial driver: drive/wheels -> framed CRC16 serial commands + heartbeat, wheel-speed feedback, reconnects")
+                         "Drive-unit serial driver: drive/wheels -> framed CRC16 serial commands + "
+                         "heartbeat, wheel-speed feedback, reconnects")

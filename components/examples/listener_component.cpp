@@ -13,17 +13,21 @@ class Listener : public Component {
  public:
   struct Config {
     std::string topic{"chatter"};
-    std::string out;        ///< file written on stop: one "<recv_time_ns> <seq>" line per sample
+    std::string out;  ///< file written on stop: one "<recv_time_ns> <seq>" line per sample
     bool latched{false};
   };
 
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     ctx.param("topic", cfg_.topic, "Topic to listen to");
-    ctx.param("out", cfg_.out, "File written on stop (one line per sample: receive time [ns], seq)");
+    ctx.param("out", cfg_.out,
+              "File written on stop (one line per sample: receive time [ns], seq)");
     ctx.param("latched", cfg_.latched, "Subscribe with latched QoS");
     ctx.subscribe<peral::msg::Blob>(
-        cfg_.topic, [this](const std::shared_ptr<const peral::msg::Blob>& m) { got_.emplace_back(ctx_->now().ns, m->seq()); },
+        cfg_.topic,
+        [this](const std::shared_ptr<const peral::msg::Blob>& m) {
+          got_.emplace_back(ctx_->now().ns, m->seq());
+        },
         cfg_.latched ? Qos::latched() : Qos::state());
   }
 
@@ -46,4 +50,5 @@ class Listener : public Component {
 
 }  // namespace peral::examples
 
-PERAL_REGISTER_COMPONENT(peral::examples::Listener, "listener", "Records received Blob sequence numbers to a file on stop")
+PERAL_REGISTER_COMPONENT(peral::examples::Listener, "listener",
+                         "Records received Blob sequence numbers to a file on stop")

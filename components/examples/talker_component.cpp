@@ -8,11 +8,11 @@ namespace peral::examples {
 class Talker : public Component {
  public:
   struct Config {
-    double rate{10.0};           ///< [Hz]
-    int size{64};                ///< payload [bytes]
+    double rate{10.0};  ///< [Hz]
+    int size{64};       ///< payload [bytes]
     std::string topic{"chatter"};
-    bool latched{false};         ///< publish with latched QoS (late joiners get the last sample)
-    int count{0};                ///< stop publishing after this many (0: unlimited)
+    bool latched{false};  ///< publish with latched QoS (late joiners get the last sample)
+    int count{0};         ///< stop publishing after this many (0: unlimited)
   };
 
   void configure(Context& ctx) override {
@@ -33,7 +33,8 @@ class Talker : public Component {
     peral::msg::Blob b;
     b.header(make_header(ctx_->now(), ctx_->name()));
     b.seq(seq_++);
-    b.data(std::vector<std::uint8_t>(static_cast<std::size_t>(cfg_.size), static_cast<std::uint8_t>(seq_)));
+    b.data(std::vector<std::uint8_t>(static_cast<std::size_t>(cfg_.size),
+                                     static_cast<std::uint8_t>(seq_)));
     pub_.publish(std::move(b));
   }
 
@@ -45,4 +46,5 @@ class Talker : public Component {
 
 }  // namespace peral::examples
 
-PERAL_REGISTER_COMPONENT(peral::examples::Talker, "talker", "Publishes Blob samples with a sequence number at a rate")
+PERAL_REGISTER_COMPONENT(peral::examples::Talker, "talker",
+                         "Publishes Blob samples with a sequence number at a rate")

@@ -12,7 +12,8 @@ class Thrower : public Component {
     ctx.param("after_ticks", after_, "Throw on this tick", "ticks");
     ctx.param("period", period_, "Timer period", "s", Range::closed(1e-4, 3600));
     ctx.timer(period_, [this] {
-      if (++ticks_ >= after_) throw std::runtime_error("thrower: deliberate failure at tick " + std::to_string(ticks_));
+      if (++ticks_ >= after_)
+        throw std::runtime_error("thrower: deliberate failure at tick " + std::to_string(ticks_));
     });
   }
 
@@ -24,4 +25,5 @@ class Thrower : public Component {
 
 }  // namespace peral::examples
 
-PERAL_REGISTER_COMPONENT(peral::examples::Thrower, "thrower", "Throws from its timer after N ticks (tests fault handling)")
+PERAL_REGISTER_COMPONENT(peral::examples::Thrower, "thrower",
+                         "Throws from its timer after N ticks (tests fault handling)")

@@ -21,29 +21,43 @@ class Mid360 : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     ctx.param("bind_ip", bind_ip_, "Local IPv4 address to receive on (0.0.0.0: all)");
-    ctx.param("point_port", point_port_, "Host port of the point-cloud stream", "UDP port", Range::closed(0, 65535));
-    ctx.param("imu_port", imu_port_, "Host port of the IMU stream (0: no IMU)", "UDP port", Range::closed(0, 65535));
-    ctx.param("frame_period", frame_period_, "Integration window per published frame", "s", Range::positive(1));
+    ctx.param("point_port", point_port_, "Host port of the point-cloud stream", "UDP port",
+              Range::closed(0, 65535));
+    ctx.param("imu_port", imu_port_, "Host port of the IMU stream (0: no IMU)", "UDP port",
+              Range::closed(0, 65535));
+    ctx.param("frame_period", frame_period_, "Integration window per published frame", "s",
+              Range::positive(1));
     ctx.param("frame_id", frame_id_, "frame_id of lidar/raw and imu");
     ctx.choice_param("time_source", time_source_, {"host", "sensor"},
-                     "host: shift sensor time to the host clock at the first packet; sensor: use it as is (PTP/GPS)");
-    ctx.param("check_crc", check_crc_, "Verify the packet CRC-32 over timestamp + data (off only for broken firmware)");
-    ctx.param("max_frame_points", max_frame_points_, "Points kept per frame; more in one window are dropped (counted)", "points",
+                     "host: shift sensor time to the host clock at the first packet; sensor: use "
+                     "it as is (PTP/GPS)");
+    ctx.param("check_crc", check_crc_,
+              "Verify the packet CRC-32 over timestamp + data (off only for broken firmware)");
+    ctx.param("max_frame_points", max_frame_points_,
+              "Points kept per frame; more in one window are dropped (counted)", "points",
               Range::closed(1000, 2e7));
-    ctx.param("max_frame_open", max_frame_open_, "Host time an open frame may outlive its window before it is published as is", "s",
+    ctx.param("max_frame_open", max_frame_open_,
+              "Host time an open frame may outlive its window before it is published as is", "s",
               Range::positive(60));
-    ctx.param("max_clock_jump", max_clock_jump_, "Sensor-time step between packets treated as a clock jump (confirmed by a second packet) or an outlier", "s");
+    ctx.param("max_clock_jump", max_clock_jump_,
+              "Sensor-time step between packets treated as a clock jump (confirmed by a second "
+              "packet) or an outlier",
+              "s");
     ctx.param("poll_period", poll_period_, "Socket polling period", "s", Range::positive(1));
-    ctx.param("acc_scale", acc_scale_, "Accelerometer unit conversion (Mid-360 reports g)", "m/s^2 per g", Range::positive(1e3));
+    ctx.param("acc_scale", acc_scale_, "Accelerometer unit conversion (Mid-360 reports g)",
+              "m/s^2 per g", Range::positive(1e3));
     ctx.param("points_topic", points_topic_, "Output cloud topic");
     ctx.param("imu_topic", imu_topic_, "Output IMU topic");
-    if (!(max_clock_jump_ > frame_period_ && max_clock_jump_ <= 3600)) ctx.fail_param("max_clock_jump", "must be in (frame_period, 3600] s");
-    assembler_ = LivoxFrameAssembler({frame_period_, static_cast<std::size_t>(max_frame_points_), max_frame_open_, max_clock_jump_});
+    if (!(max_clock_jump_ > frame_period_ && max_clock_jump_ <= 3600))
+      ctx.fail_param("max_clock_jump", "must be in (frame_period, 3600] s");
+    assembler_ = LivoxFrameAssembler({frame_period_, static_cast<std::size_t>(max_frame_points_),
+                                      max_frame_open_, max_clock_jump_});
     cloud_pub_ = ctx.publish<sensor_msgs::msg::PointCloud2>(points_topic_, Qos::sensor());
     imu_pub_ = ctx.publish<sensor_msgs::msg::Imu>(imu_topic_, Qos::sensor(200));
     if (ctx.dry_run()) return;
     std::string why;
-    if (!points_sock_.bind(bind_ip_, static_cast<std::uint16_t>(point_port_), &why)) ctx.fail_param("point_port", why);
+    if (!points_sock_.bind(bind_ip_, static_cast<std::uint16_t>(point_port_), &why))
+      ctx.fail_param("point_port", why);
     if (imu_port_ > 0 && !imu_sock_.bind(bind_ip_, static_cast<std::uint16_t>(imu_port_), &why))
       ctx.fail_param("imu_port", why);
     ctx.timer(poll_period_, [this] { poll(); });
@@ -65,7 +79,8 @@ class Mid360 : public Component {
       offset_ = std::max(ctx_->now().ns, last_stamp_ + 1) - static_cast<std::int64_t>(sensor_ns);
       offset_epoch_ = epoch;
     }
-    return Time{static_cast<std::int64_t>(sensor_ns) + (epoch < offset_epoch_ ? prev_offset_ : *offset_)};
+    return Time{static_cast<std::int64_t>(sensor_ns) +
+                (epoch < offset_epoch_ ? prev_offset_ : *offset_)};
   }
 
   void poll() {
@@ -109,7 +124,8 @@ class Mid360 : public Component {
       const Time t = to_host(m.t_ns, assembler_.epoch());
       // Host mode: a sample far from now is off the sensor's timeline (a jump not yet confirmed
       // by the point stream, or a stray stamp); publishing it would break IMU time order.
-      if (time_source_ == "host" && std::abs(t.ns - ctx_->now().ns) > static_cast<std::int64_t>(max_clock_jump_ * 1e9)) {
+      if (time_source_ == "host" &&
+          std::abs(t.ns - ctx_->now().ns) > static_cast<std::int64_t>(max_clock_jump_ * 1e9)) {
         ++count_["imu_time_outliers"];
         continue;
       }
@@ -117,7 +133,8 @@ class Mid360 : public Component {
       sensor_msgs::msg::Imu msg;
       msg.header(make_header(t, frame_id_));
       msg.angular_velocity(to_msg_vec({m.gyro[0], m.gyro[1], m.gyro[2]}));
-      msg.linear_acceleration(to_msg_vec(Eigen::Vector3d(m.acc[0], m.acc[1], m.acc[2]) * acc_scale_));
+      msg.linear_acceleration(
+          to_msg_vec(Eigen::Vector3d(m.acc[0], m.acc[1], m.acc[2]) * acc_scale_));
       msg.orientation_covariance()[0] = -1;  // no orientation estimate
       imu_pub_.publish(std::move(msg));
       ++count_["imu"];
@@ -128,18 +145,27 @@ class Mid360 : public Component {
     const auto& a = assembler_.stats();
     const auto& q = a.sequence;
     std::vector<std::pair<std::string, double>> c{
-        {"packets", double(a.packets)},          {"points", double(a.points)},
-        {"late_points", double(a.late_points)},  {"overflow_points", double(a.overflow_points)},
-        {"lost_packets", double(q.lost)},        {"reordered_packets", double(q.reordered)},
-        {"duplicate_packets", double(q.duplicates)}, {"sequence_restarts", double(q.restarts)},
-        {"clock_jumps", double(a.clock_jumps)},  {"outlier_packets", double(a.outlier_packets)},
-        {"time_type_changes", double(a.time_type_changes)}, {"stale_frames", double(a.stale_frames)}};
+        {"packets", double(a.packets)},
+        {"points", double(a.points)},
+        {"late_points", double(a.late_points)},
+        {"overflow_points", double(a.overflow_points)},
+        {"lost_packets", double(q.lost)},
+        {"reordered_packets", double(q.reordered)},
+        {"duplicate_packets", double(q.duplicates)},
+        {"sequence_restarts", double(q.restarts)},
+        {"clock_jumps", double(a.clock_jumps)},
+        {"outlier_packets", double(a.outlier_packets)},
+        {"time_type_changes", double(a.time_type_changes)},
+        {"stale_frames", double(a.stale_frames)}};
     // Warn on anything outside bytes did to us; say which, so "ok" means ok.
     std::vector<std::string> why;
     if (q.lost > last_.lost) why.push_back("packets lost");
-    if (a.late_points > last_late_ || a.overflow_points > last_overflow_) why.push_back("points dropped (late / overfull frame)");
-    if (a.clock_jumps + a.outlier_packets + a.time_type_changes > last_clock_) why.push_back("sensor clock jumped");
-    if (a.packets > last_packets_ && a.frames == last_frames_) why.push_back("packets but no frames (sensor clock stuck?)");
+    if (a.late_points > last_late_ || a.overflow_points > last_overflow_)
+      why.push_back("points dropped (late / overfull frame)");
+    if (a.clock_jumps + a.outlier_packets + a.time_type_changes > last_clock_)
+      why.push_back("sensor clock jumped");
+    if (a.packets > last_packets_ && a.frames == last_frames_)
+      why.push_back("packets but no frames (sensor clock stuck?)");
     std::uint64_t bad = 0;
     for (const auto& [k, v] : count_) {
       c.emplace_back(k, static_cast<double>(v));
@@ -168,7 +194,8 @@ class Mid360 : public Component {
   std::uint64_t offset_epoch_{0};
   std::int64_t prev_offset_{0}, last_stamp_{0};
   SequenceStats last_;  ///< counters at the previous report: warnings are about the last period
-  std::uint64_t last_late_{0}, last_overflow_{0}, last_bad_{0}, last_clock_{0}, last_packets_{0}, last_frames_{0};
+  std::uint64_t last_late_{0}, last_overflow_{0}, last_bad_{0}, last_clock_{0}, last_packets_{0},
+      last_frames_{0};
   UdpSocket points_sock_, imu_sock_;
   LivoxFrameAssembler assembler_;
   std::optional<std::int64_t> offset_;

@@ -21,46 +21,58 @@ class LivoxReplayComponent : public Component {
   struct Config {
     std::string in_points{"sensor/lidar_raw"};  ///< frames to packetize (PERAL layout, per-point t)
     std::string in_imu{"sensor/imu"};
-    std::string dest_ip{"127.0.0.1"};           ///< where the driver listens
-    int point_port{56301}, imu_port{56401};     ///< Mid-360 host ports (Livox SDK2 defaults)
-    double send_delay{0.1};                     ///< [s] packet leaves at its sensor time + this
-    double clock_reset_at{-1.0};                ///< [s] after start: inject a sensor clock jump (< 0: never)
-    double clock_reset{-3.0};                   ///< [s] size of that jump
-    double gravity{9.80665};                    ///< [m/s^2 per g] the Mid-360 reports acceleration in g
+    std::string dest_ip{"127.0.0.1"};        ///< where the driver listens
+    int point_port{56301}, imu_port{56401};  ///< Mid-360 host ports (Livox SDK2 defaults)
+    double send_delay{0.1};                  ///< [s] packet leaves at its sensor time + this
+    double clock_reset_at{-1.0};  ///< [s] after start: inject a sensor clock jump (< 0: never)
+    double clock_reset{-3.0};     ///< [s] size of that jump
+    double gravity{9.80665};      ///< [m/s^2 per g] the Mid-360 reports acceleration in g
   };
 
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     ctx.param("in_points", cfg_.in_points, "Input frames (PointCloud2 with per-point t)");
     ctx.param("in_imu", cfg_.in_imu, "Input IMU samples");
-    ctx.param("dest_ip", cfg_.dest_ip, "Destination IPv4 address of the packets (the driver's host)");
+    ctx.param("dest_ip", cfg_.dest_ip,
+              "Destination IPv4 address of the packets (the driver's host)");
     ctx.param("point_port", cfg_.point_port, "Destination port of point packets", "UDP port");
     ctx.param("imu_port", cfg_.imu_port, "Destination port of IMU packets (0: none)", "UDP port");
-    ctx.param("points_per_second", pk_.points_per_second, "Sensor shot rate (Mid-360: 200000)", "1/s");
+    ctx.param("points_per_second", pk_.points_per_second, "Sensor shot rate (Mid-360: 200000)",
+              "1/s");
     ctx.param("points_per_packet", pk_.points_per_packet, "Shots per point packet (Mid-360: 96)");
     ctx.param("loss", pk_.loss, "Injected packet loss probability", "0..1");
-    ctx.param("reorder", pk_.reorder, "Injected probability of swapping a packet with the next", "0..1");
-    ctx.param("send_delay", cfg_.send_delay, "A packet leaves at its sensor time plus this (one frame: clouds arrive whole)", "s");
-    ctx.param("clock_reset_at", cfg_.clock_reset_at, "Inject a sensor clock jump this long after start (< 0: never)", "s");
+    ctx.param("reorder", pk_.reorder, "Injected probability of swapping a packet with the next",
+              "0..1");
+    ctx.param("send_delay", cfg_.send_delay,
+              "A packet leaves at its sensor time plus this (one frame: clouds arrive whole)", "s");
+    ctx.param("clock_reset_at", cfg_.clock_reset_at,
+              "Inject a sensor clock jump this long after start (< 0: never)", "s");
     ctx.param("clock_reset", cfg_.clock_reset, "Size of the injected clock jump", "s");
-    if (!(pk_.points_per_second >= 1000.0 && pk_.points_per_second <= 2e6)) ctx.fail_param("points_per_second", "must be in [1e3, 2e6]");
+    if (!(pk_.points_per_second >= 1000.0 && pk_.points_per_second <= 2e6))
+      ctx.fail_param("points_per_second", "must be in [1e3, 2e6]");
     if (pk_.points_per_packet < 1 || pk_.points_per_packet > 100)
-      ctx.fail_param("points_per_packet", "must be 1..100 (a 1500-byte MTU holds 104 cartesian points)");
+      ctx.fail_param("points_per_packet",
+                     "must be 1..100 (a 1500-byte MTU holds 104 cartesian points)");
     if (!(pk_.loss >= 0.0 && pk_.loss < 1.0)) ctx.fail_param("loss", "must be in [0, 1)");
     if (!(pk_.reorder >= 0.0 && pk_.reorder <= 1.0)) ctx.fail_param("reorder", "must be in [0, 1]");
-    if (!(cfg_.send_delay >= 0.0 && cfg_.send_delay <= 1.0)) ctx.fail_param("send_delay", "must be in [0, 1] s");
-    if (cfg_.point_port < 1 || cfg_.point_port > 65535) ctx.fail_param("point_port", "must be 1..65535");
+    if (!(cfg_.send_delay >= 0.0 && cfg_.send_delay <= 1.0))
+      ctx.fail_param("send_delay", "must be in [0, 1] s");
+    if (cfg_.point_port < 1 || cfg_.point_port > 65535)
+      ctx.fail_param("point_port", "must be 1..65535");
     if (cfg_.imu_port < 0 || cfg_.imu_port > 65535) ctx.fail_param("imu_port", "must be 0..65535");
     pk_.seed = ctx.seed();
     packetizer_ = LivoxPacketizer(pk_);
-    ctx.subscribe<sensor_msgs::msg::PointCloud2>(cfg_.in_points, [this](const auto& m) { on_frame(*m); }, Qos::sensor());
+    ctx.subscribe<sensor_msgs::msg::PointCloud2>(
+        cfg_.in_points, [this](const auto& m) { on_frame(*m); }, Qos::sensor());
     if (cfg_.imu_port > 0)
-      ctx.subscribe<sensor_msgs::msg::Imu>(cfg_.in_imu, [this](const auto& m) { on_imu(*m); }, Qos::sensor(400));
+      ctx.subscribe<sensor_msgs::msg::Imu>(
+          cfg_.in_imu, [this](const auto& m) { on_imu(*m); }, Qos::sensor(400));
     ctx.timer(0.001, [this] { drain(); });
     ctx.timer(1.0, [this] { report(); });
     if (ctx.dry_run()) return;
     std::string why;
-    if (!sock_.bind("0.0.0.0", 0, &why)) ctx.fail_param("dest_ip", "cannot open a UDP socket: " + why);
+    if (!sock_.bind("0.0.0.0", 0, &why))
+      ctx.fail_param("dest_ip", "cannot open a UDP socket: " + why);
   }
 
   void stop() override {
@@ -75,7 +87,9 @@ class LivoxReplayComponent : public Component {
   };
 
   // Sensor time -> host time: fixed at the first frame, so packets keep the sensor's spacing.
-  std::int64_t host_due(std::uint64_t sensor_ns) const { return static_cast<std::int64_t>(sensor_ns) + offset_ns_; }
+  std::int64_t host_due(std::uint64_t sensor_ns) const {
+    return static_cast<std::int64_t>(sensor_ns) + offset_ns_;
+  }
 
   void on_frame(const sensor_msgs::msg::PointCloud2& m) {
     std::string why;
@@ -99,15 +113,18 @@ class LivoxReplayComponent : public Component {
       start_ = ctx_->now();
     }
     inject_clock_reset();
-    for (auto& p : packetizer_.frame(static_cast<std::uint64_t>(stamp.ns), pts)) queue_.push_back({host_due(p.sensor_ns), std::move(p)});
+    for (auto& p : packetizer_.frame(static_cast<std::uint64_t>(stamp.ns), pts))
+      queue_.push_back({host_due(p.sensor_ns), std::move(p)});
     drain();
   }
 
   void on_imu(const sensor_msgs::msg::Imu& m) {
     if (!started_) return;  // packets only once the sensor-to-host mapping exists
     inject_clock_reset();
-    const Eigen::Vector3d w = to_eigen(m.angular_velocity()), a = to_eigen(m.linear_acceleration()) / cfg_.gravity;
-    const float gyro[3] = {float(w.x()), float(w.y()), float(w.z())}, acc[3] = {float(a.x()), float(a.y()), float(a.z())};
+    const Eigen::Vector3d w = to_eigen(m.angular_velocity()),
+                          a = to_eigen(m.linear_acceleration()) / cfg_.gravity;
+    const float gyro[3] = {float(w.x()), float(w.y()), float(w.z())},
+                acc[3] = {float(a.x()), float(a.y()), float(a.z())};
     const auto t = static_cast<std::uint64_t>(from_msg(m.header().stamp()).ns);
     auto p = packetizer_.imu(t, gyro, acc);
     // Keep the queue in due order: IMU samples interleave with the point packets of a frame.
@@ -118,7 +135,9 @@ class LivoxReplayComponent : public Component {
   }
 
   void inject_clock_reset() {
-    if (cfg_.clock_reset_at < 0.0 || reset_done_ || (ctx_->now() - start_).sec() < cfg_.clock_reset_at) return;
+    if (cfg_.clock_reset_at < 0.0 || reset_done_ ||
+        (ctx_->now() - start_).sec() < cfg_.clock_reset_at)
+      return;
     packetizer_.set_clock_offset(static_cast<std::int64_t>(cfg_.clock_reset * 1e9));
     reset_done_ = true;
     ctx_->log().info("injected a sensor clock jump of {} s", cfg_.clock_reset);
@@ -139,11 +158,18 @@ class LivoxReplayComponent : public Component {
 
   void report() {
     const auto& s = packetizer_.stats();
-    ctx_->report(send_errors_ || bad_frames_ ? DiagLevel::Warn : DiagLevel::Ok, "livox replay to " + cfg_.dest_ip,
-                 {{"packets", double(s.packets)}, {"imu_packets", double(s.imu_packets)}, {"returns", double(s.returns)},
-                  {"shots", double(s.shots)}, {"lost_injected", double(s.lost)}, {"reordered_injected", double(s.reordered)},
-                  {"off_grid", double(s.off_grid)}, {"queued", double(queue_.size())},
-                  {"send_errors", double(send_errors_)}, {"bad_frames", double(bad_frames_)}});
+    ctx_->report(send_errors_ || bad_frames_ ? DiagLevel::Warn : DiagLevel::Ok,
+                 "livox replay to " + cfg_.dest_ip,
+                 {{"packets", double(s.packets)},
+                  {"imu_packets", double(s.imu_packets)},
+                  {"returns", double(s.returns)},
+                  {"shots", double(s.shots)},
+                  {"lost_injected", double(s.lost)},
+                  {"reordered_injected", double(s.reordered)},
+                  {"off_grid", double(s.off_grid)},
+                  {"queued", double(queue_.size())},
+                  {"send_errors", double(send_errors_)},
+                  {"bad_frames", double(bad_frames_)}});
   }
 
   Context* ctx_{nullptr};
@@ -161,4 +187,5 @@ class LivoxReplayComponent : public Component {
 }  // namespace peral::livox_replay
 
 PERAL_REGISTER_COMPONENT(peral::livox_replay::LivoxReplayComponent, "livox_replay",
-                         "Frames + IMU -> Livox Mid-360 UDP packets at the sensor's rate (loss, reorder, clock reset injectable)")
+                         "Frames + IMU -> Livox Mid-360 UDP packets at the sensor's rate (loss, "
+                         "reorder, clock reset injectable)")

@@ -33,32 +33,47 @@ class MappingComponent : public Component {
     ctx_ = &ctx;
     auto& m = cfg_.mapper;
     ctx.param("resolution", m.resolution, "Octree leaf size", "m");
-    ctx.param("max_range", m.max_range, "Returns farther are not occupied (their rays still carve)", "m");
+    ctx.param("max_range", m.max_range, "Returns farther are not occupied (their rays still carve)",
+              "m");
     ctx.param("min_range", m.min_range, "Closer returns (the robot itself) are dropped", "m");
     ctx.param("carve", m.carve, "Free-space ray carving");
-    ctx.param("carve_rays", m.carve_rays, "Free-space rays per frame, rotating subset (0 = every point)");
+    ctx.param("carve_rays", m.carve_rays,
+              "Free-space rays per frame, rotating subset (0 = every point)");
     ctx.param("carve_range", m.carve_range, "Free space is carved this far at most", "m");
-    ctx.param("carve_end_margin", m.carve_end_margin, "Stop carving this short of the endpoint", "m");
-    ctx.param("see_through", m.see_through, "Clear occupied voxels every ray sees through (moving objects)");
-    ctx.param("see_through_range", m.see_through_range, "Rays are walked this far at most for see_through", "m");
-    ctx.choice_param("sensor_origin_from", cfg_.origin_from, {"odom", "fixed"}, "Where the ray origin comes from");
-    ctx.param("lidar_offset", cfg_.lidar_offset, "LiDAR origin relative to the odom position, odom-attitude frame", "m");
-    ctx.param("fixed_origin", cfg_.fixed_origin, "Ray origin in world when sensor_origin_from = fixed", "m");
-    ctx.param("odom_max_age", cfg_.odom_max_age, "Drop clouds without an odom sample this close in time", "s");
-    ctx.param("reference", cfg_.reference, "Reference map (.bt/.ot/.pcd) for completeness; empty = none");
-    ctx.param("eval_resolution", cfg_.eval_resolution, "Completeness resolution (0 = map resolution)", "m");
+    ctx.param("carve_end_margin", m.carve_end_margin, "Stop carving this short of the endpoint",
+              "m");
+    ctx.param("see_through", m.see_through,
+              "Clear occupied voxels every ray sees through (moving objects)");
+    ctx.param("see_through_range", m.see_through_range,
+              "Rays are walked this far at most for see_through", "m");
+    ctx.choice_param("sensor_origin_from", cfg_.origin_from, {"odom", "fixed"},
+                     "Where the ray origin comes from");
+    ctx.param("lidar_offset", cfg_.lidar_offset,
+              "LiDAR origin relative to the odom position, odom-attitude frame", "m");
+    ctx.param("fixed_origin", cfg_.fixed_origin,
+              "Ray origin in world when sensor_origin_from = fixed", "m");
+    ctx.param("odom_max_age", cfg_.odom_max_age,
+              "Drop clouds without an odom sample this close in time", "s");
+    ctx.param("reference", cfg_.reference,
+              "Reference map (.bt/.ot/.pcd) for completeness; empty = none");
+    ctx.param("eval_resolution", cfg_.eval_resolution,
+              "Completeness resolution (0 = map resolution)", "m");
     ctx.param("floor_height", cfg_.completeness.floor_height, "World z of the floor", "m");
-    ctx.param("near_ground_max", cfg_.completeness.near_ground_max, "Top of the near-ground band above the floor", "m");
+    ctx.param("near_ground_max", cfg_.completeness.near_ground_max,
+              "Top of the near-ground band above the floor", "m");
     ctx.param("stats_period", cfg_.stats_period, "map/stats period", "s");
     ctx.param("octomap_period", cfg_.octomap_period, "map/octomap period (only when changed)", "s");
-    ctx.param("output", cfg_.output, "Output base path: writes <output>.bt and <output>.pcd (empty = no save)");
+    ctx.param("output", cfg_.output,
+              "Output base path: writes <output>.bt and <output>.pcd (empty = no save)");
     ctx.param("save_period", cfg_.save_period, "Periodic save (0 = only on stop / on demand)", "s");
-    ctx.param("completeness_csv", cfg_.completeness_csv, "Write C over time (t, C, C_near) here on stop");
+    ctx.param("completeness_csv", cfg_.completeness_csv,
+              "Write C over time (t, C, C_near) here on stop");
     ctx.param("detector", cfg_.detector, "Run the ground-target detector");
     ctx.param("detect_period", cfg_.detect_period, "Detector period", "s");
     ctx.param("detect_radius", cfg_.detect_radius, "Detector looks this far around the robot", "m");
     ctx.param("detect_dirty_only", cfg_.detect_dirty_only,
-              "Re-run the detector only when a voxel in its box changed state (else reuse the last pass)");
+              "Re-run the detector only when a voxel in its box changed state (else reuse the last "
+              "pass)");
     auto& d = cfg_.det;
     ctx.param("target_length", cfg_.target_length, "Lying-person long axis [min, max]", "m");
     ctx.param("target_width", cfg_.target_width, "Lying-person short axis [min, max]", "m");
@@ -70,11 +85,13 @@ class MappingComponent : public Component {
     ctx.param("max_ground_slope", d.max_slope_deg, "Steepest ground the detector follows", "deg");
 
     auto pair = [&](const char* key, const std::vector<double>& v, double& lo, double& hi) {
-      if (v.size() != 2 || !(v[0] <= v[1])) ctx.fail_param(key, "expected [min, max] with min <= max");
+      if (v.size() != 2 || !(v[0] <= v[1]))
+        ctx.fail_param(key, "expected [min, max] with min <= max");
       lo = v[0];
       hi = v[1];
     };
-    if (m.resolution <= 0.0 || m.resolution > 1.0) ctx.fail_param("resolution", "must be in (0, 1] m");
+    if (m.resolution <= 0.0 || m.resolution > 1.0)
+      ctx.fail_param("resolution", "must be in (0, 1] m");
     if (m.max_range <= m.min_range) ctx.fail_param("max_range", "must exceed min_range");
     if (cfg_.lidar_offset.size() != 3) ctx.fail_param("lidar_offset", "expected [x, y, z]");
     if (cfg_.fixed_origin.size() != 3) ctx.fail_param("fixed_origin", "expected [x, y, z]");
@@ -86,15 +103,18 @@ class MappingComponent : public Component {
     d.floor_height = cfg_.completeness.floor_height;
     const double eval_res = cfg_.eval_resolution > 0 ? cfg_.eval_resolution : m.resolution;
     if (eval_res < m.resolution * (1 - 1e-9))
-      ctx.fail_param("eval_resolution", "finer than the map resolution " + std::to_string(m.resolution) + " m");
+      ctx.fail_param("eval_resolution",
+                     "finer than the map resolution " + std::to_string(m.resolution) + " m");
 
     stats_pub_ = ctx.publish<peral::msg::MapStats>("map/stats", Qos::state());
     octomap_pub_ = ctx.publish<peral::msg::Octomap>("map/octomap", Qos::latched());
     targets_pub_ = ctx.publish<peral::msg::GroundTargets>("targets", Qos::state());
     ctx.subscribe<sensor_msgs::msg::PointCloud2>(
         "cloud/registered", [this](const auto& msg) { on_cloud(*msg); }, Qos::sensor(5));
-    ctx.subscribe<nav_msgs::msg::Odometry>("odom", [this](const auto& msg) { on_odom(*msg); }, Qos::state(50));
-    ctx.subscribe<std_msgs::msg::Header>("map/save", [this](const auto& msg) { save(msg->frame_id()); });
+    ctx.subscribe<nav_msgs::msg::Odometry>(
+        "odom", [this](const auto& msg) { on_odom(*msg); }, Qos::state(50));
+    ctx.subscribe<std_msgs::msg::Header>("map/save",
+                                         [this](const auto& msg) { save(msg->frame_id()); });
     ctx.timer(cfg_.stats_period, [this] { publish_stats(); });
     ctx.timer(cfg_.octomap_period, [this] { publish_octomap(); });
     if (cfg_.detector) ctx.timer(cfg_.detect_period, [this] { detect(); });
@@ -104,7 +124,8 @@ class MappingComponent : public Component {
     if (!cfg_.reference.empty()) {
       auto ref = load_voxel_set(cfg_.reference, eval_res);
       if (!ref.ok) ctx.fail_param("reference", ref.error);
-      ctx.log().info("reference '{}': {} voxels at {} m", cfg_.reference, ref.voxels.size(), eval_res);
+      ctx.log().info("reference '{}': {} voxels at {} m", cfg_.reference, ref.voxels.size(),
+                     eval_res);
       eval_.emplace(std::move(ref.voxels), m.resolution, cfg_.completeness);
     }
     mapper_ = std::make_unique<OccupancyMapper>(m);
@@ -118,12 +139,16 @@ class MappingComponent : public Component {
     save("");
     if (!cfg_.completeness_csv.empty()) {
       std::string why;
-      const bool ok = write_atomically(cfg_.completeness_csv, [&](std::ostream& o) {
-        o << "t,completeness,completeness_near_ground,occupied_voxels,memory_bytes\n";
-        for (const auto& s : history_)
-          o << s.t << ',' << s.c << ',' << s.c_near << ',' << s.occupied << ',' << s.memory << '\n';
-        return static_cast<bool>(o);
-      }, &why);
+      const bool ok = write_atomically(
+          cfg_.completeness_csv,
+          [&](std::ostream& o) {
+            o << "t,completeness,completeness_near_ground,occupied_voxels,memory_bytes\n";
+            for (const auto& s : history_)
+              o << s.t << ',' << s.c << ',' << s.c_near << ',' << s.occupied << ',' << s.memory
+                << '\n';
+            return static_cast<bool>(o);
+          },
+          &why);
       if (!ok) ctx_->log().error("completeness_csv: {}", why);
     }
   }
@@ -134,18 +159,18 @@ class MappingComponent : public Component {
     std::string origin_from{"odom"};
     std::vector<double> lidar_offset{0.0, 0.0, 0.175};  ///< [m] sim default (platform.hpp)
     std::vector<double> fixed_origin{0.0, 0.0, 0.0};
-    double odom_max_age{0.5};          ///< [s]
+    double odom_max_age{0.5};  ///< [s]
     std::string reference;
-    double eval_resolution{0.0};       ///< [m] 0 = map resolution
+    double eval_resolution{0.0};  ///< [m] 0 = map resolution
     CompletenessConfig completeness;
-    double stats_period{1.0};          ///< [s]
-    double octomap_period{5.0};        ///< [s]
+    double stats_period{1.0};    ///< [s]
+    double octomap_period{5.0};  ///< [s]
     std::string output;
-    double save_period{0.0};           ///< [s]
+    double save_period{0.0};  ///< [s]
     std::string completeness_csv;
     bool detector{true};
-    double detect_period{1.0};         ///< [s]
-    double detect_radius{8.0};         ///< [m]
+    double detect_period{1.0};  ///< [s]
+    double detect_radius{8.0};  ///< [m]
     bool detect_dirty_only{true};
     std::vector<double> target_length{1.2, 2.0}, target_width{0.3, 0.8}, target_height{0.1, 0.4};
     std::vector<double> band{0.08, 0.6};
@@ -172,7 +197,8 @@ class MappingComponent : public Component {
     const OdomSample* best = nullptr;
     for (const auto& s : odom_)
       if (!best || std::llabs(s.t_ns - t_ns) < std::llabs(best->t_ns - t_ns)) best = &s;
-    if (!best || std::llabs(best->t_ns - t_ns) > static_cast<std::int64_t>(cfg_.odom_max_age * 1e9)) return {};
+    if (!best || std::llabs(best->t_ns - t_ns) > static_cast<std::int64_t>(cfg_.odom_max_age * 1e9))
+      return {};
     const Eigen::Vector3d off(cfg_.lidar_offset[0], cfg_.lidar_offset[1], cfg_.lidar_offset[2]);
     return (best->pose * off).cast<float>();
   }
@@ -180,10 +206,15 @@ class MappingComponent : public Component {
   void on_cloud(const sensor_msgs::msg::PointCloud2& msg) {
     std::string why;
     auto view = CloudView::make(msg, &why);
-    if (!view) { ++bad_clouds_; warn_once(bad_warned_, "cloud/registered rejected: " + why); return; }
+    if (!view) {
+      ++bad_clouds_;
+      warn_once(bad_warned_, "cloud/registered rejected: " + why);
+      return;
+    }
     if (!msg.header().frame_id().empty() && msg.header().frame_id() != "world") {
       ++wrong_frame_;
-      warn_once(frame_warned_, "cloud/registered in frame '" + msg.header().frame_id() + "', expected 'world'");
+      warn_once(frame_warned_,
+                "cloud/registered in frame '" + msg.header().frame_id() + "', expected 'world'");
       return;
     }
     float t_end = 0.f;
@@ -192,9 +223,13 @@ class MappingComponent : public Component {
       points_[i] = view->xyz(i);
       if (std::isfinite(view->time(i))) t_end = std::max(t_end, view->time(i));
     }
-    const std::int64_t stamp = from_msg(msg.header().stamp()).ns + static_cast<std::int64_t>(t_end * 1e9);
+    const std::int64_t stamp =
+        from_msg(msg.header().stamp()).ns + static_cast<std::int64_t>(t_end * 1e9);
     const auto origin = origin_for(stamp);
-    if (!origin) { ++no_origin_; return; }
+    if (!origin) {
+      ++no_origin_;
+      return;
+    }
     robot_ = *origin;
     const auto r = mapper_->insert(points_, *origin);
     non_finite_ += r.non_finite;
@@ -218,8 +253,10 @@ class MappingComponent : public Component {
       // Incremental: apply the occupancy flips since the last tick (a full recount only when
       // the journal no longer holds them, or in plain mode).
       const auto batch = mapper_->changes_since(eval_cursor_);
-      if (batch.complete) eval_->apply(batch.changes);
-      else eval_->rebuild(mapper_->tree());
+      if (batch.complete)
+        eval_->apply(batch.changes);
+      else
+        eval_->rebuild(mapper_->tree());
       eval_cursor_ = batch.next;
       const auto c = eval_->result();
       s.reference_voxels(static_cast<std::uint32_t>(c.reference_voxels));
@@ -229,22 +266,29 @@ class MappingComponent : public Component {
         s.completeness_near_ground(c.completeness_near_ground);
       }
     }
-    history_.push_back({ctx_->now().ns * 1e-9, s.completeness(), s.completeness_near_ground(), counts.occupied,
-                        mapper_->memory_bytes()});
+    history_.push_back({ctx_->now().ns * 1e-9, s.completeness(), s.completeness_near_ground(),
+                        counts.occupied, mapper_->memory_bytes()});
     stats_pub_.publish(std::move(s));
-    const auto lvl = (bad_clouds_ + wrong_frame_ + no_origin_) > 0 ? DiagLevel::Warn : DiagLevel::Ok;
-    ctx_->report(lvl, "mapping", {{"frames", double(mapper_->frames())}, {"bad_clouds", double(bad_clouds_)},
-                                  {"wrong_frame", double(wrong_frame_)}, {"no_origin", double(no_origin_)},
-                                  {"non_finite_points", double(non_finite_)},
-                                  {"clouds_with_nan", double(clouds_with_nan_)},
-                                  {"targets_confirmed", double(confirmed_events_)},
-                                  {"targets_retracted", double(retracted_events_)},
-                                  {"detector_clean_passes", double(clean_passes_)}});
+    const auto lvl =
+        (bad_clouds_ + wrong_frame_ + no_origin_) > 0 ? DiagLevel::Warn : DiagLevel::Ok;
+    ctx_->report(lvl, "mapping",
+                 {{"frames", double(mapper_->frames())},
+                  {"bad_clouds", double(bad_clouds_)},
+                  {"wrong_frame", double(wrong_frame_)},
+                  {"no_origin", double(no_origin_)},
+                  {"non_finite_points", double(non_finite_)},
+                  {"clouds_with_nan", double(clouds_with_nan_)},
+                  {"targets_confirmed", double(confirmed_events_)},
+                  {"targets_retracted", double(retracted_events_)},
+                  {"detector_clean_passes", double(clean_passes_)}});
   }
 
   void publish_octomap() {
     if (!mapper_ || !octomap_dirty_) return;
     mapper_->finish();
+    // Serialising the tree costs ~1 s of a 60 s run; with no reader it stays dirty instead, so
+    // a reader that joins later (a station over DDS) gets the map within one period.
+    if (octomap_pub_.subscribers() == 0) return;
     std::ostringstream os;
     mapper_->tree().writeBinaryData(os);
     const std::string bytes = os.str();
@@ -261,21 +305,25 @@ class MappingComponent : public Component {
     // The box around the robot snaps to a 1 m grid, so that it stays the same while the robot
     // moves within a tile: the detector is a function of the map inside it, and a pass whose box
     // holds no voxel that changed state since the last one reuses that pass's detections.
-    const float r = static_cast<float>(cfg_.detect_radius), fz = static_cast<float>(cfg_.completeness.floor_height);
+    const float r = static_cast<float>(cfg_.detect_radius),
+                fz = static_cast<float>(cfg_.completeness.floor_height);
     const Eigen::Vector3f lo(std::floor(robot_.x()) - r, std::floor(robot_.y()) - r, fz - 1.0f),
         hi(std::floor(robot_.x()) + 1.0f + r, std::floor(robot_.y()) + 1.0f + r, fz + 2.5f);
     const auto& tree = mapper_->tree();
     const VoxelQuery query = [&tree](const Eigen::Vector3f& p) {
       const auto* n = tree.search(double(p.x()), double(p.y()), double(p.z()));
-      return !n ? VoxelState::Unknown : tree.isNodeOccupied(n) ? VoxelState::Occupied : VoxelState::Free;
+      return !n                       ? VoxelState::Unknown
+             : tree.isNodeOccupied(n) ? VoxelState::Occupied
+                                      : VoxelState::Free;
     };
     const auto batch = mapper_->changes_since(change_cursor_);
     change_cursor_ = batch.next;
-    bool dirty = !cfg_.detect_dirty_only || !batch.complete || !last_box_ || !last_box_->isApprox(lo);
+    bool dirty =
+        !cfg_.detect_dirty_only || !batch.complete || !last_box_ || !last_box_->isApprox(lo);
     for (std::size_t i = 0; !dirty && i < batch.changes.size(); ++i) {
       const auto c = tree.keyToCoord(batch.changes[i].key);
-      dirty = c.x() >= lo.x() && c.y() >= lo.y() && c.z() >= lo.z() && c.x() <= hi.x() && c.y() <= hi.y() &&
-              c.z() <= hi.z();
+      dirty = c.x() >= lo.x() && c.y() >= lo.y() && c.z() >= lo.z() && c.x() <= hi.x() &&
+              c.y() <= hi.y() && c.z() <= hi.z();
     }
     if (dirty) {
       last_detections_ = detector_->detect(mapper_->occupied_centres(lo, hi), query).detections;
@@ -287,15 +335,18 @@ class MappingComponent : public Component {
     const auto ev = tracker_->update(last_detections_, now.ns, query);
     for (auto id : ev.confirmed) {
       const auto& t = *tracker_->find(id);
-      ctx_->log().info("ground target {} confirmed at ({:.2f}, {:.2f}, {:.2f}) extent {:.2f} x {:.2f} x {:.2f} m, cues {}{}",
-                       id, t.det.position.x(), t.det.position.y(), t.det.position.z(), t.det.extent.x(),
-                       t.det.extent.y(), t.det.extent.z(), t.det.shape.cues, t.det.split ? " (split)" : "");
+      ctx_->log().info(
+          "ground target {} confirmed at ({:.2f}, {:.2f}, {:.2f}) extent {:.2f} x {:.2f} x {:.2f} "
+          "m, cues {}{}",
+          id, t.det.position.x(), t.det.position.y(), t.det.position.z(), t.det.extent.x(),
+          t.det.extent.y(), t.det.extent.z(), t.det.shape.cues, t.det.split ? " (split)" : "");
       ++confirmed_events_;
     }
     for (auto id : ev.retracted) {
       const auto& t = *tracker_->find(id);
-      ctx_->log().info("ground target {} retracted at ({:.2f}, {:.2f}): {:.0f} % of its voxels still occupied", id,
-                       t.det.position.x(), t.det.position.y(), 100.0 * t.support);
+      ctx_->log().info(
+          "ground target {} retracted at ({:.2f}, {:.2f}): {:.0f} % of its voxels still occupied",
+          id, t.det.position.x(), t.det.position.y(), 100.0 * t.support);
       ++retracted_events_;
     }
     peral::msg::GroundTargets out;
@@ -327,8 +378,10 @@ class MappingComponent : public Component {
     mapper_->finish();
     std::string why;
     if (!write_octree(mapper_->tree(), base + ".bt", &why)) ctx_->log().error("map save: {}", why);
-    if (!write_pcd(base + ".pcd", mapper_->occupied_centres(), &why)) ctx_->log().error("map save: {}", why);
-    else ctx_->log().info("map saved to {}.bt / {}.pcd ({} frames)", base, base, mapper_->frames());
+    if (!write_pcd(base + ".pcd", mapper_->occupied_centres(), &why))
+      ctx_->log().error("map save: {}", why);
+    else
+      ctx_->log().info("map saved to {}.bt / {}.pcd ({} frames)", base, base, mapper_->frames());
   }
 
   void warn_once(bool& flag, const std::string& text) {
@@ -354,12 +407,13 @@ class MappingComponent : public Component {
   bool octomap_dirty_{false}, bad_warned_{false}, frame_warned_{false};
   std::size_t bad_clouds_{0}, wrong_frame_{0}, no_origin_{0}, non_finite_{0}, clouds_with_nan_{0};
   std::size_t confirmed_events_{0}, retracted_events_{0}, clean_passes_{0};
-  std::uint64_t change_cursor_{0};             ///< mapper change journal read up to here
-  std::optional<Eigen::Vector3f> last_box_;    ///< lower corner of the last computed pass's box
+  std::uint64_t change_cursor_{0};           ///< mapper change journal read up to here
+  std::optional<Eigen::Vector3f> last_box_;  ///< lower corner of the last computed pass's box
   std::vector<Detection> last_detections_;
 };
 
 }  // namespace peral::mapping
 
-PERAL_REGISTER_COMPONENT(peral::mapping::MappingComponent, "mapping",
-                         "OctoMap map from cloud/registered, completeness vs a reference, lying-person detector")
+PERAL_REGISTER_COMPONENT(
+    peral::mapping::MappingComponent, "mapping",
+    "OctoMap map from cloud/registered, completeness vs a reference, lying-person detector")

@@ -27,12 +27,13 @@ namespace peral {
 namespace {
 
 struct MetricsConfig {
-  std::string out_dir;                 ///< directory for the result files (created)
-  std::vector<double> target;          ///< [m] true ground target x,y[,z], or several as x,y,z,x,y,z...; empty = none
-  double detection_radius{0.75};       ///< [m] planar match radius for the target
-  double sample_rate{20.0};            ///< [Hz] time-series rows
-  std::string ate_align{"none"};       ///< none | se3
-  metrics::VerdictConfig verdict;      ///< when a run counts as failed (run_verdict.hpp)
+  std::string out_dir;  ///< directory for the result files (created)
+  std::vector<double>
+      target;  ///< [m] true ground target x,y[,z], or several as x,y,z,x,y,z...; empty = none
+  double detection_radius{0.75};   ///< [m] planar match radius for the target
+  double sample_rate{20.0};        ///< [Hz] time-series rows
+  std::string ate_align{"none"};   ///< none | se3
+  metrics::VerdictConfig verdict;  ///< when a run counts as failed (run_verdict.hpp)
 };
 
 std::string num(double v, const char* fmt = "%.6f") {
@@ -43,7 +44,8 @@ std::string num(double v, const char* fmt = "%.6f") {
 }
 
 double pitch_of(const Eigen::Quaterniond& q) {
-  // Pitch of the body x axis above the horizontal, positive nose-down (ROS convention: +y rotation).
+  // Pitch of the body x axis above the horizontal, positive nose-down (ROS convention: +y
+  // rotation).
   const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
   return std::atan2(-x.z(), std::hypot(x.x(), x.y()));
 }
@@ -55,22 +57,32 @@ class MetricsComponent : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     ctx.required_param("out_dir", cfg_.out_dir, "Directory for this run's result files");
-    ctx.param("target", cfg_.target,
-              "True ground target [x, y(, z)], or several [x, y, z, x, y, z, ...]; empty = no target", "m");
-    ctx.param("detection_radius", cfg_.detection_radius, "Planar radius for matching a detection", "m");
+    ctx.param(
+        "target", cfg_.target,
+        "True ground target [x, y(, z)], or several [x, y, z, x, y, z, ...]; empty = no target",
+        "m");
+    ctx.param("detection_radius", cfg_.detection_radius, "Planar radius for matching a detection",
+              "m");
     ctx.param("sample_rate", cfg_.sample_rate, "Time-series sample rate", "Hz");
     ctx.choice_param("ate_align", cfg_.ate_align, {"none", "se3"}, "Alignment before ATE");
     auto& v = cfg_.verdict;
-    ctx.param("divergence_ate_m", v.divergence_ate_m, "ATE above which odometry counts as diverged", "m");
-    ctx.param("divergence_tracking_m", v.divergence_tracking_m,
-              "Tracking error that, held for divergence_hold_s, fails the run (robot lost its path)", "m");
-    ctx.param("divergence_hold_s", v.divergence_hold_s, "How long the tracking error must stay beyond divergence_tracking_m", "s");
-    ctx.param("flip_pitch_rad", v.flip_pitch_rad, "|Unit pitch| beyond which the drive unit has flipped over", "rad");
-    ctx.param("fail_on_component_error", v.fail_on_component_error, "A component ERROR fails the run");
+    ctx.param("divergence_ate_m", v.divergence_ate_m, "ATE above which odometry counts as diverged",
+              "m");
+    ctx.param(
+        "divergence_tracking_m", v.divergence_tracking_m,
+        "Tracking error that, held for divergence_hold_s, fails the run (robot lost its path)",
+        "m");
+    ctx.param("divergence_hold_s", v.divergence_hold_s,
+              "How long the tracking error must stay beyond divergence_tracking_m", "s");
+    ctx.param("flip_pitch_rad", v.flip_pitch_rad,
+              "|Unit pitch| beyond which the drive unit has flipped over", "rad");
+    ctx.param("fail_on_component_error", v.fail_on_component_error,
+              "A component ERROR fails the run");
     ctx.param("require_odometry", v.require_odometry, "Fail the run when no odom arrives at all");
     const auto nt = cfg_.target.size();
     if (nt != 0 && nt != 2 && nt % 3 != 0)
-      ctx.fail_param("target", "expected [x, y], [x, y, z] or several [x, y, z, ...], got " + std::to_string(nt) + " values");
+      ctx.fail_param("target", "expected [x, y], [x, y, z] or several [x, y, z, ...], got " +
+                                   std::to_string(nt) + " values");
     if (cfg_.sample_rate <= 0.0) ctx.fail_param("sample_rate", "must be > 0");
     if (!(v.divergence_tracking_m > 0.0)) ctx.fail_param("divergence_tracking_m", "must be > 0");
     if (!(v.divergence_hold_s >= 0.0)) ctx.fail_param("divergence_hold_s", "must be >= 0");
@@ -88,14 +100,21 @@ class MetricsComponent : public Component {
     }
     false_targets_ = metrics::FalseTargetCounter(truths, cfg_.detection_radius);
 
-    ctx.subscribe<msg::GroundTruth>("sim/ground_truth", [this](const auto& m) { on_truth(*m); }, Qos::state(200));
-    ctx.subscribe<nav_msgs::msg::Odometry>("odom", [this](const auto& m) { on_odom(*m); }, Qos::state(100));
-    ctx.subscribe<msg::Reference>("reference", [this](const auto& m) { on_reference(*m); }, Qos::latched());
-    ctx.subscribe<msg::MapStats>("map/stats", [this](const auto& m) { on_stats(*m); }, Qos::state());
-    ctx.subscribe<msg::GroundTargets>("targets", [this](const auto& m) { on_targets(*m); }, Qos::state());
+    ctx.subscribe<msg::GroundTruth>(
+        "sim/ground_truth", [this](const auto& m) { on_truth(*m); }, Qos::state(200));
+    ctx.subscribe<nav_msgs::msg::Odometry>(
+        "odom", [this](const auto& m) { on_odom(*m); }, Qos::state(100));
+    ctx.subscribe<msg::Reference>(
+        "reference", [this](const auto& m) { on_reference(*m); }, Qos::latched());
+    ctx.subscribe<msg::MapStats>(
+        "map/stats", [this](const auto& m) { on_stats(*m); }, Qos::state());
+    ctx.subscribe<msg::GroundTargets>(
+        "targets", [this](const auto& m) { on_targets(*m); }, Qos::state());
     ctx.subscribe<msg::ExcitationState>(
-        "controller/excitation", [this](const auto& m) { excitation_amp_ = m->amplitude(); }, Qos::sensor(50));
-    ctx.subscribe<msg::Diagnostics>("diagnostics", [this](const auto& m) { on_diag(*m); }, Qos::state(100));
+        "controller/excitation", [this](const auto& m) { excitation_amp_ = m->amplitude(); },
+        Qos::sensor(50));
+    ctx.subscribe<msg::Diagnostics>(
+        "diagnostics", [this](const auto& m) { on_diag(*m); }, Qos::state(100));
   }
 
   void start() override { t0_ = ctx_->now().sec(); }
@@ -107,7 +126,9 @@ class MetricsComponent : public Component {
   }
 
  private:
-  double rel(const builtin_interfaces::msg::Time& stamp) const { return from_msg(stamp).sec() - t0_; }
+  double rel(const builtin_interfaces::msg::Time& stamp) const {
+    return from_msg(stamp).sec() - t0_;
+  }
 
   void on_truth(const msg::GroundTruth& m) {
     const double t = rel(m.header().stamp());
@@ -133,20 +154,24 @@ class MetricsComponent : public Component {
     }
   }
 
-  void add_row(double t, const Eigen::Vector3d& p, const msg::GroundTruth& m, std::optional<double> err,
-               double lidar_pitch) {
+  void add_row(double t, const Eigen::Vector3d& p, const msg::GroundTruth& m,
+               std::optional<double> err, double lidar_pitch) {
     const auto x = ref_.at(t);
     const double nan = std::nan("");
     const auto last = completeness_.last();
     rows_ += num(t, "%.3f") + "," + num(p.x()) + "," + num(p.y()) + "," + num(p.z()) + "," +
-             (est_.empty() ? ",," : num(est_.back().p.x()) + "," + num(est_.back().p.y()) + "," +
-                                        num(est_.back().p.z())) +
-             "," + num(x ? x->x() : nan) + "," + num(x ? x->y() : nan) + "," + num(err ? *err : nan) + "," +
-             num(ref_.empty() ? nan : ref_.progress(t), "%.5f") + "," + num(m.unit_pitch() * 180.0 / M_PI, "%.4f") +
-             "," + num(m.unit_roll() * 180.0 / M_PI, "%.4f") + "," + num(lidar_pitch * 180.0 / M_PI, "%.4f") + "," +
-             num(m.motor_power(), "%.4f") + "," + num(m.twist().linear().x(), "%.4f") + "," +
+             (est_.empty() ? ",,"
+                           : num(est_.back().p.x()) + "," + num(est_.back().p.y()) + "," +
+                                 num(est_.back().p.z())) +
+             "," + num(x ? x->x() : nan) + "," + num(x ? x->y() : nan) + "," +
+             num(err ? *err : nan) + "," + num(ref_.empty() ? nan : ref_.progress(t), "%.5f") +
+             "," + num(m.unit_pitch() * 180.0 / M_PI, "%.4f") + "," +
+             num(m.unit_roll() * 180.0 / M_PI, "%.4f") + "," +
+             num(lidar_pitch * 180.0 / M_PI, "%.4f") + "," + num(m.motor_power(), "%.4f") + "," +
+             num(m.twist().linear().x(), "%.4f") + "," +
              num(last.total >= 0 ? last.total : nan, "%.5f") + "," +
-             num(last.near_ground >= 0 ? last.near_ground : nan, "%.5f") + "," + num(excitation_amp_, "%.4f") + "\n";
+             num(last.near_ground >= 0 ? last.near_ground : nan, "%.5f") + "," +
+             num(excitation_amp_, "%.4f") + "\n";
   }
 
   void on_odom(const nav_msgs::msg::Odometry& m) {
@@ -169,13 +194,15 @@ class MetricsComponent : public Component {
   }
 
   void on_stats(const msg::MapStats& m) {
-    completeness_.add({rel(m.header().stamp()), m.completeness(), m.completeness_near_ground(), m.occupied_voxels()});
+    completeness_.add({rel(m.header().stamp()), m.completeness(), m.completeness_near_ground(),
+                       m.occupied_voxels()});
   }
 
   void on_targets(const msg::GroundTargets& m) {
     std::vector<metrics::TargetObservation> obs;
     for (const auto& t : m.targets())
-      obs.push_back({{t.position().x(), t.position().y(), t.position().z()}, t.confirmed(), t.id()});
+      obs.push_back(
+          {{t.position().x(), t.position().y(), t.position().z()}, t.confirmed(), t.id()});
     detection_.add(ctx_->now().sec() - t0_, obs);
     false_targets_.add(obs);
     ++targets_msgs_;
@@ -197,8 +224,8 @@ class MetricsComponent : public Component {
       r.tracking_error_mean_m = te.mean;
       r.tracking_error_max_m = te.max;
     }
-    const auto ate = metrics::compute_ate(est_, truth_,
-                                          cfg_.ate_align == "se3" ? metrics::AteAlign::Se3 : metrics::AteAlign::None);
+    const auto ate = metrics::compute_ate(
+        est_, truth_, cfg_.ate_align == "se3" ? metrics::AteAlign::Se3 : metrics::AteAlign::None);
     if (ate.valid()) {
       r.ate_rmse_m = ate.rmse;
       r.drift_pct = ate.drift_pct;
@@ -214,14 +241,18 @@ class MetricsComponent : public Component {
     if (!truth_.empty()) r.lidar_height_m = lidar_height_sum_ / static_cast<double>(truth_.size());
     r.motion_end_s = motion_end_;
     if (false_targets_.seen_any()) r.false_targets = static_cast<int>(false_targets_.count());
-    for (const auto& s : truth_) r.reached_height_m = std::max(r.reached_height_m, s.p.z() - truth_.front().p.z());
+    for (const auto& s : truth_)
+      r.reached_height_m = std::max(r.reached_height_m, s.p.z() - truth_.front().p.z());
     if (pitch_n_ > 0) {
       r.lidar_pitch_rms_deg = std::sqrt(pitch_sq_ / static_cast<double>(pitch_n_)) * 180.0 / M_PI;
       r.lidar_pitch_max_deg = pitch_max_ * 180.0 / M_PI;
     }
-    r.counters = {{"truth_samples", double(truth_.size())},        {"odom_samples", double(est_.size())},
-                  {"odom_nonfinite", double(odom_nonfinite_)},     {"map_stats", double(completeness_.samples().size())},
-                  {"targets_msgs", double(targets_msgs_)},         {"tracking_samples", double(te.samples)},
+    r.counters = {{"truth_samples", double(truth_.size())},
+                  {"odom_samples", double(est_.size())},
+                  {"odom_nonfinite", double(odom_nonfinite_)},
+                  {"map_stats", double(completeness_.samples().size())},
+                  {"targets_msgs", double(targets_msgs_)},
+                  {"tracking_samples", double(te.samples)},
                   {"reference_samples", double(ref_.samples().size())}};
     metrics::VerdictEvidence ev;
     ev.first_error = first_error_;
@@ -244,9 +275,12 @@ class MetricsComponent : public Component {
               metrics::write_file_atomic(d + "timeseries.csv", kHeader + rows_, &why) &&
               metrics::write_file_atomic(d + "completeness.csv", completeness_csv(), &why) &&
               metrics::write_file_atomic(d + "reference.csv", reference_csv(), &why) &&
-              metrics::write_file_atomic(d + "metrics.yaml", metrics::to_yaml(r), &why);  // last: marks "complete"
-    if (!ok) ctx_->log().error("metrics: {}", why);
-    else ctx_->log().info("metrics: wrote {} (status {})", d + "metrics.yaml", r.status);
+              metrics::write_file_atomic(d + "metrics.yaml", metrics::to_yaml(r),
+                                         &why);  // last: marks "complete"
+    if (!ok)
+      ctx_->log().error("metrics: {}", why);
+    else
+      ctx_->log().info("metrics: wrote {} (status {})", d + "metrics.yaml", r.status);
   }
 
   std::string completeness_csv() const {
@@ -260,13 +294,16 @@ class MetricsComponent : public Component {
   std::string reference_csv() const {
     std::string s = "t_s,x_m,y_m,yaw_rad\n";
     for (const auto& p : ref_.samples())
-      s += num(ref_.start() + p.t, "%.3f") + "," + num(p.x) + "," + num(p.y) + "," + num(p.yaw) + "\n";
+      s += num(ref_.start() + p.t, "%.3f") + "," + num(p.x) + "," + num(p.y) + "," + num(p.yaw) +
+           "\n";
     return s;
   }
 
   static inline const std::string kHeader =
-      "t_s,truth_x_m,truth_y_m,truth_z_m,est_x_m,est_y_m,est_z_m,ref_x_m,ref_y_m,tracking_error_m,progress,"
-      "unit_pitch_deg,unit_roll_deg,lidar_pitch_deg,motor_power_w,speed_mps,completeness,completeness_near_ground,"
+      "t_s,truth_x_m,truth_y_m,truth_z_m,est_x_m,est_y_m,est_z_m,ref_x_m,ref_y_m,tracking_error_m,"
+      "progress,"
+      "unit_pitch_deg,unit_roll_deg,lidar_pitch_deg,motor_power_w,speed_mps,completeness,"
+      "completeness_near_ground,"
       "excitation_amplitude\n";
 
   Context* ctx_{nullptr};
@@ -293,4 +330,5 @@ class MetricsComponent : public Component {
 
 }  // namespace peral
 
-PERAL_REGISTER_COMPONENT(peral::MetricsComponent, "metrics", "Experiment metrics: records a run, writes result files")
+PERAL_REGISTER_COMPONENT(peral::MetricsComponent, "metrics",
+                         "Experiment metrics: records a run, writes result files")

@@ -21,9 +21,10 @@ class Odometry : public Component {
     odom_pub_ = ctx.publish<nav_msgs::msg::Odometry>("odom", Qos::state());
     fast_pub_ = ctx.publish<nav_msgs::msg::Odometry>("odom/fast", Qos::sensor(20));
     cloud_pub_ = ctx.publish<sensor_msgs::msg::PointCloud2>("cloud/registered", Qos::sensor());
-    ctx.subscribe<sensor_msgs::msg::Imu>("imu", [this](const auto& m) { on_imu(*m); }, Qos::sensor(200));
-    ctx.subscribe<sensor_msgs::msg::PointCloud2>("lidar/points", [this](const auto& m) { on_points(*m); },
-                                                 Qos::sensor());
+    ctx.subscribe<sensor_msgs::msg::Imu>(
+        "imu", [this](const auto& m) { on_imu(*m); }, Qos::sensor(200));
+    ctx.subscribe<sensor_msgs::msg::PointCloud2>(
+        "lidar/points", [this](const auto& m) { on_points(*m); }, Qos::sensor());
     ctx.timer(0.02, [this] { on_timer(); });
   }
 
@@ -36,72 +37,127 @@ class Odometry : public Component {
 
   void declare(Context& ctx) {
     auto& c = cfg_;
-    ctx.param("initial_pose", initial_pose_, "LiDAR pose in world at start [x, y, z, roll, pitch, yaw]; roll/pitch are re-estimated from gravity", "m, rad");
-    ctx.param("pivot_in_lidar", pivot_, "Published position point (shell centre) in the LiDAR frame [x, y, z]", "m");
-    ctx.param("lidar_in_imu", lidar_in_imu_, "LiDAR origin in the IMU frame [x, y, z] (MID360 built-in IMU: [-0.011, -0.02329, 0.04412], user manual v1.0 p. 12)", "m");
-    ctx.param("lidar_rpy_in_imu", lidar_rpy_in_imu_, "LiDAR axes in the IMU frame [roll, pitch, yaw] (ZYX), p_imu = R p_lidar + t", "rad");
-    ctx.param("imu_time_offset", c.imu_time_offset, "Added to IMU stamps to put them on the LiDAR clock", "s");
-    ctx.param("imu_outage", c.imu_stamps.outage, "IMU silence beyond which frames are tracked LiDAR-only and the filter re-initialises", "s");
-    ctx.param("clock_jump", c.imu_stamps.jump, "Stamp step minus receive-clock step beyond which the IMU clock jumped", "s");
-    ctx.param("jump_confirm", c.imu_stamps.confirm, "IMU samples that must agree on a new timeline (fewer: outlier stamps, dropped)", "samples");
-    ctx.param("degenerate_eigenvalue", c.degeneracy.min_eigenvalue, "Normalised registration information below which a pose direction is degenerate (projected out)", "ratio");
-    ctx.param("max_speed", c.max_speed, "Estimated speed above which the filter counts as diverged", "m/s");
-    ctx.param("reinit_frames", c.reinit_frames, "Registered frames that end a re-initialisation", "frames");
+    ctx.param("initial_pose", initial_pose_,
+              "LiDAR pose in world at start [x, y, z, roll, pitch, yaw]; roll/pitch are "
+              "re-estimated from gravity",
+              "m, rad");
+    ctx.param("pivot_in_lidar", pivot_,
+              "Published position point (shell centre) in the LiDAR frame [x, y, z]", "m");
+    ctx.param("lidar_in_imu", lidar_in_imu_,
+              "LiDAR origin in the IMU frame [x, y, z] (MID360 built-in IMU: [-0.011, -0.02329, "
+              "0.04412], user manual v1.0 p. 12)",
+              "m");
+    ctx.param("lidar_rpy_in_imu", lidar_rpy_in_imu_,
+              "LiDAR axes in the IMU frame [roll, pitch, yaw] (ZYX), p_imu = R p_lidar + t", "rad");
+    ctx.param("imu_time_offset", c.imu_time_offset,
+              "Added to IMU stamps to put them on the LiDAR clock", "s");
+    ctx.param(
+        "imu_outage", c.imu_stamps.outage,
+        "IMU silence beyond which frames are tracked LiDAR-only and the filter re-initialises",
+        "s");
+    ctx.param("clock_jump", c.imu_stamps.jump,
+              "Stamp step minus receive-clock step beyond which the IMU clock jumped", "s");
+    ctx.param("jump_confirm", c.imu_stamps.confirm,
+              "IMU samples that must agree on a new timeline (fewer: outlier stamps, dropped)",
+              "samples");
+    ctx.param("degenerate_eigenvalue", c.degeneracy.min_eigenvalue,
+              "Normalised registration information below which a pose direction is degenerate "
+              "(projected out)",
+              "ratio");
+    ctx.param("max_speed", c.max_speed, "Estimated speed above which the filter counts as diverged",
+              "m/s");
+    ctx.param("reinit_frames", c.reinit_frames, "Registered frames that end a re-initialisation",
+              "frames");
     ctx.param("child_frame_id", child_frame_, "child_frame_id of odom and odom/fast");
     ctx.param("init_duration", c.init.duration, "Stationary IMU interval averaged at start", "s");
-    ctx.param("init_max_gyro_std", c.init.max_gyro_std, "Gyro std above which the start interval counts as moving", "rad/s");
-    ctx.param("init_max_acc_std", c.init.max_acc_std, "Accel std above which the start interval counts as moving", "m/s^2");
+    ctx.param("init_max_gyro_std", c.init.max_gyro_std,
+              "Gyro std above which the start interval counts as moving", "rad/s");
+    ctx.param("init_max_acc_std", c.init.max_acc_std,
+              "Accel std above which the start interval counts as moving", "m/s^2");
     ctx.param("gravity", c.init.gravity, "Local gravity magnitude", "m/s^2");
     ctx.param("gyro_noise", c.noise.gyro_noise, "Gyro white-noise density", "rad/s/sqrt(Hz)");
     ctx.param("acc_noise", c.noise.acc_noise, "Accel white-noise density", "m/s^2/sqrt(Hz)");
-    ctx.param("gyro_bias_walk", c.noise.gyro_bias_walk, "Gyro bias random walk", "rad/s^2/sqrt(Hz)");
+    ctx.param("gyro_bias_walk", c.noise.gyro_bias_walk, "Gyro bias random walk",
+              "rad/s^2/sqrt(Hz)");
     ctx.param("acc_bias_walk", c.noise.acc_bias_walk, "Accel bias random walk", "m/s^3/sqrt(Hz)");
     ctx.param("map_resolution", c.map.resolution, "Voxel edge of the local map", "m");
-    ctx.param("map_points_per_voxel", c.map.max_points_per_voxel, "Points kept per map voxel", "points");
-    ctx.param("map_min_point_dist", c.map.min_point_dist, "New map points closer than this to a kept one are skipped", "m");
-    ctx.param("map_radius", c.map.radius, "Map voxels farther than this from the robot are dropped", "m");
-    ctx.param("map_neighbourhood", c.map.neighbourhood, "Voxels searched per query: 7, 19 or 27", "voxels");
+    ctx.param("map_points_per_voxel", c.map.max_points_per_voxel, "Points kept per map voxel",
+              "points");
+    ctx.param("map_min_point_dist", c.map.min_point_dist,
+              "New map points closer than this to a kept one are skipped", "m");
+    ctx.param("map_radius", c.map.radius, "Map voxels farther than this from the robot are dropped",
+              "m");
+    ctx.param("map_neighbourhood", c.map.neighbourhood, "Voxels searched per query: 7, 19 or 27",
+              "voxels");
     ctx.param("knn", c.plane.knn, "Neighbours per plane fit (<= 8)", "points");
     ctx.param("max_nn_dist", c.plane.max_nn_dist, "Farthest neighbour accepted for a plane", "m");
-    ctx.param("max_plane_dev", c.plane.max_plane_dev, "Plane rejected if a neighbour is farther from it", "m");
-    ctx.param("max_plane_flatness", c.plane.max_flatness, "Plane rejected unless smallest/middle neighbour covariance eigenvalue is below this (line-like neighbourhoods)", "ratio");
-    ctx.param("residual_gate", c.plane.gate, "Residual accepted below gate*sqrt(range)", "m/sqrt(m)");
-    ctx.param("max_residual", c.plane.max_residual, "Hard cap on an accepted point-to-plane residual", "m");
-    ctx.param("downsample", c.downsample, "Voxel size of the points used in the update (0: all)", "m");
-    ctx.param("max_iterations", c.max_iterations, "Iterations of the iterated update", "iterations");
-    ctx.param("plane_searches", c.plane_searches, "Iterations that re-search map neighbours (later ones keep the planes)", "iterations");
-    ctx.param("research_step", c.research_step, "Re-search neighbours only if the iterate moved more than this since the last search (rotation counted at 10 m)", "m");
-    ctx.param("converged_step", c.converged_step, "Stop iterating when the update is smaller", "m, rad");
+    ctx.param("max_plane_dev", c.plane.max_plane_dev,
+              "Plane rejected if a neighbour is farther from it", "m");
+    ctx.param("max_plane_flatness", c.plane.max_flatness,
+              "Plane rejected unless smallest/middle neighbour covariance eigenvalue is below this "
+              "(line-like neighbourhoods)",
+              "ratio");
+    ctx.param("residual_gate", c.plane.gate, "Residual accepted below gate*sqrt(range)",
+              "m/sqrt(m)");
+    ctx.param("max_residual", c.plane.max_residual,
+              "Hard cap on an accepted point-to-plane residual", "m");
+    ctx.param("downsample", c.downsample, "Voxel size of the points used in the update (0: all)",
+              "m");
+    ctx.param("max_iterations", c.max_iterations, "Iterations of the iterated update",
+              "iterations");
+    ctx.param("plane_searches", c.plane_searches,
+              "Iterations that re-search map neighbours (later ones keep the planes)",
+              "iterations");
+    ctx.param("research_step", c.research_step,
+              "Re-search neighbours only if the iterate moved more than this since the last search "
+              "(rotation counted at 10 m)",
+              "m");
+    ctx.param("converged_step", c.converged_step, "Stop iterating when the update is smaller",
+              "m, rad");
     ctx.param("point_noise", c.point_noise, "Std of one point-to-plane residual", "m");
     ctx.param("min_points", c.min_points, "Fewer downsampled points: coast on the IMU", "points");
     ctx.param("min_inliers", c.min_inliers, "Fewer plane matches: coast on the IMU", "points");
-    ctx.param("max_coast", c.max_coast, "Time without a LiDAR update before the pose is reported degraded", "s");
+    ctx.param("max_coast", c.max_coast,
+              "Time without a LiDAR update before the pose is reported degraded", "s");
     ctx.param("imu_gap", c.imu_stamps.gap, "IMU interval counted as a gap", "s");
-    ctx.param("frame_wait", frame_wait_, "Longest wait for IMU to cover a frame before extrapolating", "s");
-    ctx.param("degraded_covariance", degraded_cov_, "Pose variance published while degraded (marks it invalid)", "m^2, rad^2");
-    ctx.param("fast_decimation", fast_decimation_, "Publish odom/fast every n-th IMU sample", "samples");
+    ctx.param("frame_wait", frame_wait_,
+              "Longest wait for IMU to cover a frame before extrapolating", "s");
+    ctx.param("degraded_covariance", degraded_cov_,
+              "Pose variance published while degraded (marks it invalid)", "m^2, rad^2");
+    ctx.param("fast_decimation", fast_decimation_, "Publish odom/fast every n-th IMU sample",
+              "samples");
     ctx.param("publish_registered", publish_registered_, "Publish cloud/registered");
-    if (initial_pose_.size() != 6) ctx.fail_param("initial_pose", "needs 6 numbers [x, y, z, roll, pitch, yaw]");
+    if (initial_pose_.size() != 6)
+      ctx.fail_param("initial_pose", "needs 6 numbers [x, y, z, roll, pitch, yaw]");
     if (pivot_.size() != 3) ctx.fail_param("pivot_in_lidar", "needs 3 numbers [x, y, z]");
     if (lidar_in_imu_.size() != 3) ctx.fail_param("lidar_in_imu", "needs 3 numbers [x, y, z]");
-    if (lidar_rpy_in_imu_.size() != 3) ctx.fail_param("lidar_rpy_in_imu", "needs 3 numbers [roll, pitch, yaw]");
-    if (!(c.imu_stamps.outage > c.imu_stamps.gap)) ctx.fail_param("imu_outage", "must be > imu_gap");
-    if (c.imu_stamps.confirm < 2) ctx.fail_param("jump_confirm", "must be >= 2 (one sample alone is an outlier)");
+    if (lidar_rpy_in_imu_.size() != 3)
+      ctx.fail_param("lidar_rpy_in_imu", "needs 3 numbers [roll, pitch, yaw]");
+    if (!(c.imu_stamps.outage > c.imu_stamps.gap))
+      ctx.fail_param("imu_outage", "must be > imu_gap");
+    if (c.imu_stamps.confirm < 2)
+      ctx.fail_param("jump_confirm", "must be >= 2 (one sample alone is an outlier)");
     if (c.reinit_frames < 1) ctx.fail_param("reinit_frames", "must be >= 1");
     if (c.map.resolution <= 0) ctx.fail_param("map_resolution", "must be > 0 m");
-    if (c.plane.knn < 3 || c.plane.knn > VoxelMap::kMaxK) ctx.fail_param("knn", "must be in [3, 8]");
+    if (c.plane.knn < 3 || c.plane.knn > VoxelMap::kMaxK)
+      ctx.fail_param("knn", "must be in [3, 8]");
     if (c.map.neighbourhood != 7 && c.map.neighbourhood != 19 && c.map.neighbourhood != 27)
-      ctx.fail_param("map_neighbourhood", "must be 7, 19 or 27, got " + std::to_string(c.map.neighbourhood));
+      ctx.fail_param("map_neighbourhood",
+                     "must be 7, 19 or 27, got " + std::to_string(c.map.neighbourhood));
     if (c.max_iterations < 1) ctx.fail_param("max_iterations", "must be >= 1");
     if (c.plane_searches < 1) ctx.fail_param("plane_searches", "must be >= 1");
     if (c.point_noise <= 0) ctx.fail_param("point_noise", "must be > 0 m");
     if (fast_decimation_ < 1) ctx.fail_param("fast_decimation", "must be >= 1");
     c.initial_lidar_pose = Eigen::Isometry3d::Identity();
-    c.initial_lidar_pose.linear() = rpy_to_rot(initial_pose_[3], initial_pose_[4], initial_pose_[5]);
-    c.initial_lidar_pose.translation() = Eigen::Vector3d(initial_pose_[0], initial_pose_[1], initial_pose_[2]);
+    c.initial_lidar_pose.linear() =
+        rpy_to_rot(initial_pose_[3], initial_pose_[4], initial_pose_[5]);
+    c.initial_lidar_pose.translation() =
+        Eigen::Vector3d(initial_pose_[0], initial_pose_[1], initial_pose_[2]);
     c.lidar_in_body = Eigen::Isometry3d::Identity();
-    c.lidar_in_body.linear() = rpy_to_rot(lidar_rpy_in_imu_[0], lidar_rpy_in_imu_[1], lidar_rpy_in_imu_[2]);
-    c.lidar_in_body.translation() = Eigen::Vector3d(lidar_in_imu_[0], lidar_in_imu_[1], lidar_in_imu_[2]);
+    c.lidar_in_body.linear() =
+        rpy_to_rot(lidar_rpy_in_imu_[0], lidar_rpy_in_imu_[1], lidar_rpy_in_imu_[2]);
+    c.lidar_in_body.translation() =
+        Eigen::Vector3d(lidar_in_imu_[0], lidar_in_imu_[1], lidar_in_imu_[2]);
     pivot_in_lidar_ = Eigen::Vector3d(pivot_[0], pivot_[1], pivot_[2]);
   }
 
@@ -158,9 +214,11 @@ class Odometry : public Component {
     const Health h = lio_->health();
     if (h == reported_health_) return;
     if (pose_valid(h) || h == Health::Initialising)
-      ctx_->log().info("health {} -> {}{}", to_string(reported_health_), to_string(h), lio_->reason().empty() ? "" : ": " + lio_->reason());
+      ctx_->log().info("health {} -> {}{}", to_string(reported_health_), to_string(h),
+                       lio_->reason().empty() ? "" : ": " + lio_->reason());
     else
-      ctx_->log().warn("health {} -> {}: {}", to_string(reported_health_), to_string(h), lio_->reason());
+      ctx_->log().warn("health {} -> {}: {}", to_string(reported_health_), to_string(h),
+                       lio_->reason());
     reported_health_ = h;
     report_frame(nullptr);
   }
@@ -180,14 +238,16 @@ class Odometry : public Component {
 
   void publish(const FrameResult& r, const LidarFrame& f) {
     using S = FrameResult::Status;
-    if (r.status != S::NotInitialised && r.status != S::TimeBackwards && r.status != S::ClockMismatch) {
+    if (r.status != S::NotInitialised && r.status != S::TimeBackwards &&
+        r.status != S::ClockMismatch) {
       odom_pub_.publish(make_odom(r.state, r.P, last_gyro_ - r.state.bg, lio_->degraded()));
     }
     if (publish_registered_ && !r.registered.empty()) {
       std::vector<PointXYZIT> pts(r.registered.size());
       // Same order as the input frame: keep intensity; t = 0 (points are at the frame end now).
       for (std::size_t i = 0; i < pts.size(); ++i)
-        pts[i] = {r.registered[i].x(), r.registered[i].y(), r.registered[i].z(), f.points[i].intensity, 0.f};
+        pts[i] = {r.registered[i].x(), r.registered[i].y(), r.registered[i].z(),
+                  f.points[i].intensity, 0.f};
       const auto st = to_msg(Time::from_sec(r.state.t));
       cloud_pub_.publish(make_cloud(pts, "world", st.sec(), st.nanosec()));
     }
@@ -197,42 +257,70 @@ class Odometry : public Component {
   void report_frame(const FrameResult* r, const std::string& problem = "") {
     const auto& k = lio_->counters();
     std::vector<std::pair<std::string, double>> c{
-        {"frames", double(k.frames)}, {"frames_ok", double(k.frames_ok)},
-        {"frames_before_init", double(k.frames_before_init)}, {"frames_time_backwards", double(k.frames_time_backwards)},
-        {"frames_too_few_points", double(k.frames_too_few)}, {"frames_no_match", double(k.frames_no_match)},
-        {"frames_malformed", double(rejected_malformed_)}, {"frames_dropped_queue", double(dropped_queue_)},
-        {"imu", double(k.imu)}, {"imu_time_backwards", double(k.imu_time_backwards)}, {"imu_gaps", double(k.imu_gaps)},
-        {"imu_extrapolated", double(k.imu_extrapolated)}, {"degraded_events", double(k.degraded_events)},
-        {"recoveries", double(k.recoveries)}, {"imu_outliers", double(k.imu_outliers)},
-        {"imu_outages", double(k.imu_outages)}, {"clock_jumps", double(k.clock_jumps)}, {"imu_invalid", double(k.imu_invalid)},
-        {"frames_clock_mismatch", double(k.frames_clock_mismatch)}, {"frames_lidar_only", double(k.frames_lidar_only)},
-        {"frames_degenerate", double(k.frames_degenerate)}, {"reinits", double(k.reinits)},
-        {"divergences", double(k.divergences)}, {"health", double(static_cast<int>(lio_->health()))},
-        {"imu_rate", lio_->imu_rate()}, {"map_voxels", double(lio_->map().num_voxels())},
-        {"map_points", double(lio_->map().num_points())}, {"map_bytes", double(lio_->map().memory_bytes())}};
+        {"frames", double(k.frames)},
+        {"frames_ok", double(k.frames_ok)},
+        {"frames_before_init", double(k.frames_before_init)},
+        {"frames_time_backwards", double(k.frames_time_backwards)},
+        {"frames_too_few_points", double(k.frames_too_few)},
+        {"frames_no_match", double(k.frames_no_match)},
+        {"frames_malformed", double(rejected_malformed_)},
+        {"frames_dropped_queue", double(dropped_queue_)},
+        {"imu", double(k.imu)},
+        {"imu_time_backwards", double(k.imu_time_backwards)},
+        {"imu_gaps", double(k.imu_gaps)},
+        {"imu_extrapolated", double(k.imu_extrapolated)},
+        {"degraded_events", double(k.degraded_events)},
+        {"recoveries", double(k.recoveries)},
+        {"imu_outliers", double(k.imu_outliers)},
+        {"imu_outages", double(k.imu_outages)},
+        {"clock_jumps", double(k.clock_jumps)},
+        {"imu_invalid", double(k.imu_invalid)},
+        {"frames_clock_mismatch", double(k.frames_clock_mismatch)},
+        {"frames_lidar_only", double(k.frames_lidar_only)},
+        {"frames_degenerate", double(k.frames_degenerate)},
+        {"reinits", double(k.reinits)},
+        {"divergences", double(k.divergences)},
+        {"health", double(static_cast<int>(lio_->health()))},
+        {"imu_rate", lio_->imu_rate()},
+        {"map_voxels", double(lio_->map().num_voxels())},
+        {"map_points", double(lio_->map().num_points())},
+        {"map_bytes", double(lio_->map().memory_bytes())}};
     std::string text = "ok";
     DiagLevel level = DiagLevel::Ok;
     if (r) {
-      c.insert(c.end(), {{"iterations", double(r->iterations)}, {"inliers", double(r->inliers)},
-                         {"points_in", double(r->points_in)}, {"points_used", double(r->points_used)},
-                         {"ms_total", r->ms_total}, {"ms_deskew", r->ms_deskew}, {"ms_downsample", r->ms_downsample},
-                         {"ms_search", r->ms_search}, {"ms_update", r->ms_update},
-                         {"weak_directions", double(r->weak_directions)}, {"info_eig_min", r->info_eigenvalues(0)}});
+      c.insert(c.end(), {{"iterations", double(r->iterations)},
+                         {"inliers", double(r->inliers)},
+                         {"points_in", double(r->points_in)},
+                         {"points_used", double(r->points_used)},
+                         {"ms_total", r->ms_total},
+                         {"ms_deskew", r->ms_deskew},
+                         {"ms_downsample", r->ms_downsample},
+                         {"ms_search", r->ms_search},
+                         {"ms_update", r->ms_update},
+                         {"weak_directions", double(r->weak_directions)},
+                         {"info_eig_min", r->info_eigenvalues(0)}});
       text = to_string(r->status);
       if (r->status != FrameResult::Status::Ok && r->status != FrameResult::Status::MapInitialised)
         level = DiagLevel::Warn;
     }
-    if (!problem.empty()) text = problem, level = problem.rfind("degraded", 0) == 0 ? DiagLevel::Error : DiagLevel::Warn;
+    if (!problem.empty())
+      text = problem,
+      level = problem.rfind("degraded", 0) == 0 ? DiagLevel::Error : DiagLevel::Warn;
     // Health wins over the frame status: Degenerate is a WARN (pose usable, covariance inflated
     // along the weak directions), every state without a valid pose an ERROR ("degraded ...").
     const Health h = lio_->health();
-    if (!lio_->initialised()) text = "waiting for a stationary IMU interval", level = DiagLevel::Warn;
-    else if (h == Health::Degenerate) text = "degraded (degenerate): " + lio_->reason(), level = DiagLevel::Warn;
-    else if (!pose_valid(h)) text = std::string("degraded (") + to_string(h) + "): " + lio_->reason() + "; pose not valid", level = DiagLevel::Error;
+    if (!lio_->initialised())
+      text = "waiting for a stationary IMU interval", level = DiagLevel::Warn;
+    else if (h == Health::Degenerate)
+      text = "degraded (degenerate): " + lio_->reason(), level = DiagLevel::Warn;
+    else if (!pose_valid(h))
+      text = std::string("degraded (") + to_string(h) + "): " + lio_->reason() + "; pose not valid",
+      level = DiagLevel::Error;
     ctx_->report(level, text, c);
   }
 
-  nav_msgs::msg::Odometry make_odom(const NavState& x, const Cov& P, const Eigen::Vector3d& omega, bool degraded) const {
+  nav_msgs::msg::Odometry make_odom(const NavState& x, const Cov& P, const Eigen::Vector3d& omega,
+                                    bool degraded) const {
     nav_msgs::msg::Odometry o;
     o.header(make_header(Time::from_sec(x.t), "world"));
     o.child_frame_id(child_frame_);
@@ -250,7 +338,8 @@ class Odometry : public Component {
     J.bottomRightCorner<3, 3>() = x.R;
     Eigen::Matrix<double, 6, 6> S = J * P.topLeftCorner<6, 6>() * J.transpose();
     if (degraded) S = Eigen::Matrix<double, 6, 6>::Identity() * degraded_cov_;
-    for (int i = 0; i < 36; ++i) o.pose().covariance()[static_cast<std::size_t>(i)] = S(i / 6, i % 6);
+    for (int i = 0; i < 36; ++i)
+      o.pose().covariance()[static_cast<std::size_t>(i)] = S(i / 6, i % 6);
     // Twist of the pivot in the child (LiDAR-attitude) frame; omega is the IMU-frame rate.
     const Eigen::Vector3d v_body = R_bl.transpose() * (x.R.transpose() * x.v + omega.cross(k));
     o.twist().twist().linear(to_msg_vec(v_body));
@@ -258,8 +347,11 @@ class Odometry : public Component {
     const Eigen::Matrix3d Rl = x.R * R_bl;
     const Eigen::Matrix3d Pv = Rl.transpose() * P.block<3, 3>(kV, kV) * Rl;
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) o.twist().covariance()[static_cast<std::size_t>(i * 6 + j)] = degraded ? degraded_cov_ * (i == j) : Pv(i, j);
-    const double rate = lio_->imu_rate() > 0 ? lio_->imu_rate() : 200.0;  // measured, 200 Hz before two samples
+      for (int j = 0; j < 3; ++j)
+        o.twist().covariance()[static_cast<std::size_t>(i * 6 + j)] =
+            degraded ? degraded_cov_ * (i == j) : Pv(i, j);
+    const double rate =
+        lio_->imu_rate() > 0 ? lio_->imu_rate() : 200.0;  // measured, 200 Hz before two samples
     const double gn = cfg_.noise.gyro_noise * cfg_.noise.gyro_noise * rate;  // per-sample variance
     for (int i = 3; i < 6; ++i) o.twist().covariance()[static_cast<std::size_t>(i * 6 + i)] = gn;
     return o;
@@ -287,4 +379,5 @@ class Odometry : public Component {
 }  // namespace peral::odom
 
 PERAL_REGISTER_COMPONENT(peral::odom::Odometry, "odometry",
-                         "LiDAR-inertial odometry (iterated error-state Kalman filter, iVox map): odom, odom/fast, cloud/registered")
+                         "LiDAR-inertial odometry (iterated error-state Kalman filter, iVox map): "
+                         "odom, odom/fast, cloud/registered")

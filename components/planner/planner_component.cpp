@@ -23,10 +23,13 @@ class PlannerComponent : public Component {
  public:
   void configure(Context& ctx) override {
     ctx_ = &ctx;
-    ctx.choice_param("mode", mode_, {"trajectory", "goal"}, "Publish a reference trajectory, or plan to goals");
+    ctx.choice_param("mode", mode_, {"trajectory", "goal"},
+                     "Publish a reference trajectory, or plan to goals");
     status_pub_ = ctx.publish<peral::msg::PlannerStatus>("planner/status", Qos::state());
-    if (mode_ == "trajectory") configure_trajectory(ctx);
-    else configure_goal(ctx);
+    if (mode_ == "trajectory")
+      configure_trajectory(ctx);
+    else
+      configure_goal(ctx);
   }
 
  private:
@@ -35,39 +38,51 @@ class PlannerComponent : public Component {
     auto& t = traj_cfg_;
     ctx.choice_param("shape", t.shape, {"figure8", "circle", "oval", "file"}, "Reference shape");
     // Bounds as TrajectoryGenerator validates them, declared so that `peral check` sees them too.
-    ctx.param("speed", t.speed, "Cruise speed (0.4-0.6 in the experiments)", "m/s", Range::positive(2.0));
-    ctx.param("accel", t.accel, "Peak acceleration of the smooth start/stop", "m/s^2", Range::positive(10.0));
+    ctx.param("speed", t.speed, "Cruise speed (0.4-0.6 in the experiments)", "m/s",
+              Range::positive(2.0));
+    ctx.param("accel", t.accel, "Peak acceleration of the smooth start/stop", "m/s^2",
+              Range::positive(10.0));
     ctx.param("laps", t.laps, "Laps of a closed shape", "", Range::closed(1, 1000));
     ctx.param("origin_x", t.origin_x, "Start point x", "m");
     ctx.param("origin_y", t.origin_y, "Start point y", "m");
     ctx.param("heading", t.heading, "Start heading", "rad");
-    ctx.param("figure8_diameter", t.figure8_diameter, "Diameter of each figure-8 circle", "m", Range::positive(1e3));
+    ctx.param("figure8_diameter", t.figure8_diameter, "Diameter of each figure-8 circle", "m",
+              Range::positive(1e3));
     ctx.param("circle_radius", t.circle_radius, "Circle radius", "m", Range::positive(1e3));
     ctx.param("oval_length", t.oval_length, "Oval (ellipse) length", "m", Range::positive(1e3));
     ctx.param("oval_width", t.oval_width, "Oval (ellipse) width", "m", Range::positive(1e3));
     ctx.param("sample_dt", t.sample_dt, "Reference sample spacing", "s", Range::positive(1.0));
     ctx.param("file", t.file, "shape=file: CSV of x,y world points");
-    ctx.param("start_delay", start_delay_, "Trajectory starts this long after the first tick", "s", Range::closed(0, 3600));
-    ctx.param("finish_margin", finish_margin_, "FINISHED this long after the reference ends", "s", Range::closed(0, 3600));
-    ctx.param("shutdown_when_done", shutdown_when_done_, "Ask the host to stop when the trajectory is finished");
-    ctx.param("origin_from_odom", origin_from_odom_, "Place the shape at the robot's first odom pose (overrides origin/heading)");
+    ctx.param("start_delay", start_delay_, "Trajectory starts this long after the first tick", "s",
+              Range::closed(0, 3600));
+    ctx.param("finish_margin", finish_margin_, "FINISHED this long after the reference ends", "s",
+              Range::closed(0, 3600));
+    ctx.param("shutdown_when_done", shutdown_when_done_,
+              "Ask the host to stop when the trajectory is finished");
+    ctx.param("origin_from_odom", origin_from_odom_,
+              "Place the shape at the robot's first odom pose (overrides origin/heading)");
     if (origin_from_odom_)
-      ctx.subscribe<nav_msgs::msg::Odometry>("odom", [this](const std::shared_ptr<const nav_msgs::msg::Odometry>& m) {
-        const auto& p = m->pose().pose();
-        const auto& q = p.orientation();
-        const double yaw = std::atan2(2.0 * (q.x() * q.y() + q.z() * q.w()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-        if (std::isfinite(p.position().x()) && std::isfinite(p.position().y()) && std::isfinite(yaw))
-          first_odom_ = {p.position().x(), p.position().y(), yaw}, has_odom_ = true;
-      });
-    if (t.shape == "file" && t.file.empty()) ctx.fail_param("file", "shape is 'file' but no file is given");
+      ctx.subscribe<nav_msgs::msg::Odometry>(
+          "odom", [this](const std::shared_ptr<const nav_msgs::msg::Odometry>& m) {
+            const auto& p = m->pose().pose();
+            const auto& q = p.orientation();
+            const double yaw = std::atan2(2.0 * (q.x() * q.y() + q.z() * q.w()),
+                                          1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+            if (std::isfinite(p.position().x()) && std::isfinite(p.position().y()) &&
+                std::isfinite(yaw))
+              first_odom_ = {p.position().x(), p.position().y(), yaw}, has_odom_ = true;
+          });
+    if (t.shape == "file" && t.file.empty())
+      ctx.fail_param("file", "shape is 'file' but no file is given");
     ref_pub_ = ctx.publish<peral::msg::Reference>("reference", Qos::latched());
     // Also in a dry run: `peral check` validates what `peral run` does (it only reads `file`).
     traj_ = TrajectoryGenerator::generate(t);
     if (!traj_.ok) {
       const auto colon = traj_.error.find(':');
-      const std::string key = colon != std::string::npos && colon < 12 && traj_.error.find('/') > colon
-                                  ? traj_.error.substr(0, colon)
-                                  : "file";
+      const std::string key =
+          colon != std::string::npos && colon < 12 && traj_.error.find('/') > colon
+              ? traj_.error.substr(0, colon)
+              : "file";
       ctx.fail_param(key, traj_.error);
     }
     ctx.timer(0.1, [this] { tick_trajectory(); });
@@ -76,8 +91,10 @@ class PlannerComponent : public Component {
   void tick_trajectory() {
     const Time now = ctx_->now();
     if (!published_ && origin_from_odom_) {
-      if (!has_odom_) return publish_status(S::IDLE, "waiting for odom to place the trajectory", {0, 0});
-      traj_cfg_.origin_x = first_odom_[0], traj_cfg_.origin_y = first_odom_[1], traj_cfg_.heading = first_odom_[2];
+      if (!has_odom_)
+        return publish_status(S::IDLE, "waiting for odom to place the trajectory", {0, 0});
+      traj_cfg_.origin_x = first_odom_[0], traj_cfg_.origin_y = first_odom_[1],
+      traj_cfg_.heading = first_odom_[2];
       traj_ = TrajectoryGenerator::generate(traj_cfg_);
       if (!traj_.ok) return publish_status(S::IDLE, traj_.error, {0, 0});
     }
@@ -96,12 +113,17 @@ class PlannerComponent : public Component {
       r.samples(std::move(s));
       ref_pub_.publish(std::move(r));
       published_ = true;
-      ctx_->log().info("reference {}: {:.2f} m, {:.1f} s, {} samples", traj_cfg_.shape, traj_.length, traj_.duration,
-                       traj_.samples.size());
+      ctx_->log().info("reference {}: {:.2f} m, {:.1f} s, {} samples", traj_cfg_.shape,
+                       traj_.length, traj_.duration, traj_.samples.size());
     }
     const double t = (now - start_).sec();
-    const std::uint8_t st = t < 0 ? S::IDLE : t <= traj_.duration + finish_margin_ ? S::FOLLOWING : S::FINISHED;
-    publish_status(st, st == S::FINISHED ? "trajectory finished" : st == S::IDLE ? "waiting for start" : "following " + traj_cfg_.shape,
+    const std::uint8_t st = t < 0                                  ? S::IDLE
+                            : t <= traj_.duration + finish_margin_ ? S::FOLLOWING
+                                                                   : S::FINISHED;
+    publish_status(st,
+                   st == S::FINISHED ? "trajectory finished"
+                   : st == S::IDLE   ? "waiting for start"
+                                     : "following " + traj_cfg_.shape,
                    {traj_cfg_.origin_x, traj_cfg_.origin_y});
     if (st == S::FINISHED && shutdown_when_done_ && !shutdown_sent_) {
       shutdown_sent_ = true;
@@ -118,27 +140,35 @@ class PlannerComponent : public Component {
     ctx.param("step_height", c.step_height, "Higher steps are obstacles", "m");
     ctx.param("max_slope_deg", c.max_slope_deg, "Steeper ground is an obstacle", "deg");
     ctx.param("max_ground_z", c.max_ground_z, "Occupied voxels above this are never ground", "m");
-    ctx.param("inflation_radius", c.inflation_radius, "Soft-cost band beyond the robot radius", "m");
+    ctx.param("inflation_radius", c.inflation_radius, "Soft-cost band beyond the robot radius",
+              "m");
     ctx.param("unknown_is_obstacle", c.unknown_is_obstacle, "Treat unobserved cells as obstacles");
     ctx.param("unknown_cost", c.unknown_cost, "Extra cost of unobserved cells");
     ctx.param("goal_tolerance", goal_tolerance_, "REACHED within this distance", "m");
-    ctx.param("replan_period", replan_period_, "Replan at most this often on map changes (always when blocked)", "s");
+    ctx.param("replan_period", replan_period_,
+              "Replan at most this often on map changes (always when blocked)", "s");
     ctx.param("plan_rate", plan_rate_, "Planning loop rate", "Hz", Range::positive(50.0));
-    ctx.param("max_cells", c.max_cells, "Largest costmap grid built from a map (larger maps are refused, reported)", "cells",
+    ctx.param("max_cells", c.max_cells,
+              "Largest costmap grid built from a map (larger maps are refused, reported)", "cells",
               Range::closed(1e4, 1e8));
-    ctx.param("goal", initial_goal_, "Optional initial goal [x, y] (else wait for the goal topic)", "m");
-    if (!initial_goal_.empty() && initial_goal_.size() != 2) ctx.fail_param("goal", "must be [x, y]");
+    ctx.param("goal", initial_goal_, "Optional initial goal [x, y] (else wait for the goal topic)",
+              "m");
+    if (!initial_goal_.empty() && initial_goal_.size() != 2)
+      ctx.fail_param("goal", "must be [x, y]");
     if (initial_goal_.size() == 2) set_goal({initial_goal_[0], initial_goal_[1]});
     plan_pub_ = ctx.publish<nav_msgs::msg::Path>("plan", Qos::latched());
-    ctx.subscribe<geometry_msgs::msg::PoseStamped>("goal", [this](const std::shared_ptr<const geometry_msgs::msg::PoseStamped>& m) {
-      set_goal({m->pose().position().x(), m->pose().position().y()});
-    });
-    ctx.subscribe<nav_msgs::msg::Odometry>("odom", [this](const std::shared_ptr<const nav_msgs::msg::Odometry>& m) {
-      const double x = m->pose().pose().position().x(), y = m->pose().pose().position().y();
-      if (std::isfinite(x) && std::isfinite(y)) pose_ = {x, y}, has_pose_ = true;
-    });
+    ctx.subscribe<geometry_msgs::msg::PoseStamped>(
+        "goal", [this](const std::shared_ptr<const geometry_msgs::msg::PoseStamped>& m) {
+          set_goal({m->pose().position().x(), m->pose().position().y()});
+        });
+    ctx.subscribe<nav_msgs::msg::Odometry>(
+        "odom", [this](const std::shared_ptr<const nav_msgs::msg::Odometry>& m) {
+          const double x = m->pose().pose().position().x(), y = m->pose().pose().position().y();
+          if (std::isfinite(x) && std::isfinite(y)) pose_ = {x, y}, has_pose_ = true;
+        });
     ctx.subscribe<peral::msg::Octomap>(
-        "map/octomap", [this](const std::shared_ptr<const peral::msg::Octomap>& m) { on_map(*m); }, Qos::latched());
+        "map/octomap", [this](const std::shared_ptr<const peral::msg::Octomap>& m) { on_map(*m); },
+        Qos::latched());
     ctx.timer(1.0 / plan_rate_, [this] { tick_goal(); });
   }
 
@@ -170,7 +200,8 @@ class PlannerComponent : public Component {
       return;
     }
     costmap_ = std::move(built);
-    build_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    build_ms_ =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     map_changed_ = true;
     stats_ = st;
   }
@@ -186,14 +217,16 @@ class PlannerComponent : public Component {
       return publish_status(S::REACHED, "goal reached", goal_);
     }
     if (costmap_.empty()) return publish_status(S::PLANNING, "waiting for map/octomap", goal_);
-    // Replan when there is no path, when the path is blocked in a new map, or periodically on map changes.
+    // Replan when there is no path, when the path is blocked in a new map, or periodically on map
+    // changes.
     std::size_t progress = 0;
     double best = 1e18;
     for (std::size_t k = 0; k < path_.size(); ++k) {
       const double d = std::hypot(path_[k].x - pose_.x, path_[k].y - pose_.y);
       if (d < best) best = d, progress = k;
     }
-    const bool blocked = map_changed_ && !path_.empty() && AStarPlanner::blocked(costmap_, path_, progress);
+    const bool blocked =
+        map_changed_ && !path_.empty() && AStarPlanner::blocked(costmap_, path_, progress);
     const bool periodic = map_changed_ && (now - last_plan_).sec() >= replan_period_;
     const bool retry = failed_for_map_ ? map_changed_ : (path_.empty() || need_plan_);
     map_changed_ = false;
@@ -211,7 +244,8 @@ class PlannerComponent : public Component {
       failed_for_map_ = true;
       path_.clear();
       publish_path({}, now);
-      const bool outside = r.status == PlanStatus::GoalOutside || r.status == PlanStatus::StartOutside;
+      const bool outside =
+          r.status == PlanStatus::GoalOutside || r.status == PlanStatus::StartOutside;
       publish_status(outside ? S::OUTSIDE_MAP : S::UNREACHABLE, r.text, goal_);
       ctx_->report(DiagLevel::Warn, r.text);
     }
@@ -231,7 +265,8 @@ class PlannerComponent : public Component {
     for (std::size_t k = 0; k < pts.size(); ++k) {
       const Point2 a = pts[k], b = pts[std::min(pts.size() - 1, k + 1)];
       const Point2 c = k + 1 < pts.size() ? a : pts[k > 0 ? k - 1 : 0];
-      const double yaw = k + 1 < pts.size() ? std::atan2(b.y - a.y, b.x - a.x) : std::atan2(a.y - c.y, a.x - c.x);
+      const double yaw =
+          k + 1 < pts.size() ? std::atan2(b.y - a.y, b.x - a.x) : std::atan2(a.y - c.y, a.x - c.x);
       geometry_msgs::msg::PoseStamped ps;
       ps.header(p.header());
       ps.pose().position().x(a.x);
@@ -269,7 +304,8 @@ class PlannerComponent : public Component {
   TrajectoryResult traj_;
   Publisher<peral::msg::Reference> ref_pub_;
   double start_delay_{1.0}, finish_margin_{1.0};
-  bool shutdown_when_done_{false}, published_{false}, shutdown_sent_{false}, origin_from_odom_{false}, has_odom_{false};
+  bool shutdown_when_done_{false}, published_{false}, shutdown_sent_{false},
+      origin_from_odom_{false}, has_odom_{false};
   std::array<double, 3> first_odom_{};
   Time start_{};
   // goal
@@ -280,7 +316,8 @@ class PlannerComponent : public Component {
   std::vector<double> initial_goal_;
   double goal_tolerance_{0.15}, replan_period_{3.0}, plan_rate_{2.0}, build_ms_{0.0};
   Point2 goal_, pose_;
-  bool has_goal_{false}, has_pose_{false}, reached_{false}, map_changed_{false}, failed_for_map_{false}, need_plan_{false};
+  bool has_goal_{false}, has_pose_{false}, reached_{false}, map_changed_{false},
+      failed_for_map_{false}, need_plan_{false};
   std::vector<Point2> path_;
   Time last_plan_{}, last_status_{-1000000000000};
   std::uint8_t last_state_{255};
@@ -290,5 +327,6 @@ class PlannerComponent : public Component {
 
 }  // namespace peral::planner
 
-PERAL_REGISTER_COMPONENT(peral::planner::PlannerComponent, "planner",
-                         "Reference trajectories (figure-8, circle, oval, file) and A* goal planning on the OctoMap")
+PERAL_REGISTER_COMPONENT(
+    peral::planner::PlannerComponent, "planner",
+    "Reference trajectories (figure-8, circle, oval, file) and A* goal planning on the OctoMap")

@@ -35,18 +35,20 @@ class Player : public Component {
     McapReader scan;
     if (!scan.open(cfg_.file, &err)) ctx.fail_param("file", err);
     McapMessage m;
-    while (scan.next(m)) {
-    }
-    if (scan.status().state == McapReadStatus::State::Error) ctx.fail_param("file", scan.status().error);
+    while (scan.next(m)) {}
+    if (scan.status().state == McapReadStatus::State::Error)
+      ctx.fail_param("file", scan.status().error);
     std::set<std::string> wanted(cfg_.topics.begin(), cfg_.topics.end());
     for (auto& [id, ch] : scan.channels()) {
       std::string topic = ch.topic.size() > 1 && ch.topic[0] == '/' ? ch.topic.substr(1) : ch.topic;
       if (!wanted.empty() && !wanted.count(topic)) continue;
       auto s = scan.schemas().find(ch.schema_id);
-      const RecordableType* rt = s == scan.schemas().end() || ch.message_encoding != "cdr" ? nullptr : find_recordable(s->second.name);
+      const RecordableType* rt = s == scan.schemas().end() || ch.message_encoding != "cdr"
+                                     ? nullptr
+                                     : find_recordable(s->second.name);
       if (!rt) {
-        ctx.log().warn("{}: channel {} ({}) is not a PERAL type over CDR: skipped", cfg_.file, ch.topic,
-                       s == scan.schemas().end() ? "no schema" : s->second.name);
+        ctx.log().warn("{}: channel {} ({}) is not a PERAL type over CDR: skipped", cfg_.file,
+                       ch.topic, s == scan.schemas().end() ? "no schema" : s->second.name);
         continue;
       }
       const KnownTopic* known = find_known_topic(topic);
@@ -108,7 +110,9 @@ class Player : public Component {
 
   std::int64_t due(const McapMessage& m) const {
     if (ctx_->sim_clock()) return static_cast<std::int64_t>(m.log_time);
-    return start_ + static_cast<std::int64_t>(static_cast<double>(static_cast<std::int64_t>(m.log_time) - first_log_) / cfg_.rate);
+    return start_ +
+           static_cast<std::int64_t>(
+               static_cast<double>(static_cast<std::int64_t>(m.log_time) - first_log_) / cfg_.rate);
   }
 
   Context* ctx_{nullptr};
@@ -123,5 +127,6 @@ class Player : public Component {
 
 }  // namespace peral::recording
 
-PERAL_REGISTER_COMPONENT(peral::recording::Player, "player",
-                         "Publishes an MCAP recording into the host (recorded instants on the sim clock)")
+PERAL_REGISTER_COMPONENT(
+    peral::recording::Player, "player",
+    "Publishes an MCAP recording into the host (recorded instants on the sim clock)")

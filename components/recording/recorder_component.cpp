@@ -15,10 +15,10 @@ namespace peral::recording {
 class Recorder : public Component {
  public:
   struct Config {
-    std::string out;                  ///< .mcap path (required)
-    std::vector<std::string> topics;  ///< "name" (a standard PERAL topic) or "name:pkg/msg/Type"
+    std::string out;                    ///< .mcap path (required)
+    std::vector<std::string> topics;    ///< "name" (a standard PERAL topic) or "name:pkg/msg/Type"
     std::uint64_t chunk_size{1 << 20};  ///< [B]
-    double flush_period{1.0};         ///< [s] the open chunk reaches the disk at least this often
+    double flush_period{1.0};           ///< [s] the open chunk reaches the disk at least this often
   };
 
   void configure(Context& ctx) override {
@@ -39,19 +39,30 @@ class Recorder : public Component {
       auto colon = spec.find(':');
       std::string topic = spec.substr(0, colon);
       const KnownTopic* known = find_known_topic(topic);
-      std::string type = colon != std::string::npos ? spec.substr(colon + 1) : known ? known->ros2_type : "";
-      if (type.empty()) ctx.fail_param("topics", "topic '" + topic + "' is not a standard PERAL topic: give its type as " + topic + ":pkg/msg/Type");
+      std::string type = colon != std::string::npos ? spec.substr(colon + 1)
+                         : known                    ? known->ros2_type
+                                                    : "";
+      if (type.empty())
+        ctx.fail_param("topics", "topic '" + topic +
+                                     "' is not a standard PERAL topic: give its type as " + topic +
+                                     ":pkg/msg/Type");
       const RecordableType* rt = find_recordable(type);
-      if (!rt) ctx.fail_param("topics", "unknown message type '" + type + "' for topic '" + topic + "'");
+      if (!rt)
+        ctx.fail_param("topics", "unknown message type '" + type + "' for topic '" + topic + "'");
       Qos qos = known && known->ros2_type == rt->ros2_name ? known->qos : Qos::sensor(50);
       qos.depth = std::max(qos.depth, 100);
       std::uint16_t channel = 0;
       if (!ctx.dry_run()) {
         auto [it, fresh] = schema_ids.emplace(rt->ros2_name, 0);
-        if (fresh) it->second = writer_.add_schema(rt->ros2_name, "ros2msg", builtin_ros2msg_catalog().schema(rt->ros2_name));
-        channel = writer_.add_channel(it->second, dds_topic(topic), "cdr", {{"offered_qos_profiles", ""}});
+        if (fresh)
+          it->second = writer_.add_schema(rt->ros2_name, "ros2msg",
+                                          builtin_ros2msg_catalog().schema(rt->ros2_name));
+        channel = writer_.add_channel(it->second, dds_topic(topic), "cdr",
+                                      {{"offered_qos_profiles", ""}});
       }
-      rt->subscribe(ctx, topic, qos, [this, rt, channel](const std::shared_ptr<const void>& m) { record(*rt, channel, m.get()); });
+      rt->subscribe(ctx, topic, qos, [this, rt, channel](const std::shared_ptr<const void>& m) {
+        record(*rt, channel, m.get());
+      });
     }
     ctx.timer(cfg_.flush_period, [this] { writer_.flush(); });
   }
@@ -62,18 +73,25 @@ class Recorder : public Component {
     if (!writer_.is_open()) return;
     bool ok = writer_.close();
     auto& s = writer_.stats();
-    double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+    double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
     double span = s.messages ? (s.end_time - s.start_time) * 1e-9 : 0;
-    ctx_->log().info("recorded {} messages ({:.1f} MB, {} chunks, {:.1f} s of data) to {}{}", s.messages,
-                     s.bytes_written / 1e6, s.chunks, span, cfg_.out, ok ? "" : " — " + writer_.error());
+    ctx_->log().info("recorded {} messages ({:.1f} MB, {} chunks, {:.1f} s of data) to {}{}",
+                     s.messages, s.bytes_written / 1e6, s.chunks, span, cfg_.out,
+                     ok ? "" : " — " + writer_.error());
     ctx_->report(ok ? DiagLevel::Ok : DiagLevel::Error, ok ? "recording closed" : writer_.error(),
-                 {{"messages", double(s.messages)}, {"bytes", double(s.bytes_written)},
-                  {"write_seconds", write_seconds_}, {"wall_seconds", wall}, {"dropped", double(failed_)}});
+                 {{"messages", double(s.messages)},
+                  {"bytes", double(s.bytes_written)},
+                  {"write_seconds", write_seconds_},
+                  {"wall_seconds", wall},
+                  {"dropped", double(failed_)}});
   }
 
  private:
   // ROS 2 tools name DDS topics rt/<name> but bags and MCAP files store the ROS name, /<name>.
-  static std::string dds_topic(const std::string& t) { return t.empty() || t[0] == '/' ? t : "/" + t; }
+  static std::string dds_topic(const std::string& t) {
+    return t.empty() || t[0] == '/' ? t : "/" + t;
+  }
 
   void record(const RecordableType& rt, std::uint16_t channel, const void* msg) {
     if (!writer_.is_open()) return;
@@ -99,5 +117,6 @@ class Recorder : public Component {
 
 }  // namespace peral::recording
 
-PERAL_REGISTER_COMPONENT(peral::recording::Recorder, "recorder",
-                         "Records topics to an MCAP file (ros2msg schemas, CDR payloads, chunked, indexed)")
+PERAL_REGISTER_COMPONENT(
+    peral::recording::Recorder, "recorder",
+    "Records topics to an MCAP file (ros2msg schemas, CDR payloads, chunked, indexed)")

@@ -24,19 +24,26 @@ class DriveBoardEmulator : public Component {
  public:
   void configure(Context& ctx) override {
     ctx_ = &ctx;
-    ctx.required_param("link", link_, "Path of the symlink to the emulated board's serial port (what serial_drive opens)");
-    ctx.param("feedback_rate", feedback_rate_, "WHEEL_FB frames per second (SERIAL_PROTOCOL.md: >= 50 Hz)", "Hz");
+    ctx.required_param(
+        "link", link_,
+        "Path of the symlink to the emulated board's serial port (what serial_drive opens)");
+    ctx.param("feedback_rate", feedback_rate_,
+              "WHEEL_FB frames per second (SERIAL_PROTOCOL.md: >= 50 Hz)", "Hz");
     ctx.param("lag", lag_, "Wheel-speed response time constant of the emulated motors", "s");
-    ctx.param("stop_timeout", stop_timeout_, "Board obligation: wheels to zero this long after the last valid WHEEL_CMD", "s");
-    if (!(feedback_rate_ > 0 && feedback_rate_ <= 1000)) ctx.fail_param("feedback_rate", "must be in (0, 1000] Hz");
+    ctx.param("stop_timeout", stop_timeout_,
+              "Board obligation: wheels to zero this long after the last valid WHEEL_CMD", "s");
+    if (!(feedback_rate_ > 0 && feedback_rate_ <= 1000))
+      ctx.fail_param("feedback_rate", "must be in (0, 1000] Hz");
     if (!(lag_ > 0 && lag_ < 5)) ctx.fail_param("lag", "must be in (0, 5) s");
-    if (!(stop_timeout_ > 0 && stop_timeout_ <= 1)) ctx.fail_param("stop_timeout", "must be in (0, 1] s");
+    if (!(stop_timeout_ > 0 && stop_timeout_ <= 1))
+      ctx.fail_param("stop_timeout", "must be in (0, 1] s");
     ctx.timer(0.001, [this] { tick(); });
     ctx.timer(1.0, [this] { report(); });
     if (ctx.dry_run()) return;
     int slave = -1;
     char name[256];
-    if (openpty(&master_, &slave, name, nullptr, nullptr) != 0) ctx.fail_param("link", "openpty failed");
+    if (openpty(&master_, &slave, name, nullptr, nullptr) != 0)
+      ctx.fail_param("link", "openpty failed");
     termios tio{};
     tcgetattr(slave, &tio);
     cfmakeraw(&tio);
@@ -46,7 +53,9 @@ class DriveBoardEmulator : public Component {
     std::error_code ec;
     std::filesystem::remove(link_, ec);
     std::filesystem::create_symlink(name, link_, ec);
-    if (ec) ctx.fail_param("link", "cannot create symlink " + link_ + " -> " + name + ": " + ec.message());
+    if (ec)
+      ctx.fail_param("link",
+                     "cannot create symlink " + link_ + " -> " + name + ": " + ec.message());
   }
 
   void stop() override {
@@ -54,8 +63,10 @@ class DriveBoardEmulator : public Component {
     master_ = -1;
     std::error_code ec;
     std::filesystem::remove(link_, ec);
-    ctx_->log().info("board: {} commands, {} heartbeats, {} watchdog stops, longest command gap {:.3f} s, {} crc errors",
-                     commands_, heartbeats_, watchdog_stops_, max_gap_, decoder_.counters().crc_errors);
+    ctx_->log().info(
+        "board: {} commands, {} heartbeats, {} watchdog stops, longest command gap {:.3f} s, {} "
+        "crc errors",
+        commands_, heartbeats_, watchdog_stops_, max_gap_, decoder_.counters().crc_errors);
   }
 
  private:
@@ -79,7 +90,8 @@ class DriveBoardEmulator : public Component {
         }
       }
     }
-    if (commands_ > 0 && !stopped_ && (now - last_cmd_).sec() > stop_timeout_) {  // the board's watchdog
+    if (commands_ > 0 && !stopped_ &&
+        (now - last_cmd_).sec() > stop_timeout_) {  // the board's watchdog
       set_l_ = set_r_ = 0.0;
       stopped_ = true;
       ++watchdog_stops_;
@@ -91,16 +103,20 @@ class DriveBoardEmulator : public Component {
     meas_r_ += a * (set_r_ - meas_r_);
     if ((now - last_fb_).sec() >= 1.0 / feedback_rate_) {
       last_fb_ = now;
-      const auto bytes = encode({kWheelFeedback, fb_seq_++, static_cast<float>(meas_l_), static_cast<float>(meas_r_), 0});
+      const auto bytes = encode(
+          {kWheelFeedback, fb_seq_++, static_cast<float>(meas_l_), static_cast<float>(meas_r_), 0});
       if (::write(master_, bytes.data(), bytes.size()) < 0) ++write_errors_;
     }
   }
 
   void report() {
     ctx_->report(DiagLevel::Ok, "drive board emulator on " + link_,
-                 {{"commands", double(commands_)}, {"heartbeats", double(heartbeats_)},
-                  {"watchdog_stops", double(watchdog_stops_)}, {"max_command_gap", max_gap_},
-                  {"crc_errors", double(decoder_.counters().crc_errors)}, {"write_errors", double(write_errors_)}});
+                 {{"commands", double(commands_)},
+                  {"heartbeats", double(heartbeats_)},
+                  {"watchdog_stops", double(watchdog_stops_)},
+                  {"max_command_gap", max_gap_},
+                  {"crc_errors", double(decoder_.counters().crc_errors)},
+                  {"write_errors", double(write_errors_)}});
   }
 
   Context* ctx_{nullptr};

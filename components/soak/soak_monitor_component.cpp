@@ -22,7 +22,8 @@ class SoakMonitor : public Component {
     ctx_ = &ctx;
     ctx.param("pid", pid_, "Process id of the robot process to sample (0: none)");
     ctx.param("out", out_, "Report file (Markdown), rewritten atomically");
-    ctx.param("warmup", warmup_, "Memory is judged flat against its level at the end of this warm-up", "s");
+    ctx.param("warmup", warmup_,
+              "Memory is judged flat against its level at the end of this warm-up", "s");
     ctx.param("report_period", report_period_, "Rewrite the report this often", "s");
     ctx.param("frame_rate", frame_rate_, "Expected odom rate (the LiDAR frame rate)", "Hz");
     if (pid_ < 0) ctx.fail_param("pid", "must be >= 0");
@@ -88,29 +89,38 @@ class SoakMonitor : public Component {
     const double dur = (ctx_->now() - start_).sec();
     r << "# Soak report\n\nmonitored for " << fmt(dur, 1) << " s\n\n## Robot process\n\n";
     if (first_ && last_ && last_->first > first_->first) {
-      const double cpu = (last_->second.cpu_s - first_->second.cpu_s) / (last_->first - first_->first);
-      r << "| CPU share of one core | peak RSS [MB] | RSS at warm-up end [MB] | RSS now [MB] | growth after warm-up [MB] | threads |\n"
+      const double cpu =
+          (last_->second.cpu_s - first_->second.cpu_s) / (last_->first - first_->first);
+      r << "| CPU share of one core | peak RSS [MB] | RSS at warm-up end [MB] | RSS now [MB] | "
+           "growth after warm-up [MB] | threads |\n"
         << "| --- | --- | --- | --- | --- | --- |\n"
-        << "| " << fmt(100.0 * cpu, 1) << " % | " << fmt(last_->second.peak_rss_mb, 1) << " | " << fmt(rss_at_warmup_, 1) << " | "
-        << fmt(last_->second.rss_mb, 1) << " | " << fmt(last_->second.rss_mb - rss_at_warmup_, 1) << " | "
-        << last_->second.threads << " |\n\n";
+        << "| " << fmt(100.0 * cpu, 1) << " % | " << fmt(last_->second.peak_rss_mb, 1) << " | "
+        << fmt(rss_at_warmup_, 1) << " | " << fmt(last_->second.rss_mb, 1) << " | "
+        << fmt(last_->second.rss_mb - rss_at_warmup_, 1) << " | " << last_->second.threads
+        << " |\n\n";
     } else {
       r << "(no /proc samples: pid " << pid_ << ")\n\n";
     }
     const auto ol = odom_latency_.percentiles(), wp = wheel_period_.percentiles();
     const double odom_span = (last_odom_ - first_odom_).sec();
     const double expected = odom_span * frame_rate_ + 1.0;
-    r << "## Timing (received over DDS on loopback)\n\n| series | count | p50 | p90 | p99 | max |\n| --- | --- | --- | --- | --- | --- |\n"
-      << "| odom latency [ms] (receive − stamp) | " << ol.count << " | " << fmt(1e3 * ol.p50, 1) << " | " << fmt(1e3 * ol.p90, 1) << " | "
-      << fmt(1e3 * ol.p99, 1) << " | " << fmt(1e3 * ol.max, 1) << " |\n"
-      << "| control loop period [ms] (drive/wheels) | " << wp.count << " | " << fmt(1e3 * wp.p50, 2) << " | " << fmt(1e3 * wp.p90, 2)
-      << " | " << fmt(1e3 * wp.p99, 2) << " | " << fmt(1e3 * wp.max, 2) << " |\n\n"
-      << "odom messages: " << odom_count_ << " of " << fmt(expected, 0) << " expected at " << fmt(frame_rate_, 0)
-      << " Hz over their span (missing: " << fmt(std::max(0.0, expected - static_cast<double>(odom_count_)), 0) << ")\n\n";
-    r << "## Components (last diagnostics)\n\n| component | level | text | counters |\n| --- | --- | --- | --- |\n";
+    r << "## Timing (received over DDS on loopback)\n\n| series | count | p50 | p90 | p99 | max "
+         "|\n| --- | --- | --- | --- | --- | --- |\n"
+      << "| odom latency [ms] (receive − stamp) | " << ol.count << " | " << fmt(1e3 * ol.p50, 1)
+      << " | " << fmt(1e3 * ol.p90, 1) << " | " << fmt(1e3 * ol.p99, 1) << " | "
+      << fmt(1e3 * ol.max, 1) << " |\n"
+      << "| control loop period [ms] (drive/wheels) | " << wp.count << " | " << fmt(1e3 * wp.p50, 2)
+      << " | " << fmt(1e3 * wp.p90, 2) << " | " << fmt(1e3 * wp.p99, 2) << " | "
+      << fmt(1e3 * wp.max, 2) << " |\n\n"
+      << "odom messages: " << odom_count_ << " of " << fmt(expected, 0) << " expected at "
+      << fmt(frame_rate_, 0) << " Hz over their span (missing: "
+      << fmt(std::max(0.0, expected - static_cast<double>(odom_count_)), 0) << ")\n\n";
+    r << "## Components (last diagnostics)\n\n| component | level | text | counters |\n| --- | --- "
+         "| --- | --- |\n";
     for (const auto& [name, d] : diag_) {
       r << "| " << name << " | " << d.level << " | " << d.text << " | ";
-      for (const auto& [k, v] : d.counters) r << k << "=" << fmt(v, v == std::floor(v) ? 0 : 3) << " ";
+      for (const auto& [k, v] : d.counters)
+        r << k << "=" << fmt(v, v == std::floor(v) ? 0 : 3) << " ";
       r << "|\n";
     }
     if (!out_.empty()) util::write_file_atomic(out_, r.str());
@@ -132,4 +142,5 @@ class SoakMonitor : public Component {
 }  // namespace peral::soak
 
 PERAL_REGISTER_COMPONENT(peral::soak::SoakMonitor, "soak_monitor",
-                         "Watches a robot process from outside: CPU, memory, odom latency, control-loop jitter, diagnostics")
+                         "Watches a robot process from outside: CPU, memory, odom latency, "
+                         "control-loop jitter, diagnostics")

@@ -23,12 +23,14 @@ class CloudPreview : public Component {
     ctx.param("max_points", cfg_.max_points, "Points per preview at most (20 B each)");
     ctx.param("rate", cfg_.rate, "Previews per second at most", "Hz");
     if (!(cfg_.voxel > 0)) ctx.fail_param("voxel", "must be > 0");
-    if (cfg_.max_points < 1 || cfg_.max_points > 5000) ctx.fail_param("max_points", "must be in 1..5000 (<= 100 kB)");
+    if (cfg_.max_points < 1 || cfg_.max_points > 5000)
+      ctx.fail_param("max_points", "must be in 1..5000 (<= 100 kB)");
     if (!(cfg_.rate > 0) || cfg_.rate > 2.0) ctx.fail_param("rate", "must be in (0, 2] Hz");
     pub_ = ctx.publish<sensor_msgs::msg::PointCloud2>("cloud/preview", Qos::sensor(2));
-    ctx.subscribe<sensor_msgs::msg::PointCloud2>(cfg_.input, [this](const std::shared_ptr<const sensor_msgs::msg::PointCloud2>& m) {
-      latest_ = m;
-    }, Qos::sensor(2));
+    ctx.subscribe<sensor_msgs::msg::PointCloud2>(
+        cfg_.input,
+        [this](const std::shared_ptr<const sensor_msgs::msg::PointCloud2>& m) { latest_ = m; },
+        Qos::sensor(2));
     ctx.timer(1.0 / cfg_.rate, [this] { publish(); });
   }
 
@@ -48,7 +50,8 @@ class CloudPreview : public Component {
     std::vector<PointXYZIT> out;
     out.reserve(r.points.size());
     for (auto& p : r.points) out.push_back({p.x, p.y, p.z, p.intensity, 0.f});
-    pub_.publish(make_cloud(out, m->header().frame_id(), m->header().stamp().sec(), m->header().stamp().nanosec()));
+    pub_.publish(make_cloud(out, m->header().frame_id(), m->header().stamp().sec(),
+                            m->header().stamp().nanosec()));
   }
 
   Config cfg_;
@@ -58,5 +61,6 @@ class CloudPreview : public Component {
 
 }  // namespace peral::station
 
-PERAL_REGISTER_COMPONENT(peral::station::CloudPreview, "cloud_preview",
-                         "Bounded cloud for a remote station: voxel-downsampled cloud/preview, <= 100 kB at <= 2 Hz")
+PERAL_REGISTER_COMPONENT(
+    peral::station::CloudPreview, "cloud_preview",
+    "Bounded cloud for a remote station: voxel-downsampled cloud/preview, <= 100 kB at <= 2 Hz")

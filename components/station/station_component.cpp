@@ -25,115 +25,157 @@
 namespace peral::station {
 
 namespace {
-double stamp_sec(const builtin_interfaces::msg::Time& t) { return t.sec() + 1e-9 * t.nanosec(); }
+double stamp_sec(const builtin_interfaces::msg::Time& t) {
+  return t.sec() + 1e-9 * t.nanosec();
+}
 double yaw_of(const geometry_msgs::msg::Quaternion& q) {
   return std::atan2(2 * (q.w() * q.z() + q.x() * q.y()), 1 - 2 * (q.y() * q.y() + q.z() * q.z()));
 }
 template <class T>
 bool retracted(const T& t) {
-  if constexpr (requires { t.retracted(); }) return t.retracted();
-  else return false;
+  if constexpr (requires { t.retracted(); })
+    return t.retracted();
+  else
+    return false;
 }
 }  // namespace
 
 class Station : public Component {
  public:
   struct Config {
-    std::string map_out{"station_map.bt"};  ///< latest map/octomap as an OctoMap .bt file ("" = don't write)
-    double stats_every{5.0};                ///< [s] period of the map/stats log line
-    int http_port{-1};                      ///< browser view port (-1 = no web server, 0 = any free port)
-    std::string http_bind{"127.0.0.1"};     ///< address the page is served on
-    double update_period{0.25};             ///< [s] live-update period of the page
-    double stale_after{3.0};                ///< [s] silence after which a topic is shown stale
-    bool teleop{false};                     ///< accept drive commands from the page
-    double teleop_max_v{0.5};               ///< [m/s]
-    double teleop_max_w{1.5};               ///< [rad/s]
-    double teleop_hold{0.3};                ///< [s] a page command is repeated this long, then zero
-    std::string http_token;                 ///< when set, the page needs it (peral station sets one with --secure)
+    std::string map_out{
+        "station_map.bt"};    ///< latest map/octomap as an OctoMap .bt file ("" = don't write)
+    double stats_every{5.0};  ///< [s] period of the map/stats log line
+    int http_port{-1};        ///< browser view port (-1 = no web server, 0 = any free port)
+    std::string http_bind{"127.0.0.1"};  ///< address the page is served on
+    double update_period{0.25};          ///< [s] live-update period of the page
+    double stale_after{3.0};             ///< [s] silence after which a topic is shown stale
+    bool teleop{false};                  ///< accept drive commands from the page
+    double teleop_max_v{0.5};            ///< [m/s]
+    double teleop_max_w{1.5};            ///< [rad/s]
+    double teleop_hold{0.3};             ///< [s] a page command is repeated this long, then zero
+    std::string http_token;  ///< when set, the page needs it (peral station sets one with --secure)
   };
 
   void configure(Context& ctx) override {
     ctx_ = &ctx;
-    ctx.param("map_out", cfg_.map_out, "Where to write the latest map/octomap (.bt); empty: don't write");
+    ctx.param("map_out", cfg_.map_out,
+              "Where to write the latest map/octomap (.bt); empty: don't write");
     ctx.param("stats_every", cfg_.stats_every, "Period of the map/stats log line", "s");
-    ctx.param("http_port", cfg_.http_port, "Browser view port (-1: no web server, 0: any free port)");
+    ctx.param("http_port", cfg_.http_port,
+              "Browser view port (-1: no web server, 0: any free port)");
     ctx.param("http_bind", cfg_.http_bind, "IPv4 address the browser view listens on");
     ctx.param("update_period", cfg_.update_period, "Live-update period of the page", "s");
     ctx.param("stale_after", cfg_.stale_after, "Silence after which a topic is shown stale", "s");
     ctx.param("teleop", cfg_.teleop, "Accept drive commands from the page (publishes cmd/manual)");
     ctx.param("teleop_max_v", cfg_.teleop_max_v, "Largest page speed command", "m/s");
     ctx.param("teleop_max_w", cfg_.teleop_max_w, "Largest page turn-rate command", "rad/s");
-    ctx.param("teleop_hold", cfg_.teleop_hold, "A page command is repeated this long, then stops", "s");
-    ctx.param("http_token", cfg_.http_token, "Credential the page requires (?token=, cookie or Bearer); empty: none");
+    ctx.param("teleop_hold", cfg_.teleop_hold, "A page command is repeated this long, then stops",
+              "s");
+    ctx.param("http_token", cfg_.http_token,
+              "Credential the page requires (?token=, cookie or Bearer); empty: none");
     state_ = StationState({cfg_.stale_after});
     state_.set_info("teleop", cfg_.teleop ? "on" : "off");
 
-    ctx.subscribe<peral::msg::MapStats>("map/stats", [this](const std::shared_ptr<const peral::msg::MapStats>& m) {
-      seen("map/stats");
-      stats_ = m;
-      state_.on_stats(m->completeness(), m->completeness_near_ground(), m->occupied_voxels(), m->reference_voxels(),
-                      stamp_sec(m->header().stamp()));
-    });
-    ctx.subscribe<peral::msg::GroundTargets>("targets", [this](const std::shared_ptr<const peral::msg::GroundTargets>& m) {
-      seen("targets");
-      std::vector<TargetView> v;
-      for (auto& t : m->targets()) {
-        v.push_back({t.id(), t.position().x(), t.position().y(), t.position().z(), t.extent().x(), t.extent().y(),
-                     t.extent().z(), t.yaw(), t.confidence(), stamp_sec(t.first_seen()), t.confirmed(), retracted(t)});
-        if (t.confirmed() && announced_.insert(t.id()).second)
-          ctx_->log().warn("GROUND TARGET {} confirmed at ({:.2f}, {:.2f}) m, confidence {:.2f}", t.id(), t.position().x(),
-                           t.position().y(), t.confidence());
-      }
-      state_.on_targets(v, wall());
-    });
-    ctx.subscribe<peral::msg::Diagnostics>("diagnostics", [this](const std::shared_ptr<const peral::msg::Diagnostics>& d) {
-      seen("diagnostics");
-      state_.on_diagnostics(d->component(), d->level(), d->text(), wall());
-      if (d->level() >= 2) ctx_->log().error("robot component {}: {}", d->component(), d->text());
-    }, Qos::state(50));
-    ctx.subscribe<peral::msg::Octomap>("map/octomap", [this](const std::shared_ptr<const peral::msg::Octomap>& m) {
-      seen("map/octomap", true);
-      // Bytes from another participant: OctoMap's reader trusts them (garbage crashes it), so the
-      // structure is checked first and a bad sample is logged and dropped.
-      const auto check = util::check_octree_binary_data(m->data().data(), m->data().size());
-      if (!util::octree_resolution_ok(m->resolution()) || !check.ok) {
-        ++maps_rejected_;
-        ctx_->log().warn("map/octomap rejected ({} so far): {}", maps_rejected_,
-                         check.ok ? "resolution " + std::to_string(m->resolution()) + " m outside [1e-4, 1e3]" : check.why);
-        return;
-      }
-      save(*m);
-      if (server_) state_.on_map(top_down_from_binary(m->data().data(), m->data().size(), m->resolution()));
-    }, Qos::latched());
-    ctx.subscribe<nav_msgs::msg::Odometry>("odom", [this](const std::shared_ptr<const nav_msgs::msg::Odometry>& m) {
-      seen("odom");
-      auto& p = m->pose().pose();
-      state_.on_odom({p.position().x(), p.position().y(), p.position().z(), yaw_of(p.orientation())},
-                     stamp_sec(m->header().stamp()), wall());
-    }, Qos::sensor(20));  // best effort: matches the robot's writer whatever its reliability
-    ctx.subscribe<peral::msg::Reference>("reference", [this](const std::shared_ptr<const peral::msg::Reference>& m) {
-      seen("reference", true);
-      std::vector<std::pair<double, double>> xy;
-      for (auto& s : m->samples()) xy.emplace_back(s.x(), s.y());
-      state_.on_reference(xy, m->name());
-    }, Qos::latched());
-    ctx.subscribe<nav_msgs::msg::Path>("plan", [this](const std::shared_ptr<const nav_msgs::msg::Path>& m) {
-      seen("plan", true);
-      std::vector<std::pair<double, double>> xy;
-      for (auto& p : m->poses()) xy.emplace_back(p.pose().position().x(), p.pose().position().y());
-      state_.on_plan(xy);
-    }, Qos::latched());
-    ctx.subscribe<peral::msg::ExcitationState>("controller/excitation",
-                                               [this](const std::shared_ptr<const peral::msg::ExcitationState>& m) {
-      seen("controller/excitation");
-      state_.on_excitation({m->mode(), m->amplitude(), m->added_v(), m->added_w(), m->predicted_pitch()});
-    }, Qos::sensor(20));
-    ctx.subscribe<peral::msg::PlannerStatus>("planner/status", [this](const std::shared_ptr<const peral::msg::PlannerStatus>&) {
-      seen("planner/status");
-    });
-    ctx.subscribe<sensor_msgs::msg::PointCloud2>("cloud/preview", [this](const std::shared_ptr<const sensor_msgs::msg::PointCloud2>&) {
-      seen("cloud/preview");
-    }, Qos::sensor(2));
+    ctx.subscribe<peral::msg::MapStats>(
+        "map/stats", [this](const std::shared_ptr<const peral::msg::MapStats>& m) {
+          seen("map/stats");
+          stats_ = m;
+          state_.on_stats(m->completeness(), m->completeness_near_ground(), m->occupied_voxels(),
+                          m->reference_voxels(), stamp_sec(m->header().stamp()));
+        });
+    ctx.subscribe<peral::msg::GroundTargets>(
+        "targets", [this](const std::shared_ptr<const peral::msg::GroundTargets>& m) {
+          seen("targets");
+          std::vector<TargetView> v;
+          for (auto& t : m->targets()) {
+            v.push_back({t.id(), t.position().x(), t.position().y(), t.position().z(),
+                         t.extent().x(), t.extent().y(), t.extent().z(), t.yaw(), t.confidence(),
+                         stamp_sec(t.first_seen()), t.confirmed(), retracted(t)});
+            if (t.confirmed() && announced_.insert(t.id()).second)
+              ctx_->log().warn(
+                  "GROUND TARGET {} confirmed at ({:.2f}, {:.2f}) m, confidence {:.2f}", t.id(),
+                  t.position().x(), t.position().y(), t.confidence());
+          }
+          state_.on_targets(v, wall());
+        });
+    ctx.subscribe<peral::msg::Diagnostics>(
+        "diagnostics",
+        [this](const std::shared_ptr<const peral::msg::Diagnostics>& d) {
+          seen("diagnostics");
+          state_.on_diagnostics(d->component(), d->level(), d->text(), wall());
+          if (d->level() >= 2)
+            ctx_->log().error("robot component {}: {}", d->component(), d->text());
+        },
+        Qos::state(50));
+    ctx.subscribe<peral::msg::Octomap>(
+        "map/octomap",
+        [this](const std::shared_ptr<const peral::msg::Octomap>& m) {
+          seen("map/octomap", true);
+          // Bytes from another participant: OctoMap's reader trusts them (garbage crashes it), so
+          // the structure is checked first and a bad sample is logged and dropped.
+          const auto check = util::check_octree_binary_data(m->data().data(), m->data().size());
+          if (!util::octree_resolution_ok(m->resolution()) || !check.ok) {
+            ++maps_rejected_;
+            ctx_->log().warn("map/octomap rejected ({} so far): {}", maps_rejected_,
+                             check.ok ? "resolution " + std::to_string(m->resolution()) +
+                                            " m outside [1e-4, 1e3]"
+                                      : check.why);
+            return;
+          }
+          save(*m);
+          if (server_)
+            state_.on_map(
+                top_down_from_binary(m->data().data(), m->data().size(), m->resolution()));
+        },
+        Qos::latched());
+    ctx.subscribe<nav_msgs::msg::Odometry>(
+        "odom",
+        [this](const std::shared_ptr<const nav_msgs::msg::Odometry>& m) {
+          seen("odom");
+          auto& p = m->pose().pose();
+          state_.on_odom(
+              {p.position().x(), p.position().y(), p.position().z(), yaw_of(p.orientation())},
+              stamp_sec(m->header().stamp()), wall());
+        },
+        Qos::sensor(20));  // best effort: matches the robot's writer whatever its reliability
+    ctx.subscribe<peral::msg::Reference>(
+        "reference",
+        [this](const std::shared_ptr<const peral::msg::Reference>& m) {
+          seen("reference", true);
+          std::vector<std::pair<double, double>> xy;
+          for (auto& s : m->samples()) xy.emplace_back(s.x(), s.y());
+          state_.on_reference(xy, m->name());
+        },
+        Qos::latched());
+    ctx.subscribe<nav_msgs::msg::Path>(
+        "plan",
+        [this](const std::shared_ptr<const nav_msgs::msg::Path>& m) {
+          seen("plan", true);
+          std::vector<std::pair<double, double>> xy;
+          for (auto& p : m->poses())
+            xy.emplace_back(p.pose().position().x(), p.pose().position().y());
+          state_.on_plan(xy);
+        },
+        Qos::latched());
+    ctx.subscribe<peral::msg::ExcitationState>(
+        "controller/excitation",
+        [this](const std::shared_ptr<const peral::msg::ExcitationState>& m) {
+          seen("controller/excitation");
+          state_.on_excitation(
+              {m->mode(), m->amplitude(), m->added_v(), m->added_w(), m->predicted_pitch()});
+        },
+        Qos::sensor(20));
+    ctx.subscribe<peral::msg::PlannerStatus>(
+        "planner/status", [this](const std::shared_ptr<const peral::msg::PlannerStatus>&) {
+          seen("planner/status");
+        });
+    ctx.subscribe<sensor_msgs::msg::PointCloud2>(
+        "cloud/preview",
+        [this](const std::shared_ptr<const sensor_msgs::msg::PointCloud2>&) {
+          seen("cloud/preview");
+        },
+        Qos::sensor(2));
     if (cfg_.teleop) {
       teleop_pub_ = ctx.publish<geometry_msgs::msg::Twist>("cmd/manual", Qos::state());
       ctx.timer(0.05, [this] { teleop_tick(); });
@@ -151,12 +193,14 @@ class Station : public Component {
     o.token = cfg_.http_token;
     server_ = std::make_unique<HttpServer>();
     std::string err;
-    if (!server_->start(o, [this](const HttpRequest& r) { return handle(r); }, &err)) {
+    if (!server_->start(
+            o, [this](const HttpRequest& r) { return handle(r); }, &err)) {
       server_.reset();
       throw std::runtime_error("station web server: " + err);
     }
     ctx_->log().info("station view on http://{}:{}/{} (teleop {})", cfg_.http_bind, server_->port(),
-                     cfg_.http_token.empty() ? "" : "?token=" + cfg_.http_token, cfg_.teleop ? "on" : "off");
+                     cfg_.http_token.empty() ? "" : "?token=" + cfg_.http_token,
+                     cfg_.teleop ? "on" : "off");
   }
 
   void stop() override {
@@ -165,8 +209,12 @@ class Station : public Component {
   }
 
  private:
-  double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
-  void seen(const std::string& topic, bool latched = false) { state_.on_topic(topic, wall(), latched); }
+  double wall() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
+  void seen(const std::string& topic, bool latched = false) {
+    state_.on_topic(topic, wall(), latched);
+  }
 
   // Runs on the component's executor: render state, hand strings to the server thread.
   void push() {
@@ -186,7 +234,8 @@ class Station : public Component {
 
   // Runs on the server thread: only touches mu_-guarded strings and the teleop slot.
   HttpResponse handle(const HttpRequest& r) {
-    if (r.method != "GET" && r.method != "POST") return {405, "text/plain; charset=utf-8", "method not allowed\n", {{"Allow", "GET, POST"}}};
+    if (r.method != "GET" && r.method != "POST")
+      return {405, "text/plain; charset=utf-8", "method not allowed\n", {{"Allow", "GET, POST"}}};
     if (r.method == "GET") {
       if (r.path == "/api/state" || r.path == "/api/map") {
         std::lock_guard lk(mu_);
@@ -198,15 +247,24 @@ class Station : public Component {
       return {404, "text/plain; charset=utf-8", "not found\n", {}};
     }
     if (r.path != "/api/teleop") return {404, "text/plain; charset=utf-8", "not found\n", {}};
-    if (!cfg_.teleop) return {403, "text/plain; charset=utf-8", "teleop is off (start the station with --teleop)\n", {}};
+    if (!cfg_.teleop)
+      return {403,
+              "text/plain; charset=utf-8",
+              "teleop is off (start the station with --teleop)\n",
+              {}};
     std::map<std::string, std::string> q = r.query;
-    if (!r.body.empty() && !parse_query(r.body, q)) return {400, "text/plain; charset=utf-8", "bad form body\n", {}};
+    if (!r.body.empty() && !parse_query(r.body, q))
+      return {400, "text/plain; charset=utf-8", "bad form body\n", {}};
     double v = 0, w = 0;
-    if (!q.count("v") || !q.count("w") || !parse_bounded_double(q["v"], -cfg_.teleop_max_v, cfg_.teleop_max_v, v) ||
+    if (!q.count("v") || !q.count("w") ||
+        !parse_bounded_double(q["v"], -cfg_.teleop_max_v, cfg_.teleop_max_v, v) ||
         !parse_bounded_double(q["w"], -cfg_.teleop_max_w, cfg_.teleop_max_w, w))
-      return {400, "text/plain; charset=utf-8",
-              "need v in [-" + std::to_string(cfg_.teleop_max_v) + ", " + std::to_string(cfg_.teleop_max_v) + "] m/s and w in [-" +
-                  std::to_string(cfg_.teleop_max_w) + ", " + std::to_string(cfg_.teleop_max_w) + "] rad/s\n",
+      return {400,
+              "text/plain; charset=utf-8",
+              "need v in [-" + std::to_string(cfg_.teleop_max_v) + ", " +
+                  std::to_string(cfg_.teleop_max_v) + "] m/s and w in [-" +
+                  std::to_string(cfg_.teleop_max_w) + ", " + std::to_string(cfg_.teleop_max_w) +
+                  "] rad/s\n",
               {}};
     std::lock_guard lk(mu_);
     teleop_v_ = v;
@@ -239,10 +297,13 @@ class Station : public Component {
       ctx_->log().info("no map/stats received yet");
       return;
     }
-    std::string c = stats_->completeness() < 0 ? std::string("no reference") : fmt::format("completeness {:.1f}% (near ground {:.1f}%)",
-                    100 * stats_->completeness(), 100 * stats_->completeness_near_ground());
-    ctx_->log().info("map: {} occupied voxels at {:.2f} m, {}, {} maps saved", stats_->occupied_voxels(),
-                     stats_->resolution(), c, maps_saved_);
+    std::string c =
+        stats_->completeness() < 0
+            ? std::string("no reference")
+            : fmt::format("completeness {:.1f}% (near ground {:.1f}%)",
+                          100 * stats_->completeness(), 100 * stats_->completeness_near_ground());
+    ctx_->log().info("map: {} occupied voxels at {:.2f} m, {}, {} maps saved",
+                     stats_->occupied_voxels(), stats_->resolution(), c, maps_saved_);
   }
 
   // map/octomap carries OcTree::writeBinaryData bytes; rebuild the tree to write a proper .bt
@@ -250,7 +311,8 @@ class Station : public Component {
   void save(const peral::msg::Octomap& m) {
     if (cfg_.map_out.empty()) return;
     octomap::OcTree tree(m.resolution());
-    std::istringstream in(std::string(reinterpret_cast<const char*>(m.data().data()), m.data().size()));
+    std::istringstream in(
+        std::string(reinterpret_cast<const char*>(m.data().data()), m.data().size()));
     tree.readBinaryData(in);
     auto tmp = cfg_.map_out + ".tmp";
     if (!tree.writeBinary(tmp)) {
@@ -280,5 +342,6 @@ class Station : public Component {
 
 }  // namespace peral::station
 
-PERAL_REGISTER_COMPONENT(peral::station::Station, "station",
-                         "Ground station: browser view (--http_port), log lines, latest map on disk, optional teleop")
+PERAL_REGISTER_COMPONENT(
+    peral::station::Station, "station",
+    "Ground station: browser view (--http_port), log lines, latest map on disk, optional teleop")

@@ -19,20 +19,29 @@ class TimingProbe : public Component {
     ctx_ = &ctx;
     ctx.param("out", out_, "Write the timing summary here on stop (empty: log only)");
     ctx.param("warmup", warmup_, "Ignore the first seconds (discovery, start-up)", "s");
-    ctx.subscribe<peral::msg::WheelCommand>("drive/wheels", [this](const std::shared_ptr<const peral::msg::WheelCommand>&) {
-      double t = wall();
-      if (last_wheels_ > 0 && t > warmup_) periods_.push_back(t - last_wheels_);
-      last_wheels_ = t;
-    }, Qos::state(100));
-    ctx.subscribe<sensor_msgs::msg::PointCloud2>("lidar/raw", [this](const std::shared_ptr<const sensor_msgs::msg::PointCloud2>& m) {
-      raw_at_[from_msg(m->header().stamp()).ns] = wall();
-      if (raw_at_.size() > 100) raw_at_.erase(raw_at_.begin());
-    }, Qos::sensor(5));
-    ctx.subscribe<sensor_msgs::msg::PointCloud2>("cloud/registered", [this](const std::shared_ptr<const sensor_msgs::msg::PointCloud2>& m) {
-      auto it = raw_at_.find(from_msg(m->header().stamp()).ns);
-      double t = wall();
-      if (it != raw_at_.end() && t > warmup_) latency_.push_back(t - it->second);
-    }, Qos::sensor(5));
+    ctx.subscribe<peral::msg::WheelCommand>(
+        "drive/wheels",
+        [this](const std::shared_ptr<const peral::msg::WheelCommand>&) {
+          double t = wall();
+          if (last_wheels_ > 0 && t > warmup_) periods_.push_back(t - last_wheels_);
+          last_wheels_ = t;
+        },
+        Qos::state(100));
+    ctx.subscribe<sensor_msgs::msg::PointCloud2>(
+        "lidar/raw",
+        [this](const std::shared_ptr<const sensor_msgs::msg::PointCloud2>& m) {
+          raw_at_[from_msg(m->header().stamp()).ns] = wall();
+          if (raw_at_.size() > 100) raw_at_.erase(raw_at_.begin());
+        },
+        Qos::sensor(5));
+    ctx.subscribe<sensor_msgs::msg::PointCloud2>(
+        "cloud/registered",
+        [this](const std::shared_ptr<const sensor_msgs::msg::PointCloud2>& m) {
+          auto it = raw_at_.find(from_msg(m->header().stamp()).ns);
+          double t = wall();
+          if (it != raw_at_.end() && t > warmup_) latency_.push_back(t - it->second);
+        },
+        Qos::sensor(5));
   }
   void start() override { t0_ = std::chrono::steady_clock::now(); }
   void stop() override {
@@ -41,22 +50,30 @@ class TimingProbe : public Component {
       std::sort(v.begin(), v.end());
       return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
     };
-    std::map<std::string, double> s = {
-        {"loop_samples", double(periods_.size())},  {"loop_period_p50_ms", 1e3 * q(periods_, 0.5)},
-        {"loop_period_p99_ms", 1e3 * q(periods_, 0.99)}, {"loop_period_max_ms", 1e3 * q(periods_, 1.0)},
-        {"frame_samples", double(latency_.size())}, {"frame_latency_p50_ms", 1e3 * q(latency_, 0.5)},
-        {"frame_latency_p99_ms", 1e3 * q(latency_, 0.99)}, {"frame_latency_max_ms", 1e3 * q(latency_, 1.0)}};
-    ctx_->log().info("control loop period p50 {:.2f} / p99 {:.2f} / max {:.2f} ms ({} samples); frame latency p50 {:.1f} / "
-                     "p99 {:.1f} / max {:.1f} ms ({} frames)",
-                     s["loop_period_p50_ms"], s["loop_period_p99_ms"], s["loop_period_max_ms"], periods_.size(),
-                     s["frame_latency_p50_ms"], s["frame_latency_p99_ms"], s["frame_latency_max_ms"], latency_.size());
+    std::map<std::string, double> s = {{"loop_samples", double(periods_.size())},
+                                       {"loop_period_p50_ms", 1e3 * q(periods_, 0.5)},
+                                       {"loop_period_p99_ms", 1e3 * q(periods_, 0.99)},
+                                       {"loop_period_max_ms", 1e3 * q(periods_, 1.0)},
+                                       {"frame_samples", double(latency_.size())},
+                                       {"frame_latency_p50_ms", 1e3 * q(latency_, 0.5)},
+                                       {"frame_latency_p99_ms", 1e3 * q(latency_, 0.99)},
+                                       {"frame_latency_max_ms", 1e3 * q(latency_, 1.0)}};
+    ctx_->log().info(
+        "control loop period p50 {:.2f} / p99 {:.2f} / max {:.2f} ms ({} samples); frame latency "
+        "p50 {:.1f} / "
+        "p99 {:.1f} / max {:.1f} ms ({} frames)",
+        s["loop_period_p50_ms"], s["loop_period_p99_ms"], s["loop_period_max_ms"], periods_.size(),
+        s["frame_latency_p50_ms"], s["frame_latency_p99_ms"], s["frame_latency_max_ms"],
+        latency_.size());
     if (out_.empty()) return;
     std::ofstream f(out_);
     for (auto& [k, v] : s) f << k << " " << v << "\n";
   }
 
  private:
-  double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  double wall() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
   Context* ctx_{nullptr};
   std::string out_;
   double warmup_{2.0};
@@ -68,5 +85,6 @@ class TimingProbe : public Component {
 
 }  // namespace peral::station
 
-PERAL_REGISTER_COMPONENT(peral::station::TimingProbe, "timing_probe",
-                         "Measures control-loop period and LiDAR frame latency (wall clock) inside a robot process")
+PERAL_REGISTER_COMPONENT(
+    peral::station::TimingProbe, "timing_probe",
+    "Measures control-loop period and LiDAR frame latency (wall clock) inside a robot process")

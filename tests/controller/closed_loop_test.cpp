@@ -33,8 +33,8 @@ struct RunResult {
 const char* kSim = "{world: lab, platform: sphere, lidar_enabled: false}";
 
 /// Figure-8 at 0.5 m/s from the lab start pose; error = true position vs x*(t) over the trajectory.
-/// full_stack: simulated MID360 + IMU -> lidar_ingest -> odometry -> controller (the real odometry);
-/// otherwise the controller reads the simulator's true pose (sim/odom).
+/// full_stack: simulated MID360 + IMU -> lidar_ingest -> odometry -> controller (the real
+/// odometry); otherwise the controller reads the simulator's true pose (sim/odom).
 RunResult run_figure8(const std::string& controller_params, int laps = 2, std::uint64_t seed = 1,
                       bool full_stack = false) {
   peral::testing::HarnessOptions opt;
@@ -44,13 +44,15 @@ RunResult run_figure8(const std::string& controller_params, int laps = 2, std::u
     h.add("sim", "sim", "{world: lab, platform: sphere}");
     h.add("lidar_ingest", "lidar_ingest", "{}");
     // The sphere's MID360 optical centre: 0.047 m above the shell centre, 0.172 m above the floor.
-    h.add("odometry", "odometry", "{initial_pose: [-2.5, -1.6, 0.172, 0, 0, 0], pivot_in_lidar: [0, 0, -0.047]}");
+    h.add("odometry", "odometry",
+          "{initial_pose: [-2.5, -1.6, 0.172, 0, 0, 0], pivot_in_lidar: [0, 0, -0.047]}");
   } else {
     h.add("sim", "sim", kSim);
   }
   h.add("planner", "planner",
         "{mode: trajectory, shape: figure8, speed: 0.5, accel: 0.2, laps: " + std::to_string(laps) +
-            ", origin_x: -2.5, origin_y: -1.6, heading: 0.0, start_delay: " + (full_stack ? "2.0" : "1.0") + "}");
+            ", origin_x: -2.5, origin_y: -1.6, heading: 0.0, start_delay: " +
+            (full_stack ? "2.0" : "1.0") + "}");
   h.add("controller", "controller", controller_params, full_stack ? "{}" : "{odom: sim/odom}");
   auto& gt = h.record<peral::msg::GroundTruth>("sim/ground_truth");
   auto& ref = h.record<peral::msg::Reference>("reference", peral::Qos::latched());
@@ -60,7 +62,8 @@ RunResult run_figure8(const std::string& controller_params, int laps = 2, std::u
   RunResult r;
   if (ref.empty()) return r;
   std::vector<RefSample> s;
-  for (const auto& q : ref[0].msg->samples()) s.push_back({q.t(), q.x(), q.y(), q.yaw(), q.v(), q.w()});
+  for (const auto& q : ref[0].msg->samples())
+    s.push_back({q.t(), q.x(), q.y(), q.yaw(), q.v(), q.w()});
   ReferenceTrack track;
   EXPECT_TRUE(track.load(s));
   const double t0 = peral::from_msg(ref[0].msg->header().stamp()).sec();
@@ -72,13 +75,17 @@ RunResult run_figure8(const std::string& controller_params, int laps = 2, std::u
     const double t = peral::from_msg(g.msg->header().stamp()).sec() - t0;
     if (trace && std::lround(t * 100) % 20 == 0) {
       const RefSample x = track.at(t);
-      std::printf("t %6.2f ref %6.3f %6.3f  gt %6.3f %6.3f  v %6.3f w %6.3f pitch %7.4f  wheels %6.2f %6.2f\n", t, x.x, x.y,
-                  g.msg->robot().position().x(), g.msg->robot().position().y(), g.msg->twist().linear().x(),
-                  g.msg->twist().angular().z(), g.msg->unit_pitch(), g.msg->wheel_left(), g.msg->wheel_right());
+      std::printf(
+          "t %6.2f ref %6.3f %6.3f  gt %6.3f %6.3f  v %6.3f w %6.3f pitch %7.4f  wheels %6.2f "
+          "%6.2f\n",
+          t, x.x, x.y, g.msg->robot().position().x(), g.msg->robot().position().y(),
+          g.msg->twist().linear().x(), g.msg->twist().angular().z(), g.msg->unit_pitch(),
+          g.msg->wheel_left(), g.msg->wheel_right());
     }
     if (t < 0 || t > track.duration()) continue;
     const RefSample x = track.at(t);
-    const double e = std::hypot(g.msg->robot().position().x() - x.x, g.msg->robot().position().y() - x.y);
+    const double e =
+        std::hypot(g.msg->robot().position().x() - x.x, g.msg->robot().position().y() - x.y);
     sum += e;
     r.max_err = std::max(r.max_err, e);
     const double p = g.msg->unit_pitch();
@@ -88,10 +95,12 @@ RunResult run_figure8(const std::string& controller_params, int laps = 2, std::u
   if (r.samples) {
     r.mean_err = sum / r.samples;
     r.pitch_range = pmax - pmin;
-    r.pitch_std = std::sqrt(std::max(0.0, psq / r.samples - (psum / r.samples) * (psum / r.samples)));
+    r.pitch_std =
+        std::sqrt(std::max(0.0, psq / r.samples - (psum / r.samples) * (psum / r.samples)));
   }
   std::printf("figure8 %s: mean %.4f m, max %.4f m, pitch range %.4f rad (std %.4f), %zu samples\n",
-              controller_params.c_str(), r.mean_err, r.max_err, r.pitch_range, r.pitch_std, r.samples);
+              controller_params.c_str(), r.mean_err, r.max_err, r.pitch_range, r.pitch_std,
+              r.samples);
   return r;
 }
 
@@ -125,14 +134,17 @@ TEST(ClosedLoopSim, Figure8TracksWithinBoundsAndExcitationWidensPitch) {
 
 /// One lap of `shape` (figure8 | circle | oval) at 0.5 m/s in the open middle of the tactical
 /// hall, controller on the true pose and attitude (sim/odom); returns the largest |LiDAR pitch|.
-double max_pitch_on(const std::string& shape, const std::string& controller_params, std::uint64_t seed) {
+double max_pitch_on(const std::string& shape, const std::string& controller_params,
+                    std::uint64_t seed) {
   peral::testing::HarnessOptions opt;
   opt.seed = seed;
   Harness h(opt);
-  h.add("sim", "sim", "{world: tactical, platform: sphere, lidar_enabled: false, start: [0.0, -1.5, 0.0]}");
+  h.add("sim", "sim",
+        "{world: tactical, platform: sphere, lidar_enabled: false, start: [0.0, -1.5, 0.0]}");
   h.add("planner", "planner",
-        "{mode: trajectory, shape: " + shape + ", speed: 0.5, laps: 1, origin_x: 0.0, origin_y: -1.5, heading: 0.0, "
-        "start_delay: 1.0}");
+        "{mode: trajectory, shape: " + shape +
+            ", speed: 0.5, laps: 1, origin_x: 0.0, origin_y: -1.5, heading: 0.0, "
+            "start_delay: 1.0}");
   h.add("controller", "controller", controller_params, "{odom: sim/odom}");
   auto& gt = h.record<peral::msg::GroundTruth>("sim/ground_truth");
   auto& ref = h.record<peral::msg::Reference>("reference", peral::Qos::latched());
@@ -141,13 +153,16 @@ double max_pitch_on(const std::string& shape, const std::string& controller_para
   if (ref.empty()) return -1;
   ReferenceTrack track;
   std::vector<RefSample> s;
-  for (const auto& q : ref[0].msg->samples()) s.push_back({q.t(), q.x(), q.y(), q.yaw(), q.v(), q.w()});
+  for (const auto& q : ref[0].msg->samples())
+    s.push_back({q.t(), q.x(), q.y(), q.yaw(), q.v(), q.w()});
   EXPECT_TRUE(track.load(s));
   h.run_for(track.duration() + 2.0);
   double worst = 0, t_worst = 0;
   for (const auto& g : gt)
-    if (std::abs(g.msg->unit_pitch()) > worst) worst = std::abs(g.msg->unit_pitch()), t_worst = g.at.sec();
-  if (std::getenv("PERAL_CTL_TRACE")) std::printf("worst %.3f rad at t %.2f s of %.2f\n", worst, t_worst, track.duration() + 3.0);
+    if (std::abs(g.msg->unit_pitch()) > worst)
+      worst = std::abs(g.msg->unit_pitch()), t_worst = g.at.sec();
+  if (std::getenv("PERAL_CTL_TRACE"))
+    std::printf("worst %.3f rad at t %.2f s of %.2f\n", worst, t_worst, track.duration() + 3.0);
   return worst;
 }
 
@@ -157,11 +172,13 @@ TEST(ClosedLoopSim, ExcitationPitchLimitBoundsTheActualLidarPitch) {
   const double limit = 0.26;  // max_pitch default [rad] (14.9 deg)
   for (const std::string shape : {"figure8", "circle", "oval"})
     for (std::uint64_t seed : {1u, 2u}) {
-      const double fixed = max_pitch_on(shape, "{excitation: fixed, excitation_amplitude: 0.08}", seed);
+      const double fixed =
+          max_pitch_on(shape, "{excitation: fixed, excitation_amplitude: 0.08}", seed);
       if (std::getenv("PERAL_CTL_TRACE"))
         std::printf("%s seed %d: fixed %.3f off %.3f rad\n", shape.c_str(), int(seed), fixed,
                     max_pitch_on(shape, "{excitation: off}", seed));
-      EXPECT_GT(fixed, 0.05) << shape << " seed " << seed << ": the excitation must swing the LiDAR";
+      EXPECT_GT(fixed, 0.05) << shape << " seed " << seed
+                             << ": the excitation must swing the LiDAR";
       EXPECT_LE(fixed, limit) << shape << " seed " << seed << ": " << fixed * 180 / M_PI << " deg";
     }
 }
@@ -169,16 +186,18 @@ TEST(ClosedLoopSim, ExcitationPitchLimitBoundsTheActualLidarPitch) {
 TEST(ClosedLoopSim, Figure8WithRealOdometryBothPoseSources) {
   // The stack under test end to end: simulated MID360 + IMU -> lidar_ingest -> odometry.
   for (const char* type : {"lidar_ingest", "odometry"})
-    if (!std::filesystem::exists(std::string(PERAL_PLUGIN_DIR) + "/libperal_component_" + type + ".so"))
+    if (!std::filesystem::exists(std::string(PERAL_PLUGIN_DIR) + "/libperal_component_" + type +
+                                 ".so"))
       GTEST_SKIP() << "plugin '" << type << "' is not built (PERAL_AREAS)";
   for (const std::string src : {"odom", "fast"}) {
     const RunResult off = run_figure8("{excitation: off, pose_source: " + src + "}", 2, 1, true);
-    const RunResult fixed = run_figure8("{excitation: fixed, pose_source: " + src + "}", 2, 1, true);
+    const RunResult fixed =
+        run_figure8("{excitation: fixed, pose_source: " + src + "}", 2, 1, true);
     ASSERT_GT(off.samples, 1000u);
     EXPECT_LE(off.mean_err, 0.05) << src;
     EXPECT_LE(fixed.mean_err, 0.06) << src;
-    // Standard deviation, as above (drive as built: odom 0.036 -> 0.113 rad; fast 0.040 -> 0.074 rad,
-    // the pitch bound closing on the measured attitude clamps more with pose_source fast).
+    // Standard deviation, as above (drive as built: odom 0.036 -> 0.113 rad; fast 0.040 -> 0.074
+    // rad, the pitch bound closing on the measured attitude clamps more with pose_source fast).
     EXPECT_GE(fixed.pitch_std, 1.6 * off.pitch_std) << src;
   }
 }
@@ -193,7 +212,8 @@ TEST(ClosedLoopSim, DISABLED_PitchResponse) {
     const double a = 0.02;  // m/s
     for (int i = 0; i < 1000; ++i) {
       const double t = i * 0.01;
-      const double v = 0.3 * std::min(1.0, t / 2.0) + (t > 3 ? a * std::sin(2 * M_PI * f * t) : 0.0);
+      const double v =
+          0.3 * std::min(1.0, t / 2.0) + (t > 3 ? a * std::sin(2 * M_PI * f * t) : 0.0);
       peral::msg::WheelCommand w;
       w.left(v / 0.035);
       w.right(v / 0.035);
@@ -203,9 +223,10 @@ TEST(ClosedLoopSim, DISABLED_PitchResponse) {
     }
     double pmin = 1e9, pmax = -1e9;
     for (const auto& g : gt)
-      if (g.at.sec() > 6.0) pmin = std::min(pmin, g.msg->unit_pitch()), pmax = std::max(pmax, g.msg->unit_pitch());
-    std::printf("f %.1f Hz: pitch amplitude %.4f rad per %.3f m/s -> gain %.2f rad/(m/s)\n", f, 0.5 * (pmax - pmin), a,
-                0.5 * (pmax - pmin) / a);
+      if (g.at.sec() > 6.0)
+        pmin = std::min(pmin, g.msg->unit_pitch()), pmax = std::max(pmax, g.msg->unit_pitch());
+    std::printf("f %.1f Hz: pitch amplitude %.4f rad per %.3f m/s -> gain %.2f rad/(m/s)\n", f,
+                0.5 * (pmax - pmin), a, 0.5 * (pmax - pmin) / a);
   }
   Harness h;
   h.add("sim", "sim", kSim);
@@ -221,7 +242,8 @@ TEST(ClosedLoopSim, DISABLED_PitchResponse) {
   }
   for (const auto& g : gt)
     if (static_cast<int>(std::lround(g.at.sec() * 100)) % 25 == 0)
-      std::printf("t %.2f pitch %.4f v %.3f\n", g.at.sec(), g.msg->unit_pitch(), g.msg->twist().linear().x());
+      std::printf("t %.2f pitch %.4f v %.3f\n", g.at.sec(), g.msg->unit_pitch(),
+                  g.msg->twist().linear().x());
 }
 
 TEST(ClosedLoopSim, PlannerReachesAGoalAcrossTheLab) {
@@ -231,7 +253,8 @@ TEST(ClosedLoopSim, PlannerReachesAGoalAcrossTheLab) {
   rc.angular_step_deg = 0.3;
   const auto scan = peral::sim::make_reference_scan(world, rc, 7);
   octomap::OcTree tree(0.05);
-  for (const auto& p : scan.voxel_points) tree.updateNode(octomap::point3d(p.x(), p.y(), p.z()), true);
+  for (const auto& p : scan.voxel_points)
+    tree.updateNode(octomap::point3d(p.x(), p.y(), p.z()), true);
   std::stringstream ss;
   tree.writeBinaryData(ss);
   const std::string bytes = ss.str();
@@ -252,7 +275,8 @@ TEST(ClosedLoopSim, PlannerReachesAGoalAcrossTheLab) {
   double reached_at = -1;
   for (int i = 0; i < 60 && reached_at < 0; ++i) {
     h.run_for(1.0);
-    if (!status.empty() && status.back().msg->state() == peral::msg::PlannerStatus_Constants::REACHED)
+    if (!status.empty() &&
+        status.back().msg->state() == peral::msg::PlannerStatus_Constants::REACHED)
       reached_at = h.now().sec();
   }
   ASSERT_FALSE(plan.empty());
@@ -273,5 +297,6 @@ TEST(ClosedLoopSim, PlannerReachesAGoalAcrossTheLab) {
       clearance = std::min(clearance, costmap.distance(i, j));
   }
   EXPECT_GT(clearance, 0.125);
-  std::printf("goal reached after %.1f s, plan %.2f m, min clearance %.3f m\n", reached_at, plan_len, clearance);
+  std::printf("goal reached after %.1f s, plan %.2f m, min clearance %.3f m\n", reached_at,
+              plan_len, clearance);
 }

@@ -1,4 +1,5 @@
-// The controller plugin in the lockstep harness: watchdog, manual override, failed upstream, params.
+// The controller plugin in the lockstep harness: watchdog, manual override, failed upstream,
+// params.
 #include <gtest/gtest.h>
 
 #include <octomap/OcTree.h>
@@ -22,7 +23,8 @@ peral::msg::Reference circle_reference(double start_s) {
   for (int k = 0; k <= 1500; ++k) {
     const double t = 0.02 * k, a = 0.5 * t;
     peral::msg::ReferenceSample s;
-    s.t(t), s.x(std::sin(a)), s.y(1.0 - std::cos(a)), s.yaw(std::remainder(a, 2 * M_PI)), s.v(0.5), s.w(0.5);
+    s.t(t), s.x(std::sin(a)), s.y(1.0 - std::cos(a)), s.yaw(std::remainder(a, 2 * M_PI)), s.v(0.5),
+        s.w(0.5);
     r.samples().push_back(s);
   }
   return r;
@@ -43,7 +45,8 @@ nav_msgs::msg::Odometry odom_at(Time t, double x, double y, double yaw) {
 struct Plant {
   double x{0}, y{0}, yaw{0};
   void apply(const peral::msg::WheelCommand& w, double dt) {
-    const double v = 0.035 * 0.5 * (w.left() + w.right()), om = 0.035 * (w.right() - w.left()) / 0.12;
+    const double v = 0.035 * 0.5 * (w.left() + w.right()),
+                 om = 0.035 * (w.right() - w.left()) / 0.12;
     x += v * dt * std::cos(yaw), y += v * dt * std::sin(yaw), yaw += om * dt;
   }
 };
@@ -165,7 +168,9 @@ TEST(ControllerComponent, FailedUpstreamStopsAndIsReported) {
   EXPECT_TRUE(stopped);
   bool reported = false;
   for (const auto& d : diags)
-    if (d.msg->component() == "controller" && d.msg->text().find("lidar_ingest") != std::string::npos) reported = true;
+    if (d.msg->component() == "controller" &&
+        d.msg->text().find("lidar_ingest") != std::string::npos)
+      reported = true;
   EXPECT_TRUE(reported);
 }
 
@@ -180,7 +185,8 @@ TEST(ControllerComponent, AdaptiveExcitationFollowsNearGroundCoverage) {
   // Adaptive amplitude: full while the near-ground map is poor, zero once it is complete.
   Harness h;
   h.add("controller", "controller", "{excitation: adaptive}");
-  auto& exc = h.record<peral::msg::ExcitationState>("controller/excitation", peral::Qos::sensor(20));
+  auto& exc =
+      h.record<peral::msg::ExcitationState>("controller/excitation", peral::Qos::sensor(20));
   auto& wheels = h.record<peral::msg::WheelCommand>("drive/wheels");
   h.start();
   h.inject("reference", circle_reference(0.0), peral::Qos::latched());

@@ -55,8 +55,13 @@ TEST(DiffDrive, LimitsHoldForRandomAndAdversarialInputs) {
   DiffDrive dd(cfg);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double bad[] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
-                        -std::numeric_limits<double>::infinity(), 1e300, -1e300, 0.0, 25.0};
+  const double bad[] = {std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::infinity(),
+                        -std::numeric_limits<double>::infinity(),
+                        1e300,
+                        -1e300,
+                        0.0,
+                        25.0};
   WheelSpeeds prev;
   for (int i = 0; i < 200000; ++i) {
     WheelSpeeds d{u(rng) * 100.0, u(rng) * 100.0};
@@ -203,7 +208,9 @@ TEST(DriveController, ManualOverrideTakesOverAndTimesOutBack) {
         EXPECT_NEAR(tw.w, 0.0, 1e-9);
       }
     }
-    if (t > 2.51) { ASSERT_EQ(o.mode, DriveMode::Trajectory) << t; }
+    if (t > 2.51) {
+      ASSERT_EQ(o.mode, DriveMode::Trajectory) << t;
+    }
     u.step(dd.to_twist(o.wheels), 0.01);
   }
   EXPECT_GT(manual_steps, 140);
@@ -218,7 +225,8 @@ TEST(DriveController, OutputNeverExceedsLimitsUnderAdversarialInputs) {
   ASSERT_TRUE(dc.set_reference(circle_ref(1.0, 0.5, 100.0), 0.0));
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN(),
+               inf = std::numeric_limits<double>::infinity();
   const double bad[] = {nan, inf, -inf, 1e12, -1e12, 1e300};
   WheelSpeeds prev;
   const double umax = cfg.drive.max_wheel_speed;
@@ -270,7 +278,8 @@ TEST(GroundCoverage, ShareOfTheAnnulusWithNearGroundVoxels) {
   EXPECT_EQ(GroundCoverage::compute(tree, 0, 0), 0.0);
   // Floor seen only in front of the robot (x > 0), plus a high shelf that must not count.
   for (double x = 0.025; x < 3.0; x += 0.05)
-    for (double y = -2.975; y < 3.0; y += 0.05) tree.updateNode(octomap::point3d(x, y, 0.025), true);
+    for (double y = -2.975; y < 3.0; y += 0.05)
+      tree.updateNode(octomap::point3d(x, y, 0.025), true);
   for (double x = -3.0; x < 0.0; x += 0.05)
     for (double y = -3.0; y < 3.0; y += 0.05) tree.updateNode(octomap::point3d(x, y, 1.5), true);
   const double c = GroundCoverage::compute(tree, 0, 0);

@@ -46,7 +46,8 @@ void fft(std::vector<std::complex<double>>& a) {  // in-place radix-2
     if (i < j) std::swap(a[i], a[j]);
   }
   for (std::size_t len = 2; len <= n; len <<= 1) {
-    const std::complex<double> wl = std::polar(1.0, -2.0 * std::numbers::pi / static_cast<double>(len));
+    const std::complex<double> wl =
+        std::polar(1.0, -2.0 * std::numbers::pi / static_cast<double>(len));
     for (std::size_t i = 0; i < n; i += len) {
       std::complex<double> w(1.0);
       for (std::size_t k = 0; k < len / 2; ++k, w *= wl) {
@@ -74,7 +75,8 @@ double max_line_share(const std::vector<double>& x) {
 }
 
 /// max |R(tau)| / R(0) for lags in [lag0, lag1] samples.
-double max_autocorrelation(const std::vector<double>& x, std::size_t lag0, std::size_t lag1, std::size_t stride) {
+double max_autocorrelation(const std::vector<double>& x, std::size_t lag0, std::size_t lag1,
+                           std::size_t stride) {
   double r0 = 0.0;
   for (double v : x) r0 += v * v;
   double worst = 0.0;
@@ -92,7 +94,8 @@ TEST(PitchPredictor, QuasiStaticAndResonantGain) {
   PitchModel m;
   PitchPredictor p(m);
   for (int i = 0; i < 2000; ++i) p.step(0.5, kDt);
-  EXPECT_NEAR(p.pitch(), -m.gain * 0.5, 1e-3);  // accelerating: COM leans forward, LiDAR nose up (< 0)
+  EXPECT_NEAR(p.pitch(), -m.gain * 0.5,
+              1e-3);  // accelerating: COM leans forward, LiDAR nose up (< 0)
   const double wn = 2.0 * std::numbers::pi * m.natural_freq;
   EXPECT_NEAR(p.speed_gain(m.natural_freq), m.gain * wn / (2.0 * m.damping), 1e-9);
   EXPECT_LT(p.speed_gain(0.1), p.speed_gain(m.natural_freq));
@@ -170,7 +173,8 @@ TEST(OscillationShaper, BoundsHoldOverAMillionSamples) {
 TEST(OscillationShaper, ZeroMeanOverWindows) {
   const ExcitationConfig c = fixed_config();
   const auto x = run(c, 600000);
-  const std::size_t window = 12000;  // 120 s: the band now sits lower (0.73-0.92 Hz), beats are slower
+  const std::size_t window =
+      12000;  // 120 s: the band now sits lower (0.73-0.92 Hz), beats are slower
   double worst = 0.0;
   for (std::size_t s = 0; s + window <= x.size(); s += window) {
     double m = 0.0;
@@ -193,7 +197,8 @@ TEST(OscillationShaper, NotPeriodic) {
   EXPECT_LT(share, 0.05);
   // The same checks flag a periodic signal, so they can fail.
   std::vector<double> sine(x.size());
-  for (std::size_t i = 0; i < sine.size(); ++i) sine[i] = std::sin(2.0 * std::numbers::pi * 1.7 * i * kDt);
+  for (std::size_t i = 0; i < sine.size(); ++i)
+    sine[i] = std::sin(2.0 * std::numbers::pi * 1.7 * i * kDt);
   EXPECT_GT(max_line_share(sine), 0.2);
   EXPECT_GT(max_autocorrelation(sine, 300, 10000, 7), 0.9);
 }

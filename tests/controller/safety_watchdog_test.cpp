@@ -45,7 +45,8 @@ TEST(SafetyWatchdog, PositionJumpStopsUntilHealthyAgain) {
   m.odometry(2.0, 1e-4);
   EXPECT_FALSE(m.plausibility(2.0, at(2.0, x + 1.0)));
   EXPECT_EQ(m.check(2.01), StopReason::OdometryImplausible);
-  EXPECT_NE(m.implausible_reason().find("position jumped"), std::string::npos) << m.implausible_reason();
+  EXPECT_NE(m.implausible_reason().find("position jumped"), std::string::npos)
+      << m.implausible_reason();
   // Plausible again from the new position: still stopped for healthy_for, then released.
   for (double t = 2.1; t < 2.95; t += 0.1) {
     m.odometry(t, 1e-4);

@@ -71,7 +71,8 @@ TEST(SerialProtocol, CorruptionIsCountedAndTheDecoderResyncs) {
   bad[7] ^= 0x40;  // flip a payload bit
   auto good2 = encode({kWheelFeedback, 3, 6.0f, 7.0f, 0});
   std::vector<std::uint8_t> oversize{0xA5, 0x5A, 0x81, 200};
-  for (auto* v : {&good1, &bad, &oversize, &good2}) stream.insert(stream.end(), v->begin(), v->end());
+  for (auto* v : {&good1, &bad, &oversize, &good2})
+    stream.insert(stream.end(), v->begin(), v->end());
   FrameDecoder d;
   std::vector<WheelFrame> got;
   for (std::uint8_t b : stream) {  // byte by byte, as a UART delivers
@@ -219,13 +220,15 @@ double counter(const peral::msg::Diagnostics& d, const std::string& key) {
 // path with back-off, commands zero wheels first and holds them for reconnect_hold, then passes
 // commands again; heartbeats flow throughout the connected periods.
 TEST(SerialDriveComponent, SurvivesUnplugAndReplug) {
-  const auto dir = std::filesystem::temp_directory_path() / ("peral_serial_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("peral_serial_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   Board board(dir / "ttyDRIVE");
   ASSERT_GE(board.master, 0);
   peral::testing::Harness h;
   h.add("serial_drive", "drive",
-        "{device: " + board.link.string() + ", heartbeat_rate: 10, reconnect_hold: 0.3, reconnect_max_interval: 0.4}");
+        "{device: " + board.link.string() +
+            ", heartbeat_rate: 10, reconnect_hold: 0.3, reconnect_max_interval: 0.4}");
   auto& diag = h.record<peral::msg::Diagnostics>("diagnostics");
   h.start();
   peral::msg::WheelCommand w;
@@ -248,7 +251,10 @@ TEST(SerialDriveComponent, SurvivesUnplugAndReplug) {
   };
   EXPECT_GE(count(before, kHeartbeat), 8) << "heartbeat at 10 Hz for 1 s";
   ASSERT_GE(count(before, kWheelCmd), 50);
-  EXPECT_EQ(std::find_if(before.rbegin(), before.rend(), [](auto& f) { return f.type == kWheelCmd; })->left, 4.0f);
+  EXPECT_EQ(
+      std::find_if(before.rbegin(), before.rend(), [](auto& f) { return f.type == kWheelCmd; })
+          ->left,
+      4.0f);
 
   board.unplug();
   for (int i = 0; i < 100; ++i) {  // 1 s unplugged, still commanded
@@ -258,7 +264,8 @@ TEST(SerialDriveComponent, SurvivesUnplugAndReplug) {
   h.run_for(1.1);  // at least one diagnostics report while disconnected
   bool reported = false;
   for (const auto& r : diag)
-    if (r.msg->component() == "drive" && counter(*r.msg, "connected") == 0.0 && counter(*r.msg, "disconnects") >= 1.0)
+    if (r.msg->component() == "drive" && counter(*r.msg, "connected") == 0.0 &&
+        counter(*r.msg, "disconnects") >= 1.0)
       reported = true;
   EXPECT_TRUE(reported) << "diagnostics report the lost board";
 
@@ -266,12 +273,14 @@ TEST(SerialDriveComponent, SurvivesUnplugAndReplug) {
   w.left(5.0);
   w.right(5.0);
   std::vector<WheelFrame> after;
-  for (int i = 0; i < 300; ++i) {  // up to 3 s: reopen (back-off <= 0.4 s), hold 0.3 s, then commands
+  for (int i = 0; i < 300;
+       ++i) {  // up to 3 s: reopen (back-off <= 0.4 s), hold 0.3 s, then commands
     h.inject("drive/wheels", w);
     h.run_for(0.01);
     usleep(500);
     for (auto& f : board.read_frames(d)) after.push_back(f);
-    if (count(after, kWheelCmd) > 0 && after.back().type == kWheelCmd && after.back().left == 5.0f) break;
+    if (count(after, kWheelCmd) > 0 && after.back().type == kWheelCmd && after.back().left == 5.0f)
+      break;
   }
   std::vector<WheelFrame> cmds;
   for (auto& f : after)
@@ -282,7 +291,8 @@ TEST(SerialDriveComponent, SurvivesUnplugAndReplug) {
   EXPECT_EQ(cmds.back().left, 5.0f) << "commands pass again after the hold";
   // Zero frames during the hold: at 100 Hz input and a 0.3 s hold, at least two zero commands
   // (the >= 10 Hz watchdog repeat) come before the first non-zero one.
-  const auto first_moving = std::find_if(cmds.begin(), cmds.end(), [](auto& f) { return f.left != 0.0f; });
+  const auto first_moving =
+      std::find_if(cmds.begin(), cmds.end(), [](auto& f) { return f.left != 0.0f; });
   EXPECT_GE(std::distance(cmds.begin(), first_moving), 2);
   EXPECT_GE(count(after, kHeartbeat), 1);
   h.stop();
@@ -290,11 +300,13 @@ TEST(SerialDriveComponent, SurvivesUnplugAndReplug) {
 }
 
 TEST(SerialDriveComponent, WaitForDeviceStartsWithoutTheBoard) {
-  const auto dir = std::filesystem::temp_directory_path() / ("peral_serial_w" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("peral_serial_w" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto link = dir / "ttyLATE";
   peral::testing::Harness h;
-  h.add("serial_drive", "drive", "{device: " + link.string() + ", wait_for_device: true, reconnect_max_interval: 0.2}");
+  h.add("serial_drive", "drive",
+        "{device: " + link.string() + ", wait_for_device: true, reconnect_max_interval: 0.2}");
   h.start();
   h.run_for(0.5);
   Board board(link);  // the adapter enumerates after the robot process started

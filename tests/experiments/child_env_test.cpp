@@ -32,7 +32,8 @@ TEST(ChildEnv, AddsThreadPoolSettingsAndKeepsTheParentsEntries) {
 }
 
 TEST(ChildEnv, AnExplicitSettingOfTheCallerWins) {
-  const char* parent[] = {"OMP_WAIT_POLICY=ACTIVE", "OMP_NUM_THREADS_X=7", "OMP_NUM_THREADS", nullptr};
+  const char* parent[] = {"OMP_WAIT_POLICY=ACTIVE", "OMP_NUM_THREADS_X=7", "OMP_NUM_THREADS",
+                          nullptr};
   const auto env = child_environment(parent);
   EXPECT_EQ(count(env, "OMP_WAIT_POLICY=ACTIVE"), 1);
   EXPECT_EQ(count_name(env, "OMP_WAIT_POLICY"), 1);

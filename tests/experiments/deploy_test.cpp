@@ -61,19 +61,23 @@ TEST(ExperimentDeploy, KubernetesIndexedJobIsValidAndConsistent) {
       // Image: peral-<target>:tag, a stage of docker/Dockerfile.
       const auto image = c["image"].as<std::string>();
       std::smatch m;
-      ASSERT_TRUE(std::regex_match(image, m, std::regex("peral-([a-z]+):[A-Za-z0-9._-]+"))) << image;
-      EXPECT_NE(df.find("AS " + m[1].str()), std::string::npos) << "no Dockerfile stage for " << image;
+      ASSERT_TRUE(std::regex_match(image, m, std::regex("peral-([a-z]+):[A-Za-z0-9._-]+")))
+          << image;
+      EXPECT_NE(df.find("AS " + m[1].str()), std::string::npos)
+          << "no Dockerfile stage for " << image;
       std::string cmdline;
       for (const auto& a : c["command"]) cmdline += a.as<std::string>() + " ";
       for (const auto& a : c["args"]) cmdline += a.as<std::string>() + " ";
       EXPECT_NE(cmdline.find("/usr/bin/peral experiment"), std::string::npos) << cmdline;
       // Every in-image config file it names exists in the repository.
       const std::regex config_path("/usr/share/peral/config/[A-Za-z0-9_./-]+");
-      for (std::sregex_iterator it(cmdline.begin(), cmdline.end(), config_path), end; it != end; ++it)
+      for (std::sregex_iterator it(cmdline.begin(), cmdline.end(), config_path), end; it != end;
+           ++it)
         EXPECT_TRUE(fs::exists(repo_path(it->str()))) << it->str();
       if (spec["completionMode"] && spec["completionMode"].as<std::string>() == "Indexed") {
         const int n = spec["completions"].as<int>();
-        EXPECT_NE(cmdline.find("--shard $(SHARD)/" + std::to_string(n) + " "), std::string::npos) << cmdline;
+        EXPECT_NE(cmdline.find("--shard $(SHARD)/" + std::to_string(n) + " "), std::string::npos)
+            << cmdline;
         EXPECT_EQ(c["env"][0]["valueFrom"]["fieldRef"]["fieldPath"].as<std::string>(),
                   "metadata.annotations['batch.kubernetes.io/job-completion-index']");
         EXPECT_LE(spec["parallelism"].as<int>(), n);
@@ -92,8 +96,10 @@ TEST(ExperimentDeploy, SlurmScriptsAreValidShellAndNameWhatExists) {
     const auto ext = e.path().extension();
     if (ext != ".sbatch" && ext != ".sh") continue;
     ++n;
-    EXPECT_EQ(sh("bash -n '" + e.path().string() + "'"), 0) << e.path() << " has a shell syntax error";
-    EXPECT_TRUE((fs::status(e.path()).permissions() & fs::perms::owner_exec) != fs::perms::none) << e.path();
+    EXPECT_EQ(sh("bash -n '" + e.path().string() + "'"), 0)
+        << e.path() << " has a shell syntax error";
+    EXPECT_TRUE((fs::status(e.path()).permissions() & fs::perms::owner_exec) != fs::perms::none)
+        << e.path();
   }
   EXPECT_EQ(n, 3u);
   const auto array = slurp(dir / "experiment_array.sbatch");
@@ -110,13 +116,14 @@ TEST(ExperimentDeploy, SlurmScriptsAreValidShellAndNameWhatExists) {
 TEST(ExperimentDeploy, TheCommandsTheyRunExist) {
   const std::string peral = std::string(PERAL_BIN_DIR) + "/peral";
   if (!fs::exists(peral)) GTEST_SKIP() << "peral not built: " << peral;
-  const fs::path out = fs::temp_directory_path() / ("peral_deploy_help_" + std::to_string(::getpid()));
+  const fs::path out =
+      fs::temp_directory_path() / ("peral_deploy_help_" + std::to_string(::getpid()));
   EXPECT_EQ(sh(peral + " experiment --help > " + out.string() + " 2>&1"), 0);
   EXPECT_NE(slurp(out).find("--shard"), std::string::npos) << slurp(out);
   EXPECT_EQ(sh(peral + " experiment merge --help > " + out.string() + " 2>&1"), 0) << slurp(out);
   // The shard the Indexed Job's pod 3 of 8 would run: a non-empty slice of paper.yaml.
-  EXPECT_EQ(sh(peral + " experiment " + (kRoot / "config/experiments/paper.yaml").string() + " --list --shard 3/8 > " +
-               out.string() + " 2>&1"),
+  EXPECT_EQ(sh(peral + " experiment " + (kRoot / "config/experiments/paper.yaml").string() +
+               " --list --shard 3/8 > " + out.string() + " 2>&1"),
             0)
       << slurp(out);
   EXPECT_NE(slurp(out).find("(60 s)"), std::string::npos) << slurp(out);

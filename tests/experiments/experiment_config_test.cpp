@@ -21,13 +21,16 @@ class ExperimentConfig : public ::testing::Test {
   void SetUp() override {
     dir_ = fs::temp_directory_path() / ("peral_expcfg_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
-    write("stack.yaml",
-          "host: {name: t, clock: sim}\n"
-          "components:\n"
-          "  - {name: sim, type: sim, params: {world: '${world_file}', platform: sphere, start: ['${start_x}', '${start_y}', '${start_yaw_deg}']}}\n"
-          "  - {name: planner, type: planner, params: {shape: circle, heading: '${start_yaw_rad}'}}\n"
-          "  - {name: controller, type: controller, params: {excitation: 'off'}}\n"
-          "  - {name: mapping, type: mapping, params: {reference: '${reference}', output: '${run_dir}/map.bt'}}\n");
+    write(
+        "stack.yaml",
+        "host: {name: t, clock: sim}\n"
+        "components:\n"
+        "  - {name: sim, type: sim, params: {world: '${world_file}', platform: sphere, start: "
+        "['${start_x}', '${start_y}', '${start_yaw_deg}']}}\n"
+        "  - {name: planner, type: planner, params: {shape: circle, heading: '${start_yaw_rad}'}}\n"
+        "  - {name: controller, type: controller, params: {excitation: 'off'}}\n"
+        "  - {name: mapping, type: mapping, params: {reference: '${reference}', output: "
+        "'${run_dir}/map.bt'}}\n");
     write("lab.yaml", "floor: true\nstart: [1.5, -2, 90]\n");
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -91,11 +94,14 @@ TEST_F(ExperimentConfig, HostConfigHasOverridesPlaceholdersAndMetrics) {
   EXPECT_EQ(cfg["host"]["seed"].as<int>(), 1);
   const auto comps = cfg["components"];
   ASSERT_EQ(comps.size(), 5u);
-  EXPECT_EQ(comps[0]["params"]["world"].as<std::string>(), (dir_ / "lab.yaml").lexically_normal().string());
-  EXPECT_EQ(comps[0]["params"]["platform"].as<std::string>(), "sphere");  // peral keeps the template's
+  EXPECT_EQ(comps[0]["params"]["world"].as<std::string>(),
+            (dir_ / "lab.yaml").lexically_normal().string());
+  EXPECT_EQ(comps[0]["params"]["platform"].as<std::string>(),
+            "sphere");  // peral keeps the template's
   EXPECT_EQ(comps[1]["params"]["shape"].as<std::string>(), "figure8");
   // Start pose from the world file, into every place the template asks for it.
-  EXPECT_EQ(comps[0]["params"]["start"].as<std::vector<double>>(), (std::vector<double>{1.5, -2, 90}));
+  EXPECT_EQ(comps[0]["params"]["start"].as<std::vector<double>>(),
+            (std::vector<double>{1.5, -2, 90}));
   EXPECT_NEAR(comps[1]["params"]["heading"].as<double>(), M_PI / 2, 1e-9);
   EXPECT_EQ(comps[2]["params"]["excitation"].as<std::string>(), "adaptive");
   EXPECT_EQ(comps[3]["params"]["reference"].as<std::string>(), "/out/ref.pcd");
@@ -104,15 +110,19 @@ TEST_F(ExperimentConfig, HostConfigHasOverridesPlaceholdersAndMetrics) {
   EXPECT_EQ(comps[4]["params"]["out_dir"].as<std::string>(), "/out/run");
   EXPECT_EQ(comps[4]["params"]["target"].size(), 3u);
   // Platform 0 overrides the sim platform.
-  EXPECT_EQ(make_host_config(spec, jobs[0], "/o", "")["components"][0]["params"]["platform"].as<std::string>(),
+  EXPECT_EQ(make_host_config(spec, jobs[0], "/o", "")["components"][0]["params"]["platform"]
+                .as<std::string>(),
             "wheeled");
   // Placeholders are filled in override values too.
-  EXPECT_EQ(make_host_config(spec, jobs[1], "/o", "")["components"][0]["params"]["tag"].as<std::string>(), "seed2");
+  EXPECT_EQ(
+      make_host_config(spec, jobs[1], "/o", "")["components"][0]["params"]["tag"].as<std::string>(),
+      "seed2");
   // A per-trajectory start replaces the world's start for that trajectory only.
   auto spec2 = spec;
   spec2.worlds[0].starts["circle"] = {5, 6, 0};
   const auto jc = filter_jobs(expand_jobs(spec2), "fixed/circle/s1").at(0);
-  EXPECT_EQ(make_host_config(spec2, jc, "/o", "")["components"][0]["params"]["start"].as<std::vector<double>>(),
+  EXPECT_EQ(make_host_config(spec2, jc, "/o", "")["components"][0]["params"]["start"]
+                .as<std::vector<double>>(),
             (std::vector<double>{5, 6, 0}));
   // Distinct jobs get distinct domain ids (in case DDS is switched on).
   EXPECT_NE(make_host_config(spec, jobs[0], "/o", "")["host"]["domain_id"].as<int>(),
@@ -161,10 +171,21 @@ TEST_F(ExperimentConfig, BadValuesAndMissingPieces) {
 }
 
 TEST(RunsCsv, SchemaStartsWithTheRequiredColumns) {
-  const std::vector<std::string> required{
-      "world", "platform", "trajectory", "seed", "duration_s", "completeness", "completeness_near_ground",
-      "tracking_error_mean_m", "tracking_error_max_m", "ate_rmse_m", "energy_j", "target_detected",
-      "target_error_m", "time_to_detect_s", "realtime_factor"};
+  const std::vector<std::string> required{"world",
+                                          "platform",
+                                          "trajectory",
+                                          "seed",
+                                          "duration_s",
+                                          "completeness",
+                                          "completeness_near_ground",
+                                          "tracking_error_mean_m",
+                                          "tracking_error_max_m",
+                                          "ate_rmse_m",
+                                          "energy_j",
+                                          "target_detected",
+                                          "target_error_m",
+                                          "time_to_detect_s",
+                                          "realtime_factor"};
   const auto& cols = runs_csv_columns();
   ASSERT_GE(cols.size(), required.size());
   for (std::size_t i = 0; i < required.size(); ++i) EXPECT_EQ(cols[i], required[i]) << i;

@@ -28,31 +28,39 @@ class ExperimentE2E : public ::testing::Test {
   void SetUp() override {
     peral_ = std::string(PERAL_BIN_DIR) + "/peral";
     if (!fs::exists(peral_)) GTEST_SKIP() << "peral executable not built: " << peral_;
-    dir_ = fs::temp_directory_path() / ("peral_e2e_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("peral_e2e_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     std::ofstream(dir_ / "world.yaml") << "floor: true\n";
-    std::ofstream(dir_ / "stack.yaml") << "host:\n  name: fake\n  plugin_path: ['" << PERAL_PLUGIN_DIR << "', '"
-                                       << EXP_TEST_PLUGIN_DIR << "']\n"
-                                       << "components:\n  - {name: robot, type: exp_fake_robot, params: {noise: 0.01}}\n";
+    std::ofstream(dir_ / "stack.yaml")
+        << "host:\n  name: fake\n  plugin_path: ['" << PERAL_PLUGIN_DIR << "', '"
+        << EXP_TEST_PLUGIN_DIR << "']\n"
+        << "components:\n  - {name: robot, type: exp_fake_robot, params: {noise: 0.01}}\n";
   }
   void TearDown() override {
     if (!dir_.empty() && !HasFailure()) fs::remove_all(dir_);
   }
-  void write_experiment(const std::string& platforms, double duration, const std::string& seeds = "[1, 2]") {
-    std::ofstream(dir_ / "exp.yaml") << "experiment:\n  name: tiny\n  stack: stack.yaml\n  duration_s: " << duration
-                                     << "\n  seeds: " << seeds << "\n  reference: false\n"
-                                     << "worlds:\n  - {name: lab, file: world.yaml, target: [2, 0, 0.1]}\n"
-                                     << "platforms:\n" << platforms << "trajectories:\n  - {name: circle}\n";
+  void write_experiment(const std::string& platforms, double duration,
+                        const std::string& seeds = "[1, 2]") {
+    std::ofstream(dir_ / "exp.yaml")
+        << "experiment:\n  name: tiny\n  stack: stack.yaml\n  duration_s: " << duration
+        << "\n  seeds: " << seeds << "\n  reference: false\n"
+        << "worlds:\n  - {name: lab, file: world.yaml, target: [2, 0, 0.1]}\n"
+        << "platforms:\n"
+        << platforms << "trajectories:\n  - {name: circle}\n";
   }
   int run(const std::string& out, int jobs) {
-    const std::string cmd = peral_ + " experiment " + (dir_ / "exp.yaml").string() + " --out " + (dir_ / out).string() +
-                            " --jobs " + std::to_string(jobs) + " --plain > " + (dir_ / (out + ".log")).string() + " 2>&1";
+    const std::string cmd = peral_ + " experiment " + (dir_ / "exp.yaml").string() + " --out " +
+                            (dir_ / out).string() + " --jobs " + std::to_string(jobs) +
+                            " --plain > " + (dir_ / (out + ".log")).string() + " 2>&1";
     const int st = std::system(cmd.c_str());
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   }
-  std::vector<std::vector<std::string>> csv(const std::string& out) { return parse_csv(slurp(dir_ / out / "runs.csv")); }
+  std::vector<std::vector<std::string>> csv(const std::string& out) {
+    return parse_csv(slurp(dir_ / out / "runs.csv"));
+  }
 
   std::string peral_;
   fs::path dir_;
@@ -73,7 +81,9 @@ TEST_F(ExperimentE2E, TinyMatrixWritesCsvSummaryAndPlots) {
   ASSERT_EQ(rows.size(), 1u + 4 * 2) << slurp(dir_ / "out.log");
   const auto& cols = peral::experiment::runs_csv_columns();
   ASSERT_EQ(rows[0], cols);
-  auto col = [&](const char* name) { return std::find(cols.begin(), cols.end(), name) - cols.begin(); };
+  auto col = [&](const char* name) {
+    return std::find(cols.begin(), cols.end(), name) - cols.begin();
+  };
   for (std::size_t i = 1; i < rows.size(); ++i) {
     const auto& r = rows[i];
     ASSERT_EQ(r.size(), cols.size());
@@ -100,7 +110,8 @@ TEST_F(ExperimentE2E, TinyMatrixWritesCsvSummaryAndPlots) {
       EXPECT_FALSE(r[col("reason")].empty());
     }
     if (platform == "broken") {
-      EXPECT_NE(r[col("reason")].find("fake failure on purpose"), std::string::npos) << r[col("reason")];
+      EXPECT_NE(r[col("reason")].find("fake failure on purpose"), std::string::npos)
+          << r[col("reason")];
     }
     if (platform == "crashing") {
       EXPECT_NE(r[col("reason")].find("signal"), std::string::npos) << r[col("reason")];
@@ -108,10 +119,12 @@ TEST_F(ExperimentE2E, TinyMatrixWritesCsvSummaryAndPlots) {
   }
   // Per-run files.
   const fs::path run = dir_ / "out/runs/lab/good/circle/s1";
-  for (const char* f : {"host.yaml", "metrics.yaml", "traj_estimate.tum", "traj_truth.tum", "timeseries.csv", "log.txt"})
+  for (const char* f : {"host.yaml", "metrics.yaml", "traj_estimate.tum", "traj_truth.tum",
+                        "timeseries.csv", "log.txt"})
     EXPECT_TRUE(fs::exists(run / f)) << f;
   // Plots are PNGs.
-  for (const char* p : {"trajectory_lab_circle.png", "tracking_error_lab_circle.png", "completeness_lab.png", "pitch_lab.png"}) {
+  for (const char* p : {"trajectory_lab_circle.png", "tracking_error_lab_circle.png",
+                        "completeness_lab.png", "pitch_lab.png"}) {
     const auto bytes = slurp(dir_ / "out/plots" / p);
     ASSERT_GT(bytes.size(), 8u) << p;
     EXPECT_EQ(bytes.substr(1, 3), "PNG") << p;
@@ -126,9 +139,10 @@ TEST_F(ExperimentE2E, TinyMatrixWritesCsvSummaryAndPlots) {
 }
 
 TEST_F(ExperimentE2E, SameSeedSameRowsRegardlessOfJobs) {
-  write_experiment("  - {name: good, overrides: {robot: {lag: 0.1, noise: 0.05}}}\n"
-                   "  - {name: other, overrides: {robot: {lag: 0.2, noise: 0.05}}}\n",
-                   2.0, "[7, 8]");
+  write_experiment(
+      "  - {name: good, overrides: {robot: {lag: 0.1, noise: 0.05}}}\n"
+      "  - {name: other, overrides: {robot: {lag: 0.2, noise: 0.05}}}\n",
+      2.0, "[7, 8]");
   ASSERT_EQ(run("j1", 1), 0) << slurp(dir_ / "j1.log");
   ASSERT_EQ(run("j2", 2), 0) << slurp(dir_ / "j2.log");
   const auto a = csv("j1"), b = csv("j2");
@@ -137,7 +151,8 @@ TEST_F(ExperimentE2E, SameSeedSameRowsRegardlessOfJobs) {
   const auto& cols = peral::experiment::runs_csv_columns();
   for (std::size_t i = 0; i < a.size(); ++i)
     for (std::size_t c = 0; c < cols.size(); ++c) {
-      if (cols[c] == "realtime_factor" || cols[c] == "wall_s" || cols[c].rfind("cpu", 0) == 0) continue;  // timing
+      if (cols[c] == "realtime_factor" || cols[c] == "wall_s" || cols[c].rfind("cpu", 0) == 0)
+        continue;  // timing
       EXPECT_EQ(a[i][c], b[i][c]) << "row " << i << " column " << cols[c];
     }
   // Different seeds really differ (noise is seeded per run).
@@ -146,16 +161,17 @@ TEST_F(ExperimentE2E, SameSeedSameRowsRegardlessOfJobs) {
 
 TEST_F(ExperimentE2E, InterruptKeepsFinishedRuns) {
   // Three runs, one at a time; the later ones are slow. Interrupt once the first is recorded.
-  write_experiment("  - {name: fast}\n  - {name: slow1, overrides: {robot: {slow: 3000}}}\n"
-                   "  - {name: slow2, overrides: {robot: {slow: 3000}}}\n",
-                   30.0, "[1]");
+  write_experiment(
+      "  - {name: fast}\n  - {name: slow1, overrides: {robot: {slow: 3000}}}\n"
+      "  - {name: slow2, overrides: {robot: {slow: 3000}}}\n",
+      30.0, "[1]");
   const std::string out = (dir_ / "out").string();
   const pid_t pid = ::fork();
   if (pid == 0) {
     const int fd = ::open((dir_ / "int.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     ::dup2(fd, 1), ::dup2(fd, 2);
-    ::execl(peral_.c_str(), peral_.c_str(), "experiment", (dir_ / "exp.yaml").c_str(), "--out", out.c_str(), "--jobs",
-            "1", "--plain", static_cast<char*>(nullptr));
+    ::execl(peral_.c_str(), peral_.c_str(), "experiment", (dir_ / "exp.yaml").c_str(), "--out",
+            out.c_str(), "--jobs", "1", "--plain", static_cast<char*>(nullptr));
     ::_exit(127);
   }
   // Wait (bounded) for the first finished row, then interrupt like Ctrl-C would.
@@ -179,26 +195,42 @@ TEST_F(ExperimentE2E, InterruptKeepsFinishedRuns) {
 }
 
 TEST_F(ExperimentE2E, CsvContractRequiredColumnsFirstThenTheNewOnes) {
-  const std::vector<std::string> required{
-      "world", "platform", "trajectory", "seed", "duration_s", "completeness", "completeness_near_ground",
-      "tracking_error_mean_m", "tracking_error_max_m", "ate_rmse_m", "energy_j", "target_detected", "target_error_m",
-      "time_to_detect_s", "realtime_factor"};
+  const std::vector<std::string> required{"world",
+                                          "platform",
+                                          "trajectory",
+                                          "seed",
+                                          "duration_s",
+                                          "completeness",
+                                          "completeness_near_ground",
+                                          "tracking_error_mean_m",
+                                          "tracking_error_max_m",
+                                          "ate_rmse_m",
+                                          "energy_j",
+                                          "target_detected",
+                                          "target_error_m",
+                                          "time_to_detect_s",
+                                          "realtime_factor"};
   const auto& cols = peral::experiment::runs_csv_columns();
   ASSERT_GE(cols.size(), required.size() + 4);
-  for (std::size_t i = 0; i < required.size(); ++i) EXPECT_EQ(cols[i], required[i]) << "column " << i;
-  for (const char* extra : {"completeness_roi", "map_precision", "false_targets", "lidar_height_m"}) {
+  for (std::size_t i = 0; i < required.size(); ++i)
+    EXPECT_EQ(cols[i], required[i]) << "column " << i;
+  for (const char* extra :
+       {"completeness_roi", "map_precision", "false_targets", "lidar_height_m"}) {
     const auto it = std::find(cols.begin(), cols.end(), extra);
     ASSERT_NE(it, cols.end()) << extra;
     EXPECT_GE(static_cast<std::size_t>(it - cols.begin()), required.size()) << extra;
   }
   // The fake robot's LiDAR rides at 0.125 m; a retracted false alarm still counts.
-  write_experiment("  - {name: good, overrides: {robot: {lag: 0.1}}}\n"
-                   "  - {name: alarmed, overrides: {robot: {lag: 0.1, false_alarm: true}}}\n",
-                   2.0, "[1]");
+  write_experiment(
+      "  - {name: good, overrides: {robot: {lag: 0.1}}}\n"
+      "  - {name: alarmed, overrides: {robot: {lag: 0.1, false_alarm: true}}}\n",
+      2.0, "[1]");
   ASSERT_EQ(run("out", 1), 0) << slurp(dir_ / "out.log");
   const auto rows = csv("out");
   ASSERT_EQ(rows.size(), 3u);
-  auto at = [&](std::size_t row, const char* name) { return rows[row][std::find(cols.begin(), cols.end(), name) - cols.begin()]; };
+  auto at = [&](std::size_t row, const char* name) {
+    return rows[row][std::find(cols.begin(), cols.end(), name) - cols.begin()];
+  };
   EXPECT_NEAR(std::stod(at(1, "lidar_height_m")), 0.125, 1e-6);
   EXPECT_EQ(at(1, "false_targets"), "0");
   EXPECT_EQ(at(2, "false_targets"), "1");
@@ -206,23 +238,24 @@ TEST_F(ExperimentE2E, CsvContractRequiredColumnsFirstThenTheNewOnes) {
 }
 
 TEST_F(ExperimentE2E, FourShardsMergedEqualTheUnshardedRun) {
-  write_experiment("  - {name: good, overrides: {robot: {lag: 0.1, noise: 0.05}}}\n"
-                   "  - {name: other, overrides: {robot: {lag: 0.2, noise: 0.05}}}\n"
-                   "  - {name: third, overrides: {robot: {lag: 0.3, noise: 0.02}}}\n",
-                   2.0, "[1, 2]");
+  write_experiment(
+      "  - {name: good, overrides: {robot: {lag: 0.1, noise: 0.05}}}\n"
+      "  - {name: other, overrides: {robot: {lag: 0.2, noise: 0.05}}}\n"
+      "  - {name: third, overrides: {robot: {lag: 0.3, noise: 0.02}}}\n",
+      2.0, "[1, 2]");
   ASSERT_EQ(run("whole", 2), 0) << slurp(dir_ / "whole.log");
   std::string dirs;
   for (int k = 0; k < 4; ++k) {
     const std::string out = "shard" + std::to_string(k);
-    const std::string cmd = peral_ + " experiment " + (dir_ / "exp.yaml").string() + " --shard " + std::to_string(k) +
-                            "/4 --out " + (dir_ / out).string() + " --jobs 1 --plain > " +
-                            (dir_ / (out + ".log")).string() + " 2>&1";
+    const std::string cmd = peral_ + " experiment " + (dir_ / "exp.yaml").string() + " --shard " +
+                            std::to_string(k) + "/4 --out " + (dir_ / out).string() +
+                            " --jobs 1 --plain > " + (dir_ / (out + ".log")).string() + " 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir_ / (out + ".log"));
     EXPECT_LT(csv(out).size(), 1u + 6) << "a shard runs a slice, not everything";
     dirs.append(" ").append((dir_ / out).string());
   }
-  const std::string merge = peral_ + " experiment merge " + (dir_ / "merged").string() + dirs + " > " +
-                            (dir_ / "merge.log").string() + " 2>&1";
+  const std::string merge = peral_ + " experiment merge " + (dir_ / "merged").string() + dirs +
+                            " > " + (dir_ / "merge.log").string() + " 2>&1";
   ASSERT_EQ(std::system(merge.c_str()), 0) << slurp(dir_ / "merge.log");
   const auto a = csv("whole"), b = csv("merged");
   ASSERT_EQ(a.size(), 1u + 6);
@@ -236,14 +269,17 @@ TEST_F(ExperimentE2E, FourShardsMergedEqualTheUnshardedRun) {
   EXPECT_TRUE(fs::exists(dir_ / "merged/summary.md"));
   EXPECT_TRUE(fs::exists(dir_ / "merged/runs/lab/third/circle/s2/metrics.yaml"));
   // A shard given twice is refused, naming the run.
-  const std::string twice = peral_ + " experiment merge " + (dir_ / "m2").string() + " " + (dir_ / "shard0").string() +
-                            " " + (dir_ / "shard0").string() + " > " + (dir_ / "m2.log").string() + " 2>&1";
+  const std::string twice = peral_ + " experiment merge " + (dir_ / "m2").string() + " " +
+                            (dir_ / "shard0").string() + " " + (dir_ / "shard0").string() + " > " +
+                            (dir_ / "m2.log").string() + " 2>&1";
   const int st = std::system(twice.c_str());
   EXPECT_EQ(WIFEXITED(st) ? WEXITSTATUS(st) : -1, 2);
   EXPECT_NE(slurp(dir_ / "m2.log").find("is in both"), std::string::npos) << slurp(dir_ / "m2.log");
   // Bad shard syntax is a clear error.
-  const std::string bad = peral_ + " experiment " + (dir_ / "exp.yaml").string() + " --shard 4/4 --out " +
-                          (dir_ / "bad").string() + " > " + (dir_ / "bad.log").string() + " 2>&1";
+  const std::string bad = peral_ + " experiment " + (dir_ / "exp.yaml").string() +
+                          " --shard 4/4 --out " + (dir_ / "bad").string() + " > " +
+                          (dir_ / "bad.log").string() + " 2>&1";
   EXPECT_NE(std::system(bad.c_str()), 0);
-  EXPECT_NE(slurp(dir_ / "bad.log").find("0 <= K < N"), std::string::npos) << slurp(dir_ / "bad.log");
+  EXPECT_NE(slurp(dir_ / "bad.log").find("0 <= K < N"), std::string::npos)
+      << slurp(dir_ / "bad.log");
 }

@@ -23,7 +23,8 @@ class FakeRobotComponent : public Component {
     ctx.param("fail_at", fail_at_, "Throw from a callback at this time (<0: never)", "s");
     ctx.param("abort_at", abort_at_, "Abort the process at this time (<0: never)", "s");
     ctx.param("slow", slow_us_, "Busy-wait per 10 ms tick (slow runs for interrupt tests)", "us");
-    ctx.param("false_alarm", false_alarm_, "Confirm a track far from the target at 1 s, retract it at 1.5 s");
+    ctx.param("false_alarm", false_alarm_,
+              "Confirm a track far from the target at 1 s, retract it at 1.5 s");
     truth_ = ctx.publish<msg::GroundTruth>("sim/ground_truth", Qos::state(200));
     odom_ = ctx.publish<nav_msgs::msg::Odometry>("odom", Qos::state(100));
     ref_ = ctx.publish<msg::Reference>("reference", Qos::latched());
@@ -54,13 +55,13 @@ class FakeRobotComponent : public Component {
     if (abort_at_ >= 0 && t >= abort_at_) std::abort();
     if (slow_us_ > 0) {
       const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(slow_us_);
-      while (std::chrono::steady_clock::now() < until) {
-      }
+      while (std::chrono::steady_clock::now() < until) {}
     }
     std::normal_distribution<double> n(0.0, noise_);
     const double a = t - lag_;
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.translation() = Eigen::Vector3d(radius_ * std::cos(a) + n(rng_), radius_ * std::sin(a) + n(rng_), 0.125);
+    T.translation() =
+        Eigen::Vector3d(radius_ * std::cos(a) + n(rng_), radius_ * std::sin(a) + n(rng_), 0.125);
     msg::GroundTruth g;
     g.header(make_header(ctx_->now(), "world"));
     g.robot(to_msg(T));
@@ -92,7 +93,8 @@ class FakeRobotComponent : public Component {
         tg.confirmed(true);
         gt.targets().push_back(tg);
       }
-      if (false_alarm_ && t >= 1.0 && t < 1.5) {  // confirmed 5 m away, then retracted: still counts
+      if (false_alarm_ && t >= 1.0 &&
+          t < 1.5) {  // confirmed 5 m away, then retracted: still counts
         msg::GroundTarget tg;
         tg.id(2);
         tg.position().x(-3.0);
@@ -120,4 +122,5 @@ class FakeRobotComponent : public Component {
 
 }  // namespace peral
 
-PERAL_REGISTER_COMPONENT(peral::FakeRobotComponent, "exp_fake_robot", "Test stand-in publishing truth/odom/reference/map stats")
+PERAL_REGISTER_COMPONENT(peral::FakeRobotComponent, "exp_fake_robot",
+                         "Test stand-in publishing truth/odom/reference/map stats")

@@ -18,7 +18,8 @@ namespace {
 // Unit circle traversed at 1 rad/s, sampled every 10 ms.
 ReferencePath circle_ref(double start, double duration) {
   std::vector<RefPoint> pts;
-  for (double t = 0; t <= duration + 1e-9; t += 0.01) pts.push_back({t, std::cos(t), std::sin(t), t + M_PI / 2});
+  for (double t = 0; t <= duration + 1e-9; t += 0.01)
+    pts.push_back({t, std::cos(t), std::sin(t), t + M_PI / 2});
   return ReferencePath(start, pts);
 }
 
@@ -55,7 +56,8 @@ TEST(TrackingError, LagGivesChordError) {
   const auto ref = circle_ref(0.0, 6.0);
   TrackingError te;
   const double lag = 0.5;  // rad behind: error = chord 2 sin(lag/2)
-  for (double t = 0; t <= 6.0; t += 0.05) te.add(ref, t, Eigen::Vector3d(std::cos(t - lag), std::sin(t - lag), 0));
+  for (double t = 0; t <= 6.0; t += 0.05)
+    te.add(ref, t, Eigen::Vector3d(std::cos(t - lag), std::sin(t - lag), 0));
   EXPECT_NEAR(te.result().mean, 2 * std::sin(lag / 2), 1e-3);
 }
 
@@ -121,8 +123,8 @@ TEST(Detection, FirstConfirmedMatchWithinRadius) {
   cfg.truth = {3, 4, 0.15};
   cfg.radius = 0.5;
   DetectionTracker d(cfg);
-  d.add(1.0, {{{3.1, 4.0, 0.1}, false}});               // not confirmed yet
-  d.add(2.0, {{{9, 9, 0}, true}});                      // far away: a false positive
+  d.add(1.0, {{{3.1, 4.0, 0.1}, false}});  // not confirmed yet
+  d.add(2.0, {{{9, 9, 0}, true}});         // far away: a false positive
   EXPECT_FALSE(d.result().detected);
   EXPECT_EQ(d.result().false_positives, 1u);
   d.add(3.5, {{{3.3, 4.0, 0.2}, true}, {{9, 9, 0}, true}});

@@ -36,7 +36,9 @@ TEST(LinePlot, WritesValidPng) {
     s.y.push_back(i == 100 ? std::nan("") : std::sin(i * 0.05));
   }
   lp.add(s);
-  const auto path = (std::filesystem::temp_directory_path() / ("peral_plot_" + std::to_string(::getpid()) + ".png")).string();
+  const auto path = (std::filesystem::temp_directory_path() /
+                     ("peral_plot_" + std::to_string(::getpid()) + ".png"))
+                        .string();
   std::string why;
   ASSERT_TRUE(lp.save(path, 320, 240, &why)) << why;
   // Read it back with libpng: signature, size, colour type, and some non-white pixels.
@@ -80,12 +82,15 @@ std::string slurp(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 std::string temp(const char* ext) {
-  return (std::filesystem::temp_directory_path() / ("peral_plot_" + std::to_string(::getpid()) + ext)).string();
+  return (std::filesystem::temp_directory_path() /
+          ("peral_plot_" + std::to_string(::getpid()) + ext))
+      .string();
 }
 }  // namespace
 
 TEST(Figure, VectorFormatsAndPanels) {
-  LinePlot a("Left panel", "t [s]", "v [m/s]"), b("Right panel with a long title that must shrink to fit", "x", "y");
+  LinePlot a("Left panel", "t [s]", "v [m/s]"),
+      b("Right panel with a long title that must shrink to fit", "x", "y");
   a.add({"a", {0, 1, 2}, {0, 1, 0}, kBlack, Series::Style::Line, 2});
   b.add({"b", {0, 1, 2}, {1, 0, 1}, kBlack, Series::Style::Dashed, 2});
   Figure f(640, 300 + Figure::title_height());

@@ -23,7 +23,8 @@ class StackE2E : public ::testing::Test {
   void SetUp() override {
     peral_ = std::string(PERAL_BIN_DIR) + "/peral";
     if (!fs::exists(peral_)) GTEST_SKIP() << "peral executable not built";
-    for (const char* t : {"sim", "lidar_ingest", "odometry", "mapping", "planner", "controller", "metrics"})
+    for (const char* t :
+         {"sim", "lidar_ingest", "odometry", "mapping", "planner", "controller", "metrics"})
       if (!fs::exists(std::string(PERAL_PLUGIN_DIR) + "/libperal_component_" + t + ".so"))
         GTEST_SKIP() << "plugin " << t << " not built";
     dir_ = fs::temp_directory_path() / ("peral_stack_e2e_" + std::to_string(::getpid()));
@@ -35,16 +36,19 @@ class StackE2E : public ::testing::Test {
         << "  duration_s: 4\n  seeds: [3]\n  reference: false\n  plots: [trajectory, pitch]\n"
         << "worlds:\n  - {name: lab, file: " << src << "/config/worlds/lab.yaml}\n"
         << "platforms:\n"
-        << "  - {name: fixed, overrides: {sim: {platform: wheeled}, controller: {excitation: \"off\"}}}\n"
-        << "  - {name: peral, overrides: {sim: {platform: sphere}, controller: {excitation: adaptive}}}\n"
+        << "  - {name: fixed, overrides: {sim: {platform: wheeled}, controller: {excitation: "
+           "\"off\"}}}\n"
+        << "  - {name: peral, overrides: {sim: {platform: sphere}, controller: {excitation: "
+           "adaptive}}}\n"
         << "trajectories: [circle]\n";
   }
   void TearDown() override {
     if (!dir_.empty() && !HasFailure()) fs::remove_all(dir_);
   }
   int run(const std::string& out, int jobs) {
-    const std::string cmd = peral_ + " experiment " + (dir_ / "exp.yaml").string() + " --out " + (dir_ / out).string() +
-                            " --jobs " + std::to_string(jobs) + " --plain > " + (dir_ / (out + ".log")).string() + " 2>&1";
+    const std::string cmd = peral_ + " experiment " + (dir_ / "exp.yaml").string() + " --out " +
+                            (dir_ / out).string() + " --jobs " + std::to_string(jobs) +
+                            " --plain > " + (dir_ / (out + ".log")).string() + " 2>&1";
     const int st = std::system(cmd.c_str());
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   }
@@ -62,14 +66,18 @@ TEST_F(StackE2E, TwoPlatformsDeterministicAcrossJobs) {
   const auto& cols = peral::experiment::runs_csv_columns();
   ASSERT_EQ(a.size(), 3u) << slurp(dir_ / "a.log");
   ASSERT_EQ(b.size(), 3u);
-  auto col = [&](const char* name) { return std::find(cols.begin(), cols.end(), name) - cols.begin(); };
+  auto col = [&](const char* name) {
+    return std::find(cols.begin(), cols.end(), name) - cols.begin();
+  };
   for (std::size_t i = 1; i < a.size(); ++i) {
-    EXPECT_EQ(a[i][col("status")], "ok") << a[i][col("reason")] << "\n" << slurp(dir_ / "a" / a[i][col("run_dir")] / "log.txt");
+    EXPECT_EQ(a[i][col("status")], "ok") << a[i][col("reason")] << "\n"
+                                         << slurp(dir_ / "a" / a[i][col("run_dir")] / "log.txt");
     EXPECT_FALSE(a[i][col("tracking_error_mean_m")].empty());
     EXPECT_FALSE(a[i][col("energy_j")].empty());
     EXPECT_LT(std::stod(a[i][col("tracking_error_max_m")]), 1.0);
     for (std::size_t c = 0; c < cols.size(); ++c) {
-      if (cols[c] == "realtime_factor" || cols[c] == "wall_s" || cols[c].rfind("cpu", 0) == 0) continue;
+      if (cols[c] == "realtime_factor" || cols[c] == "wall_s" || cols[c].rfind("cpu", 0) == 0)
+        continue;
       EXPECT_EQ(a[i][c], b[i][c]) << "row " << i << " column " << cols[c];
     }
   }

@@ -1,6 +1,6 @@
 // libFuzzer: a PointCloud2 DDS sample as it arrives on the wire (CDR bytes, handed to the type
-// support the host registers with Fast DDS), then CloudView over it. Whatever decodes and validates must be
-// readable point by point without leaving the data buffer (ASan checks every access).
+// support the host registers with Fast DDS), then CloudView over it. Whatever decodes and validates
+// must be readable point by point without leaving the data buffer (ASan checks every access).
 #include <cstdint>
 #include <cstring>
 

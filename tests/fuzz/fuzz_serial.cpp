@@ -22,7 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& f : parts.feed(s + i, std::min(chunk, n - i))) b.push_back(f);
   if (a.size() != b.size()) std::abort();
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i].seq != b[i].seq || !std::isfinite(a[i].left) || !std::isfinite(a[i].right)) std::abort();
+    if (a[i].seq != b[i].seq || !std::isfinite(a[i].left) || !std::isfinite(a[i].right))
+      std::abort();
     const auto bytes = encode(a[i]);
     if (std::search(s, s + n, bytes.begin(), bytes.end()) == s + n) std::abort();
   }

@@ -27,7 +27,9 @@ std::vector<PointXYZIT> some_points(int n) {
   return v;
 }
 
-std::vector<std::uint8_t> bytes(const std::string& s) { return {s.begin(), s.end()}; }
+std::vector<std::uint8_t> bytes(const std::string& s) {
+  return {s.begin(), s.end()};
+}
 
 util::PcdCloud parse(const std::string& text) {
   const auto b = bytes(text);
@@ -86,7 +88,9 @@ TEST(HostileCloud, AcceptedViewsNeverReachOutsideTheData) {
   int accepted = 0;
   for (int trial = 0; trial < 20000; ++trial) {
     sensor_msgs::msg::PointCloud2 m = make_cloud(some_points(4), "lidar", 0, 0);
-    auto pick = [&](std::uint32_t small) { return rng() % 4 == 0 ? static_cast<std::uint32_t>(rng()) : rng() % small; };
+    auto pick = [&](std::uint32_t small) {
+      return rng() % 4 == 0 ? static_cast<std::uint32_t>(rng()) : rng() % small;
+    };
     m.width(pick(8)), m.height(pick(3)), m.point_step(pick(32)), m.row_step(pick(200));
     for (auto& f : m.fields()) f.offset(pick(32));
     m.data().resize(rng() % 200);
@@ -128,7 +132,8 @@ TEST(HostileCloud, BadEncapsulationIsARejectedSampleNotAnException) {
   EXPECT_ANY_THROW(raw.deserialize(&payload, &back));
   TotalTypeSupport<sensor_msgs::msg::PointCloud2PubSubType> total;
   EXPECT_FALSE(total.deserialize(&payload, &back));
-  std::unique_ptr<eprosima::fastdds::dds::TopicDataType> host_type(type_ops<sensor_msgs::msg::PointCloud2>().make_type_support());
+  std::unique_ptr<eprosima::fastdds::dds::TopicDataType> host_type(
+      type_ops<sensor_msgs::msg::PointCloud2>().make_type_support());
   EXPECT_FALSE(host_type->deserialize(&payload, &back));  // what the host registers with Fast DDS
 }
 
@@ -143,7 +148,8 @@ TEST(HostileCloud, InvalidBoolByteIsARejectedSampleNotAnException) {
   payload.data[payload.length - 1] = 0x05;  // is_dense: neither false nor true
   sensor_msgs::msg::PointCloud2 back;
   EXPECT_ANY_THROW(raw.deserialize(&payload, &back));
-  std::unique_ptr<eprosima::fastdds::dds::TopicDataType> host_type(type_ops<sensor_msgs::msg::PointCloud2>().make_type_support());
+  std::unique_ptr<eprosima::fastdds::dds::TopicDataType> host_type(
+      type_ops<sensor_msgs::msg::PointCloud2>().make_type_support());
   EXPECT_FALSE(host_type->deserialize(&payload, &back));
 }
 
@@ -173,13 +179,17 @@ TEST(HostileCloud, LidarIngestCountsTheRejectAndKeepsRunning) {
 
 TEST(HostilePcd, HeaderClaiming1e14PointsIsAnErrorNotAnAbort) {
   for (const char* kind : {"binary", "ascii", "binary_compressed"}) {
-    const auto r = parse(kHeader + "WIDTH 100000000000000\nHEIGHT 1\nPOINTS 100000000000000\nDATA " + kind + "\n" +
-                         std::string(64, '\0'));
+    const auto r =
+        parse(kHeader + "WIDTH 100000000000000\nHEIGHT 1\nPOINTS 100000000000000\nDATA " + kind +
+              "\n" + std::string(64, '\0'));
     EXPECT_FALSE(r.ok) << kind;
     EXPECT_NE(r.error.find("hostile.pcd:"), std::string::npos) << r.error;
   }
-  const auto r = parse(kHeader + "WIDTH 100000000000000\nHEIGHT 1\nPOINTS 100000000000000\nDATA binary\n");
-  EXPECT_NE(r.error.find("hostile.pcd:9: data truncated: header promises 100000000000000 points"), std::string::npos) << r.error;
+  const auto r =
+      parse(kHeader + "WIDTH 100000000000000\nHEIGHT 1\nPOINTS 100000000000000\nDATA binary\n");
+  EXPECT_NE(r.error.find("hostile.pcd:9: data truncated: header promises 100000000000000 points"),
+            std::string::npos)
+      << r.error;
   // WIDTH * HEIGHT that wraps 64 bits
   const auto w = parse(kHeader + "WIDTH 4294967296\nHEIGHT 4294967297\nDATA binary\n");
   EXPECT_NE(w.error.find("overflows"), std::string::npos) << w.error;
@@ -190,11 +200,14 @@ TEST(HostilePcd, NonNumbersInAsciiDataAreErrorsWithTheLine) {
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.error, "hostile.pcd:11: field 'y' value 'abc' is not a number");
   const auto short_row = parse(kHeader + "POINTS 1\nDATA ascii\n1 2\n");
-  EXPECT_NE(short_row.error.find(":8: point 0 has 2 values, expected 3"), std::string::npos) << short_row.error;
+  EXPECT_NE(short_row.error.find(":8: point 0 has 2 values, expected 3"), std::string::npos)
+      << short_row.error;
   const auto bad_header = parse(kHeader + "WIDTH -3\nDATA ascii\n");
-  EXPECT_NE(bad_header.error.find(":6: width must be one non-negative integer"), std::string::npos) << bad_header.error;
+  EXPECT_NE(bad_header.error.find(":6: width must be one non-negative integer"), std::string::npos)
+      << bad_header.error;
   const auto dup = parse(kHeader + "POINTS 1\nPOINTS 2\nDATA ascii\n1 2 3\n");
-  EXPECT_NE(dup.error.find(":7: header key 'points' appears twice"), std::string::npos) << dup.error;
+  EXPECT_NE(dup.error.find(":7: header key 'points' appears twice"), std::string::npos)
+      << dup.error;
   const auto nan_ok = parse(kHeader + "POINTS 2\nDATA ascii\nnan nan nan\n1 2 3\n");
   ASSERT_TRUE(nan_ok.ok) << nan_ok.error;
   EXPECT_EQ(nan_ok.points.size(), 1u);
@@ -228,8 +241,10 @@ TEST(HostilePcd, EveryEncodingRoundTripsExactly) {
   std::vector<Eigen::Vector3f> pts;
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(-50, 50);
-  for (int i = 0; i < 3000; ++i) pts.emplace_back(u(rng), u(rng), std::round(u(rng)));  // z compresses well
-  for (auto enc : {util::PcdEncoding::Ascii, util::PcdEncoding::Binary, util::PcdEncoding::BinaryCompressed}) {
+  for (int i = 0; i < 3000; ++i)
+    pts.emplace_back(u(rng), u(rng), std::round(u(rng)));  // z compresses well
+  for (auto enc :
+       {util::PcdEncoding::Ascii, util::PcdEncoding::Binary, util::PcdEncoding::BinaryCompressed}) {
     const auto r = parse(util::encode_pcd(pts, enc));
     ASSERT_TRUE(r.ok) << r.error;
     ASSERT_EQ(r.points.size(), pts.size());
@@ -238,18 +253,24 @@ TEST(HostilePcd, EveryEncodingRoundTripsExactly) {
   }
   util::PcdReadOptions every_third{1000};
   EXPECT_EQ(util::parse_pcd(reinterpret_cast<const std::uint8_t*>(util::encode_pcd(pts).data()),
-                            util::encode_pcd(pts).size(), "x", every_third).points.size(), 1000u);
+                            util::encode_pcd(pts).size(), "x", every_third)
+                .points.size(),
+            1000u);
 }
 
 TEST(HostilePcd, OtherFieldTypesAndCountsAreSkippedCorrectly) {
   // x as double, an rgb U4, a 3-float normal, y/z as int16: offsets must follow SIZE * COUNT.
-  std::string s = "FIELDS x rgb normal y z\nSIZE 8 4 4 2 2\nTYPE F U F I I\nCOUNT 1 1 3 1 1\nPOINTS 1\nDATA binary\n";
+  std::string s =
+      "FIELDS x rgb normal y z\nSIZE 8 4 4 2 2\nTYPE F U F I I\nCOUNT 1 1 3 1 1\nPOINTS 1\nDATA "
+      "binary\n";
   const double x = 1.5;
   const std::uint32_t rgb = 0xFFFFFFFF;
   const float nrm[3] = {NAN, NAN, NAN};
   const std::int16_t y = -7, z = 300;
   s.append(reinterpret_cast<const char*>(&x), 8).append(reinterpret_cast<const char*>(&rgb), 4);
-  s.append(reinterpret_cast<const char*>(nrm), 12).append(reinterpret_cast<const char*>(&y), 2).append(reinterpret_cast<const char*>(&z), 2);
+  s.append(reinterpret_cast<const char*>(nrm), 12)
+      .append(reinterpret_cast<const char*>(&y), 2)
+      .append(reinterpret_cast<const char*>(&z), 2);
   const auto r = parse(s);
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(r.points.size(), 1u);
@@ -268,7 +289,8 @@ TEST(HostilePcd, ExtraFieldsRoundTripByNameInEveryEncoding) {
     opt.extra[0].values.push_back(float(i % 7));
     opt.extra[1].values.push_back(0.01f * i);
   }
-  for (auto enc : {util::PcdEncoding::Ascii, util::PcdEncoding::Binary, util::PcdEncoding::BinaryCompressed}) {
+  for (auto enc :
+       {util::PcdEncoding::Ascii, util::PcdEncoding::Binary, util::PcdEncoding::BinaryCompressed}) {
     opt.encoding = enc;
     ASSERT_EQ(util::check_pcd_write(pts, opt), "");
     const std::string bytes = util::encode_pcd(pts, opt);
@@ -295,15 +317,17 @@ TEST(HostilePcd, ExtraFieldsRoundTripByNameInEveryEncoding) {
 TEST(HostilePcd, ExtraFieldsOfOtherTypesAndAmbiguousNames) {
   // x y z float, label U1, intensity F8, PCL padding '_' twice, a COUNT 3 normal: only the
   // named scalar fields come back; a name given twice cannot be read by name and is refused.
-  std::string s = "FIELDS x y z label _ intensity _ normal\nSIZE 4 4 4 1 1 8 2 4\nTYPE F F F U U F U F\n"
-                  "COUNT 1 1 1 1 1 1 1 3\nPOINTS 1\nDATA binary\n";
+  std::string s =
+      "FIELDS x y z label _ intensity _ normal\nSIZE 4 4 4 1 1 8 2 4\nTYPE F F F U U F U F\n"
+      "COUNT 1 1 1 1 1 1 1 3\nPOINTS 1\nDATA binary\n";
   const float xyz[3] = {1, 2, 3};
   const std::uint8_t label = 200, pad1 = 0;
   const double inten = 0.25;
   const std::uint16_t pad2 = 0;
   const float nrm[3] = {0, 0, 1};
   s.append(reinterpret_cast<const char*>(xyz), 12).append(reinterpret_cast<const char*>(&label), 1);
-  s.append(reinterpret_cast<const char*>(&pad1), 1).append(reinterpret_cast<const char*>(&inten), 8);
+  s.append(reinterpret_cast<const char*>(&pad1), 1)
+      .append(reinterpret_cast<const char*>(&inten), 8);
   s.append(reinterpret_cast<const char*>(&pad2), 2).append(reinterpret_cast<const char*>(nrm), 12);
   auto r = parse(s);
   ASSERT_TRUE(r.ok) << r.error;
@@ -335,7 +359,8 @@ TEST(HostilePcd, WriterRefusesFieldsItCannotDescribe) {
 }
 
 TEST(HostilePcd, RealScanFromSharedDataReads) {
-  const std::string path = std::string(PERAL_SOURCE_DIR) + "/../shared/data/real_scan_pair/251370668.pcd";
+  const std::string path =
+      std::string(PERAL_SOURCE_DIR) + "/../shared/data/real_scan_pair/251370668.pcd";
   if (!std::ifstream(path)) GTEST_SKIP() << "no ../shared data: " << path;
   const auto r = util::read_pcd(path);
   ASSERT_TRUE(r.ok) << r.error;
@@ -345,11 +370,13 @@ TEST(HostilePcd, RealScanFromSharedDataReads) {
 
 TEST(HostilePcd, LzfRejectsReferencesOutsideTheOutput) {
   std::vector<std::uint8_t> out(8);
-  const std::uint8_t ref_before_start[] = {0x20, 0x05};  // copy 3 bytes from 6 back, nothing written yet
+  const std::uint8_t ref_before_start[] = {0x20,
+                                           0x05};  // copy 3 bytes from 6 back, nothing written yet
   EXPECT_FALSE(util::lzf::decompress(ref_before_start, 2, out));
   const std::uint8_t long_literal[] = {31, 1, 2};  // 32 literals announced, 2 present
   EXPECT_FALSE(util::lzf::decompress(long_literal, 3, out));
-  const std::uint8_t overlong[] = {0, 9, 0xE0, 0xFF, 0x00};  // 1 literal then 264 copied into 8 bytes
+  const std::uint8_t overlong[] = {0, 9, 0xE0, 0xFF,
+                                   0x00};  // 1 literal then 264 copied into 8 bytes
   EXPECT_FALSE(util::lzf::decompress(overlong, 5, out));
 }
 
@@ -411,10 +438,13 @@ TEST(HostileOctree, ValidHeaderWithGarbageBodyIsRejectedBeforeOctomapSeesIt) {
   std::string deep = bt.substr(0, body) + std::string(64, '\xFF');  // every child inner, 32 levels
   const auto c = util::check_octree_file(bytes(deep).data(), deep.size());
   EXPECT_FALSE(c.ok);
-  EXPECT_TRUE(c.why.find("depth") != std::string::npos || c.why.find("truncated") != std::string::npos) << c.why;
+  EXPECT_TRUE(c.why.find("depth") != std::string::npos ||
+              c.why.find("truncated") != std::string::npos)
+      << c.why;
   std::string zero_res = bt;
   zero_res.replace(zero_res.find("res 0.1"), 7, "res 0.0");
-  EXPECT_NE(util::check_octree_file(bytes(zero_res).data(), zero_res.size()).why.find("resolution"), std::string::npos);
+  EXPECT_NE(util::check_octree_file(bytes(zero_res).data(), zero_res.size()).why.find("resolution"),
+            std::string::npos);
   std::string wrong_size = bt;
   wrong_size.replace(wrong_size.find("size "), 5, "size 9");
   EXPECT_FALSE(util::check_octree_file(bytes(wrong_size).data(), wrong_size.size()).ok);

@@ -23,7 +23,9 @@ using namespace peral;
 namespace {
 
 std::int64_t wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
 bool g_shm_only = false;
@@ -56,10 +58,13 @@ std::vector<double> in_process(std::size_t bytes, int n) {
   h.configure();
   std::vector<double> lat;
   std::atomic<int> got{0};
-  h.subscribe_external("bench", type_ops<msg::Blob>(), Qos::sensor(), [&](const std::shared_ptr<const void>& m) {
-    lat.push_back((wall_ns() - from_msg(static_cast<const msg::Blob*>(m.get())->header().stamp()).ns) * 1e-3);
-    ++got;
-  });
+  h.subscribe_external(
+      "bench", type_ops<msg::Blob>(), Qos::sensor(), [&](const std::shared_ptr<const void>& m) {
+        lat.push_back(
+            (wall_ns() - from_msg(static_cast<const msg::Blob*>(m.get())->header().stamp()).ns) *
+            1e-3);
+        ++got;
+      });
   std::thread runner([&] { h.run_for(0.2 + n * 0.002 + 1.0); });
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   for (int i = 0; i < n; ++i) {
@@ -79,9 +84,12 @@ int subscriber_main(int domain, const std::string& file, double seconds, bool sh
   host::Host h(cfg(true, domain));
   h.configure();
   std::vector<double> lat;
-  h.subscribe_external("bench", type_ops<msg::Blob>(), Qos::state(100), [&](const std::shared_ptr<const void>& m) {
-    lat.push_back((wall_ns() - from_msg(static_cast<const msg::Blob*>(m.get())->header().stamp()).ns) * 1e-3);
-  });
+  h.subscribe_external(
+      "bench", type_ops<msg::Blob>(), Qos::state(100), [&](const std::shared_ptr<const void>& m) {
+        lat.push_back(
+            (wall_ns() - from_msg(static_cast<const msg::Blob*>(m.get())->header().stamp()).ns) *
+            1e-3);
+      });
   h.run_for(seconds);
   std::ofstream f(file);
   for (double l : lat) f << l << "\n";
@@ -102,14 +110,17 @@ std::vector<double> inter_process(std::size_t bytes, int n, int domain) {
   {
     host::Host h(cfg(true, domain));
     h.configure();
-    h.publish_external("bench", type_ops<msg::Blob>(), Qos::state(100), blob(bytes, 0));  // creates the writer
+    h.publish_external("bench", type_ops<msg::Blob>(), Qos::state(100),
+                       blob(bytes, 0));  // creates the writer
     auto t0 = std::chrono::steady_clock::now();
-    while (h.dds()->remote_readers("bench") == 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5))
+    while (h.dds()->remote_readers("bench") == 0 &&
+           std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5))
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     for (int i = 1; i <= n; ++i) {
       h.publish_external("bench", type_ops<msg::Blob>(), Qos::state(100), blob(bytes, i));
-      std::this_thread::sleep_for(std::chrono::milliseconds(bytes > 4096 ? 50 : 5));  // ~10 Hz for clouds, like the LiDAR
+      std::this_thread::sleep_for(
+          std::chrono::milliseconds(bytes > 4096 ? 50 : 5));  // ~10 Hz for clouds, like the LiDAR
     }
   }
   int st;
@@ -127,7 +138,8 @@ std::vector<double> inter_process(std::size_t bytes, int n, int domain) {
 
 int main(int argc, char** argv) {
   if (argc == 6 && std::string(argv[1]) == "--subscriber")
-    return subscriber_main(std::atoi(argv[2]), argv[3], std::atof(argv[4]), std::string(argv[5]) == "shm");
+    return subscriber_main(std::atoi(argv[2]), argv[3], std::atof(argv[4]),
+                           std::string(argv[5]) == "shm");
   g_self = "/proc/self/exe";
   {
     char buf[4096];
@@ -139,7 +151,8 @@ int main(int argc, char** argv) {
   std::printf("%-14s %-9s %10s %10s %8s\n", "path", "size", "p50 [us]", "p99 [us]", "samples");
   for (std::size_t bytes : {std::size_t{1024}, std::size_t{320 * 1024}}) {
     auto [p50, p99] = pct(in_process(bytes, n));
-    std::printf("%-14s %-9s %10.1f %10.1f %8d\n", "in-process", bytes == 1024 ? "1 kB" : "320 kB", p50, p99, n);
+    std::printf("%-14s %-9s %10.1f %10.1f %8d\n", "in-process", bytes == 1024 ? "1 kB" : "320 kB",
+                p50, p99, n);
   }
   int k = 0;
   for (bool shm_only : {false, true}) {

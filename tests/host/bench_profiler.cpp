@@ -18,7 +18,9 @@ void run(benchmark::State& state, peral::host::CallbackStats* stats) {
   }
 }
 
-void BM_CallbackUnprofiled(benchmark::State& state) { run(state, nullptr); }
+void BM_CallbackUnprofiled(benchmark::State& state) {
+  run(state, nullptr);
+}
 void BM_CallbackProfiled(benchmark::State& state) {
   peral::host::Profiler p;
   run(state, p.add("c", "timer"));

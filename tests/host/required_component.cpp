@@ -17,4 +17,5 @@ class Required : public peral::Component {
 };
 }  // namespace
 
-PERAL_REGISTER_COMPONENT(Required, "test_required", "Test component with required and choice params")
+PERAL_REGISTER_COMPONENT(Required, "test_required",
+                         "Test component with required and choice params")

@@ -26,7 +26,9 @@ TEST(Mailbox, KeepLastDropsTheOldestOfThatQueueOnly) {
   Mailbox box;
   std::vector<int> ran;
   int a = 0, b = 0;  // two queue keys
-  auto job = [&](int id, const void* key, std::size_t depth) { return Job{[&ran, id] { ran.push_back(id); }, nullptr, 0, key, depth}; };
+  auto job = [&](int id, const void* key, std::size_t depth) {
+    return Job{[&ran, id] { ran.push_back(id); }, nullptr, 0, key, depth};
+  };
   EXPECT_FALSE(box.post(job(1, &a, 2)));
   EXPECT_FALSE(box.post(job(2, &b, 2)));
   EXPECT_FALSE(box.post(job(3, &a, 2)));
@@ -57,9 +59,10 @@ TEST(TopicRegistry, DeliveryHonoursEachSubscriptionsDepth) {
   peral::host::TopicRegistry r;
   peral::host::Slot shallow, deep;
   std::vector<std::uint64_t> got;
-  auto cb = std::make_shared<const peral::detail::ErasedCallback>([&](const std::shared_ptr<const void>& m) {
-    got.push_back(std::static_pointer_cast<const peral::msg::Blob>(m)->seq());
-  });
+  auto cb = std::make_shared<const peral::detail::ErasedCallback>(
+      [&](const std::shared_ptr<const void>& m) {
+        got.push_back(std::static_pointer_cast<const peral::msg::Blob>(m)->seq());
+      });
   auto& t = r.entry("lidar/points", peral::type_ops<peral::msg::Blob>(), Qos::sensor(2), "a");
   t.add_subscriber({&shallow, cb, nullptr, 2});
   t.add_subscriber({&deep, cb, nullptr, 10});
@@ -100,13 +103,15 @@ TEST(BoundedDelivery, SubscribingWhileAnotherThreadDeliversIsSafe) {
   };
   wait_sent(100);
   for (int i = 0; i < 300; ++i)
-    h.subscribe_external("x", ops, Qos::sensor(1), [&](const std::shared_ptr<const void>&) { ++calls; });
+    h.subscribe_external("x", ops, Qos::sensor(1),
+                         [&](const std::shared_ptr<const void>&) { ++calls; });
   wait_sent(sent + 100);
   done = true;
   pub.join();
   h.spin();  // system clock: nothing runs; the queues stay bounded
   const auto counters = h.topic_counters();
-  auto it = std::find_if(counters.begin(), counters.end(), [](const auto& c) { return c.topic == "x"; });
+  auto it =
+      std::find_if(counters.begin(), counters.end(), [](const auto& c) { return c.topic == "x"; });
   ASSERT_NE(it, counters.end());
   EXPECT_GE(it->published, 200u);
   EXPECT_EQ(calls.load(), 0);  // nothing ran (no executor), and every subscriber holds at most 1
@@ -116,9 +121,9 @@ namespace {
 
 struct SlowRun {
   std::uint64_t published{0}, delivered{0}, dropped{0};
-  int max_live{0};            ///< most samples alive at once (queued, in the callback or just made)
-  double max_latency_s{0};    ///< publish -> callback start
-  long rss_growth_kb{0};      ///< resident memory after the run minus after the first seconds
+  int max_live{0};          ///< most samples alive at once (queued, in the callback or just made)
+  double max_latency_s{0};  ///< publish -> callback start
+  long rss_growth_kb{0};    ///< resident memory after the run minus after the first seconds
 };
 
 long rss_kb() {
@@ -129,7 +134,9 @@ long rss_kb() {
 }
 
 std::int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 // A MID360-sized cloud (20,000 points x 16 bytes) at 10 Hz on lidar/points, to a subscriber
@@ -143,14 +150,18 @@ SlowRun slow_subscriber(double seconds, int depth, double work_s) {
   const auto& ops = peral::type_ops<sensor_msgs::msg::PointCloud2>();
   std::atomic<int> live{0}, max_live{0};
   std::atomic<std::int64_t> max_latency_ns{0};
-  h.subscribe_external("lidar/points", ops, Qos::sensor(depth), [&](const std::shared_ptr<const void>& m) {
-    const auto& c = *std::static_pointer_cast<const sensor_msgs::msg::PointCloud2>(m);
-    const std::int64_t sent = static_cast<std::int64_t>(c.header().stamp().sec()) * 1'000'000'000 + c.header().stamp().nanosec();
-    const std::int64_t lat = steady_ns() - sent;
-    std::int64_t prev = max_latency_ns.load();
-    while (lat > prev && !max_latency_ns.compare_exchange_weak(prev, lat)) {}
-    std::this_thread::sleep_for(std::chrono::duration<double>(work_s));  // the deliberately slow subscriber
-  });
+  h.subscribe_external(
+      "lidar/points", ops, Qos::sensor(depth), [&](const std::shared_ptr<const void>& m) {
+        const auto& c = *std::static_pointer_cast<const sensor_msgs::msg::PointCloud2>(m);
+        const std::int64_t sent =
+            static_cast<std::int64_t>(c.header().stamp().sec()) * 1'000'000'000 +
+            c.header().stamp().nanosec();
+        const std::int64_t lat = steady_ns() - sent;
+        std::int64_t prev = max_latency_ns.load();
+        while (lat > prev && !max_latency_ns.compare_exchange_weak(prev, lat)) {}
+        std::this_thread::sleep_for(
+            std::chrono::duration<double>(work_s));  // the deliberately slow subscriber
+      });
   SlowRun out;
   std::thread host_thread([&] { h.run_for(seconds + 3.0 + depth * work_s); });
   const auto t0 = std::chrono::steady_clock::now();
@@ -168,16 +179,18 @@ SlowRun slow_subscriber(double seconds, int depth, double work_s) {
     const int n = ++live;
     int prev = max_live.load();
     while (n > prev && !max_live.compare_exchange_weak(prev, n)) {}
-    std::shared_ptr<const sensor_msgs::msg::PointCloud2> sp(c, [&live](const sensor_msgs::msg::PointCloud2* p) {
-      --live;
-      delete p;
-    });
+    std::shared_ptr<const sensor_msgs::msg::PointCloud2> sp(
+        c, [&live](const sensor_msgs::msg::PointCloud2* p) {
+          --live;
+          delete p;
+        });
     h.publish_external("lidar/points", ops, Qos::sensor(depth), sp);
   }
   host_thread.join();
   out.rss_growth_kb = rss_kb() - rss_start;
   for (const auto& c : h.topic_counters())
-    if (c.topic == "lidar/points") out.published = c.published, out.delivered = c.delivered, out.dropped = c.dropped;
+    if (c.topic == "lidar/points")
+      out.published = c.published, out.delivered = c.delivered, out.dropped = c.dropped;
   out.max_live = max_live.load();
   out.max_latency_s = static_cast<double>(max_latency_ns.load()) * 1e-9;
   return out;
@@ -194,9 +207,10 @@ void expect_bounded(const SlowRun& r, double seconds, int depth, double work_s) 
   EXPECT_LE(r.delivered + r.dropped, r.published);
   EXPECT_LE(r.published - (r.delivered + r.dropped), static_cast<std::uint64_t>(depth));
   EXPECT_GT(r.dropped, frames / 3) << "a 3x too slow subscriber must lose samples";
-  std::cout << "slow subscriber " << seconds << " s: published " << r.published << ", delivered " << r.delivered
-            << ", dropped " << r.dropped << ", max alive " << r.max_live << ", max latency " << r.max_latency_s
-            << " s, RSS growth " << r.rss_growth_kb << " kB\n";
+  std::cout << "slow subscriber " << seconds << " s: published " << r.published << ", delivered "
+            << r.delivered << ", dropped " << r.dropped << ", max alive " << r.max_live
+            << ", max latency " << r.max_latency_s << " s, RSS growth " << r.rss_growth_kb
+            << " kB\n";
 }
 
 }  // namespace
@@ -209,7 +223,8 @@ TEST(BoundedDelivery, SlowSubscriberOnLidarPointsKeepsMemoryAndLatencyBounded) {
 }
 
 // The 60 s version (not in ctest's default run):
-//   build/bin/host_tests --gtest_also_run_disabled_tests --gtest_filter='BoundedDelivery.DISABLED_*'
+//   build/bin/host_tests --gtest_also_run_disabled_tests
+//   --gtest_filter='BoundedDelivery.DISABLED_*'
 TEST(BoundedDelivery, DISABLED_SlowSubscriberOnLidarPoints60s) {
   const double seconds = 60, work = 0.3;
   const int depth = 5;

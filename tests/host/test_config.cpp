@@ -44,7 +44,9 @@ const char* kHead = "host: {name: t, clock: sim, dds: false}\ncomponents:\n";
 
 }  // namespace
 
-TEST(Config, ValidConfigPasses) { EXPECT_EQ(error_of(std::string(kHead) + "  - {name: a, type: talker}\n"), ""); }
+TEST(Config, ValidConfigPasses) {
+  EXPECT_EQ(error_of(std::string(kHead) + "  - {name: a, type: talker}\n"), "");
+}
 
 TEST(Config, UnknownComponentTypeListsAvailable) {
   auto e = error_of(std::string(kHead) + "  - {name: a, type: talkr}\n");
@@ -55,14 +57,16 @@ TEST(Config, UnknownComponentTypeListsAvailable) {
 }
 
 TEST(Config, UnknownParamSuggestsClosest) {
-  auto e = error_of(std::string(kHead) + "  - name: a\n    type: talker\n    params:\n      rte: 5\n");
+  auto e =
+      error_of(std::string(kHead) + "  - name: a\n    type: talker\n    params:\n      rte: 5\n");
   EXPECT_NE(e.find("c.yaml:6"), std::string::npos) << e;
   EXPECT_NE(e.find("params.rte"), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean 'rate'"), std::string::npos) << e;
 }
 
 TEST(Config, WrongTypeNamesExpectedType) {
-  auto e = error_of(std::string(kHead) + "  - name: a\n    type: talker\n    params:\n      rate: fast\n");
+  auto e = error_of(std::string(kHead) +
+                    "  - name: a\n    type: talker\n    params:\n      rate: fast\n");
   EXPECT_NE(e.find("c.yaml:6"), std::string::npos) << e;
   EXPECT_NE(e.find("expected double"), std::string::npos) << e;
   EXPECT_NE(e.find("fast"), std::string::npos) << e;
@@ -102,51 +106,67 @@ TEST(Config, CheckRefusesWhatRunRefusesWithFileLineKey) {
   };
   const std::string comp = "components:\n  - name: a\n";
   const std::vector<Case> cases = {
-      {std::string(kHead) + "  - name: a\n    type: talker\n    params:\n      rate: 1e12\n", "c.yaml:6: components.a.params.rate",
-       "must be in [0.001, 10000] Hz, got 1e+12"},
-      {std::string(kHead) + "  - name: a\n    type: talker\n    params:\n      rate: 1e-12\n", "c.yaml:6: components.a.params.rate",
-       "got 1e-12"},
-      {std::string(kHead) + "  - name: a\n    type: talker\n    params:\n      size: -3\n", "c.yaml:6: components.a.params.size",
-       "must be in [0, 6.71089e+07] bytes, got -3"},
-      {"host: {name: t, clock: sim, dds: false, pace: -3}\n" + comp + "    type: talker\n", "c.yaml:1: host.pace",
-       "must be in [0, 10000] x real time, got -3"},
-      {"host: {name: t, clock: sim, dds: false, clock_period: .nan}\n" + comp + "    type: talker\n", "c.yaml:1: host.clock_period",
-       "NaN is not a valid value"},
-      {std::string(kHead) + "  - name: a\n    type: lidar_ingest\n    params:\n      voxel: -1\n", "c.yaml:6: components.a.params.voxel",
-       "must be in [0, 100] m, got -1"},
-      {std::string(kHead) + "  - name: a\n    type: lidar_ingest\n    params:\n      blind: .nan\n", "c.yaml:6: components.a.params.blind",
-       "NaN is not a valid value"},
-      {std::string(kHead) + "  - name: a\n    type: planner\n    params:\n      speed: -0.5\n", "c.yaml:6: components.a.params.speed",
-       "must be in (0, 2] m/s, got -0.5"},
-      {std::string(kHead) + "  - name: a\n    type: planner\n    params:\n      shape: file\n      file: /nonexistent.csv\n",
+      {std::string(kHead) + "  - name: a\n    type: talker\n    params:\n      rate: 1e12\n",
+       "c.yaml:6: components.a.params.rate", "must be in [0.001, 10000] Hz, got 1e+12"},
+      {std::string(kHead) + "  - name: a\n    type: talker\n    params:\n      rate: 1e-12\n",
+       "c.yaml:6: components.a.params.rate", "got 1e-12"},
+      {std::string(kHead) + "  - name: a\n    type: talker\n    params:\n      size: -3\n",
+       "c.yaml:6: components.a.params.size", "must be in [0, 6.71089e+07] bytes, got -3"},
+      {"host: {name: t, clock: sim, dds: false, pace: -3}\n" + comp + "    type: talker\n",
+       "c.yaml:1: host.pace", "must be in [0, 10000] x real time, got -3"},
+      {"host: {name: t, clock: sim, dds: false, clock_period: .nan}\n" + comp +
+           "    type: talker\n",
+       "c.yaml:1: host.clock_period", "NaN is not a valid value"},
+      {std::string(kHead) + "  - name: a\n    type: lidar_ingest\n    params:\n      voxel: -1\n",
+       "c.yaml:6: components.a.params.voxel", "must be in [0, 100] m, got -1"},
+      {std::string(kHead) + "  - name: a\n    type: lidar_ingest\n    params:\n      blind: .nan\n",
+       "c.yaml:6: components.a.params.blind", "NaN is not a valid value"},
+      {std::string(kHead) + "  - name: a\n    type: planner\n    params:\n      speed: -0.5\n",
+       "c.yaml:6: components.a.params.speed", "must be in (0, 2] m/s, got -0.5"},
+      {std::string(kHead) + "  - name: a\n    type: planner\n    params:\n      shape: file\n      "
+                            "file: /nonexistent.csv\n",
        "components.a.params.file", "nonexistent.csv"},  // run used to be the only one to read it
-      {std::string(kHead) + "  - name: a\n    type: talker\n    params:\n      rate: 5\n      rate: 6\n",
+      {std::string(kHead) +
+           "  - name: a\n    type: talker\n    params:\n      rate: 5\n      rate: 6\n",
        "c.yaml:7: components[0].params.rate", "duplicate key (first given at line 6)"},
-      {"host: {name: t, clock: sim, dds: false}\nhost: {name: u}\ncomponents: []\n", "c.yaml:2: host",
-       "duplicate key (first given at line 1)"},
-      {std::string(kHead) + "  - {name: r, type: test_required}\n", "components.r.params.path", "missing required value"},
+      {"host: {name: t, clock: sim, dds: false}\nhost: {name: u}\ncomponents: []\n",
+       "c.yaml:2: host", "duplicate key (first given at line 1)"},
+      {std::string(kHead) + "  - {name: r, type: test_required}\n", "components.r.params.path",
+       "missing required value"},
   };
   for (const auto& c : cases) {
     const auto [run, check] = run_and_check_errors(c.yaml);
     EXPECT_EQ(run, check) << c.yaml;
-    EXPECT_NE(check.find(c.where + ": "), std::string::npos) << check << "\n--- for ---\n" << c.yaml;
+    EXPECT_NE(check.find(c.where + ": "), std::string::npos) << check << "\n--- for ---\n"
+                                                             << c.yaml;
     EXPECT_NE(check.find(c.what), std::string::npos) << check << "\n--- for ---\n" << c.yaml;
   }
   // Bounds include their documented edges; infinities only where a bound allows them.
-  EXPECT_EQ(run_and_check_errors(std::string(kHead) + "  - {name: a, type: talker, params: {rate: 10000}}\n").second, "");
-  EXPECT_NE(run_and_check_errors(std::string(kHead) + "  - {name: a, type: talker, params: {rate: .inf}}\n").second, "");
+  EXPECT_EQ(run_and_check_errors(std::string(kHead) +
+                                 "  - {name: a, type: talker, params: {rate: 10000}}\n")
+                .second,
+            "");
+  EXPECT_NE(run_and_check_errors(std::string(kHead) +
+                                 "  - {name: a, type: talker, params: {rate: .inf}}\n")
+                .second,
+            "");
 }
 
 // `peral check` itself: the message on stderr, exit code 2.
 TEST(Config, CheckCommandExitsTwoWithTheLocation) {
-  auto f = write_tmp("bad.yaml", std::string(kHead) + "  - name: a\n    type: lidar_ingest\n    params:\n      blind: .nan\n");
+  auto f = write_tmp(
+      "bad.yaml",
+      std::string(kHead) + "  - name: a\n    type: lidar_ingest\n    params:\n      blind: .nan\n");
   auto out = write_tmp("check.out", "");
-  const int rc = std::system((std::string(PERAL_BIN_DIR) + "/peral check " + f + " > " + out + " 2>&1").c_str());
+  const int rc = std::system(
+      (std::string(PERAL_BIN_DIR) + "/peral check " + f + " > " + out + " 2>&1").c_str());
   ASSERT_TRUE(WIFEXITED(rc));
   EXPECT_EQ(WEXITSTATUS(rc), 2);
   std::ifstream in(out);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("bad.yaml:6: components.a.params.blind: NaN is not a valid value"), std::string::npos) << text;
+  EXPECT_NE(text.find("bad.yaml:6: components.a.params.blind: NaN is not a valid value"),
+            std::string::npos)
+      << text;
 }
 
 TEST(Config, MissingRequiredParam) {
@@ -166,12 +186,14 @@ TEST(Config, MissingRequiredParam) {
 }
 
 TEST(Config, ChoiceParamListsChoices) {
-  auto e = error_of(std::string(kHead) + "  - {name: r, type: test_required, params: {path: x, mode: wild}}\n");
+  auto e = error_of(std::string(kHead) +
+                    "  - {name: r, type: test_required, params: {path: x, mode: wild}}\n");
   EXPECT_NE(e.find("'wild' is not valid; valid: off, fixed, adaptive"), std::string::npos) << e;
 }
 
 TEST(Config, DuplicateNames) {
-  auto e = error_of(std::string(kHead) + "  - {name: a, type: talker}\n  - {name: a, type: listener}\n");
+  auto e =
+      error_of(std::string(kHead) + "  - {name: a, type: talker}\n  - {name: a, type: listener}\n");
   EXPECT_NE(e.find("c.yaml:4"), std::string::npos) << e;
   EXPECT_NE(e.find("duplicate component name 'a'"), std::string::npos) << e;
 }
@@ -208,7 +230,8 @@ TEST(Config, OverrideSetsParamAndRejectsUnknownComponent) {
 }
 
 TEST(Config, BrokenPluginIsAClearError) {
-  auto dir = std::filesystem::temp_directory_path() / ("peral_plugins_" + std::to_string(::getpid()));
+  auto dir =
+      std::filesystem::temp_directory_path() / ("peral_plugins_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "libperal_component_broken.so") << "not an ELF file";
   peral::host::HostConfig cfg;

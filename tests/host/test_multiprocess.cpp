@@ -22,13 +22,16 @@ fs::path tmp_dir() {
   return d;
 }
 
-int domain_for(int k) { return 20 + (::getpid() * 7 + k) % 200; }
+int domain_for(int k) {
+  return 20 + (::getpid() * 7 + k) % 200;
+}
 
 std::string write_config(const std::string& name, int domain, const std::string& components,
                          const std::string& dds = "true") {
   auto p = tmp_dir() / (name + ".yaml");
-  std::ofstream(p) << "host: {name: " << name << ", domain_id: " << domain << ", clock: system, dds: " << dds
-                   << "}\ncomponents:\n" << components;
+  std::ofstream(p) << "host: {name: " << name << ", domain_id: " << domain
+                   << ", clock: system, dds: " << dds << "}\ncomponents:\n"
+                   << components;
   return p.string();
 }
 
@@ -50,7 +53,9 @@ std::vector<std::uint64_t> read_seqs(const fs::path& p) {
   return out;
 }
 
-void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+void sleep_s(double s) {
+  std::this_thread::sleep_for(std::chrono::duration<double>(s));
+}
 
 }  // namespace
 
@@ -62,14 +67,18 @@ TEST(MultiProcess, TypedMessagesCrossProcessesExactlyOnce) {
   // seconds, and a 3 s burst then reached the remote as 1 sample. The talker publishes 250
   // samples over 5 s of its 8 s run; the remote (alive longer) must see a gap-free tail ending
   // at the last one.
-  auto b = spawn(write_config("b", d, "  - {name: rx, type: listener, params: {out: " + out.string() + "}}\n"), 14.0);
+  auto b = spawn(
+      write_config("b", d, "  - {name: rx, type: listener, params: {out: " + out.string() + "}}\n"),
+      14.0);
   sleep_s(0.5);
   // The publishing process also has a local listener: it must get each sample once, not
   // once in-process and again over DDS.
-  auto a = spawn(write_config("a", d,
-                              "  - {name: tx, type: talker, params: {rate: 50, count: 250, size: 1000}}\n"
-                              "  - {name: rx_local, type: listener, params: {out: " + local.string() + "}}\n"),
-                 8.0);
+  auto a = spawn(
+      write_config("a", d,
+                   "  - {name: tx, type: talker, params: {rate: 50, count: 250, size: 1000}}\n"
+                   "  - {name: rx_local, type: listener, params: {out: " +
+                       local.string() + "}}\n"),
+      8.0);
   EXPECT_EQ(wait_exit(a), 0);
   EXPECT_EQ(wait_exit(b), 0);
   auto remote = read_seqs(out), loc = read_seqs(local);
@@ -77,7 +86,8 @@ TEST(MultiProcess, TypedMessagesCrossProcessesExactlyOnce) {
   for (std::size_t i = 0; i < loc.size(); ++i) EXPECT_EQ(loc[i], i);
   // Remote: reliable and ordered once matched; discovery may cost the first samples.
   ASSERT_GE(remote.size(), 50u) << "of " << loc.size() << " published";
-  EXPECT_EQ(std::set<std::uint64_t>(remote.begin(), remote.end()).size(), remote.size()) << "duplicates";
+  EXPECT_EQ(std::set<std::uint64_t>(remote.begin(), remote.end()).size(), remote.size())
+      << "duplicates";
   for (std::size_t i = 1; i < remote.size(); ++i) EXPECT_EQ(remote[i], remote[i - 1] + 1);
   EXPECT_EQ(remote.back(), 249u);
 }
@@ -85,10 +95,14 @@ TEST(MultiProcess, TypedMessagesCrossProcessesExactlyOnce) {
 TEST(MultiProcess, LateJoinerGetsLatchedSample) {
   const int d = domain_for(2);
   auto out = tmp_dir() / "late.txt";
-  auto a = spawn(write_config("latch_pub", d, "  - {name: tx, type: talker, params: {rate: 20, count: 1, latched: true}}\n"), 12.0);
+  auto a = spawn(
+      write_config("latch_pub", d,
+                   "  - {name: tx, type: talker, params: {rate: 20, count: 1, latched: true}}\n"),
+      12.0);
   sleep_s(2.0);  // the only sample is long published before the subscriber exists
   auto b = spawn(write_config("latch_sub", d,
-                              "  - {name: rx, type: listener, params: {latched: true, out: " + out.string() + "}}\n"),
+                              "  - {name: rx, type: listener, params: {latched: true, out: " +
+                                  out.string() + "}}\n"),
                  8.0);  // discovery under load may take seconds
   EXPECT_EQ(wait_exit(b), 0);
   EXPECT_EQ(wait_exit(a), 0);
@@ -102,7 +116,8 @@ TEST(MultiProcess, SigtermRunsStopAndExitsZero) {
   fs::remove(out);
   auto cfg = write_config("sig", domain_for(3),
                           "  - {name: tx, type: talker, params: {rate: 100}}\n"
-                          "  - {name: rx, type: listener, params: {out: " + out.string() + "}}\n");
+                          "  - {name: rx, type: listener, params: {out: " +
+                              out.string() + "}}\n");
   auto p = spawn(cfg, 0);
   sleep_s(1.5);
   ::kill(p, SIGTERM);
@@ -125,7 +140,8 @@ std::string run_capture(const std::string& cmd) {
 TEST(MultiProcess, TopicsAndEchoSeeALiveSimClockHost) {
   const int d = domain_for(4);
   auto p = tmp_dir() / "paced.yaml";
-  std::ofstream(p) << "host: {name: paced, domain_id: " << d << ", clock: sim, pace: 1.0}\ncomponents:\n"
+  std::ofstream(p) << "host: {name: paced, domain_id: " << d
+                   << ", clock: sim, pace: 1.0}\ncomponents:\n"
                    << "  - {name: tx, type: talker, params: {rate: 20}}\n";
   auto a = spawn(p.string(), 12.0);
   const std::string peral = std::string(PERAL_BIN_DIR) + "/peral";
@@ -134,14 +150,17 @@ TEST(MultiProcess, TopicsAndEchoSeeALiveSimClockHost) {
   std::string topics;
   for (int i = 0; i < 5; ++i) {
     topics = run_capture(peral + " topics --domain " + std::to_string(d) + " --wait 1.5");
-    if (topics.find("chatter") != std::string::npos && topics.find("clock") != std::string::npos) break;
+    if (topics.find("chatter") != std::string::npos && topics.find("clock") != std::string::npos)
+      break;
   }
   EXPECT_NE(topics.find("chatter"), std::string::npos) << topics;
   EXPECT_NE(topics.find("peral::msg::dds_::Blob_"), std::string::npos) << topics;
   EXPECT_NE(topics.find("clock"), std::string::npos) << topics;  // sim time for other processes
-  auto echo = run_capture(peral + " echo chatter --count 2 --timeout 5 --domain " + std::to_string(d));
+  auto echo =
+      run_capture(peral + " echo chatter --count 2 --timeout 5 --domain " + std::to_string(d));
   EXPECT_NE(echo.find("seq: "), std::string::npos) << echo;
-  auto clock = run_capture(peral + " echo clock --count 1 --timeout 5 --domain " + std::to_string(d));
+  auto clock =
+      run_capture(peral + " echo clock --count 1 --timeout 5 --domain " + std::to_string(d));
   EXPECT_NE(clock.find("clock: "), std::string::npos) << clock;
   EXPECT_EQ(wait_exit(a), 0);
 }
@@ -152,9 +171,16 @@ TEST(MultiProcess, SharedMemoryOnlyTransportDelivers) {
   const std::string shm = "{udp: false}";
   // 320 kB samples at 20 Hz for 5 s of an 8 s run (under load, 50 Hz bursts of 3 s reached a
   // slow subscriber as 22 of 150: keep-last history overwrote what it had not yet taken).
-  auto b = spawn(write_config("shm_sub", d, "  - {name: rx, type: listener, params: {out: " + out.string() + "}}\n", shm), 12.0);
+  auto b = spawn(
+      write_config("shm_sub", d,
+                   "  - {name: rx, type: listener, params: {out: " + out.string() + "}}\n", shm),
+      12.0);
   sleep_s(1.0);
-  auto a = spawn(write_config("shm_pub", d, "  - {name: tx, type: talker, params: {rate: 20, count: 100, size: 327680}}\n", shm), 8.0);
+  auto a = spawn(
+      write_config("shm_pub", d,
+                   "  - {name: tx, type: talker, params: {rate: 20, count: 100, size: 327680}}\n",
+                   shm),
+      8.0);
   EXPECT_EQ(wait_exit(a), 0);
   EXPECT_EQ(wait_exit(b), 0);
   auto got = read_seqs(out);

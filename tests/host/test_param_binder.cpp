@@ -47,18 +47,25 @@ TEST(ParamBinder, WrongTypeAndBadChoiceNameTheKey) {
   std::vector<ParamDecl> declared;
   double rate = 1;
   std::string mode = "off";
-  EXPECT_EQ(error_of([&] { b.declare(decl("rate", rate), declared); }), "rate: expected double, got 'fast'");
+  EXPECT_EQ(error_of([&] { b.declare(decl("rate", rate), declared); }),
+            "rate: expected double, got 'fast'");
   auto d = decl("mode", mode);
   d.choices = {"off", "fixed"};
-  EXPECT_EQ(error_of([&] { b.declare(d, declared); }), "mode: 'wild' is not valid; valid: off, fixed");
+  EXPECT_EQ(error_of([&] { b.declare(d, declared); }),
+            "mode: 'wild' is not valid; valid: off, fixed");
 }
 
 TEST(ParamBinder, RequiredOnlyWhenEnforced) {
   std::string path;
   std::vector<ParamDecl> declared;
-  EXPECT_EQ(error_of([&] { ParamBinder(YAML::Load("{}"), true).declare(decl("path", path, true), declared); }),
+  EXPECT_EQ(error_of([&] {
+              ParamBinder(YAML::Load("{}"), true).declare(decl("path", path, true), declared);
+            }),
             "path: missing required value (doc of path)");
-  EXPECT_EQ(error_of([&] { ParamBinder(YAML::Load("{}"), false).declare(decl("path", path, true), declared); }), "");
+  EXPECT_EQ(error_of([&] {
+              ParamBinder(YAML::Load("{}"), false).declare(decl("path", path, true), declared);
+            }),
+            "");
 }
 
 TEST(ParamBinder, DuplicateDeclarationAndUndeclaredKeys) {
@@ -66,7 +73,8 @@ TEST(ParamBinder, DuplicateDeclarationAndUndeclaredKeys) {
   std::vector<ParamDecl> declared;
   double rate = 0;
   b.declare(decl("rate", rate), declared);
-  EXPECT_NE(error_of([&] { b.declare(decl("rate", rate), declared); }).find("declared twice"), std::string::npos);
+  EXPECT_NE(error_of([&] { b.declare(decl("rate", rate), declared); }).find("declared twice"),
+            std::string::npos);
   auto e = error_of([&] { b.reject_undeclared(declared, "talker"); });
   EXPECT_EQ(e, "rte: unknown param of type 'talker' (did you mean 'rate'?); valid: rate");
 }

@@ -56,7 +56,8 @@ TEST(Profiler, CountsCpuOfBusyCallbackNotOfSleep) {
 }
 
 TEST(Profiler, HostReportsCallbacksTopicsAndWritesFiles) {
-  auto dir = std::filesystem::temp_directory_path() / ("peral_profile_" + std::to_string(::getpid()));
+  auto dir =
+      std::filesystem::temp_directory_path() / ("peral_profile_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   peral::host::HostConfig cfg;
   cfg.sim_clock = true;

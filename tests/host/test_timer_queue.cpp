@@ -7,15 +7,20 @@ using peral::host::Timer;
 using peral::host::TimerQueue;
 
 namespace {
-std::int64_t at(std::int64_t ns) { return ns; }
+std::int64_t at(std::int64_t ns) {
+  return ns;
+}
 }  // namespace
 
 TEST(TimerQueue, PopsEarliestFirstAndTiesInCreationOrder) {
   TimerQueue q;
   std::int64_t t20 = at(20), t10 = at(10);
-  q.add(nullptr, 100, [] {}, &t20);  // seq 0
-  q.add(nullptr, 100, [] {}, &t10);  // seq 1
-  q.add(nullptr, 100, [] {}, &t20);  // seq 2
+  q.add(
+      nullptr, 100, [] {}, &t20);  // seq 0
+  q.add(
+      nullptr, 100, [] {}, &t10);  // seq 1
+  q.add(
+      nullptr, 100, [] {}, &t20);  // seq 2
   Timer* a = q.pop_due(1000);
   Timer* b = q.pop_due(1000);
   Timer* c = q.pop_due(1000);
@@ -29,7 +34,8 @@ TEST(TimerQueue, PopsEarliestFirstAndTiesInCreationOrder) {
 TEST(TimerQueue, RespectsLimitAndRearmsOnePeriodLater) {
   TimerQueue q;
   std::int64_t first = 50;
-  q.add(nullptr, 30, [] {}, &first);
+  q.add(
+      nullptr, 30, [] {}, &first);
   EXPECT_EQ(q.pop_due(49), nullptr);
   Timer* t = q.pop_due(50);
   ASSERT_NE(t, nullptr);
@@ -42,7 +48,8 @@ TEST(TimerQueue, RespectsLimitAndRearmsOnePeriodLater) {
 
 TEST(TimerQueue, UnarmedTimersWaitForArmAll) {
   TimerQueue q;
-  q.add(nullptr, 10, [] {}, nullptr);
+  q.add(
+      nullptr, 10, [] {}, nullptr);
   EXPECT_EQ(q.pop_due(1'000'000), nullptr);
   q.arm_all(1000);
   Timer* t = q.pop_due(1010);
@@ -54,7 +61,8 @@ TEST(TimerQueue, FireDueSkipsMissedPeriodsInsteadOfBursting) {
   TimerQueue q;
   std::int64_t first = 100;
   int calls = 0;
-  q.add(nullptr, 10, [] {}, &first);
+  q.add(
+      nullptr, 10, [] {}, &first);
   q.fire_due(1000, [&](Timer&) { ++calls; });  // 90 periods late
   EXPECT_EQ(calls, 1);
   Timer* t = q.pop_due(INT64_MAX);

@@ -37,7 +37,8 @@ TEST(TopicRegistry, DeliversToEachLiveSubscriberOnce) {
   Slot live, dead;
   dead.failed = true;
   int got = 0;
-  auto cb = std::make_shared<const peral::detail::ErasedCallback>([&](const std::shared_ptr<const void>&) { ++got; });
+  auto cb = std::make_shared<const peral::detail::ErasedCallback>(
+      [&](const std::shared_ptr<const void>&) { ++got; });
   auto& t = r.entry("x", peral::type_ops<peral::msg::Blob>(), peral::Qos::state(), "a");
   t.add_subscriber({&live, cb});
   t.add_subscriber({&dead, cb});

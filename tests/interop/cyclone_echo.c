@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   dds_qos_t* qos = dds_create_qos();
-  dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0); /* matches reliable and best-effort writers */
+  dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT,
+                       0); /* matches reliable and best-effort writers */
   dds_entity_t reader = dds_create_reader(participant, topic, qos, NULL);
   dds_delete_qos(qos);
   if (reader < 0) {
@@ -47,8 +48,8 @@ int main(int argc, char** argv) {
     if (n > 0 && info[0].valid_data) {
       nav_msgs_msg_Odometry* m = samples[0];
       printf("odom %d: t=%d.%09u frame=%s position=(%.3f, %.3f, %.3f)\n", got, m->header.stamp.sec,
-             m->header.stamp.nanosec, m->header.frame_id, m->pose.pose.position.x, m->pose.pose.position.y,
-             m->pose.pose.position.z);
+             m->header.stamp.nanosec, m->header.frame_id, m->pose.pose.position.x,
+             m->pose.pose.position.y, m->pose.pose.position.z);
       fflush(stdout);
       ++got;
     } else {

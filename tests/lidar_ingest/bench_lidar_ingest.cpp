@@ -15,7 +15,8 @@ std::vector<RawPoint> frame(int n) {
   std::vector<RawPoint> pts;
   for (int i = 0; i < n; ++i) {
     const float a = az(rng), e = el(rng), d = r(rng);
-    RawPoint p{d * std::cos(e) * std::cos(a), d * std::cos(e) * std::sin(a), d * std::sin(e), 50.f, 0.1f * i / n};
+    RawPoint p{d * std::cos(e) * std::cos(a), d * std::cos(e) * std::sin(a), d * std::sin(e), 50.f,
+               0.1f * i / n};
     if (u(rng) < 0.02f) p.x = NAN;
     pts.push_back(p);
   }
@@ -35,6 +36,10 @@ static void BM_CloudFilter(benchmark::State& state) {
   }
   state.counters["points_out"] = static_cast<double>(out.size());
 }
-BENCHMARK(BM_CloudFilter)->Args({20000, 0})->Args({20000, 1})->Args({80000, 0})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CloudFilter)
+    ->Args({20000, 0})
+    ->Args({20000, 1})
+    ->Args({80000, 0})
+    ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

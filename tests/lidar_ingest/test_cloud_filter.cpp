@@ -9,20 +9,22 @@
 using namespace peral::ingest;
 
 TEST(CloudFilter, DropsEachBadKindAndCountsIt) {
-  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN(),
+              inf = std::numeric_limits<float>::infinity();
   std::vector<RawPoint> in{
-      {5, 0, 0, 1, 0.00f},          // good
-      {nan, 0, 0, 1, 0.01f},        // nonfinite
-      {1, inf, 0, 1, 0.01f},        // nonfinite
-      {0, 0, 0, 1, 0.02f},          // zero
-      {0.05f, 0, 0, 1, 0.02f},      // blind
-      {50, 0, 0, 1, 0.03f},         // range
-      {0, 0, -0.3f, 1, 0.03f},      // inside the shell sphere (centre z=-0.175, r=0.16)
-      {0.02f, 0.0f, -0.1f, 1, 0.03f},  // inside the mast box... and the sphere? no: |dz|=0.075 < r -> sphere
-      {3, 3, 1, 1, -0.01f},         // bad time (negative)
-      {3, 3, 1, 1, 0.5f},           // bad time (beyond span)
-      {3, 3, 1, 1, nan},            // bad time
-      {0, 6, 0, 1, 0.05f},          // good
+      {5, 0, 0, 1, 0.00f},      // good
+      {nan, 0, 0, 1, 0.01f},    // nonfinite
+      {1, inf, 0, 1, 0.01f},    // nonfinite
+      {0, 0, 0, 1, 0.02f},      // zero
+      {0.05f, 0, 0, 1, 0.02f},  // blind
+      {50, 0, 0, 1, 0.03f},     // range
+      {0, 0, -0.3f, 1, 0.03f},  // inside the shell sphere (centre z=-0.175, r=0.16)
+      {0.02f, 0.0f, -0.1f, 1,
+       0.03f},               // inside the mast box... and the sphere? no: |dz|=0.075 < r -> sphere
+      {3, 3, 1, 1, -0.01f},  // bad time (negative)
+      {3, 3, 1, 1, 0.5f},    // bad time (beyond span)
+      {3, 3, 1, 1, nan},     // bad time
+      {0, 6, 0, 1, 0.05f},   // good
   };
   CloudFilter f;
   std::vector<RawPoint> out;
@@ -35,7 +37,8 @@ TEST(CloudFilter, DropsEachBadKindAndCountsIt) {
   EXPECT_EQ(st.range, 1u);
   EXPECT_EQ(st.self, 2u);
   EXPECT_EQ(st.bad_time, 3u);
-  EXPECT_EQ(st.in, st.out + st.nonfinite + st.zero + st.blind + st.range + st.self + st.bad_time + st.downsampled);
+  EXPECT_EQ(st.in, st.out + st.nonfinite + st.zero + st.blind + st.range + st.self + st.bad_time +
+                       st.downsampled);
 }
 
 TEST(CloudFilter, MastBoxOnlyWhenEnabled) {
@@ -49,7 +52,8 @@ TEST(CloudFilter, MastBoxOnlyWhenEnabled) {
 }
 
 TEST(CloudFilter, SortsOutOfOrderTimesOrRejectsWhenAsked) {
-  std::vector<RawPoint> in{{5, 0, 0, 1, 0.03f}, {6, 0, 0, 1, 0.01f}, {7, 0, 0, 1, 0.02f}, {8, 0, 0, 1, 0.0f}};
+  std::vector<RawPoint> in{
+      {5, 0, 0, 1, 0.03f}, {6, 0, 0, 1, 0.01f}, {7, 0, 0, 1, 0.02f}, {8, 0, 0, 1, 0.0f}};
   CloudFilter f;
   std::vector<RawPoint> out;
   auto st = f.apply(in, out);
@@ -68,7 +72,8 @@ TEST(CloudFilter, SortsOutOfOrderTimesOrRejectsWhenAsked) {
 
 TEST(CloudFilter, DownsamplingModes) {
   std::vector<RawPoint> in;
-  for (int i = 0; i < 100; ++i) in.push_back({5.0f + 0.001f * i, 0, 0, 1, 0.001f * i});  // all in one 5 cm voxel... 10 cm span
+  for (int i = 0; i < 100; ++i)
+    in.push_back({5.0f + 0.001f * i, 0, 0, 1, 0.001f * i});  // all in one 5 cm voxel... 10 cm span
   CloudFilterConfig c;
   c.downsample = "skip";
   c.skip = 4;

@@ -33,9 +33,12 @@ void pump(peral::testing::Harness& h, Pred done, double max_wall_s = 20.0) {
   }
 }
 
-int test_port(int slot) { return 42000 + static_cast<int>(::getpid() % 1000) * 8 + slot * 2; }
+int test_port(int slot) {
+  return 42000 + static_cast<int>(::getpid() % 1000) * 8 + slot * 2;
+}
 
-std::vector<std::uint8_t> point_packet(std::uint64_t t_ns, std::uint16_t cnt, std::uint8_t time_type = 0) {
+std::vector<std::uint8_t> point_packet(std::uint64_t t_ns, std::uint16_t cnt,
+                                       std::uint8_t time_type = 0) {
   ingest::LivoxHeader hd;
   hd.timestamp = t_ns;
   hd.udp_cnt = cnt;
@@ -50,19 +53,24 @@ std::vector<std::uint8_t> point_packet(std::uint64_t t_ns, std::uint16_t cnt, st
 struct Driver {
   explicit Driver(int slot, const std::string& extra = "") : port(test_port(slot)) {
     h.add("mid360", "lidar",
-          "bind_ip: 127.0.0.1\npoint_port: " + std::to_string(port) + "\nimu_port: " + std::to_string(port + 1) + "\n" + extra);
+          "bind_ip: 127.0.0.1\npoint_port: " + std::to_string(port) +
+              "\nimu_port: " + std::to_string(port + 1) + "\n" + extra);
     h.start();
   }
   void send(const std::vector<std::uint8_t>& b, int to = 0) {
     ASSERT_TRUE(tx.send_to("127.0.0.1", static_cast<std::uint16_t>(port + to), b));
     if (++sent % 32 == 0) h.run_for(0.002);  // drain: the kernel buffer holds only ~100 datagrams
   }
-  double last(const std::string& name) const { return diag.empty() ? -1 : counter(*diag.back().msg, name); }
+  double last(const std::string& name) const {
+    return diag.empty() ? -1 : counter(*diag.back().msg, name);
+  }
   int port;
   int sent{0};
   peral::testing::Harness h;
-  peral::testing::Recorder<sensor_msgs::msg::PointCloud2>& clouds{h.record<sensor_msgs::msg::PointCloud2>("lidar/raw", Qos::sensor())};
-  peral::testing::Recorder<sensor_msgs::msg::Imu>& imu{h.record<sensor_msgs::msg::Imu>("imu", Qos::sensor(200))};
+  peral::testing::Recorder<sensor_msgs::msg::PointCloud2>& clouds{
+      h.record<sensor_msgs::msg::PointCloud2>("lidar/raw", Qos::sensor())};
+  peral::testing::Recorder<sensor_msgs::msg::Imu>& imu{
+      h.record<sensor_msgs::msg::Imu>("imu", Qos::sensor(200))};
   peral::testing::Recorder<msg::Diagnostics>& diag{h.record<msg::Diagnostics>("diagnostics")};
   ingest::UdpSocket tx;
 };
@@ -74,19 +82,23 @@ TEST(Mid360Hostile, ClockResetAndOneStrayStampDoNotStopFrames) {
   for (int k = 0; k < 60; ++k) d.send(point_packet(10'000'000'000ULL + k * 5'000'000ULL, cnt++));
   d.send(point_packet(10'300'000'000ULL + 3'600'000'000'000ULL, cnt++));  // one packet stamped +1 h
   for (int k = 0; k < 60; ++k) d.send(point_packet(10'300'000'000ULL + k * 5'000'000ULL, cnt++));
-  for (int k = 0; k < 60; ++k) d.send(point_packet(7'000'000'000ULL + k * 5'000'000ULL, cnt++));  // reset: -3.6 s
+  for (int k = 0; k < 60; ++k)
+    d.send(point_packet(7'000'000'000ULL + k * 5'000'000ULL, cnt++));  // reset: -3.6 s
   pump(d.h, [&] { return d.clouds.size() >= 8; });
   // 10.0 .. 10.5 (6 frames, the last closed by the reset), then 7.0 and 7.1 on the new timeline.
   ASSERT_EQ(d.clouds.size(), 8u);
   for (std::size_t i = 1; i < d.clouds.size(); ++i)  // host stamps stay monotonic across the reset
-    EXPECT_GT(from_msg(d.clouds[i].msg->header().stamp()).ns, from_msg(d.clouds[i - 1].msg->header().stamp()).ns) << i;
+    EXPECT_GT(from_msg(d.clouds[i].msg->header().stamp()).ns,
+              from_msg(d.clouds[i - 1].msg->header().stamp()).ns)
+        << i;
   pump(d.h, [&] { return !d.diag.empty(); });
   EXPECT_EQ(d.last("outlier_packets"), 1);
   EXPECT_EQ(d.last("clock_jumps"), 1);
   EXPECT_EQ(d.last("lost_packets"), 0);
   ASSERT_FALSE(d.diag.empty());
   EXPECT_EQ(d.diag.front().msg->level(), 1);  // WARN in the period of the jump, and it says why
-  EXPECT_NE(d.diag.front().msg->text().find("sensor clock jumped"), std::string::npos) << d.diag.front().msg->text();
+  EXPECT_NE(d.diag.front().msg->text().find("sensor clock jumped"), std::string::npos)
+      << d.diag.front().msg->text();
 }
 
 TEST(Mid360Hostile, CrcOnByDefaultNonFiniteImuRejectedSwappedPairNotLost) {
@@ -103,7 +115,9 @@ TEST(Mid360Hostile, CrcOnByDefaultNonFiniteImuRejectedSwappedPairNotLost) {
   }
   pump(d.h, [&] { return d.imu.size() >= 38 && d.clouds.size() >= 1 && !d.diag.empty(); });
   EXPECT_EQ(d.imu.size(), 38u);
-  for (const auto& m : d.imu) EXPECT_TRUE(std::isfinite(m.msg->angular_velocity().z()) && std::isfinite(m.msg->linear_acceleration().z()));
+  for (const auto& m : d.imu)
+    EXPECT_TRUE(std::isfinite(m.msg->angular_velocity().z()) &&
+                std::isfinite(m.msg->linear_acceleration().z()));
   EXPECT_EQ(d.last("bad_packet_imu_nonfinite"), 2);
   EXPECT_EQ(d.last("bad_packet_crc"), 1);
   EXPECT_EQ(d.last("reordered_packets"), 1);
@@ -123,7 +137,8 @@ TEST(Mid360Hostile, FloodWithOneTimestampKeepsFramesBounded) {
   ASSERT_GE(d.clouds.size(), 1u);  // emitted by the time bound, capped by the point bound
   for (const auto& c : d.clouds) EXPECT_LE(c.msg->width(), 20000u);
   EXPECT_GT(d.last("overflow_points"), 250000);
-  EXPECT_NE(d.diag.front().msg->text().find("points dropped"), std::string::npos) << d.diag.front().msg->text();
+  EXPECT_NE(d.diag.front().msg->text().find("points dropped"), std::string::npos)
+      << d.diag.front().msg->text();
 }
 
 TEST(LidarIngestComponent, CleansFramesAndCountsMalformedOnes) {
@@ -132,7 +147,8 @@ TEST(LidarIngestComponent, CleansFramesAndCountsMalformedOnes) {
   auto& out = h.record<sensor_msgs::msg::PointCloud2>("lidar/points", Qos::sensor());
   auto& diag = h.record<msg::Diagnostics>("diagnostics");
   h.start();
-  std::vector<PointXYZIT> pts{{5, 0, 0, 1, 0.02f}, {NAN, 0, 0, 1, 0.01f}, {0.01f, 0, 0, 1, 0.0f}, {0, 4, 1, 1, 0.01f}};
+  std::vector<PointXYZIT> pts{
+      {5, 0, 0, 1, 0.02f}, {NAN, 0, 0, 1, 0.01f}, {0.01f, 0, 0, 1, 0.0f}, {0, 4, 1, 1, 0.01f}};
   h.inject("lidar/raw", make_cloud(pts, "lidar", 1, 0), Qos::sensor());
   auto bad = make_cloud(pts, "lidar", 1, 100);
   bad.data().resize(bad.data().size() - 7);  // truncated
@@ -155,12 +171,14 @@ TEST(LidarIngestComponent, CleansFramesAndCountsMalformedOnes) {
 TEST(LidarIngestComponent, RotatingMountOutputsTheFixedMountFrame) {
   peral::testing::Harness h;
   // Sensor spinning at 0.5 rad/s about z: at stamp 3 s + t = 0.1 s it has turned 1.55 rad.
-  h.add("lidar_ingest", "ingest", "min_points: 1\nmount_axis: [0, 0, 2]\nmount_rate: 0.5\nmount_frame: base_mount");
+  h.add("lidar_ingest", "ingest",
+        "min_points: 1\nmount_axis: [0, 0, 2]\nmount_rate: 0.5\nmount_frame: base_mount");
   auto& out = h.record<sensor_msgs::msg::PointCloud2>("lidar/points", Qos::sensor());
   h.start();
   const double a = 0.5 * 3.1;
   // Fixed point (4, 1, 0.5) as seen by the turned sensor: R(z, -a) * P.
-  const float x = float(4 * std::cos(a) + 1 * std::sin(a)), y = float(-4 * std::sin(a) + 1 * std::cos(a));
+  const float x = float(4 * std::cos(a) + 1 * std::sin(a)),
+              y = float(-4 * std::sin(a) + 1 * std::cos(a));
   std::vector<PointXYZIT> pts{{x, y, 0.5f, 1, 0.1f}};
   h.inject("lidar/raw", make_cloud(pts, "lidar", 3, 0), Qos::sensor());
   h.run_for(0.2);
@@ -179,8 +197,8 @@ TEST(Mid360Component, ReceivesCraftedUdpPacketsOnLoopback) {
   const int port = test_port(3);
   peral::testing::Harness h;
   h.add("mid360", "lidar",
-        "bind_ip: 127.0.0.1\npoint_port: " + std::to_string(port) + "\nimu_port: " + std::to_string(port + 1) +
-            "\ncheck_crc: true\ntime_source: sensor");
+        "bind_ip: 127.0.0.1\npoint_port: " + std::to_string(port) +
+            "\nimu_port: " + std::to_string(port + 1) + "\ncheck_crc: true\ntime_source: sensor");
   auto& clouds = h.record<sensor_msgs::msg::PointCloud2>("lidar/raw", Qos::sensor());
   auto& imu = h.record<sensor_msgs::msg::Imu>("imu", Qos::sensor(200));
   h.start();
@@ -197,8 +215,10 @@ TEST(Mid360Component, ReceivesCraftedUdpPacketsOnLoopback) {
     if (k == 5) bytes[200] ^= 0x55;
     ASSERT_TRUE(tx.send_to("127.0.0.1", static_cast<std::uint16_t>(port), bytes));
     ingest::LivoxImu m{0, {0, 0, 0.1f}, {0, 0, 1.0f}};
-    ASSERT_TRUE(tx.send_to("127.0.0.1", static_cast<std::uint16_t>(port + 1), ingest::livox::encode_imu(hd, m)));
-    if (k % 10 == 9) std::this_thread::sleep_for(std::chrono::milliseconds(2));  // let the kernel buffer drain
+    ASSERT_TRUE(tx.send_to("127.0.0.1", static_cast<std::uint16_t>(port + 1),
+                           ingest::livox::encode_imu(hd, m)));
+    if (k % 10 == 9)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));  // let the kernel buffer drain
   }
   pump(h, [&] { return imu.size() >= 50 && clouds.size() >= 2; });
   ASSERT_EQ(imu.size(), 50u);

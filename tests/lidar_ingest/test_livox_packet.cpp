@@ -18,7 +18,8 @@ using namespace peral::ingest;
 namespace {
 std::vector<LivoxPoint> ramp(int n, float x0) {
   std::vector<LivoxPoint> v;
-  for (int i = 0; i < n; ++i) v.push_back({x0 + 0.001f * i, -1.5f, 0.25f, static_cast<std::uint8_t>(i), 0, 0});
+  for (int i = 0; i < n; ++i)
+    v.push_back({x0 + 0.001f * i, -1.5f, 0.25f, static_cast<std::uint8_t>(i), 0, 0});
   return v;
 }
 LivoxHeader header(std::uint64_t t_ns, std::uint16_t cnt) {
@@ -79,7 +80,8 @@ TEST(LivoxPacket, MalformedPacketsRejectedWithReason) {
   bad_crc[100] ^= 0xFF;
   EXPECT_TRUE(livox::parse(bad_crc.data(), bad_crc.size(), false).ok);
   EXPECT_EQ(livox::parse(bad_crc.data(), bad_crc.size(), true).why, "crc");
-  EXPECT_EQ(livox::crc32(reinterpret_cast<const std::uint8_t*>("123456789"), 9), 0xCBF43926u);  // CRC-32 check value
+  EXPECT_EQ(livox::crc32(reinterpret_cast<const std::uint8_t*>("123456789"), 9),
+            0xCBF43926u);  // CRC-32 check value
 }
 
 TEST(LivoxFrameAssembler, SplitsOnPeriodBoundariesAndCountsLoss) {
@@ -88,7 +90,8 @@ TEST(LivoxFrameAssembler, SplitsOnPeriodBoundariesAndCountsLoss) {
   // 25 packets 5 ms apart starting at 1.02 s: windows [1.0,1.1), [1.1,1.2), ...; packet 3 lost.
   for (std::uint16_t k = 0; k < 25; ++k) {
     if (k == 3) continue;
-    const auto bytes = livox::encode_points(header(1'020'000'000ULL + k * 5'000'000ULL, k), ramp(96, 3.0f));
+    const auto bytes =
+        livox::encode_points(header(1'020'000'000ULL + k * 5'000'000ULL, k), ramp(96, 3.0f));
     for (auto& f : a.add(livox::parse(bytes.data(), bytes.size()))) frames.push_back(std::move(f));
   }
   ASSERT_EQ(frames.size(), 1u);
@@ -121,7 +124,8 @@ TEST(PacketSequence, SwappedPairWrapAndRestartAreCountedRight) {
   for (std::uint16_t k : {5, 7, 6, 8}) s.add(k);  // one swapped pair
   EXPECT_EQ(s.stats().lost, 0u);
   EXPECT_EQ(s.stats().reordered, 1u);
-  PacketSequence w;  // across the 16-bit wrap, one lost (65535), one swapped (1 <-> 2), one duplicate
+  PacketSequence
+      w;  // across the 16-bit wrap, one lost (65535), one swapped (1 <-> 2), one duplicate
   for (int k : {65532, 65533, 65534, 0, 2, 1, 3, 3, 4}) w.add(static_cast<std::uint16_t>(k));
   EXPECT_EQ(w.stats().lost, 1u);
   EXPECT_EQ(w.stats().reordered, 1u);
@@ -137,7 +141,8 @@ TEST(PacketSequence, SwappedPairWrapAndRestartAreCountedRight) {
 }
 
 namespace {
-std::vector<AssembledFrame> feed(LivoxFrameAssembler& a, std::uint64_t t_ns, std::uint16_t cnt, std::uint8_t time_type = 0) {
+std::vector<AssembledFrame> feed(LivoxFrameAssembler& a, std::uint64_t t_ns, std::uint16_t cnt,
+                                 std::uint8_t time_type = 0) {
   LivoxHeader h = header(t_ns, cnt);
   h.time_type = time_type;
   const auto bytes = livox::encode_points(h, ramp(96, 3.0f));
@@ -159,7 +164,8 @@ TEST(LivoxFrameAssembler, ClockResetBackwardsResumesFramesInANewEpoch) {
   run(7'000'000'000ULL, 60);  // the sensor clock went back 3 s
   EXPECT_EQ(a.stats().clock_jumps, 1u);
   EXPECT_EQ(a.epoch(), 1u);
-  ASSERT_GE(frames.size(), before + 3);  // the open 10.2 frame, then 7.0 and 7.1 on the new timeline
+  ASSERT_GE(frames.size(),
+            before + 3);  // the open 10.2 frame, then 7.0 and 7.1 on the new timeline
   EXPECT_EQ(frames.back().stamp_ns, 7'100'000'000ULL);
   EXPECT_EQ(frames.back().epoch, 1u);
   EXPECT_EQ(a.stats().late_points, 0u);
@@ -185,7 +191,8 @@ TEST(LivoxFrameAssembler, TimeTypeChangeRestartsTheTimeline) {
   std::vector<AssembledFrame> frames;
   std::uint16_t cnt = 0;
   for (int k = 0; k < 30; ++k)
-    for (auto& f : feed(a, 5'000'000'000ULL + k * 5'000'000ULL, cnt++, 0)) frames.push_back(std::move(f));
+    for (auto& f : feed(a, 5'000'000'000ULL + k * 5'000'000ULL, cnt++, 0))
+      frames.push_back(std::move(f));
   const std::uint64_t ptp = 1'765'000'000'000'000'000ULL;  // PTP locked: UTC nanoseconds
   for (int k = 0; k < 30; ++k)
     for (auto& f : feed(a, ptp + k * 5'000'000ULL, cnt++, 1)) frames.push_back(std::move(f));
@@ -205,7 +212,8 @@ TEST(LivoxFrameAssembler, HundredThousandPacketsWithOneTimestampStayBounded) {
   std::size_t frames = 0;
   for (int k = 0; k < 100'000; ++k) {
     p.header.udp_cnt = static_cast<std::uint16_t>(k);
-    std::fill(p.points.begin(), p.points.end(), p.points.front());  // every point at the one timestamp
+    std::fill(p.points.begin(), p.points.end(),
+              p.points.front());              // every point at the one timestamp
     frames += a.add(p, k * 10'000LL).size();  // 10 us apart in host time: 1 s in all
   }
   EXPECT_EQ(frames, 0u);
@@ -226,7 +234,8 @@ TEST(UdpSocket, CraftedPacketsOverLoopback) {
   std::vector<std::uint8_t> buf;
   EXPECT_FALSE(rx.receive(buf));  // nothing pending: does not block
   for (std::uint16_t k = 0; k < 10; ++k)
-    ASSERT_TRUE(tx.send_to("127.0.0.1", rx.port(), livox::encode_points(header(k * 1000ULL, k), ramp(96, 1.0f))));
+    ASSERT_TRUE(tx.send_to("127.0.0.1", rx.port(),
+                           livox::encode_points(header(k * 1000ULL, k), ramp(96, 1.0f))));
   int got = 0;
   for (int spin = 0; spin < 200 && got < 10; ++spin) {
     while (rx.receive(buf)) {

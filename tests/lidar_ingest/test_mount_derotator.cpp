@@ -29,7 +29,10 @@ TEST(MountDerotator, SpinningSensorPointComesOutAtItsFixedFramePosition) {
     pts.push_back(seen(P2, axis, rate * (stamp + t), t));
   }
   // The raw points really differ (the sensor turned ~7 deg within the frame).
-  EXPECT_GT((Eigen::Vector3f(pts[0].x, pts[0].y, pts[0].z) - Eigen::Vector3f(pts[6].x, pts[6].y, pts[6].z)).norm(), 0.05f);
+  EXPECT_GT((Eigen::Vector3f(pts[0].x, pts[0].y, pts[0].z) -
+             Eigen::Vector3f(pts[6].x, pts[6].y, pts[6].z))
+                .norm(),
+            0.05f);
   EXPECT_EQ(d.apply(stamp, pts), pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Eigen::Vector3d& P = i % 2 ? P2 : P1;

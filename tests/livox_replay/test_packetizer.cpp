@@ -17,7 +17,8 @@ namespace {
 std::vector<ingest::RawPoint> frame_points(int every, int shots = 20000) {
   std::vector<ingest::RawPoint> pts;
   for (int k = 0; k < shots; k += every)
-    pts.push_back({1.0f + 0.001f * static_cast<float>(k % 997), -2.0f, 0.25f, static_cast<float>(k % 200), k * 5e-6f});
+    pts.push_back({1.0f + 0.001f * static_cast<float>(k % 997), -2.0f, 0.25f,
+                   static_cast<float>(k % 200), k * 5e-6f});
   return pts;
 }
 
@@ -63,14 +64,16 @@ TEST(LivoxPacketizer, FramesBecomeFullPacketsThatParseBackToTheSamePointsAndTime
 
 TEST(LivoxPacketizer, ShotsWithoutReturnAreSentAsZeroPoints) {
   LivoxPacketizer pz;
-  std::vector<ingest::RawPoint> one{{3.f, 0.f, 0.f, 10.f, 0.f}, {3.f, 0.f, 0.f, 10.f, 0.0999f}};  // first and last shot
+  std::vector<ingest::RawPoint> one{{3.f, 0.f, 0.f, 10.f, 0.f},
+                                    {3.f, 0.f, 0.f, 10.f, 0.0999f}};  // first and last shot
   auto pkts = pz.frame(0, one);
   auto rest = pz.flush();
   pkts.insert(pkts.end(), rest.begin(), rest.end());
   EXPECT_EQ(pkts.size(), 209u) << "a 0.1 s frame spans 20000 shots = 208.3 packets, all sent";
   std::size_t returns = 0;
   for (auto& pk : pkts)
-    for (auto& q : livox::parse(pk.bytes.data(), pk.bytes.size(), true).points) returns += (q.x != 0.f);
+    for (auto& q : livox::parse(pk.bytes.data(), pk.bytes.size(), true).points)
+      returns += (q.x != 0.f);
   EXPECT_EQ(returns, 2u);
 }
 
@@ -91,7 +94,8 @@ TEST(LivoxPacketizer, InjectedLossReorderAndClockJump) {
   EXPECT_GT(pz.stats().reordered, 0u);
   int backwards = 0, gaps = 0;
   for (std::size_t i = 1; i < pkts.size(); ++i) {
-    const auto a = livox::parse(pkts[i - 1].bytes.data(), pkts[i - 1].bytes.size(), true).header.udp_cnt;
+    const auto a =
+        livox::parse(pkts[i - 1].bytes.data(), pkts[i - 1].bytes.size(), true).header.udp_cnt;
     const auto b = livox::parse(pkts[i].bytes.data(), pkts[i].bytes.size(), true).header.udp_cnt;
     backwards += static_cast<std::uint16_t>(b - a) > 0x8000;
     gaps += static_cast<std::uint16_t>(b - a) > 1 && static_cast<std::uint16_t>(b - a) < 0x8000;

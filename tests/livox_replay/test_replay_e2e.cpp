@@ -20,13 +20,15 @@ using namespace peral;
 TEST(LivoxReplay, SimFramesThroughPacketsAndTheDriverComeOutUnchanged) {
   const int port = 44000 + static_cast<int>(::getpid() % 4000) * 2;
   peral::testing::Harness h;
-  h.add("sim", "sim", "{world: lab, platform: sphere}", "{lidar/raw: sensor/lidar_raw, imu: sensor/imu}");
+  h.add("sim", "sim", "{world: lab, platform: sphere}",
+        "{lidar/raw: sensor/lidar_raw, imu: sensor/imu}");
   h.add("livox_replay", "replay",
         "{point_port: " + std::to_string(port) + ", imu_port: " + std::to_string(port + 1) + "}");
   h.add("mid360", "mid360",
-        "{bind_ip: 127.0.0.1, point_port: " + std::to_string(port) + ", imu_port: " + std::to_string(port + 1) +
-            ", check_crc: true, time_source: sensor}");
-  const std::string clean = "{min_points: 1, blind: 0.05, self_sphere: false, self_box: false, downsample: none";
+        "{bind_ip: 127.0.0.1, point_port: " + std::to_string(port) +
+            ", imu_port: " + std::to_string(port + 1) + ", check_crc: true, time_source: sensor}");
+  const std::string clean =
+      "{min_points: 1, blind: 0.05, self_sphere: false, self_box: false, downsample: none";
   h.add("lidar_ingest", "via_packets", clean + ", input: lidar/raw, output: points/via_packets}");
   h.add("lidar_ingest", "direct", clean + ", input: sensor/lidar_raw, output: points/direct}");
   auto& via = h.record<sensor_msgs::msg::PointCloud2>("points/via_packets", Qos::sensor(50));
@@ -66,8 +68,9 @@ TEST(LivoxReplay, SimFramesThroughPacketsAndTheDriverComeOutUnchanged) {
     worst_d = std::max(worst_d, max_d);
     worst_dt = std::max(worst_dt, max_dt);
   }
-  std::printf("compared %d frames, %zu points: max coordinate error %.2e m, max time error %.2e s\n", compared, points,
-              worst_d, worst_dt);
+  std::printf(
+      "compared %d frames, %zu points: max coordinate error %.2e m, max time error %.2e s\n",
+      compared, points, worst_d, worst_dt);
   EXPECT_GE(compared, 3);
   EXPECT_FALSE(h.failed("mid360"));
   EXPECT_FALSE(h.failed("replay"));

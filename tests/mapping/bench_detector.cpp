@@ -32,13 +32,16 @@ double median(std::vector<double> v) {
 }
 
 /// Map of `scene` from views on a 2.2 m ring around each of `centres`, 2 x 20k rays per view.
-std::unique_ptr<OccupancyMapper> map_of(const Scene& scene, const std::vector<Eigen::Vector2d>& centres) {
+std::unique_ptr<OccupancyMapper> map_of(const Scene& scene,
+                                        const std::vector<Eigen::Vector2d>& centres) {
   auto m = std::make_unique<OccupancyMapper>();
   std::mt19937 rng(1);
   for (const auto& c : centres)
     for (int i = 0; i < 4; ++i) {
-      const Eigen::Vector3d v(c.x() + 2.2 * std::cos(i * M_PI / 2 + 0.3), c.y() + 2.2 * std::sin(i * M_PI / 2 + 0.3), 0.3);
-      for (int k = 0; k < 2; ++k) m->insert(scene.scan(v, 20000, rng, -7, 52, 0.02), v.cast<float>());
+      const Eigen::Vector3d v(c.x() + 2.2 * std::cos(i * M_PI / 2 + 0.3),
+                              c.y() + 2.2 * std::sin(i * M_PI / 2 + 0.3), 0.3);
+      for (int k = 0; k < 2; ++k)
+        m->insert(scene.scan(v, 20000, rng, -7, 52, 0.02), v.cast<float>());
     }
   return m;
 }
@@ -68,7 +71,9 @@ const OccupancyMapper& lookalike_map() {
 VoxelQuery query_of(const OccupancyMapper& m) {
   return [&m](const Eigen::Vector3f& p) {
     const auto* n = m.tree().search(double(p.x()), double(p.y()), double(p.z()));
-    return !n ? VoxelState::Unknown : m.tree().isNodeOccupied(n) ? VoxelState::Occupied : VoxelState::Free;
+    return !n                           ? VoxelState::Unknown
+           : m.tree().isNodeOccupied(n) ? VoxelState::Occupied
+                                        : VoxelState::Free;
   };
 }
 
@@ -93,10 +98,18 @@ void run_pass(benchmark::State& state, const OccupancyMapper& m, bool shape) {
   state.counters["detections"] = double(n);
 }
 
-void BM_DetectorPassLab(benchmark::State& s) { run_pass(s, lab_map(), true); }
-void BM_DetectorPassLabBoxTestOnly(benchmark::State& s) { run_pass(s, lab_map(), false); }
-void BM_DetectorPassLookalikes(benchmark::State& s) { run_pass(s, lookalike_map(), true); }
-void BM_DetectorPassLookalikesBoxTestOnly(benchmark::State& s) { run_pass(s, lookalike_map(), false); }
+void BM_DetectorPassLab(benchmark::State& s) {
+  run_pass(s, lab_map(), true);
+}
+void BM_DetectorPassLabBoxTestOnly(benchmark::State& s) {
+  run_pass(s, lab_map(), false);
+}
+void BM_DetectorPassLookalikes(benchmark::State& s) {
+  run_pass(s, lookalike_map(), true);
+}
+void BM_DetectorPassLookalikesBoxTestOnly(benchmark::State& s) {
+  run_pass(s, lookalike_map(), false);
+}
 BENCHMARK(BM_DetectorPassLab)->Unit(benchmark::kMillisecond)->Iterations(7);
 BENCHMARK(BM_DetectorPassLabBoxTestOnly)->Unit(benchmark::kMillisecond)->Iterations(7);
 BENCHMARK(BM_DetectorPassLookalikes)->Unit(benchmark::kMillisecond)->Iterations(7);

@@ -26,7 +26,11 @@ struct Frame {
 // Sensor on a figure-8 through the lab at 0.5 m/s, 10 Hz, LiDAR 0.3 m up, pitch oscillating
 // +-12 deg at 0.7 Hz (the excitation), MID360-like elevation band -7..52 deg, 20k rays.
 std::vector<Frame> lab_frames(int n, unsigned seed = 1) {
-  static Scene lab = [] { Scene s; s.lab(); return s; }();
+  static Scene lab = [] {
+    Scene s;
+    s.lab();
+    return s;
+  }();
   std::mt19937 rng(seed);
   std::vector<Frame> frames;
   for (int i = 0; i < n; ++i) {
@@ -55,7 +59,8 @@ double median(std::vector<double> v) {
   return v.empty() ? 0 : v[v.size() / 2];
 }
 
-void run_update(benchmark::State& state, bool plain, bool all_rays = false, bool see_through = false) {
+void run_update(benchmark::State& state, bool plain, bool all_rays = false,
+                bool see_through = false) {
   const auto& frames = frames30();
   std::vector<double> ms, cpu;
   std::size_t free_updates = 0, occ_updates = 0;
@@ -74,7 +79,8 @@ void run_update(benchmark::State& state, bool plain, bool all_rays = false, bool
       const double c0 = cpu_ms();
       const auto r = m.insert(f.pts, f.origin);
       cpu.push_back(cpu_ms() - c0);
-      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       free_updates += r.free_updates;
       occ_updates += r.occupied_updates;
     }
@@ -87,10 +93,18 @@ void run_update(benchmark::State& state, bool plain, bool all_rays = false, bool
   state.counters["occ_updates_per_frame"] = double(occ_updates) / double(ms.size());
 }
 
-void BM_MapUpdateFast(benchmark::State& s) { run_update(s, false); }
-void BM_MapUpdatePlainInsertPointCloud(benchmark::State& s) { run_update(s, true); }
-void BM_MapUpdateFastAllRays(benchmark::State& s) { run_update(s, false, true); }
-void BM_MapUpdateFastSeeThrough(benchmark::State& s) { run_update(s, false, false, true); }
+void BM_MapUpdateFast(benchmark::State& s) {
+  run_update(s, false);
+}
+void BM_MapUpdatePlainInsertPointCloud(benchmark::State& s) {
+  run_update(s, true);
+}
+void BM_MapUpdateFastAllRays(benchmark::State& s) {
+  run_update(s, false, true);
+}
+void BM_MapUpdateFastSeeThrough(benchmark::State& s) {
+  run_update(s, false, false, true);
+}
 BENCHMARK(BM_MapUpdateFastAllRays)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_MapUpdateFast)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_MapUpdateFastSeeThrough)->Unit(benchmark::kMillisecond)->Iterations(3);
@@ -109,15 +123,18 @@ void BM_MapFinish(benchmark::State& state) {
 }
 BENCHMARK(BM_MapFinish)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-// Reference: ~1M voxels (a 50 x 50 m floor at 0.05 m, 2 layers); estimate: half of it, in an octree.
+// Reference: ~1M voxels (a 50 x 50 m floor at 0.05 m, 2 layers); estimate: half of it, in an
+// octree.
 void BM_Completeness1M(benchmark::State& state) {
   std::vector<Eigen::Vector3f> ref;
   for (int i = 0; i < 1000; ++i)
     for (int j = 0; j < 500; ++j)
-      for (int k = 0; k < 2; ++k) ref.emplace_back((i + 0.5f) * 0.05f, (j + 0.5f) * 0.05f, (k + 0.5f) * 0.05f);
+      for (int k = 0; k < 2; ++k)
+        ref.emplace_back((i + 0.5f) * 0.05f, (j + 0.5f) * 0.05f, (k + 0.5f) * 0.05f);
   CompletenessEvaluator ev(VoxelSet::from_points(ref, 0.05));
   octomap::OcTree tree(0.05);
-  for (std::size_t n = 0; n < ref.size(); n += 2) tree.updateNode(ref[n].x(), ref[n].y(), ref[n].z(), true, true);
+  for (std::size_t n = 0; n < ref.size(); n += 2)
+    tree.updateNode(ref[n].x(), ref[n].y(), ref[n].z(), true, true);
   tree.updateInnerOccupancy();
   double c = 0;
   for (auto _ : state) c = ev.evaluate(tree).completeness;
@@ -146,8 +163,8 @@ double percentile(std::vector<double> v, double q) {
 
 // A real drive: the simulated sphere tours the tactical hall (trajectory_frames.hpp) for
 // range(1) seconds at 10 Hz, every frame inserted as it comes (0.05 m, default config; range(0)
-// = 1: plain OcTree::insertPointCloud on the same frames; 2: with see_through). Steady state = after the first
-// minute. Only insert() is timed (thread CPU time), not the simulator.
+// = 1: plain OcTree::insertPointCloud on the same frames; 2: with see_through). Steady state =
+// after the first minute. Only insert() is timed (thread CPU time), not the simulator.
 void BM_TrajectoryRun(benchmark::State& state) {
   const bool plain = state.range(0) == 1, see_through = state.range(0) == 2;
   const int frames = static_cast<int>(state.range(1)) * 10;  // range(1) [s] at 10 Hz
@@ -184,16 +201,26 @@ void BM_TrajectoryRun(benchmark::State& state) {
   state.counters["first_minute_median_cpu_ms"] = median(first);
   state.counters["points_per_frame"] = points / frames;
   state.counters["voxel_updates_per_frame"] = updates / frames;  // distinct voxels hit or carved
-  state.counters["clamped_fraction"] = updates > 0 ? skips / updates : 0;  // of those, already clamped
+  state.counters["clamped_fraction"] =
+      updates > 0 ? skips / updates : 0;  // of those, already clamped
   state.counters["driven_m"] = driven;
   state.counters["octree_MB_1min"] = mb_at_minute.empty() ? 0 : mb_at_minute.front();
   state.counters["octree_MB_end"] = end_mb;
   if (mb_at_minute.size() >= 6)  // growth over the last 5 minutes
-    state.counters["octree_MB_per_min_last5"] = (mb_at_minute.back() - mb_at_minute[mb_at_minute.size() - 6]) / 5;
+    state.counters["octree_MB_per_min_last5"] =
+        (mb_at_minute.back() - mb_at_minute[mb_at_minute.size() - 6]) / 5;
 }
-// /0/600: the 10-minute run (/0/120: its first 2 minutes, steady = the second). /0/6 vs /1/6: fast path vs insertPointCloud on the same first 6 s
-// (insertPointCloud takes ~2 s per frame at 0.05 m and 12 m range). /2/60: with see_through.
-BENCHMARK(BM_TrajectoryRun)->Args({0, 600})->Args({0, 120})->Args({0, 6})->Args({1, 6})->Args({2, 60})->Unit(benchmark::kSecond)->Iterations(1);
+// /0/600: the 10-minute run (/0/120: its first 2 minutes, steady = the second). /0/6 vs /1/6: fast
+// path vs insertPointCloud on the same first 6 s (insertPointCloud takes ~2 s per frame at 0.05 m
+// and 12 m range). /2/60: with see_through.
+BENCHMARK(BM_TrajectoryRun)
+    ->Args({0, 600})
+    ->Args({0, 120})
+    ->Args({0, 6})
+    ->Args({1, 6})
+    ->Args({2, 60})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 }  // namespace
 

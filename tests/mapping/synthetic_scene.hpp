@@ -16,7 +16,8 @@ struct Obb {
 };
 
 inline Eigen::Matrix3d rot_zy(double yaw, double pitch) {
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
       .toRotationMatrix();
 }
 
@@ -24,10 +25,12 @@ class Scene {
  public:
   std::vector<Obb> boxes;
 
-  void box(const Eigen::Vector3d& c, const Eigen::Vector3d& size, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+  void box(const Eigen::Vector3d& c, const Eigen::Vector3d& size,
+           const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
     boxes.push_back({c, size / 2, R});
   }
-  /// Floor (top at z = 0) and a closed room of walls (height h) around [-sx/2, sx/2] x [-sy/2, sy/2].
+  /// Floor (top at z = 0) and a closed room of walls (height h) around [-sx/2, sx/2] x [-sy/2,
+  /// sy/2].
   void room(double sx, double sy, double h, bool walls = true) {
     box({0, 0, -0.05}, {sx + 1, sy + 1, 0.1});
     if (!walls) return;
@@ -48,20 +51,23 @@ class Scene {
     ramp_R_ = R;
   }
   /// Point on the ramp top surface at x (world), y.
-  Eigen::Vector3d ramp_surface(double x, double y) const { return {x, y, (x - ramp_x0_) * ramp_tan_}; }
+  Eigen::Vector3d ramp_surface(double x, double y) const {
+    return {x, y, (x - ramp_x0_) * ramp_tan_};
+  }
   const Eigen::Matrix3d& ramp_rotation() const { return ramp_R_; }
 
   /// A lying human-sized dummy (head, torso, legs) on a surface point `base` with surface
   /// rotation `S` (identity = flat floor), long axis along S * (cos yaw, sin yaw, 0).
   /// Returns the centroid of its bounding box.
-  Eigen::Vector3d dummy(const Eigen::Vector3d& base, double yaw, const Eigen::Matrix3d& S = Eigen::Matrix3d::Identity()) {
+  Eigen::Vector3d dummy(const Eigen::Vector3d& base, double yaw,
+                        const Eigen::Matrix3d& S = Eigen::Matrix3d::Identity()) {
     const Eigen::Matrix3d R = S * rot_zy(yaw, 0);
     auto part = [&](double along, double len, double wid, double hgt) {
       box(base + R * Eigen::Vector3d(along, 0, hgt / 2), {len, wid, hgt}, R);
     };
-    part(-0.45, 0.8, 0.32, 0.16);  // legs      [-0.85, -0.05]
-    part(0.3, 0.7, 0.45, 0.24);    // torso     [-0.05, 0.65]
-    part(0.75, 0.22, 0.18, 0.2);   // head      [0.64, 0.86]
+    part(-0.45, 0.8, 0.32, 0.16);                       // legs      [-0.85, -0.05]
+    part(0.3, 0.7, 0.45, 0.24);                         // torso     [-0.05, 0.65]
+    part(0.75, 0.22, 0.18, 0.2);                        // head      [0.64, 0.86]
     return base + R * Eigen::Vector3d(0.005, 0, 0.12);  // bbox centre: length 1.71, height 0.24
   }
   /// Chair: 4 legs, seat at 0.45 m, back to 0.9 m.
@@ -111,9 +117,11 @@ class Scene {
 
   /// `n` rays from `o`, azimuth uniform, elevation uniform in [el_min, el_max] deg, Gaussian
   /// range noise `sigma`; returns world-frame hit points within max_range.
-  std::vector<Eigen::Vector3f> scan(const Eigen::Vector3d& o, int n, std::mt19937& rng, double el_min = -40,
-                                    double el_max = 52, double sigma = 0.01, double max_range = 20) const {
-    std::uniform_real_distribution<double> az(0, 2 * M_PI), el(el_min * M_PI / 180, el_max * M_PI / 180);
+  std::vector<Eigen::Vector3f> scan(const Eigen::Vector3d& o, int n, std::mt19937& rng,
+                                    double el_min = -40, double el_max = 52, double sigma = 0.01,
+                                    double max_range = 20) const {
+    std::uniform_real_distribution<double> az(0, 2 * M_PI),
+        el(el_min * M_PI / 180, el_max * M_PI / 180);
     std::normal_distribution<double> noise(0, sigma);
     std::vector<Eigen::Vector3f> pts;
     pts.reserve(n);
@@ -121,7 +129,8 @@ class Scene {
       const double a = az(rng), e = el(rng);
       const Eigen::Vector3d d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
       const double t = cast(o, d);
-      if (t < max_range) pts.push_back((o + d * (t + (sigma > 0 ? noise(rng) : 0.0))).cast<float>());
+      if (t < max_range)
+        pts.push_back((o + d * (t + (sigma > 0 ? noise(rng) : 0.0))).cast<float>());
     }
     return pts;
   }

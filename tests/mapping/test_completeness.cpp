@@ -11,7 +11,8 @@ std::vector<Eigen::Vector3f> cube(int n, double r, int i0 = 0, int k0 = 0) {
   std::vector<Eigen::Vector3f> p;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) p.emplace_back((i0 + i + 0.5) * r, (j + 0.5) * r, (k0 + k + 0.5) * r);
+      for (int k = 0; k < n; ++k)
+        p.emplace_back((i0 + i + 0.5) * r, (j + 0.5) * r, (k0 + k + 0.5) * r);
   return p;
 }
 }  // namespace
@@ -146,8 +147,9 @@ TEST(CompletenessScore, PerfectMapShiftedOneCentimetreKeepsAtLeast98Percent) {
   ASSERT_TRUE(aligned.ok) << aligned.error;
   EXPECT_GE(aligned.completeness, 0.999);
   EXPECT_GE(aligned.precision, 0.999);
-  for (const Eigen::Vector3f& d : {Eigen::Vector3f(0.01f, 0, 0), Eigen::Vector3f(0, 0, 0.01f),
-                                  Eigen::Vector3f(0.01f, 0.01f, 0.01f), Eigen::Vector3f(-0.01f, 0, -0.01f)}) {
+  for (const Eigen::Vector3f& d :
+       {Eigen::Vector3f(0.01f, 0, 0), Eigen::Vector3f(0, 0, 0.01f),
+        Eigen::Vector3f(0.01f, 0.01f, 0.01f), Eigen::Vector3f(-0.01f, 0, -0.01f)}) {
     const auto r = ev.score(perfect_map(survey, d));
     ASSERT_TRUE(r.ok);
     EXPECT_GE(r.completeness, 0.98) << "shift " << d.transpose();
@@ -190,7 +192,8 @@ TEST(CompletenessScore, NearGroundFollowsTheLocalFloorAndCategoriesAreCounted) {
   }
   const CompletenessEvaluator ev(s, 0.1);
   std::vector<Eigen::Vector3f> seen;
-  for (std::size_t i = 0; i < s.points.size(); i += 2) seen.push_back(s.points[i]);  // the ramp only
+  for (std::size_t i = 0; i < s.points.size(); i += 2)
+    seen.push_back(s.points[i]);  // the ramp only
   const auto r = ev.score(VoxelSet::from_points(seen, 0.05));
   ASSERT_TRUE(r.ok);
   EXPECT_DOUBLE_EQ(r.completeness_near_ground, 1.0);  // the whole ramp is ground, even 0.6 m up

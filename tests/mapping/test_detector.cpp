@@ -11,8 +11,9 @@ using peral::mapping::testing::Scene;
 namespace {
 
 // Scan `scene` from each view (LiDAR ~0.3 m above the local ground), map it, detect.
-DetectorResult map_and_detect(const Scene& scene, const std::vector<Eigen::Vector3d>& views, int rays = 20000,
-                              unsigned seed = 1, const std::vector<Eigen::Vector3f>& noise = {}) {
+DetectorResult map_and_detect(const Scene& scene, const std::vector<Eigen::Vector3d>& views,
+                              int rays = 20000, unsigned seed = 1,
+                              const std::vector<Eigen::Vector3f>& noise = {}) {
   std::mt19937 rng(seed);
   OccupancyMapper m;
   for (const auto& v : views)
@@ -23,22 +24,27 @@ DetectorResult map_and_detect(const Scene& scene, const std::vector<Eigen::Vecto
 
 std::vector<Eigen::Vector3d> ring(const Eigen::Vector2d& c, double r, double z = 0.3) {
   std::vector<Eigen::Vector3d> v;
-  for (int i = 0; i < 4; ++i) v.emplace_back(c.x() + r * std::cos(i * M_PI / 2 + 0.3), c.y() + r * std::sin(i * M_PI / 2 + 0.3), z);
+  for (int i = 0; i < 4; ++i)
+    v.emplace_back(c.x() + r * std::cos(i * M_PI / 2 + 0.3),
+                   c.y() + r * std::sin(i * M_PI / 2 + 0.3), z);
   return v;
 }
 
 std::string describe(const DetectorResult& r) {
-  std::string s = "input " + std::to_string(r.input_voxels) + " band " + std::to_string(r.band_voxels) + " clusters " +
-                  std::to_string(r.clusters) + " rej size/extent/height/fill/tall " + std::to_string(r.rejected_size) +
-                  "/" + std::to_string(r.rejected_extent) + "/" + std::to_string(r.rejected_height) + "/" +
-                  std::to_string(r.rejected_fill) + "/" + std::to_string(r.rejected_tall) + " shape/under " +
-                  std::to_string(r.rejected_shape) + "/" + std::to_string(r.rejected_under);
+  std::string s = "input " + std::to_string(r.input_voxels) + " band " +
+                  std::to_string(r.band_voxels) + " clusters " + std::to_string(r.clusters) +
+                  " rej size/extent/height/fill/tall " + std::to_string(r.rejected_size) + "/" +
+                  std::to_string(r.rejected_extent) + "/" + std::to_string(r.rejected_height) +
+                  "/" + std::to_string(r.rejected_fill) + "/" + std::to_string(r.rejected_tall) +
+                  " shape/under " + std::to_string(r.rejected_shape) + "/" +
+                  std::to_string(r.rejected_under);
   for (const auto& d : r.detections)
-    s += "\n  det at (" + std::to_string(d.position.x()) + ", " + std::to_string(d.position.y()) + ", " +
-         std::to_string(d.position.z()) + ") ext " + std::to_string(d.extent.x()) + " x " + std::to_string(d.extent.y()) +
-         " x " + std::to_string(d.extent.z()) + " fill " + std::to_string(d.fill) + " cues " +
-         std::to_string(d.shape.cues) + " contrast " + std::to_string(d.shape.contrast) + " end " +
-         std::to_string(d.shape.end_width_ratio) + " flat " + std::to_string(d.shape.flat_top) + " under " +
+    s += "\n  det at (" + std::to_string(d.position.x()) + ", " + std::to_string(d.position.y()) +
+         ", " + std::to_string(d.position.z()) + ") ext " + std::to_string(d.extent.x()) + " x " +
+         std::to_string(d.extent.y()) + " x " + std::to_string(d.extent.z()) + " fill " +
+         std::to_string(d.fill) + " cues " + std::to_string(d.shape.cues) + " contrast " +
+         std::to_string(d.shape.contrast) + " end " + std::to_string(d.shape.end_width_ratio) +
+         " flat " + std::to_string(d.shape.flat_top) + " under " +
          std::to_string(d.shape.under_free) + (d.split ? " split" : "");
   return s;
 }
@@ -65,7 +71,8 @@ TEST(GroundTargetDetector, DummyOnRampFoundWithin20cm) {
     const Eigen::Vector3d base = s.ramp_surface(1.2, 0.0);
     const Eigen::Vector3d truth = s.dummy(base, yaw, s.ramp_rotation());
     std::vector<Eigen::Vector3d> views{{-1.5, 0.0, 0.3}};
-    for (auto [x, y] : {std::pair{1.2, -1.2}, {1.2, 1.2}, {3.0, 0.0}}) views.push_back(s.ramp_surface(x, y) + Eigen::Vector3d(0, 0, 0.3));
+    for (auto [x, y] : {std::pair{1.2, -1.2}, {1.2, 1.2}, {3.0, 0.0}})
+      views.push_back(s.ramp_surface(x, y) + Eigen::Vector3d(0, 0, 0.3));
     const auto r = map_and_detect(s, views);
     ASSERT_EQ(r.detections.size(), 1u) << "yaw " << yaw << ": " << describe(r);
     EXPECT_LT((r.detections[0].position - truth).norm(), 0.2) << describe(r);
@@ -75,7 +82,7 @@ TEST(GroundTargetDetector, DummyOnRampFoundWithin20cm) {
 TEST(GroundTargetDetector, BoxesOfSimilarHeightButWrongFootprintAreRejected) {
   Scene s;
   s.room(10, 10, 2.5);
-  s.box({1.0, 0.5, 0.125}, {1.0, 1.0, 0.25});  // square
+  s.box({1.0, 0.5, 0.125}, {1.0, 1.0, 0.25});    // square
   s.box({-1.5, -1.5, 0.125}, {2.6, 0.5, 0.25});  // too long
   s.box({-1.5, 1.8, 0.125}, {1.6, 0.15, 0.25});  // too narrow
   const auto r = map_and_detect(s, ring({0, 0}, 2.5));
@@ -148,7 +155,9 @@ struct Mapped {
   VoxelQuery query() const {
     return [this](const Eigen::Vector3f& p) {
       const auto* n = m.tree().search(double(p.x()), double(p.y()), double(p.z()));
-      return !n ? VoxelState::Unknown : m.tree().isNodeOccupied(n) ? VoxelState::Occupied : VoxelState::Free;
+      return !n                           ? VoxelState::Unknown
+             : m.tree().isNodeOccupied(n) ? VoxelState::Occupied
+                                          : VoxelState::Free;
     };
   }
 };
@@ -167,13 +176,15 @@ DetectorResult map_and_detect_q(const Scene& scene, const std::vector<Eigen::Vec
 void lying_cylinder(Scene& s, const Eigen::Vector2d& c, double yaw, double length, double radius) {
   const Eigen::Matrix3d R = rot_zy(yaw, 0);
   for (double phi : {15.0, 30.0, 45.0, 60.0, 75.0}) {
-    const double half_w = radius * std::cos(phi * M_PI / 180), half_h = radius * std::sin(phi * M_PI / 180);
+    const double half_w = radius * std::cos(phi * M_PI / 180),
+                 half_h = radius * std::sin(phi * M_PI / 180);
     s.box(Eigen::Vector3d(c.x(), c.y(), radius), {length, 2 * half_w, 2 * half_h}, R);
   }
 }
 
 /// A low bench on legs: a 5 cm seat whose top is at `height`, four 5 cm legs.
-void bench_on_legs(Scene& s, const Eigen::Vector2d& c, double yaw, double length, double width, double height) {
+void bench_on_legs(Scene& s, const Eigen::Vector2d& c, double yaw, double length, double width,
+                   double height) {
   const Eigen::Matrix3d R = rot_zy(yaw, 0);
   const Eigen::Vector3d o(c.x(), c.y(), 0);
   s.box(o + R * Eigen::Vector3d(0, 0, height - 0.025), {length, width, 0.05}, R);
@@ -185,15 +196,16 @@ void bench_on_legs(Scene& s, const Eigen::Vector2d& c, double yaw, double length
 
 /// The look-alikes of issue 15, each on its own, spread over a 12 x 12 m room, with the views
 /// that see them; `with_dummy` adds a real dummy among them.
-Scene lookalike_room(std::vector<Eigen::Vector3d>& views, bool with_dummy, Eigen::Vector3d* truth = nullptr) {
+Scene lookalike_room(std::vector<Eigen::Vector3d>& views, bool with_dummy,
+                     Eigen::Vector3d* truth = nullptr) {
   Scene s;
   s.room(12, 12, 2.5);
-  s.box({-3.0, -3.0, 0.125}, {1.7, 0.4, 0.25}, rot_zy(0.3, 0));   // bench-like box
-  bench_on_legs(s, {-3.0, 3.0}, -0.5, 1.7, 0.4, 0.3);              // low bench on legs
-  lying_cylinder(s, {3.0, -3.0}, 1.1, 1.8, 0.15);                  // rolled carpet
-  s.box({3.0, 3.0, 0.075}, {1.8, 0.6, 0.15}, rot_zy(-0.2, 0));     // sofa seat cushions in a row
-  s.box({3.4, 1.6, 0.09}, {0.6, 0.6, 0.18}, rot_zy(0.4, 0));       // one sofa cushion
-  lying_cylinder(s, {-0.5, -3.8}, 0.2, 0.6, 0.15);                 // duffel bag
+  s.box({-3.0, -3.0, 0.125}, {1.7, 0.4, 0.25}, rot_zy(0.3, 0));  // bench-like box
+  bench_on_legs(s, {-3.0, 3.0}, -0.5, 1.7, 0.4, 0.3);            // low bench on legs
+  lying_cylinder(s, {3.0, -3.0}, 1.1, 1.8, 0.15);                // rolled carpet
+  s.box({3.0, 3.0, 0.075}, {1.8, 0.6, 0.15}, rot_zy(-0.2, 0));   // sofa seat cushions in a row
+  s.box({3.4, 1.6, 0.09}, {0.6, 0.6, 0.18}, rot_zy(0.4, 0));     // one sofa cushion
+  lying_cylinder(s, {-0.5, -3.8}, 0.2, 0.6, 0.15);               // duffel bag
   if (with_dummy) {
     const auto t = s.dummy({0.3, 0.4, 0.0}, 2.3);
     if (truth) *truth = t;
@@ -210,7 +222,8 @@ TEST(GroundTargetDetector, LookAlikesAreNotTargetsButTheBoxTestAloneTakesThem) {
   const Scene s = lookalike_room(views, false);
   const auto r = map_and_detect_q(s, views);
   EXPECT_TRUE(r.detections.empty()) << describe(r);
-  EXPECT_GE(r.rejected_shape + r.rejected_under, 3u) << describe(r);  // bench, carpet, cushions at least
+  EXPECT_GE(r.rejected_shape + r.rejected_under, 3u)
+      << describe(r);  // bench, carpet, cushions at least
   // The issue's finding: the bounding-box test alone confirms the bench and the carpet.
   DetectorConfig box_only;
   box_only.shape_test = false;
@@ -238,8 +251,10 @@ TEST(GroundTargetDetector, BodyTouchingABoxIsStillABody) {
     const Eigen::Matrix3d R = rot_zy(yaw, 0);
     const Eigen::Vector3d base(0.5, 0.2, 0.0);
     const Eigen::Vector3d truth = s.dummy(base, yaw);
-    s.box(base + R * Eigen::Vector3d(0.3, 0.225 + 0.3, 0.25), {0.6, 0.6, 0.5}, R);     // crate at the torso
-    s.box(base + R * Eigen::Vector3d(-0.5, -0.16 - 0.25, 0.225), {1.0, 0.5, 0.45}, R);  // box along the legs
+    s.box(base + R * Eigen::Vector3d(0.3, 0.225 + 0.3, 0.25), {0.6, 0.6, 0.5},
+          R);  // crate at the torso
+    s.box(base + R * Eigen::Vector3d(-0.5, -0.16 - 0.25, 0.225), {1.0, 0.5, 0.45},
+          R);  // box along the legs
     const auto r = map_and_detect_q(s, ring({0.5, 0.2}, 2.2));
     ASSERT_EQ(r.detections.size(), 1u) << "yaw " << yaw << ": " << describe(r);
     EXPECT_TRUE(r.detections[0].split) << describe(r);
@@ -257,7 +272,8 @@ TEST(GroundTargetDetector, DummyHiddenBehindABoxIsFound) {
   const Eigen::Vector3d truth = s.dummy({0.0, 0.0, 0.0}, 0.0);
   s.box({0.0, -0.75, 0.5}, {2.4, 0.4, 1.0});
   // Two views behind the crate see nothing of it; two from the open side do.
-  std::vector<Eigen::Vector3d> views{{0.0, -2.5, 0.3}, {-1.8, -2.2, 0.3}, {1.8, 2.2, 0.3}, {-1.5, 2.0, 0.3}};
+  std::vector<Eigen::Vector3d> views{
+      {0.0, -2.5, 0.3}, {-1.8, -2.2, 0.3}, {1.8, 2.2, 0.3}, {-1.5, 2.0, 0.3}};
   const auto r = map_and_detect_q(s, views);
   ASSERT_EQ(r.detections.size(), 1u) << describe(r);
   EXPECT_LT((r.detections[0].position - truth).head<2>().norm(), 0.25) << describe(r);

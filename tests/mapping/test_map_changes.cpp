@@ -68,8 +68,12 @@ TEST(MapChanges, JournalReplaysToTheOccupiedSet) {
     const auto b = m.changes_since(cursor);
     ASSERT_TRUE(b.complete);
     for (const auto& c : b.changes) {
-      if (c.occupied()) EXPECT_TRUE(occ.insert(VoxelSet::pack(c.key)).second);
-      else { EXPECT_EQ(occ.erase(VoxelSet::pack(c.key)), 1u); ++cleared; }
+      if (c.occupied())
+        EXPECT_TRUE(occ.insert(VoxelSet::pack(c.key)).second);
+      else {
+        EXPECT_EQ(occ.erase(VoxelSet::pack(c.key)), 1u);
+        ++cleared;
+      }
     }
     cursor = b.next;
   }
@@ -173,9 +177,11 @@ TEST(MapChanges, OccupiedCentresInABoxEqualATreeWalkWhetherPrunedOrNot) {
             walked.push_back({morton::encode(k), Eigen::Vector3f(p.x(), p.y(), p.z())});
           }
     }
-    std::sort(walked.begin(), walked.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::sort(walked.begin(), walked.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
     ASSERT_EQ(before.size(), walked.size()) << what;
-    for (std::size_t j = 0; j < walked.size(); ++j) ASSERT_EQ(before[j], walked[j].second) << what << " voxel " << j;
+    for (std::size_t j = 0; j < walked.size(); ++j)
+      ASSERT_EQ(before[j], walked[j].second) << what << " voxel " << j;
     checked += walked.size();
   };
   for (int i = 0; i < 8; ++i) {
@@ -187,7 +193,8 @@ TEST(MapChanges, OccupiedCentresInABoxEqualATreeWalkWhetherPrunedOrNot) {
   std::vector<Eigen::Vector3f> block;
   for (float x = 1.6f; x < 2.8f; x += 0.05f)
     for (float y = -0.4f; y < 0.4f; y += 0.05f)
-      for (float z = 0.0f; z < 0.8f; z += 0.05f) block.emplace_back(x + 0.025f, y + 0.025f, z + 0.025f);
+      for (float z = 0.0f; z < 0.8f; z += 0.05f)
+        block.emplace_back(x + 0.025f, y + 0.025f, z + 0.025f);
   for (int i = 0; i < 8; ++i) m.insert(block, Eigen::Vector3f(-3.0f, 0.0f, 0.4f));
   check("solid block");
   EXPECT_GT(checked, 10000u);
@@ -199,7 +206,8 @@ TEST(MapChanges, VoxelSetAssignSortsAndDeduplicates) {
   std::mt19937_64 rng(9);
   for (const std::uint64_t mask : {(std::uint64_t{1} << 48) - 1, ~std::uint64_t{0}}) {
     std::vector<std::uint64_t> keys;
-    for (int i = 0; i < 50000; ++i) keys.push_back(rng() & mask & (i % 3 ? ~std::uint64_t{0} : 0xfff));  // many repeats
+    for (int i = 0; i < 50000; ++i)
+      keys.push_back(rng() & mask & (i % 3 ? ~std::uint64_t{0} : 0xfff));  // many repeats
     std::vector<std::uint64_t> expect = keys;
     std::sort(expect.begin(), expect.end());
     expect.erase(std::unique(expect.begin(), expect.end()), expect.end());

@@ -15,20 +15,24 @@ namespace {
 struct TempDir {
   fs::path dir;
   TempDir() {
-    dir = fs::temp_directory_path() / ("peral_map_test_" + std::to_string(::getpid()) + "_" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir = fs::temp_directory_path() /
+          ("peral_map_test_" + std::to_string(::getpid()) + "_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir);
   }
   ~TempDir() { fs::remove_all(dir); }
   std::string operator()(const std::string& f) const { return (dir / f).string(); }
 };
-void write_text(const std::string& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
+void write_text(const std::string& p, const std::string& s) {
+  std::ofstream(p, std::ios::binary) << s;
+}
 }  // namespace
 
 TEST(MapFiles, PcdAsciiWithNanAndExtraFields) {
   TempDir t;
   write_text(t("a.pcd"),
-             "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+             "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT "
+             "1 1 1 1\n"
              "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n"
              "0.1 0.2 0.3 7\nnan nan nan 0\n1.5 -2 0.01 3\n");
   const auto r = read_pcd(t("a.pcd"));
@@ -51,7 +55,8 @@ TEST(MapFiles, PcdBinaryRoundTripAndDoubleFields) {
   // Binary with double x y z and a padding field.
   {
     std::ofstream o(t("d.pcd"), std::ios::binary);
-    o << "VERSION .7\nFIELDS pad x y z\nSIZE 4 8 8 8\nTYPE U F F F\nCOUNT 1 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA binary\n";
+    o << "VERSION .7\nFIELDS pad x y z\nSIZE 4 8 8 8\nTYPE U F F F\nCOUNT 1 1 1 1\nWIDTH 1\nHEIGHT "
+         "1\nPOINTS 1\nDATA binary\n";
     const std::uint32_t pad = 0;
     const double xyz[3] = {4.0, 5.0, 6.0};
     o.write(reinterpret_cast<const char*>(&pad), 4);
@@ -64,16 +69,22 @@ TEST(MapFiles, PcdBinaryRoundTripAndDoubleFields) {
 
 TEST(MapFiles, BadPcdsGiveClearErrors) {
   TempDir t;
-  write_text(t("noz.pcd"), "VERSION .7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n");
+  write_text(t("noz.pcd"),
+             "VERSION .7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS "
+             "1\nDATA ascii\n1 2\n");
   auto r = read_pcd(t("noz.pcd"));
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("missing field 'z'"), std::string::npos) << r.error;
   EXPECT_NE(r.error.find("noz.pcd"), std::string::npos) << r.error;
-  write_text(t("short.pcd"), "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 10\nHEIGHT 1\nPOINTS 10\nDATA binary\nabc");
+  write_text(t("short.pcd"),
+             "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 10\nHEIGHT "
+             "1\nPOINTS 10\nDATA binary\nabc");
   r = read_pcd(t("short.pcd"));
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("truncated"), std::string::npos) << r.error;
-  write_text(t("comp.pcd"), "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA binary_compressed\n");
+  write_text(t("comp.pcd"),
+             "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT "
+             "1\nPOINTS 1\nDATA binary_compressed\n");
   r = read_pcd(t("comp.pcd"));
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("binary_compressed"), std::string::npos) << r.error;
@@ -92,11 +103,14 @@ TEST(MapFiles, ReferenceMissingEmptyOrNotAMap) {
   r = load_voxel_set(t("junk.bt"), 0.05);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("not a map"), std::string::npos) << r.error;
-  write_text(t("trunc.bt"), "# Octomap OcTree binary file\nid OcTree\nsize 100\nres 0.05\ndata\n\x01\x02");
+  write_text(t("trunc.bt"),
+             "# Octomap OcTree binary file\nid OcTree\nsize 100\nres 0.05\ndata\n\x01\x02");
   r = load_voxel_set(t("trunc.bt"), 0.05);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("trunc.bt"), std::string::npos) << r.error;
-  write_text(t("nopts.pcd"), "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n");
+  write_text(t("nopts.pcd"),
+             "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 0\nHEIGHT "
+             "1\nPOINTS 0\nDATA ascii\n");
   r = load_voxel_set(t("nopts.pcd"), 0.05);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("no (finite) points"), std::string::npos) << r.error;
@@ -120,10 +134,19 @@ TEST(MapFiles, OctreeSaveIsAtomicAndReadable) {
   // A writer failing mid-way leaves the previous file intact and no temp file behind.
   const auto before = fs::file_size(t("m.bt"));
   std::string why;
-  EXPECT_FALSE(write_atomically(t("m.bt"), [](std::ostream& o) { o << "partial"; return false; }, &why));
+  EXPECT_FALSE(write_atomically(
+      t("m.bt"),
+      [](std::ostream& o) {
+        o << "partial";
+        return false;
+      },
+      &why));
   EXPECT_EQ(fs::file_size(t("m.bt")), before);
   std::size_t files = 0;
-  for (auto& e : fs::directory_iterator(t.dir)) { (void)e; ++files; }
+  for (auto& e : fs::directory_iterator(t.dir)) {
+    (void)e;
+    ++files;
+  }
   EXPECT_EQ(files, 1u);
   EXPECT_TRUE(load_voxel_set(t("m.bt"), 0.0).ok);
   // Unwritable location: clear error.
@@ -145,12 +168,14 @@ TEST(MapFiles, RealScanPairReadsAndAlignedScoresHigher) {
   for (int i = 0; i < 16; ++i) rel >> T(i / 4, i % 4);
   ASSERT_TRUE(rel) << "relative.txt unreadable";
   std::vector<Eigen::Vector3f> aligned;
-  for (const auto& p : source.points) aligned.push_back(T.topLeftCorner<3, 3>() * p + T.topRightCorner<3, 1>());
+  for (const auto& p : source.points)
+    aligned.push_back(T.topLeftCorner<3, 3>() * p + T.topRightCorner<3, 1>());
   // C of the source against the target as reference, at 0.2 m: aligned > raw.
   CompletenessEvaluator ev(VoxelSet::from_points(target.points, 0.2), {-10.0, 10.0});
   const auto raw = ev.evaluate(VoxelSet::from_points(source.points, 0.2));
   const auto good = ev.evaluate(VoxelSet::from_points(aligned, 0.2));
   ASSERT_TRUE(raw.ok && good.ok);
-  EXPECT_GT(good.completeness, raw.completeness + 0.05) << good.completeness << " vs " << raw.completeness;
+  EXPECT_GT(good.completeness, raw.completeness + 0.05)
+      << good.completeness << " vs " << raw.completeness;
   EXPECT_GT(good.completeness, 0.3);
 }

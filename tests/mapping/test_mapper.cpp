@@ -18,7 +18,8 @@ std::vector<Eigen::Vector3f> wall_scan() {
   for (int a = -30; a <= 30; ++a)
     for (int e = -30; e <= 30; ++e) {
       const double az = a * M_PI / 180, el = e * M_PI / 180;
-      const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                              std::sin(el));
       pts.push_back((d * s.cast(Eigen::Vector3d::Zero(), d)).cast<float>());
     }
   return pts;
@@ -114,13 +115,17 @@ TEST(OccupancyMapper, RoomScansGiveOnlyFloorAndWallVoxels) {
   s.room(6, 6, 2.5);
   std::mt19937 rng(7);
   OccupancyMapper m(all_rays());
-  for (int i = 0; i < 3; ++i) m.insert(s.scan({0.5 * i, 0, 0.3}, 20000, rng), Eigen::Vector3f(0.5f * i, 0, 0.3f));
+  for (int i = 0; i < 3; ++i)
+    m.insert(s.scan({0.5 * i, 0, 0.3}, 20000, rng), Eigen::Vector3f(0.5f * i, 0, 0.3f));
   m.finish();
   std::size_t floor = 0, wall = 0, other = 0;
   for (const auto& c : m.occupied_centres()) {
-    if (std::abs(c.z()) < 0.06) ++floor;
-    else if (std::abs(c.x()) > 2.9 || std::abs(c.y()) > 2.9) ++wall;
-    else ++other;
+    if (std::abs(c.z()) < 0.06)
+      ++floor;
+    else if (std::abs(c.x()) > 2.9 || std::abs(c.y()) > 2.9)
+      ++wall;
+    else
+      ++other;
   }
   EXPECT_GT(floor, 3000u);
   EXPECT_GT(wall, 3000u);
@@ -135,12 +140,15 @@ struct Leaf {
   octomap::OcTreeKey key;
   unsigned depth;
   float log_odds;
-  bool operator==(const Leaf& o) const { return key == o.key && depth == o.depth && log_odds == o.log_odds; }
+  bool operator==(const Leaf& o) const {
+    return key == o.key && depth == o.depth && log_odds == o.log_odds;
+  }
 };
 std::vector<Leaf> sorted(std::vector<Leaf> out) {
   std::sort(out.begin(), out.end(), [](const Leaf& a, const Leaf& b) {
     return a.depth != b.depth ? a.depth < b.depth
-                              : std::make_tuple(a.key[0], a.key[1], a.key[2]) < std::make_tuple(b.key[0], b.key[1], b.key[2]);
+                              : std::make_tuple(a.key[0], a.key[1], a.key[2]) <
+                                    std::make_tuple(b.key[0], b.key[1], b.key[2]);
   });
   return out;
 }
@@ -188,10 +196,12 @@ TEST(OccupancyMapper, FastPathBuildsTheTreeUpdateNodeBuilds) {
       if (!p.allFinite() || range < cfg.min_range) continue;
       octomap::OcTreeKey k;
       if (range <= cfg.max_range && ref.coordToKeyChecked(p.x(), p.y(), p.z(), k)) hits.insert(k);
-      const float len = std::min(range - float(cfg.carve_end_margin), float(std::min(cfg.carve_range, cfg.max_range)));
+      const float len = std::min(range - float(cfg.carve_end_margin),
+                                 float(std::min(cfg.carve_range, cfg.max_range)));
       if (len <= cfg.resolution) continue;
       const Eigen::Vector3f e = o + (p - o) * (len / range);
-      if (ref.computeRayKeys(octomap::point3d(o.x(), o.y(), o.z()), octomap::point3d(e.x(), e.y(), e.z()), ray))
+      if (ref.computeRayKeys(octomap::point3d(o.x(), o.y(), o.z()),
+                             octomap::point3d(e.x(), e.y(), e.z()), ray))
         for (const auto& k : ray) carved.insert(k);
     }
     for (const auto& k : hits) ref.updateNode(k, true, true);

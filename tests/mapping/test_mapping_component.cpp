@@ -33,7 +33,8 @@ nav_msgs::msg::Odometry odom_at(Time t, const Eigen::Vector3d& p) {
   return o;
 }
 
-sensor_msgs::msg::PointCloud2 cloud_at(Time t, const std::vector<Eigen::Vector3f>& pts, const std::string& frame = "world") {
+sensor_msgs::msg::PointCloud2 cloud_at(Time t, const std::vector<Eigen::Vector3f>& pts,
+                                       const std::string& frame = "world") {
   std::vector<PointXYZIT> v;
   for (const auto& p : pts) v.push_back({p.x(), p.y(), p.z(), 1.f, 0.f});
   const auto m = to_msg(t);
@@ -41,16 +42,17 @@ sensor_msgs::msg::PointCloud2 cloud_at(Time t, const std::vector<Eigen::Vector3f
 }
 
 struct Tmp {
-  fs::path dir = fs::temp_directory_path() / ("peral_mapcomp_" + std::to_string(::getpid()) + "_" +
-                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::path dir =
+      fs::temp_directory_path() / ("peral_mapcomp_" + std::to_string(::getpid()) + "_" +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
   Tmp() { fs::create_directories(dir); }
   ~Tmp() { fs::remove_all(dir); }
   std::string operator()(const std::string& f) const { return (dir / f).string(); }
 };
 
 // Feed `frames` scans of `scene` cycling through `views`, one per 0.1 s, odom first.
-void feed(peral::testing::Harness& h, const Scene& scene, const std::vector<Eigen::Vector3d>& views, int frames,
-          std::mt19937& rng, int rays = 20000) {
+void feed(peral::testing::Harness& h, const Scene& scene, const std::vector<Eigen::Vector3d>& views,
+          int frames, std::mt19937& rng, int rays = 20000) {
   for (int i = 0; i < frames; ++i) {
     const auto& v = views[i % views.size()];
     h.inject("odom", odom_at(h.now(), v));
@@ -68,7 +70,8 @@ TEST(MappingComponent, BuildsMapScoresCompletenessPublishesAndSaves) {
   std::mt19937 rng(1);
   // Reference: a dense scan from several stations (what the terrestrial scan is in the paper).
   std::vector<Eigen::Vector3f> ref;
-  for (auto st : {Eigen::Vector3d(0, 0, 1.5), Eigen::Vector3d(2, 2, 1.5), Eigen::Vector3d(-2, -2, 1.5)}) {
+  for (auto st :
+       {Eigen::Vector3d(0, 0, 1.5), Eigen::Vector3d(2, 2, 1.5), Eigen::Vector3d(-2, -2, 1.5)}) {
     auto p = s.scan(st, 150000, rng, -90, 90, 0.0);
     ref.insert(ref.end(), p.begin(), p.end());
   }
@@ -76,8 +79,8 @@ TEST(MappingComponent, BuildsMapScoresCompletenessPublishesAndSaves) {
 
   peral::testing::Harness h;
   h.add("mapping", "map",
-        "lidar_offset: [0, 0, 0]\nreference: " + tmp("ref.pcd") + "\noutput: " + tmp("out/map") + "\noctomap_period: 1.0\ncompleteness_csv: " +
-            tmp("c.csv"));
+        "lidar_offset: [0, 0, 0]\nreference: " + tmp("ref.pcd") + "\noutput: " + tmp("out/map") +
+            "\noctomap_period: 1.0\ncompleteness_csv: " + tmp("c.csv"));
   fs::create_directories(tmp("out"));
   auto& stats = h.record<msg::MapStats>("map/stats");
   auto& octo = h.record<msg::Octomap>("map/octomap", Qos::latched());
@@ -104,11 +107,13 @@ TEST(MappingComponent, BuildsMapScoresCompletenessPublishesAndSaves) {
   EXPECT_GT(st.memory_bytes(), 0u);
   EXPECT_DOUBLE_EQ(st.resolution(), 0.05);
   // Completeness grows (or stays) over time.
-  for (std::size_t i = 1; i < stats.size(); ++i) EXPECT_GE(stats[i].msg->completeness(), stats[i - 1].msg->completeness());
+  for (std::size_t i = 1; i < stats.size(); ++i)
+    EXPECT_GE(stats[i].msg->completeness(), stats[i - 1].msg->completeness());
 
   ASSERT_FALSE(octo.empty());
   octomap::OcTree t(octo.back().msg->resolution());
-  std::istringstream is(std::string(octo.back().msg->data().begin(), octo.back().msg->data().end()));
+  std::istringstream is(
+      std::string(octo.back().msg->data().begin(), octo.back().msg->data().end()));
   t.readBinaryData(is);
   EXPECT_GT(t.getNumLeafNodes(), 1000u);
 
@@ -127,7 +132,8 @@ TEST(MappingComponent, BuildsMapScoresCompletenessPublishesAndSaves) {
   ASSERT_TRUE(pcd.ok) << pcd.error;
   EXPECT_EQ(pcd.voxels.size(), saved.voxels.size());
   EXPECT_TRUE(fs::exists(tmp("c.csv")));
-  for (auto& e : fs::directory_iterator(tmp("out"))) EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos);
+  for (auto& e : fs::directory_iterator(tmp("out")))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos);
 }
 
 TEST(MappingComponent, ConfirmsALyingDummyAndPublishesIt) {
@@ -140,7 +146,9 @@ TEST(MappingComponent, ConfirmsALyingDummyAndPublishesIt) {
   auto& targets = h.record<msg::GroundTargets>("targets");
   h.start();
   std::vector<Eigen::Vector3d> views;
-  for (int i = 0; i < 4; ++i) views.emplace_back(1.0 + 2.2 * std::cos(i * M_PI / 2 + 0.3), 0.5 + 2.2 * std::sin(i * M_PI / 2 + 0.3), 0.3);
+  for (int i = 0; i < 4; ++i)
+    views.emplace_back(1.0 + 2.2 * std::cos(i * M_PI / 2 + 0.3),
+                       0.5 + 2.2 * std::sin(i * M_PI / 2 + 0.3), 0.3);
   feed(h, s, views, 30, rng);
   ASSERT_FALSE(targets.empty());
   const auto& last = *targets.back().msg;
@@ -148,7 +156,8 @@ TEST(MappingComponent, ConfirmsALyingDummyAndPublishesIt) {
   const auto& t = last.targets()[0];
   EXPECT_TRUE(t.confirmed());
   EXPECT_GT(t.confidence(), 0.7);
-  EXPECT_LT((Eigen::Vector3d(t.position().x(), t.position().y(), t.position().z()) - truth).norm(), 0.2);
+  EXPECT_LT((Eigen::Vector3d(t.position().x(), t.position().y(), t.position().z()) - truth).norm(),
+            0.2);
   EXPECT_NEAR(t.extent().x(), 1.71, 0.3);
   // The id stays the same across runs.
   for (const auto& r : targets)
@@ -158,7 +167,8 @@ TEST(MappingComponent, ConfirmsALyingDummyAndPublishesIt) {
 TEST(MappingComponent, BadReferenceIsAClearConfigError) {
   Tmp tmp;
   std::ofstream(tmp("junk.pcd")) << "this is not a map\n";
-  for (const auto& [file, needle] : {std::pair{tmp("missing.bt"), "does not exist"}, {tmp("junk.pcd"), "not a map"}}) {
+  for (const auto& [file, needle] :
+       {std::pair{tmp("missing.bt"), "does not exist"}, {tmp("junk.pcd"), "not a map"}}) {
     peral::testing::Harness h;
     try {
       h.add("mapping", "map", "reference: " + file);
@@ -180,11 +190,14 @@ TEST(MappingComponent, PersonWalkingAwayIsRetracted) {
   std::mt19937 rng(3);
   peral::testing::Harness h;
   h.add("mapping", "map",
-        "lidar_offset: [0, 0, 0]\ndetect_period: 0.5\noctomap_period: 10\ncarve_rays: 0\ncarve_range: 12");
+        "lidar_offset: [0, 0, 0]\ndetect_period: 0.5\noctomap_period: 10\ncarve_rays: "
+        "0\ncarve_range: 12");
   auto& targets = h.record<msg::GroundTargets>("targets");
   h.start();
   std::vector<Eigen::Vector3d> views;
-  for (int i = 0; i < 4; ++i) views.emplace_back(1.0 + 2.2 * std::cos(i * M_PI / 2 + 0.3), 0.5 + 2.2 * std::sin(i * M_PI / 2 + 0.3), 0.3);
+  for (int i = 0; i < 4; ++i)
+    views.emplace_back(1.0 + 2.2 * std::cos(i * M_PI / 2 + 0.3),
+                       0.5 + 2.2 * std::sin(i * M_PI / 2 + 0.3), 0.3);
   feed(h, with, views, 30, rng);
   ASSERT_FALSE(targets.empty());
   ASSERT_EQ(targets.back().msg->targets().size(), 1u);
@@ -215,14 +228,18 @@ TEST(MappingComponent, DirtyRegionPassesEqualFullPasses) {
   s.room(10, 10, 2.5);
   s.dummy({1.0, 0.5, 0.0}, 0.4);
   std::vector<Eigen::Vector3d> views;
-  for (int i = 0; i < 4; ++i) views.emplace_back(1.0 + 2.2 * std::cos(i * M_PI / 2 + 0.3), 0.5 + 2.2 * std::sin(i * M_PI / 2 + 0.3), 0.3);
+  for (int i = 0; i < 4; ++i)
+    views.emplace_back(1.0 + 2.2 * std::cos(i * M_PI / 2 + 0.3),
+                       0.5 + 2.2 * std::sin(i * M_PI / 2 + 0.3), 0.3);
   std::vector<std::vector<std::tuple<std::uint32_t, double, double, bool>>> runs[2];
   double clean[2] = {0, 0};
   for (int mode = 0; mode < 2; ++mode) {
     std::mt19937 rng(5);
     peral::testing::Harness h;
-    h.add("mapping", "map", std::string("lidar_offset: [0, 0, 0]\ndetect_period: 0.5\noctomap_period: 10\ndetect_dirty_only: ") +
-                                (mode ? "true" : "false"));
+    h.add("mapping", "map",
+          std::string("lidar_offset: [0, 0, 0]\ndetect_period: 0.5\noctomap_period: "
+                      "10\ndetect_dirty_only: ") +
+              (mode ? "true" : "false"));
     auto& targets = h.record<msg::GroundTargets>("targets");
     auto& diag = h.record<msg::Diagnostics>("diagnostics");
     h.start();
@@ -230,7 +247,8 @@ TEST(MappingComponent, DirtyRegionPassesEqualFullPasses) {
     h.run_for(3.0);  // nothing new: every pass is clean
     for (const auto& r : targets) {
       runs[mode].emplace_back();
-      for (const auto& g : r.msg->targets()) runs[mode].back().emplace_back(g.id(), g.position().x(), g.position().y(), g.confirmed());
+      for (const auto& g : r.msg->targets())
+        runs[mode].back().emplace_back(g.id(), g.position().x(), g.position().y(), g.confirmed());
     }
     ASSERT_FALSE(diag.empty());
     clean[mode] = counter(*diag.back().msg, "detector_clean_passes");

@@ -18,7 +18,7 @@ struct Hall {
   Eigen::Vector3d person;  ///< centre of the person box
   explicit Hall(double distance) : person(distance, 0.0, 0.85) {
     for (Scene* s : {&empty, &with_person}) {
-      s->room(2 * distance + 6, 10, 3);  // wall 3 m behind the person
+      s->room(2 * distance + 6, 10, 3);                       // wall 3 m behind the person
       s->box({0, 0, 3.05}, {2 * distance + 6.4, 10.4, 0.1});  // ceiling: every ray returns
     }
     with_person.box(person, {0.3, 0.5, 1.7});
@@ -55,7 +55,8 @@ struct Outcome {
   std::size_t static_before{0}, static_after{0};  ///< all others (walls, floor, ceiling)
 };
 
-std::size_t occupied_near(const OccupancyMapper& m, const Eigen::Vector3d& c, const Eigen::Vector3d& half) {
+std::size_t occupied_near(const OccupancyMapper& m, const Eigen::Vector3d& c,
+                          const Eigen::Vector3d& half) {
   std::size_t n = 0;
   for (const auto& p : m.occupied_centres())
     if (((p.cast<double>() - c).cwiseAbs() - half).maxCoeff() <= 0) ++n;
@@ -73,7 +74,8 @@ Outcome run(double distance, bool see_through, int after = 30) {
   for (int i = 0; i < 30; ++i) m.insert(sensor.frame(hall.with_person), o);
   // The person's voxels (two voxels of slack around, the floor under them excluded), and
   // everything else (walls, floor).
-  const Eigen::Vector3d centre(hall.person.x(), hall.person.y(), 0.95), half(0.15 + 0.1, 0.25 + 0.1, 0.85);
+  const Eigen::Vector3d centre(hall.person.x(), hall.person.y(), 0.95),
+      half(0.15 + 0.1, 0.25 + 0.1, 0.85);
   Outcome r;
   r.person_before = occupied_near(m, centre, half);
   r.static_before = m.voxel_counts().occupied - r.person_before;
@@ -92,14 +94,16 @@ TEST(SeeThrough, PersonAt2mIsGoneWithin3s) {
   EXPECT_GT(double(r.static_after), 0.98 * double(r.static_before));  // walls and floor stay
 }
 
-// Disabled at the session-2 freeze: fails on main since the MID360 return model landed (fewer returns
-// at 6 m); see_through is off by default. Re-tune the scene or the bound against the new sensor model.
+// Disabled at the session-2 freeze: fails on main since the MID360 return model landed (fewer
+// returns at 6 m); see_through is off by default. Re-tune the scene or the bound against the new
+// sensor model.
 TEST(SeeThrough, DISABLED_PersonAt6mIsAlmostGoneWithin3sAndGoneWithin4s) {
   // Each voxel goes in the frame where a return first crosses it; at 6 m a 5 cm voxel (0.48 deg)
   // gets ~2.4 returns/s from the MID360, so after 3 s a few have not been crossed yet.
   const auto r = run(6.0, true, 30);
   EXPECT_GT(r.person_before, 300u);
-  EXPECT_LE(double(r.person_after), 0.03 * double(r.person_before)) << r.person_before << " voxels before";
+  EXPECT_LE(double(r.person_after), 0.03 * double(r.person_before))
+      << r.person_before << " voxels before";
   EXPECT_GT(double(r.static_after), 0.98 * double(r.static_before));
   EXPECT_EQ(run(6.0, true, 40).person_after, 0u);  // all of them within 4 s
 }

@@ -41,7 +41,8 @@ TEST(TargetTracker, OneOffDetectionIsNeverConfirmedAndDrops) {
 
 TEST(TargetTracker, TwoTargetsKeepTheirIds) {
   TargetTracker tr;
-  for (int i = 0; i < 4; ++i) tr.update(i % 2 ? std::vector{det(5, 0), det(0, 0)} : std::vector{det(0, 0), det(5, 0)}, i);
+  for (int i = 0; i < 4; ++i)
+    tr.update(i % 2 ? std::vector{det(5, 0), det(0, 0)} : std::vector{det(0, 0), det(5, 0)}, i);
   ASSERT_EQ(tr.tracks().size(), 2u);
   for (const auto& t : tr.tracks()) EXPECT_NEAR(t.det.position.x(), t.id == 1 ? 0.0 : 5.0, 1e-9);
 }
@@ -51,10 +52,13 @@ namespace {
 struct FakeMap {
   std::set<std::tuple<int, int, int>> occupied;
   static std::tuple<int, int, int> key(const Eigen::Vector3f& p) {
-    return {int(std::floor(p.x() / 0.05f)), int(std::floor(p.y() / 0.05f)), int(std::floor(p.z() / 0.05f))};
+    return {int(std::floor(p.x() / 0.05f)), int(std::floor(p.y() / 0.05f)),
+            int(std::floor(p.z() / 0.05f))};
   }
   VoxelQuery query() const {
-    return [this](const Eigen::Vector3f& p) { return occupied.count(key(p)) ? VoxelState::Occupied : VoxelState::Free; };
+    return [this](const Eigen::Vector3f& p) {
+      return occupied.count(key(p)) ? VoxelState::Occupied : VoxelState::Free;
+    };
   }
 };
 
@@ -62,7 +66,8 @@ Detection body_at(double x, double y, FakeMap& map) {
   Detection d = det(x, y);
   for (int i = 0; i < 30; ++i)
     for (int j = 0; j < 8; ++j) {
-      d.cells.emplace_back(float(x - 0.75 + 0.05 * i + 0.025), float(y - 0.2 + 0.05 * j + 0.025), 0.125f);
+      d.cells.emplace_back(float(x - 0.75 + 0.05 * i + 0.025), float(y - 0.2 + 0.05 * j + 0.025),
+                           0.125f);
       map.occupied.insert(FakeMap::key(d.cells.back()));
     }
   return d;
@@ -85,7 +90,8 @@ TEST(TargetTracker, ConfirmedTargetWhoseVoxelsAreSeenFreeIsRetractedAndStaysList
   map.occupied.clear();
   const std::int64_t gone = t;
   std::vector<std::uint32_t> retracted;
-  for (int i = 0; i < 5 && retracted.empty(); ++i, t += s) retracted = tr.update({}, t, map.query()).retracted;
+  for (int i = 0; i < 5 && retracted.empty(); ++i, t += s)
+    retracted = tr.update({}, t, map.query()).retracted;
   ASSERT_EQ(retracted, std::vector<std::uint32_t>{1u});
   const Track& tk = tr.tracks()[0];
   EXPECT_EQ(tk.state, TrackState::Retracted);
@@ -108,7 +114,8 @@ TEST(TargetTracker, PartlyClearedTargetKeepsItsConfirmation) {
   const Detection d = body_at(0.0, 0.0, map);
   for (int i = 0; i < 3; ++i) tr.update({d}, i, map.query());
   int n = 0;
-  for (auto it = map.occupied.begin(); it != map.occupied.end();) it = (n++ % 3 == 0) ? map.occupied.erase(it) : std::next(it);
+  for (auto it = map.occupied.begin(); it != map.occupied.end();)
+    it = (n++ % 3 == 0) ? map.occupied.erase(it) : std::next(it);
   for (int i = 3; i < 10; ++i) EXPECT_TRUE(tr.update({}, i, map.query()).retracted.empty());
   EXPECT_TRUE(tr.tracks()[0].confirmed());
   EXPECT_NEAR(tr.tracks()[0].support, 2.0 / 3.0, 0.02);

@@ -31,7 +31,8 @@ Cloud::Ptr voxel_cloud(unsigned seed) {
   for (int i = -60; i < 60; ++i)
     for (int j = -60; j < 60; ++j)
       for (int k = 0; k < 6; ++k) {
-        const bool box = (std::abs(i - 20) < 18 && std::abs(j) < 6) || (std::abs(i + 30) < 4 && std::abs(j + 30) < 4);
+        const bool box = (std::abs(i - 20) < 18 && std::abs(j) < 6) ||
+                         (std::abs(i + 30) < 4 && std::abs(j + 30) < 4);
         const bool floor = k == 0 && !box && sparse(rng);  // scattered small clusters
         if ((box && keep(rng)) || floor)
           c->push_back(pcl::PointXYZ((i + 0.5f) * v + 3.1f, (j + 0.5f) * v - 7.3f, (k + 0.5f) * v));
@@ -48,7 +49,9 @@ std::vector<int> sorted(std::vector<int> v) {
 TEST(VoxelHashSearch, RadiusNeighboursEqualTheKdTrees) {
   for (const double radius : {0.11, 0.05, 0.3, -1.0}) {
     const auto cloud = random_cloud(3000, 1.0f, 7);
-    if (radius < 0) cloud->push_back(pcl::PointXYZ(4000.f, -3000.f, 900.f));  // too wide for the dense grid: hash map
+    if (radius < 0)
+      cloud->push_back(
+          pcl::PointXYZ(4000.f, -3000.f, 900.f));  // too wide for the dense grid: hash map
     const double r = radius < 0 ? 0.11 : radius;
     pcl::search::KdTree<pcl::PointXYZ> kd(false);
     kd.setInputCloud(cloud);
@@ -118,7 +121,8 @@ TEST(VoxelHashSearch, EuclideanClustersEqualTheKdTreesInOrder) {
     const auto b = cluster(std::make_shared<VoxelHashSearch>(0.11));
     ASSERT_GT(a.size(), 100u);  // two boxes and many floor specks, many of equal size
     ASSERT_EQ(a.size(), b.size());
-    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].indices, b[i].indices) << "cluster " << i;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      EXPECT_EQ(a[i].indices, b[i].indices) << "cluster " << i;
   }
 }
 

@@ -26,9 +26,9 @@ class TrajectoryFrames {
   /// Tactical hall tour: along the south strip, past the ramp, around the barriers, by the dummy.
   explicit TrajectoryFrames(const std::string& world = "tactical", std::uint64_t seed = 1)
       : world_(sim::World::load(sim::World::resolve(world))), sim_(world_, config(), seed) {
-    waypoints_ = {{-6.5, -2.5}, {-5.5, -0.5}, {-1.0, -0.5}, {-1.0, 1.5}, {-4.0, 1.8}, {-4.0, 5.0},
-                  {0.0, 5.3},   {2.0, 5.4},   {2.0, 1.0},   {2.0, 0.0},  {7.0, 0.0},  {7.0, -2.3},
-                  {3.0, -2.3},  {-2.5, -2.3}, {-6.5, -3.0}};
+    waypoints_ = {{-6.5, -2.5}, {-5.5, -0.5}, {-1.0, -0.5}, {-1.0, 1.5},  {-4.0, 1.8},
+                  {-4.0, 5.0},  {0.0, 5.3},   {2.0, 5.4},   {2.0, 1.0},   {2.0, 0.0},
+                  {7.0, 0.0},   {7.0, -2.3},  {3.0, -2.3},  {-2.5, -2.3}, {-6.5, -3.0}};
   }
 
   /// Next frame (blocks until the simulator produced it). Never ends: the tour repeats.
@@ -55,7 +55,8 @@ class TrajectoryFrames {
     if ((w - p).norm() < 0.4) wp_ = (wp_ + 1) % waypoints_.size();
     const Eigen::Vector2d d = waypoints_[wp_] - p;
     const Eigen::Vector3d fwd = s.robot.linear().col(0);
-    const double err = std::remainder(std::atan2(d.y(), d.x()) - std::atan2(fwd.y(), fwd.x()), 2 * M_PI);
+    const double err =
+        std::remainder(std::atan2(d.y(), d.x()) - std::atan2(fwd.y(), fwd.x()), 2 * M_PI);
     const double omega = std::clamp(2.0 * err, -1.5, 1.5), v = 0.5 * std::max(0.2, std::cos(err));
     const double r = 0.035, track = 0.12;  // SphereConfig wheel_radius / wheel_track
     sim_.set_wheels((v - omega * track / 2) / r, (v + omega * track / 2) / r);
@@ -71,7 +72,8 @@ class TrajectoryFrames {
     WorldFrame w;
     w.pts.reserve(f.points.size());
     auto pose_at = [&](double t) -> const Eigen::Isometry3d& {
-      const auto it = std::lower_bound(truth_.begin(), truth_.end(), t, [](const auto& g, double x) { return g.t < x; });
+      const auto it = std::lower_bound(truth_.begin(), truth_.end(), t,
+                                       [](const auto& g, double x) { return g.t < x; });
       return (it == truth_.end() ? truth_.back() : *it).state.lidar;
     };
     double t_end = f.stamp;

@@ -37,7 +37,8 @@ void run_frames(benchmark::State& state, const Recording& rec) {
   std::vector<double> total, deskew, down, search, update, pts, used;
   ReplayScore sc;
   for (auto _ : state) {
-    total.clear(), deskew.clear(), down.clear(), search.clear(), update.clear(), pts.clear(), used.clear();
+    total.clear(), deskew.clear(), down.clear(), search.clear(), update.clear(), pts.clear(),
+        used.clear();
     sc = replay(rec, LioConfig{}, {0, 0, -0.047}, [&](const FrameResult& r) {
       if (r.status != FrameResult::Status::Ok) return;
       total.push_back(r.ms_total), deskew.push_back(r.ms_deskew), down.push_back(r.ms_downsample);
@@ -58,11 +59,20 @@ void run_frames(benchmark::State& state, const Recording& rec) {
   state.counters["ate_mm"] = sc.ate_rmse * 1000;
 }
 
-void BM_LioFrameLab20k(benchmark::State& state) { run_frames(state, recording_with(20000)); }
+void BM_LioFrameLab20k(benchmark::State& state) {
+  run_frames(state, recording_with(20000));
+}
 BENCHMARK(BM_LioFrameLab20k)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-void BM_LioFrameScaling(benchmark::State& state) { run_frames(state, recording_with(static_cast<int>(state.range(0)))); }
-BENCHMARK(BM_LioFrameScaling)->Arg(5000)->Arg(20000)->Arg(80000)->Unit(benchmark::kMillisecond)->Iterations(1);
+void BM_LioFrameScaling(benchmark::State& state) {
+  run_frames(state, recording_with(static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_LioFrameScaling)
+    ->Arg(5000)
+    ->Arg(20000)
+    ->Arg(80000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 // Ten minutes of figure-8 driving in the lab, streamed from the simulator into the filter.
 void BM_MapMemoryLab10min(benchmark::State& state) {
@@ -75,7 +85,8 @@ void BM_MapMemoryLab10min(benchmark::State& state) {
     std::vector<double> total;
     simulate(s, 1, false, [&](const Recording& chunk) {
       if (!lio) {
-        cfg.initial_lidar_pose = chunk.truth.empty() ? Eigen::Isometry3d::Identity() : chunk.truth.front().lidar;
+        cfg.initial_lidar_pose =
+            chunk.truth.empty() ? Eigen::Isometry3d::Identity() : chunk.truth.front().lidar;
         lio = std::make_unique<LidarInertialOdometry>(cfg);
       }
       imu.insert(imu.end(), chunk.imu.begin(), chunk.imu.end());

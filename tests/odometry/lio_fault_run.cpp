@@ -36,8 +36,8 @@ LioConfig config_for(const Trajectory& traj, const FaultPlan& plan) {
   return c;
 }
 
-FaultRun run_faults(LidarInertialOdometry& lio, const SyntheticWorld& world, const Trajectory& traj, double T,
-                    const FaultPlan& plan, unsigned seed) {
+FaultRun run_faults(LidarInertialOdometry& lio, const SyntheticWorld& world, const Trajectory& traj,
+                    double T, const FaultPlan& plan, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> gn(0, 1);
   // The IMU's own trajectory: rigidly attached at imu_in_lidar.
@@ -52,10 +52,12 @@ FaultRun run_faults(LidarInertialOdometry& lio, const SyntheticWorld& world, con
     const double t = k * imu_dt;
     if (!plan.drop_imu(t)) {
       ImuSample s = imu_at(imu_traj, t);
-      s.gyro += Eigen::Vector3d(gn(rng), gn(rng), gn(rng)) * 1e-3 + Eigen::Vector3d(0.002, -0.001, 0.0015);
+      s.gyro += Eigen::Vector3d(gn(rng), gn(rng), gn(rng)) * 1e-3 +
+                Eigen::Vector3d(0.002, -0.001, 0.0015);
       s.acc += Eigen::Vector3d(gn(rng), gn(rng), gn(rng)) * 1e-2;
       s.t = plan.clock(t) - plan.imu_clock_lag;
-      if (plan.outlier_at >= 0 && std::abs(t - plan.outlier_at) < 0.5 * imu_dt) s.t += plan.outlier_shift;
+      if (plan.outlier_at >= 0 && std::abs(t - plan.outlier_at) < 0.5 * imu_dt)
+        s.t += plan.outlier_shift;
       lio.add_imu(s, t);
     }
     lio.tick(t);
@@ -83,7 +85,9 @@ FaultRun run_faults(LidarInertialOdometry& lio, const SyntheticWorld& world, con
       const Eigen::Isometry3d L = lio.lidar_pose(r.state);
       tr.pos_err = (L.translation() - truth.p).norm();
       tr.att_err_deg = so3_log(truth.R.transpose() * L.rotation()).norm() * 180 / M_PI;
-      tr.sigma_p = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(r.P.block<3, 3>(kP, kP)).eigenvalues().maxCoeff());
+      tr.sigma_p = std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(r.P.block<3, 3>(kP, kP))
+                                 .eigenvalues()
+                                 .maxCoeff());
       run.frames.push_back(tr);
     }
   }

@@ -13,8 +13,8 @@ int main(int argc, char** argv) {
   try {
     const auto rec = peral::odom::test::simulate(peral::odom::test::scenario(argv[1]), 1);
     rec.save(argv[2]);
-    std::printf("%s: %zu IMU samples, %zu frames, %zu truth samples\n", argv[2], rec.imu.size(), rec.frames.size(),
-                rec.truth.size());
+    std::printf("%s: %zu IMU samples, %zu frames, %zu truth samples\n", argv[2], rec.imu.size(),
+                rec.frames.size(), rec.truth.size());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "odometry_record: %s\n", e.what());
     return 1;

@@ -42,8 +42,8 @@ double median(std::vector<double>& v) {
 // and to the plane of its 8 nearest neighbours in the 0.1 m target (0.2-0.4 m patches, so real
 // range noise does not decide the normal); planar patches only; medians (robust to the parts
 // the two scans do not share). p2l_near: source points closer than 10 m.
-Residuals score(const VoxelMap& full, const VoxelMap& coarse, const std::vector<Eigen::Vector3f>& src,
-                const Eigen::Isometry3d& T) {
+Residuals score(const VoxelMap& full, const VoxelMap& coarse,
+                const std::vector<Eigen::Vector3f>& src, const Eigen::Isometry3d& T) {
   Residuals r;
   VoxelMap::Knn nn;
   std::vector<double> p2p, p2l, near;
@@ -76,7 +76,9 @@ Residuals score(const VoxelMap& full, const VoxelMap& coarse, const std::vector<
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::filesystem::path dir = argc > 1 ? argv[1] : std::filesystem::path(PERAL_SOURCE_DIR) / ".." / "shared" / "data" / "real_scan_pair";
+  const std::filesystem::path dir = argc > 1 ? argv[1]
+                                             : std::filesystem::path(PERAL_SOURCE_DIR) / ".." /
+                                                   "shared" / "data" / "real_scan_pair";
   if (!std::filesystem::exists(dir / "relative.txt")) {
     std::printf("real scan pair not found at %s: nothing to analyse\n", dir.c_str());
     return 0;
@@ -99,12 +101,15 @@ int main(int argc, char** argv) {
   VoxelMap coarse({0.5, 1000, 0.0, 1e4, 27});
   coarse.insert(downsample(target, 0.1));
 
-  std::printf("| solution | t err vs relative.txt [cm] | r err [deg] | p2p median [mm] | p2plane median [mm] | p2plane < 10 m [mm] | matched |\n|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| solution | t err vs relative.txt [cm] | r err [deg] | p2p median [mm] | p2plane median "
+      "[mm] | p2plane < 10 m [mm] | matched |\n|---|---|---|---|---|---|---|\n");
   auto row = [&](const char* name, const Eigen::Isometry3d& T) {
     const Eigen::Isometry3d d = T_ref.inverse() * T;
     const Residuals r = score(full, coarse, source, T);
-    std::printf("| %s | %.2f | %.3f | %.1f | %.1f | %.1f | %d |\n", name, 100 * d.translation().norm(),
-                Eigen::AngleAxisd(d.rotation()).angle() * 180 / M_PI, 1000 * r.p2p, 1000 * r.p2l, 1000 * r.p2l_near, r.n);
+    std::printf("| %s | %.2f | %.3f | %.1f | %.1f | %.1f | %d |\n", name,
+                100 * d.translation().norm(), Eigen::AngleAxisd(d.rotation()).angle() * 180 / M_PI,
+                1000 * r.p2p, 1000 * r.p2l, 1000 * r.p2l_near, r.n);
   };
   row("relative.txt", T_ref);
   row("identity", Eigen::Isometry3d::Identity());
@@ -142,9 +147,11 @@ int main(int argc, char** argv) {
     // Converged? One more pass from the result must not move it.
     const RegistrationResult again = ScanRegistration(cfg).align(map, src, r.pose);
     const Eigen::Isometry3d d = r.pose.inverse() * again.pose;
-    std::printf("|   (re-run from result moves %.2f mm, %.4f deg; %d iterations, converged %d) | | | | | | |\n",
-                1000 * d.translation().norm(), Eigen::AngleAxisd(d.rotation()).angle() * 180 / M_PI, r.iterations,
-                int(r.converged));
+    std::printf(
+        "|   (re-run from result moves %.2f mm, %.4f deg; %d iterations, converged %d) | | | | | | "
+        "|\n",
+        1000 * d.translation().norm(), Eigen::AngleAxisd(d.rotation()).angle() * 180 / M_PI,
+        r.iterations, int(r.converged));
   }
   return 0;
 }

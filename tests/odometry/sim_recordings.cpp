@@ -30,14 +30,17 @@ double excitation(double tt) {
                  0.2 * std::sin(2 * M_PI * 2.9 * tt + 2.0));
 }
 
-double wrap(double a) { return std::remainder(a, 2 * M_PI); }
+double wrap(double a) {
+  return std::remainder(a, 2 * M_PI);
+}
 
 // Figure-8 of two tangent circles through the start point (heading = start yaw): first the
 // left circle counter-clockwise, then the right one clockwise. u = arc length.
 Eigen::Vector2d figure8(const Scenario& s, double u) {
   const double R = s.radius, lap = 2 * M_PI * R;
   u = std::fmod(std::fmod(u, 2 * lap) + 2 * lap, 2 * lap);
-  const Eigen::Vector2d T(s.start_x, s.start_y), h(std::cos(s.start_yaw), std::sin(s.start_yaw)), n(-h.y(), h.x());
+  const Eigen::Vector2d T(s.start_x, s.start_y), h(std::cos(s.start_yaw), std::sin(s.start_yaw)),
+      n(-h.y(), h.x());
   if (u < lap) {  // centre on the left, angle from the centre to T is -n
     const double a = u / R;
     return T + R * n - R * (std::cos(a) * n - std::sin(a) * h);
@@ -70,7 +73,8 @@ class PathFollower {
     } else {  // out_and_back along the start line
       const Eigen::Vector2d h(std::cos(s_.start_yaw), std::sin(s_.start_yaw));
       const double along = (p - Eigen::Vector2d(s_.start_x, s_.start_y)).dot(h);
-      const double lateral = (p - Eigen::Vector2d(s_.start_x, s_.start_y)).dot(Eigen::Vector2d(-h.y(), h.x()));
+      const double lateral =
+          (p - Eigen::Vector2d(s_.start_x, s_.start_y)).dot(Eigen::Vector2d(-h.y(), h.x()));
       const double ref = phase_ == 0 ? s_.start_yaw : s_.start_yaw + M_PI;
       if (phase_ == 0 && along >= s_.length) phase_ = 1;
       if (phase_ == 1) {
@@ -133,12 +137,14 @@ Scenario scenario(const std::string& name) {
     s.duration = 1 + 1 + 2 * s.length / s.speed + M_PI / 0.6 + 4;
   } else {
     throw std::runtime_error("unknown odometry scenario '" + name +
-                             "' (known: lab_fig8_exc_on, lab_fig8_exc_off, lab_10min, corridor_40m, lab_fig8_imu_mounted)");
+                             "' (known: lab_fig8_exc_on, lab_fig8_exc_off, lab_10min, "
+                             "corridor_40m, lab_fig8_imu_mounted)");
   }
   return s;
 }
 
-Recording simulate(const Scenario& s, std::uint64_t seed, bool keep, const std::function<void(const Recording&)>& sink) {
+Recording simulate(const Scenario& s, std::uint64_t seed, bool keep,
+                   const std::function<void(const Recording&)>& sink) {
   const std::string path = sim::World::resolve(s.world);
   if (path.empty()) throw std::runtime_error("world '" + s.world + "' not found");
   const sim::World world = sim::World::load(path);
@@ -165,12 +171,14 @@ Recording simulate(const Scenario& s, std::uint64_t seed, bool keep, const std::
     simu.advance_to(k * dt, out);
     Recording chunk;
     for (const auto& m : out.imu) chunk.imu.push_back({m.t, m.gyro, m.accel});
-    for (const auto& g : out.truth) chunk.truth.push_back({g.t, g.state.lidar, g.state.robot.translation()});
+    for (const auto& g : out.truth)
+      chunk.truth.push_back({g.t, g.state.lidar, g.state.robot.translation()});
     for (const auto& f : out.frames) {
       LidarFrame lf;
       lf.stamp = f.stamp;
       lf.points.reserve(f.points.size());
-      for (const auto& p : f.points) lf.points.push_back({Eigen::Vector3f(p.x, p.y, p.z), p.t, p.intensity});
+      for (const auto& p : f.points)
+        lf.points.push_back({Eigen::Vector3f(p.x, p.y, p.z), p.t, p.intensity});
       chunk.frames.push_back(std::move(lf));
     }
     if (sink) sink(chunk);

@@ -11,13 +11,13 @@ namespace peral::odom::test {
 
 struct Scenario {
   std::string name;
-  std::string world;        ///< "lab", "corridor"
-  double duration{60};      ///< [s]
+  std::string world;    ///< "lab", "corridor"
+  double duration{60};  ///< [s]
   bool excitation{true};
-  std::string path;         ///< "figure8" | "out_and_back"
-  double speed{0.5};        ///< [m/s]
-  double radius{0.75};      ///< [m] figure-8 circle radius
-  double length{20};        ///< [m] out_and_back leg length
+  std::string path;                             ///< "figure8" | "out_and_back"
+  double speed{0.5};                            ///< [m/s]
+  double radius{0.75};                          ///< [m] figure-8 circle radius
+  double length{20};                            ///< [m] out_and_back leg length
   double start_x{0}, start_y{0}, start_yaw{0};  ///< [m, m, rad]
   int lidar_points_per_second{200000};
   // Where the simulated IMU chip sits on the LiDAR (sim ImuConfig placement).
@@ -27,7 +27,8 @@ struct Scenario {
 };
 
 /// Known scenarios: lab_fig8_exc_on, lab_fig8_exc_off (60 s), corridor_40m (out and back),
-/// lab_fig8_imu_mounted (30 s, IMU at the MID360's lever arm, rotated 10 deg pitch / 90 deg yaw, 3 ms late).
+/// lab_fig8_imu_mounted (30 s, IMU at the MID360's lever arm, rotated 10 deg pitch / 90 deg yaw, 3
+/// ms late).
 Scenario scenario(const std::string& name);
 
 /// Run the simulator; `sink` receives each chunk (IMU, truth, frames) as produced. When

@@ -66,8 +66,8 @@ ImuSample imu_at(const Trajectory& traj, double t, const Eigen::Vector3d& g) {
   return s;
 }
 
-LidarFrame make_frame(const SyntheticWorld& w, const Trajectory& traj, double t0, const FrameOptions& o,
-                      std::mt19937& rng) {
+LidarFrame make_frame(const SyntheticWorld& w, const Trajectory& traj, double t0,
+                      const FrameOptions& o, std::mt19937& rng) {
   LidarFrame f;
   f.stamp = t0;
   std::uniform_real_distribution<double> az(0, 2 * M_PI), u(0, 1);
@@ -96,7 +96,8 @@ Trajectory wobbly_figure8(double rest, double speed_scale, double wobble) {
     const double ramp = 1 - std::exp(-s);
     const double om = 0.35;
     Pose P;
-    P.p = Eigen::Vector3d(2.2 * std::sin(om * u), 1.4 * std::sin(2 * om * u), 0.3 + 0.02 * std::sin(1.3 * u));
+    P.p = Eigen::Vector3d(2.2 * std::sin(om * u), 1.4 * std::sin(2 * om * u),
+                          0.3 + 0.02 * std::sin(1.3 * u));
     const double yaw = 0.9 * std::sin(0.4 * u);
     const double pitch = wobble * ramp * 0.12 * std::sin(2 * M_PI * 1.1 * s);
     const double roll = wobble * ramp * 0.06 * std::sin(2 * M_PI * 0.7 * s + 0.5);

@@ -45,8 +45,8 @@ struct FrameOptions {
 };
 
 /// One frame starting at t0: per point, the pose at its own time (so it is distorted by motion).
-LidarFrame make_frame(const SyntheticWorld& w, const Trajectory& traj, double t0, const FrameOptions& o,
-                      std::mt19937& rng);
+LidarFrame make_frame(const SyntheticWorld& w, const Trajectory& traj, double t0,
+                      const FrameOptions& o, std::mt19937& rng);
 
 /// Figure-8-like motion in the room with pitch/roll oscillation; stationary for `rest` seconds.
 Trajectory wobbly_figure8(double rest = 1.0, double speed_scale = 1.0, double wobble = 1.0);

@@ -16,13 +16,17 @@ namespace {
 void print(const char* name, const FaultRun& r, double t_from = 0) {
   int valid = 0, weak = 0;
   for (const auto& f : r.frames) valid += pose_valid(f.health), weak += f.weak > 0;
-  std::printf("%s: %zu frames, %d valid, %d degenerate, max valid err %.3f m / %.2f deg (from t=%.1f), final %.3f m "
-              "(sigma %.3f m), final health %s\n",
-              name, r.frames.size(), valid, weak, r.max_valid_err(t_from), r.max_valid_att_deg(t_from), t_from,
-              r.final_err(), r.frames.empty() ? 0 : r.frames.back().sigma_p, to_string(r.final_health()));
+  std::printf(
+      "%s: %zu frames, %d valid, %d degenerate, max valid err %.3f m / %.2f deg (from t=%.1f), "
+      "final %.3f m "
+      "(sigma %.3f m), final health %s\n",
+      name, r.frames.size(), valid, weak, r.max_valid_err(t_from), r.max_valid_att_deg(t_from),
+      t_from, r.final_err(), r.frames.empty() ? 0 : r.frames.back().sigma_p,
+      to_string(r.final_health()));
 }
 
-FaultRun room_run(const FaultPlan& plan, double T, LioConfig* cfg_out = nullptr, LidarInertialOdometry** keep = nullptr) {
+FaultRun room_run(const FaultPlan& plan, double T, LioConfig* cfg_out = nullptr,
+                  LidarInertialOdometry** keep = nullptr) {
   static std::unique_ptr<LidarInertialOdometry> lio;
   const Trajectory traj = wobbly_figure8(1.0, 0.6, 0.6);
   LioConfig cfg = config_for(traj, plan);
@@ -97,7 +101,8 @@ TEST_P(ImuDropout, DegradedThenReinitialisedWithinBounds) {
   print(name, r, 6.0 + len + 2.0);
   bool outage_reported = false;
   for (const auto& f : r.frames)
-    if (f.t > 6.3 && f.t < 6.0 + len) outage_reported = outage_reported || f.health == Health::ImuOutage;
+    if (f.t > 6.3 && f.t < 6.0 + len)
+      outage_reported = outage_reported || f.health == Health::ImuOutage;
   EXPECT_TRUE(outage_reported);
   EXPECT_TRUE(r.saw(Health::Reinitialising));
   EXPECT_EQ(r.final_health(), Health::Ok) << lio->reason();
@@ -116,7 +121,9 @@ class ClockJump : public ::testing::TestWithParam<double> {};
 TEST_P(ClockJump, DetectedReportedAndReinitialised) {
   const double jump = GetParam();
   FaultPlan plan;
-  plan.clock = [jump](double t) { return t < 6.0 ? t : t + jump; };  // sensor clock steps at t = 6 s
+  plan.clock = [jump](double t) {
+    return t < 6.0 ? t : t + jump;
+  };  // sensor clock steps at t = 6 s
   LidarInertialOdometry* lio = nullptr;
   const FaultRun r = room_run(plan, 14.0, nullptr, &lio);
   char name[64];
@@ -144,7 +151,8 @@ TEST(LioFaults, OneFutureStampedImuSampleIsDroppedNotTheNextOnes) {
   EXPECT_GE(lio->counters().imu, 10 * 200 - 2);  // every other sample accepted
   EXPECT_EQ(r.final_health(), Health::Ok);
   EXPECT_LT(r.max_valid_err(), 0.03);
-  for (const auto& f : r.frames) EXPECT_TRUE(pose_valid(f.health)) << "t=" << f.t << " " << to_string(f.health);
+  for (const auto& f : r.frames)
+    EXPECT_TRUE(pose_valid(f.health)) << "t=" << f.t << " " << to_string(f.health);
 }
 
 // --- 4. LiDAR-IMU extrinsics ---------------------------------------------------------------
@@ -158,8 +166,10 @@ class Extrinsic : public ::testing::TestWithParam<Mount> {};
 TEST_P(Extrinsic, ConfiguredRotationLeverArmAndTimeOffsetAreApplied) {
   const Mount m = GetParam();
   FaultPlan plan;
-  plan.imu_in_lidar.linear() = rpy_to_rot(m.roll * M_PI / 180, m.pitch * M_PI / 180, m.yaw * M_PI / 180);
-  plan.imu_in_lidar.translation() = Eigen::Vector3d(0.011, 0.02329, -0.04412);  // MID360 built-in IMU
+  plan.imu_in_lidar.linear() =
+      rpy_to_rot(m.roll * M_PI / 180, m.pitch * M_PI / 180, m.yaw * M_PI / 180);
+  plan.imu_in_lidar.translation() =
+      Eigen::Vector3d(0.011, 0.02329, -0.04412);  // MID360 built-in IMU
   plan.imu_clock_lag = 0.004;
   LidarInertialOdometry* lio = nullptr;
   const FaultRun r = room_run(plan, 15.0, nullptr, &lio);
@@ -169,10 +179,13 @@ TEST_P(Extrinsic, ConfiguredRotationLeverArmAndTimeOffsetAreApplied) {
   EXPECT_LT(r.max_valid_att_deg(), 0.5);
 }
 INSTANTIATE_TEST_SUITE_P(LioFaults, Extrinsic,
-                         ::testing::Values(Mount{"pitch 2 deg", 0, 2, 0}, Mount{"pitch 10 deg", 0, 10, 0},
-                                           Mount{"yaw 90 deg", 0, 0, 90}, Mount{"inverted", 180, 0, 0}),
+                         ::testing::Values(Mount{"pitch 2 deg", 0, 2, 0},
+                                           Mount{"pitch 10 deg", 0, 10, 0},
+                                           Mount{"yaw 90 deg", 0, 0, 90},
+                                           Mount{"inverted", 180, 0, 0}),
                          [](const auto& i) {
                            std::string n = i.param.name;
-                           for (auto& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+                           for (auto& c : n)
+                             c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
                            return n;
                          });

@@ -20,9 +20,11 @@ struct RunStats {
 
 // Feeds IMU at 200 Hz and frames at 10 Hz up to `T`; `skip_frame(k)` drops frame k,
 // `skip_imu(t)` drops IMU samples.
-RunStats run(LidarInertialOdometry& lio, const Trajectory& traj, double T, std::mt19937& rng,
-             const std::function<bool(int)>& skip_frame = [](int) { return false; },
-             const std::function<bool(double)>& skip_imu = [](double) { return false; }, double noise = 0.01) {
+RunStats run(
+    LidarInertialOdometry& lio, const Trajectory& traj, double T, std::mt19937& rng,
+    const std::function<bool(int)>& skip_frame = [](int) { return false; },
+    const std::function<bool(double)>& skip_imu = [](double) { return false; },
+    double noise = 0.01) {
   SyntheticWorld world;
   RunStats st;
   double se = 0;
@@ -34,7 +36,8 @@ RunStats run(LidarInertialOdometry& lio, const Trajectory& traj, double T, std::
     const double t = k * imu_dt;
     if (!skip_imu(t)) {
       ImuSample s = imu_at(traj, t);
-      s.gyro += Eigen::Vector3d(gn(rng), gn(rng), gn(rng)) * 1e-3 + Eigen::Vector3d(0.002, -0.001, 0.0015);
+      s.gyro += Eigen::Vector3d(gn(rng), gn(rng), gn(rng)) * 1e-3 +
+                Eigen::Vector3d(0.002, -0.001, 0.0015);
       s.acc += Eigen::Vector3d(gn(rng), gn(rng), gn(rng)) * 1e-2;
       lio.add_imu(s);
     }
@@ -54,7 +57,8 @@ RunStats run(LidarInertialOdometry& lio, const Trajectory& traj, double T, std::
           se += e * e;
           ++n;
           st.max_err = std::max(st.max_err, e);
-          st.max_att_err_deg = std::max(st.max_att_err_deg, so3_log(truth.R.transpose() * r.state.R).norm() * 180 / M_PI);
+          st.max_att_err_deg = std::max(
+              st.max_att_err_deg, so3_log(truth.R.transpose() * r.state.R).norm() * 180 / M_PI);
         }
       }
       ++next_frame;
@@ -78,8 +82,8 @@ TEST(LioSynthetic, WobblyFigure8StaysWithinThreeCentimetres) {
   LidarInertialOdometry lio(config_for(traj));
   std::mt19937 rng(11);
   const RunStats st = run(lio, traj, 25.0, rng);
-  std::printf("synthetic figure-8: ATE %.4f m, max %.4f m, max att %.3f deg, ok frames %d\n", st.ate_rmse,
-              st.max_err, st.max_att_err_deg, st.frames_ok);
+  std::printf("synthetic figure-8: ATE %.4f m, max %.4f m, max att %.3f deg, ok frames %d\n",
+              st.ate_rmse, st.max_err, st.max_att_err_deg, st.frames_ok);
   EXPECT_GT(st.frames_ok, 230);
   EXPECT_LT(st.ate_rmse, 0.03);
   EXPECT_LT(st.max_att_err_deg, 1.0);
@@ -112,7 +116,8 @@ TEST(LioSynthetic, ImuGapIsCountedAndSurvived) {
   const Trajectory traj = wobbly_figure8(1.0, 0.5, 0.5);
   LidarInertialOdometry lio(config_for(traj));
   std::mt19937 rng(6);
-  RunStats st = run(lio, traj, 8.0, rng, [](int) { return false; }, [](double t) { return t > 4.0 && t < 4.12; });
+  RunStats st = run(
+      lio, traj, 8.0, rng, [](int) { return false; }, [](double t) { return t > 4.0 && t < 4.12; });
   EXPECT_GE(lio.counters().imu_gaps, 1);
   EXPECT_LT(st.ate_rmse, 0.05);
 }

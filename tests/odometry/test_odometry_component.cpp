@@ -35,8 +35,10 @@ std::string params_for(const Trajectory& traj, const std::string& extra = "") {
   const Pose P = traj(0);
   const Eigen::Vector3d e = P.R.eulerAngles(2, 1, 0);  // yaw, pitch, roll
   char buf[256];
-  std::snprintf(buf, sizeof buf, "initial_pose: [%.9f, %.9f, %.9f, %.9f, %.9f, %.9f]\npivot_in_lidar: [0, 0, -0.175]\n",
-                P.p.x(), P.p.y(), P.p.z(), e[2], e[1], e[0]);
+  std::snprintf(
+      buf, sizeof buf,
+      "initial_pose: [%.9f, %.9f, %.9f, %.9f, %.9f, %.9f]\npivot_in_lidar: [0, 0, -0.175]\n",
+      P.p.x(), P.p.y(), P.p.z(), e[2], e[1], e[0]);
   return buf + extra;
 }
 
@@ -47,8 +49,8 @@ double counter(const msg::Diagnostics& d, const std::string& name) {
 }
 
 /// Drive the harness for T seconds; frames in [drop_from, drop_to) are not sent.
-void drive(peral::testing::Harness& h, const Trajectory& traj, double T, double drop_from = 1e9, double drop_to = 1e9,
-           double imu_gap_from = 1e9, double imu_gap_to = 1e9) {
+void drive(peral::testing::Harness& h, const Trajectory& traj, double T, double drop_from = 1e9,
+           double drop_to = 1e9, double imu_gap_from = 1e9, double imu_gap_to = 1e9) {
   SyntheticWorld world;
   std::mt19937 rng(3);
   FrameOptions fo;
@@ -57,10 +59,12 @@ void drive(peral::testing::Harness& h, const Trajectory& traj, double T, double 
   int frame = 0;
   for (int k = 0; k * 0.005 <= T + 1e-9; ++k) {
     const double t = k * 0.005;
-    if (t < imu_gap_from || t >= imu_gap_to) h.inject("imu", imu_msg(imu_at(traj, t)), Qos::sensor(200));
+    if (t < imu_gap_from || t >= imu_gap_to)
+      h.inject("imu", imu_msg(imu_at(traj, t)), Qos::sensor(200));
     const double t0 = frame * 0.1;
     if (t + 1e-9 >= t0 + 0.1) {
-      if (t0 < drop_from || t0 >= drop_to) h.inject("lidar/points", cloud_msg(make_frame(world, traj, t0, fo, rng)), Qos::sensor());
+      if (t0 < drop_from || t0 >= drop_to)
+        h.inject("lidar/points", cloud_msg(make_frame(world, traj, t0, fo, rng)), Qos::sensor());
       ++frame;
     }
     h.run_for(0.005);
@@ -94,7 +98,8 @@ TEST(OdometryComponent, TracksSyntheticMotion) {
     EXPECT_LT(so3_log(P.R.transpose() * T.rotation()).norm(), 0.02);
   }
   const double rmse = std::sqrt(se / static_cast<double>(odom.size()));
-  std::printf("component: %zu odom, %zu fast, ATE %.4f m, max %.4f m\n", odom.size(), fast.size(), rmse, max_e);
+  std::printf("component: %zu odom, %zu fast, ATE %.4f m, max %.4f m\n", odom.size(), fast.size(),
+              rmse, max_e);
   EXPECT_LT(rmse, 0.03);
   const auto& last = *odom.back().msg;
   EXPECT_EQ(last.header().frame_id(), "world");
@@ -104,7 +109,10 @@ TEST(OdometryComponent, TracksSyntheticMotion) {
   // The fast output agrees with the truth as well (between frames it is pure IMU propagation).
   const auto& f = *fast.back().msg;
   const Pose Pf = traj(from_msg(f.header().stamp()).sec());
-  EXPECT_LT((to_eigen(f.pose().pose()).translation() - (Pf.p + Pf.R * Eigen::Vector3d(0, 0, -0.175))).norm(), 0.05);
+  EXPECT_LT(
+      (to_eigen(f.pose().pose()).translation() - (Pf.p + Pf.R * Eigen::Vector3d(0, 0, -0.175)))
+          .norm(),
+      0.05);
   ASSERT_GT(cloud.size(), 60u);
   EXPECT_EQ(cloud.back().msg->header().frame_id(), "world");
   auto v = CloudView::make(*cloud.back().msg);
@@ -134,7 +142,8 @@ TEST(OdometryComponent, LidarDropoutReportsDegradedAndRecovers) {
   ASSERT_FALSE(h.failed("odom"));
   bool degraded_diag = false, degraded_cov = false;
   for (const auto& d : diag)
-    if (d.msg->text().find("degraded") != std::string::npos && d.msg->level() == 2) degraded_diag = true;
+    if (d.msg->text().find("degraded") != std::string::npos && d.msg->level() == 2)
+      degraded_diag = true;
   for (const auto& f : fast)
     if (f.msg->pose().covariance()[0] >= 1e5) degraded_cov = true;
   EXPECT_TRUE(degraded_diag);
@@ -183,7 +192,10 @@ TEST(OdometryComponent, ImuGapAndStaleFramesAreCountedNotFatal) {
   EXPECT_EQ(counter(d, "frames_malformed"), 1);
   const auto& last = *odom.back().msg;
   const Pose P = traj(from_msg(last.header().stamp()).sec());
-  EXPECT_LT((to_eigen(last.pose().pose()).translation() - (P.p + P.R * Eigen::Vector3d(0, 0, -0.175))).norm(), 0.03);
+  EXPECT_LT(
+      (to_eigen(last.pose().pose()).translation() - (P.p + P.R * Eigen::Vector3d(0, 0, -0.175)))
+          .norm(),
+      0.03);
 }
 
 TEST(OdometryComponent, ImuOutageIsReportedDegraded) {
@@ -197,6 +209,7 @@ TEST(OdometryComponent, ImuOutageIsReportedDegraded) {
   ASSERT_FALSE(h.failed("odom"));
   bool reported = false;
   for (const auto& d : diag)
-    reported = reported || (d.msg->level() == 2 && d.msg->text().find("imu_outage") != std::string::npos);
+    reported =
+        reported || (d.msg->level() == 2 && d.msg->text().find("imu_outage") != std::string::npos);
   EXPECT_TRUE(reported);
 }

@@ -17,8 +17,9 @@ TEST(OdometryPipeline, RecordedLabFramesThroughIngestAndOdometry) {
   const Eigen::Isometry3d L0 = rec.initial_lidar;
   const Eigen::Vector3d ypr = L0.rotation().eulerAngles(2, 1, 0);
   char params[256];
-  std::snprintf(params, sizeof params, "initial_pose: [%.9f, %.9f, %.9f, %.9f, %.9f, %.9f]", L0.translation().x(),
-                L0.translation().y(), L0.translation().z(), ypr[2], ypr[1], ypr[0]);
+  std::snprintf(params, sizeof params, "initial_pose: [%.9f, %.9f, %.9f, %.9f, %.9f, %.9f]",
+                L0.translation().x(), L0.translation().y(), L0.translation().z(), ypr[2], ypr[1],
+                ypr[0]);
   peral::testing::Harness h;
   h.add("lidar_ingest", "ingest", "{}");
   h.add("odometry", "odom", params);
@@ -39,7 +40,8 @@ TEST(OdometryPipeline, RecordedLabFramesThroughIngestAndOdometry) {
     while (f < rec.frames.size() && rec.frames[f].stamp + 0.1 <= t + 1e-9) {
       std::vector<PointXYZIT> pts;
       pts.reserve(rec.frames[f].points.size());
-      for (const auto& p : rec.frames[f].points) pts.push_back({p.p.x(), p.p.y(), p.p.z(), p.intensity, p.t});
+      for (const auto& p : rec.frames[f].points)
+        pts.push_back({p.p.x(), p.p.y(), p.p.z(), p.intensity, p.t});
       const auto st = to_msg(Time::from_sec(rec.frames[f].stamp));
       h.inject("lidar/raw", make_cloud(pts, "lidar", st.sec(), st.nanosec()), Qos::sensor());
       ++f;

@@ -11,9 +11,11 @@ namespace {
 ReplayScore score(const std::string& name, const LioConfig& cfg = {}) {
   const Recording rec = cached_recording(name);
   const ReplayScore s = replay(rec, cfg);
-  std::printf("%s: %d/%d frames ok, ATE %.4f m (max %.4f), attitude RMSE %.3f deg, end error %.4f m over %.2f m (%.3f%%)\n",
-              name.c_str(), s.frames_ok, s.frames, s.ate_rmse, s.ate_max, s.att_rmse_deg, s.end_error, s.distance,
-              100 * s.end_error / std::max(1e-9, s.distance));
+  std::printf(
+      "%s: %d/%d frames ok, ATE %.4f m (max %.4f), attitude RMSE %.3f deg, end error %.4f m over "
+      "%.2f m (%.3f%%)\n",
+      name.c_str(), s.frames_ok, s.frames, s.ate_rmse, s.ate_max, s.att_rmse_deg, s.end_error,
+      s.distance, 100 * s.end_error / std::max(1e-9, s.distance));
   return s;
 }
 }  // namespace

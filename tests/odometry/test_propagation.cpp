@@ -11,7 +11,8 @@
 using namespace peral::odom;
 
 namespace {
-void run(ImuPropagator& prop, NavState& x, Cov& P, const std::function<ImuSample(double)>& imu, double T) {
+void run(ImuPropagator& prop, NavState& x, Cov& P, const std::function<ImuSample(double)>& imu,
+         double T) {
   const double dt = 1.0 / 200;
   ImuSample last = imu(x.t);
   const int n = static_cast<int>(std::lround(T / dt));
@@ -32,7 +33,12 @@ TEST(ImuPropagation, ConstantAccelerationMatchesClosedForm) {
   Cov P = Cov::Identity() * 1e-6;
   const Eigen::Vector3d a_w(0.5, -0.2, 0.1);
   const Eigen::Matrix3d R0 = x.R;
-  run(prop, x, P, [&](double t) { return ImuSample{t, Eigen::Vector3d::Zero(), R0.transpose() * (a_w - x.g)}; }, 2.0);
+  run(
+      prop, x, P,
+      [&](double t) {
+        return ImuSample{t, Eigen::Vector3d::Zero(), R0.transpose() * (a_w - x.g)};
+      },
+      2.0);
   const Eigen::Vector3d p_true = Eigen::Vector3d(0.1, 0, -0.05) * 2.0 + 0.5 * a_w * 4.0;
   EXPECT_LT((x.p - p_true).norm(), 1e-9);
   EXPECT_LT((x.v - (Eigen::Vector3d(0.1, 0, -0.05) + a_w * 2.0)).norm(), 1e-9);
@@ -66,7 +72,12 @@ TEST(ImuPropagation, BiasIsRemoved) {
   x.bg = {0.01, -0.02, 0.005};
   x.ba = {0.05, 0.02, -0.03};
   Cov P = Cov::Identity() * 1e-6;
-  run(prop, x, P, [&](double t) { return ImuSample{t, x.bg, x.ba + Eigen::Vector3d(0, 0, 9.81)}; }, 3.0);
+  run(
+      prop, x, P,
+      [&](double t) {
+        return ImuSample{t, x.bg, x.ba + Eigen::Vector3d(0, 0, 9.81)};
+      },
+      3.0);
   EXPECT_LT(x.p.norm(), 1e-9);
   EXPECT_LT(so3_log(x.R).norm(), 1e-12);
 }

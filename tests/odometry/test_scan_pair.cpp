@@ -23,7 +23,8 @@ std::vector<Eigen::Vector3f> downsample(const std::vector<Eigen::Vector3f>& in, 
 }  // namespace
 
 TEST(ScanRegistration, RealScanPairMatchesGroundTruth) {
-  const std::filesystem::path dir = std::filesystem::path(PERAL_SOURCE_DIR) / ".." / "shared" / "data" / "real_scan_pair";
+  const std::filesystem::path dir =
+      std::filesystem::path(PERAL_SOURCE_DIR) / ".." / "shared" / "data" / "real_scan_pair";
   if (!std::filesystem::exists(dir / "relative.txt"))
     GTEST_SKIP() << "real scan pair not found at " << dir << " (needs ../shared next to the repo)";
   const auto target_file = peral::util::read_pcd((dir / "251370668.pcd").string());
@@ -54,11 +55,12 @@ TEST(ScanRegistration, RealScanPairMatchesGroundTruth) {
 
   const Eigen::Matrix4d delta = T_true.inverse() * r.pose.matrix();
   const double t_err = delta.block<3, 1>(0, 3).norm();
-  const double r_err = Eigen::AngleAxisd(Eigen::Matrix3d(delta.block<3, 3>(0, 0))).angle() * 180 / M_PI;
+  const double r_err =
+      Eigen::AngleAxisd(Eigen::Matrix3d(delta.block<3, 3>(0, 0))).angle() * 180 / M_PI;
   RecordProperty("translation_error_m", std::to_string(t_err));
   RecordProperty("rotation_error_deg", std::to_string(r_err));
-  std::printf("scan pair: %zu/%zu pts, inliers %d, iters %d, t_err %.4f m, r_err %.4f deg\n", src.size(),
-              target.size(), r.inliers, r.iterations, t_err, r_err);
+  std::printf("scan pair: %zu/%zu pts, inliers %d, iters %d, t_err %.4f m, r_err %.4f deg\n",
+              src.size(), target.size(), r.inliers, r.iterations, t_err, r_err);
   EXPECT_LT(t_err, 0.05);
   EXPECT_LT(r_err, 0.5);
 }

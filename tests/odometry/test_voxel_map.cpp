@@ -33,7 +33,11 @@ TEST(VoxelMap, KnnMatchesBruteForceWithinOneVoxel) {
 
 TEST(VoxelMap, PerVoxelCapAndMinDistance) {
   VoxelMap map({1.0, 3, 0.2, 100, 7});
-  map.insert({{0.1f, 0.1f, 0.1f}, {0.15f, 0.1f, 0.1f}, {0.5f, 0.5f, 0.5f}, {0.9f, 0.9f, 0.9f}, {0.1f, 0.9f, 0.1f}});
+  map.insert({{0.1f, 0.1f, 0.1f},
+              {0.15f, 0.1f, 0.1f},
+              {0.5f, 0.5f, 0.5f},
+              {0.9f, 0.9f, 0.9f},
+              {0.1f, 0.9f, 0.1f}});
   EXPECT_EQ(map.num_voxels(), 1u);
   EXPECT_EQ(map.num_points(), 3u);  // one too close, one over the cap
 }
@@ -56,7 +60,8 @@ TEST(VoxelMap, PruneKeepsOnlyTheRadius) {
 
 TEST(VoxelDownsample, OnePointPerVoxel) {
   VoxelDownsample ds(1.0);
-  std::vector<Eigen::Vector3f> pts{{0.1f, 0.1f, 0.1f}, {0.9f, 0.2f, 0.3f}, {1.1f, 0.1f, 0.1f}, {-0.1f, 0.f, 0.f}};
+  std::vector<Eigen::Vector3f> pts{
+      {0.1f, 0.1f, 0.1f}, {0.9f, 0.2f, 0.3f}, {1.1f, 0.1f, 0.1f}, {-0.1f, 0.f, 0.f}};
   std::vector<std::uint32_t> keep;
   ds.apply(pts, keep);
   EXPECT_EQ(keep, (std::vector<std::uint32_t>{0, 2, 3}));

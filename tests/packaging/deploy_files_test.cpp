@@ -21,19 +21,24 @@ namespace {
 const fs::path kSrc = PERAL_SOURCE_DIR;
 const std::string kPeral = std::string(PERAL_BIN_DIR) + "/peral";
 
-std::string read(const fs::path& p) { return peral::testing::slurp(p); }
+std::string read(const fs::path& p) {
+  return peral::testing::slurp(p);
+}
 
 // "/usr/share/peral/config/X" (installed path) -> "config/X" in the repository.
 void expect_installed_config_exists(const std::string& installed, const std::string& where) {
   const std::string prefix = "/usr/share/peral/";
-  ASSERT_EQ(installed.rfind(prefix, 0), 0u) << where << ": config path not under " << prefix << ": " << installed;
+  ASSERT_EQ(installed.rfind(prefix, 0), 0u)
+      << where << ": config path not under " << prefix << ": " << installed;
   const fs::path repo = kSrc / installed.substr(prefix.size());
-  EXPECT_TRUE(fs::exists(repo)) << where << " names " << installed << ", but " << repo << " does not exist";
+  EXPECT_TRUE(fs::exists(repo)) << where << " names " << installed << ", but " << repo
+                                << " does not exist";
 }
 
 // `peral <sub> --help` must succeed: the image runs a command the CLI has.
 void expect_cli_has(const std::string& sub, const std::string& where) {
-  const fs::path log = fs::temp_directory_path() / ("peral_deploy_" + std::to_string(::getpid()) + ".log");
+  const fs::path log =
+      fs::temp_directory_path() / ("peral_deploy_" + std::to_string(::getpid()) + ".log");
   const int rc = peral::testing::wait_exit(peral::testing::spawn({kPeral, sub, "--help"}, log));
   fs::remove(log);
   EXPECT_EQ(rc, 0) << where << " runs `peral " << sub << "`, which the built CLI does not accept";
@@ -52,7 +57,8 @@ TEST(Deploy, DockerfileTargetsRunExistingCommandsAndConfigs) {
   const std::string df = read(kSrc / "docker/Dockerfile");
   ASSERT_FALSE(df.empty());
   for (const char* target : {"build", "runtime", "robot", "station"})
-    EXPECT_TRUE(std::regex_search(df, std::regex(std::string("FROM [^\\n]+ AS ") + target + "\\b"))) << "target " << target;
+    EXPECT_TRUE(std::regex_search(df, std::regex(std::string("FROM [^\\n]+ AS ") + target + "\\b")))
+        << "target " << target;
   // ENTRYPOINT ["/usr/bin/peral", "<sub>", "<config>"]
   std::regex ep(R"(ENTRYPOINT \[\"/usr/bin/peral\", \"([a-z]+)\"(?:, \"([^\"]+)\")?)");
   int n = 0;
@@ -62,7 +68,8 @@ TEST(Deploy, DockerfileTargetsRunExistingCommandsAndConfigs) {
       expect_installed_config_exists((*it)[2], "Dockerfile");
   }
   EXPECT_EQ(n, 3) << "robot, station and experiment (deploy/k8s) entry points";
-  EXPECT_NE(df.find("COPY docker/packages.txt"), std::string::npos) << "build stage must use the one package list";
+  EXPECT_NE(df.find("COPY docker/packages.txt"), std::string::npos)
+      << "build stage must use the one package list";
 }
 
 TEST(Deploy, ComposeServicesBuildExistingTargets) {
@@ -73,10 +80,13 @@ TEST(Deploy, ComposeServicesBuildExistingTargets) {
     const YAML::Node s = c["services"][svc];
     ASSERT_TRUE(s) << "service " << svc;
     const std::string target = s["build"]["target"].as<std::string>();
-    EXPECT_TRUE(std::regex_search(df, std::regex(" AS " + target + "\\b"))) << svc << " builds missing target " << target;
+    EXPECT_TRUE(std::regex_search(df, std::regex(" AS " + target + "\\b")))
+        << svc << " builds missing target " << target;
     EXPECT_EQ(s["build"]["dockerfile"].as<std::string>(), "docker/Dockerfile");
-    EXPECT_TRUE(fs::exists(kSrc / "docker" / s["build"]["context"].as<std::string>() / "docker/Dockerfile"));
-    EXPECT_EQ(s["network_mode"].as<std::string>(), "host") << svc << ": DDS discovery needs the host network";
+    EXPECT_TRUE(fs::exists(kSrc / "docker" / s["build"]["context"].as<std::string>() /
+                           "docker/Dockerfile"));
+    EXPECT_EQ(s["network_mode"].as<std::string>(), "host")
+        << svc << ": DDS discovery needs the host network";
     EXPECT_EQ(s["stop_signal"].as<std::string>(), "SIGINT") << svc << ": SIGINT flushes maps";
   }
 }

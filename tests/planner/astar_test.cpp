@@ -18,7 +18,8 @@ constexpr double kRes = 0.05;
 void add_box(octomap::OcTree& t, double x0, double x1, double y0, double y1, double z0, double z1) {
   for (double x = x0 + kRes / 2; x < x1; x += kRes)
     for (double y = y0 + kRes / 2; y < y1; y += kRes)
-      for (double z = z0 + kRes / 2; z < z1; z += kRes) t.updateNode(octomap::point3d(x, y, z), true);
+      for (double z = z0 + kRes / 2; z < z1; z += kRes)
+        t.updateNode(octomap::point3d(x, y, z), true);
 }
 
 /// 8 x 5 m room floor (z 0..0.05) with walls; optionally a dividing wall at x = 4 with a gap.
@@ -90,7 +91,8 @@ TEST(AStarPlanner, ClearStatusesForUnreachableOutsideAndBlockedGoals) {
 
 TEST(AStarPlanner, PathBecomesBlockedWhenTheMapChanges) {
   auto tree = room(true);
-  const PlanResult r = AStarPlanner::plan(CostmapBuilder::build(tree, cfg()), {1.0, 1.0}, {7.0, 1.0});
+  const PlanResult r =
+      AStarPlanner::plan(CostmapBuilder::build(tree, cfg()), {1.0, 1.0}, {7.0, 1.0});
   ASSERT_EQ(r.status, PlanStatus::Ok);
   add_box(tree, 3.9, 4.1, 3.8, 4.6, 0, 1.0);  // close the gap
   const Costmap m2 = CostmapBuilder::build(tree, cfg());
@@ -122,7 +124,8 @@ TEST(CostmapBuilder, SlopesAboveTheClimbableLimitAreObstacles) {
     // Ramp from x = 2 to 3.5 rising at `deg`, top surface voxels only.
     const double g = std::tan(deg * std::numbers::pi / 180.0);
     for (double x = 2.0 + kRes / 2; x < 3.5; x += kRes)
-      for (double y = 1.0 + kRes / 2; y < 3.0; y += kRes) t.updateNode(octomap::point3d(x, y, (x - 2.0) * g), true);
+      for (double y = 1.0 + kRes / 2; y < 3.0; y += kRes)
+        t.updateNode(octomap::point3d(x, y, (x - 2.0) * g), true);
     CostmapConfig c = cfg();
     c.step_height = 0.3;  // isolate the slope criterion from the ramp's leading edge
     c.max_ground_z = 1.0;

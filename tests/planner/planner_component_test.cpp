@@ -52,7 +52,8 @@ geometry_msgs::msg::PoseStamped goal(double x, double y) {
 
 TEST(PlannerComponent, PublishesLatchedReferenceAndFinishes) {
   Harness h;
-  h.add("planner", "planner", "{mode: trajectory, shape: figure8, speed: 0.5, start_delay: 0.5, finish_margin: 0.2}");
+  h.add("planner", "planner",
+        "{mode: trajectory, shape: figure8, speed: 0.5, start_delay: 0.5, finish_margin: 0.2}");
   auto& ref = h.record<peral::msg::Reference>("reference", peral::Qos::latched());
   auto& status = h.record<peral::msg::PlannerStatus>("planner/status");
   h.start();
@@ -60,7 +61,8 @@ TEST(PlannerComponent, PublishesLatchedReferenceAndFinishes) {
   ASSERT_EQ(ref.size(), 1u);
   const auto& r = *ref[0].msg;
   EXPECT_EQ(r.name(), "figure8");
-  EXPECT_NEAR(peral::from_msg(r.header().stamp()).sec(), ref[0].at.sec() + 0.5, 1e-9);  // stamp = start time
+  EXPECT_NEAR(peral::from_msg(r.header().stamp()).sec(), ref[0].at.sec() + 0.5,
+              1e-9);  // stamp = start time
   ASSERT_GT(r.samples().size(), 100u);
   const double end = peral::from_msg(r.header().stamp()).sec() + r.samples().back().t();
   ASSERT_FALSE(status.empty());
@@ -74,7 +76,8 @@ TEST(PlannerComponent, PublishesLatchedReferenceAndFinishes) {
 
 TEST(PlannerComponent, OriginFromOdomPlacesTheShapeAtTheRobot) {
   Harness h;
-  h.add("planner", "planner", "{mode: trajectory, shape: circle, origin_from_odom: true, start_delay: 0}");
+  h.add("planner", "planner",
+        "{mode: trajectory, shape: circle, origin_from_odom: true, start_delay: 0}");
   auto& ref = h.record<peral::msg::Reference>("reference", peral::Qos::latched());
   h.start();
   h.run_for(0.5);
@@ -100,7 +103,9 @@ TEST(PlannerComponent, BadTrajectoryParamsAreConfigErrors) {
 
 TEST(PlannerComponent, GoalModePlansAroundWallsAndReportsClearStatuses) {
   Harness h;
-  h.add("planner", "planner", "{mode: goal, plan_rate: 5, unknown_is_obstacle: true}");  // no way round via the unseen margin
+  h.add("planner", "planner",
+        "{mode: goal, plan_rate: 5, unknown_is_obstacle: true}");  // no way round via the unseen
+                                                                   // margin
   auto& plan = h.record<nav_msgs::msg::Path>("plan", peral::Qos::latched());
   auto& status = h.record<peral::msg::PlannerStatus>("planner/status");
   h.start();

@@ -19,7 +19,8 @@ struct Box {
 Box bbox(const TrajectoryResult& r) {
   Box b;
   for (const auto& s : r.samples) {
-    b.x0 = std::min(b.x0, s.x), b.x1 = std::max(b.x1, s.x), b.y0 = std::min(b.y0, s.y), b.y1 = std::max(b.y1, s.y);
+    b.x0 = std::min(b.x0, s.x), b.x1 = std::max(b.x1, s.x), b.y0 = std::min(b.y0, s.y),
+    b.y1 = std::max(b.y1, s.y);
   }
   return b;
 }
@@ -36,7 +37,9 @@ void expect_consistent(const TrajectoryResult& r, const TrajectoryConfig& c) {
     const double dt = b.t - a.t;
     ASSERT_NEAR(std::hypot(b.x - a.x, b.y - a.y) / dt, m.v, 0.01) << k;
     if (m.v > 0.1) {
-      ASSERT_NEAR(std::remainder(std::atan2(b.y - a.y, b.x - a.x) - m.yaw, 2 * std::numbers::pi), 0.0, 0.02) << k;
+      ASSERT_NEAR(std::remainder(std::atan2(b.y - a.y, b.x - a.x) - m.yaw, 2 * std::numbers::pi),
+                  0.0, 0.02)
+          << k;
     }
     ASSERT_LE(std::abs(b.v - a.v) / dt, c.accel * 1.01) << k;
     vmax = std::max(vmax, m.v);
@@ -95,7 +98,8 @@ TEST(TrajectoryGenerator, OriginAndHeadingPlaceTheShape) {
   EXPECT_NEAR(r.samples.front().x, 2.0, 1e-9);
   EXPECT_NEAR(r.samples.front().y, -1.0, 1e-9);
   EXPECT_NEAR(r.samples[5].yaw, std::numbers::pi / 2, 0.02);
-  for (const auto& s : r.samples) ASSERT_NEAR(std::hypot(s.x - 1.0, s.y + 1.0), 1.0, 1e-4);  // centre to the left
+  for (const auto& s : r.samples)
+    ASSERT_NEAR(std::hypot(s.x - 1.0, s.y + 1.0), 1.0, 1e-4);  // centre to the left
 }
 
 TEST(TrajectoryGenerator, PathFromCsvFile) {
@@ -136,7 +140,8 @@ TEST(TrajectoryGenerator, BadConfigsNameTheField) {
   c.laps = 1;
   c.shape = "file";
   c.file = "/nonexistent/path.csv";
-  EXPECT_NE(TrajectoryGenerator::generate(c).error.find("/nonexistent/path.csv"), std::string::npos);
+  EXPECT_NE(TrajectoryGenerator::generate(c).error.find("/nonexistent/path.csv"),
+            std::string::npos);
 }
 
 TEST(TrajectoryGenerator, ShortPathLowersCruiseSpeed) {

@@ -27,13 +27,15 @@ void write_sample(const fs::path& p, int n, bool close = true, std::size_t chunk
   McapWriter w;
   std::string err;
   ASSERT_TRUE(w.open(p.string(), {chunk, "ros2", "test"}, &err)) << err;
-  auto s = w.add_schema("std_msgs/msg/Header", "ros2msg", "builtin_interfaces/Time stamp\nstring frame_id\n");
+  auto s = w.add_schema("std_msgs/msg/Header", "ros2msg",
+                        "builtin_interfaces/Time stamp\nstring frame_id\n");
   auto a = w.add_channel(s, "a", "cdr", {{"offered_qos_profiles", ""}});
   auto b = w.add_channel(s, "b", "cdr");
   for (int i = 0; i < n; ++i) {
-    std::vector<std::uint8_t> payload(static_cast<std::size_t>(10 + i), static_cast<std::uint8_t>(i));
-    w.write(i % 3 ? a : b, static_cast<std::uint32_t>(i), 1000u * static_cast<std::uint64_t>(i), 7, payload.data(),
-            payload.size());
+    std::vector<std::uint8_t> payload(static_cast<std::size_t>(10 + i),
+                                      static_cast<std::uint8_t>(i));
+    w.write(i % 3 ? a : b, static_cast<std::uint32_t>(i), 1000u * static_cast<std::uint64_t>(i), 7,
+            payload.data(), payload.size());
   }
   if (close) {
     ASSERT_TRUE(w.close()) << w.error();
@@ -103,7 +105,8 @@ TEST(Mcap, EveryTruncationReadsWithoutCrashing) {
     std::ofstream(q, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(cut));
     McapReadStatus st;
     auto msgs = read_all(q, &st);
-    EXPECT_GE(msgs.size(), last) << "a longer prefix never yields fewer messages (cut " << cut << ")";
+    EXPECT_GE(msgs.size(), last) << "a longer prefix never yields fewer messages (cut " << cut
+                                 << ")";
     last = msgs.size();
     if (cut < bytes.size()) {
       EXPECT_FALSE(st.footer_ok) << "a cut file never passes as complete (cut " << cut << ")";

@@ -23,7 +23,9 @@ std::string read(const fs::path& p) {
   ss << in.rdbuf();
   return ss.str();
 }
-void write(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
+void write(const fs::path& p, const std::string& s) {
+  std::ofstream(p, std::ios::binary) << s;
+}
 
 class Keystore : public ::testing::Test {
  protected:
@@ -65,14 +67,16 @@ KeystoreReport Keystore::report_;
 
 TEST_F(Keystore, InitMakesEveryIdentityAndTheyPass) {
   EXPECT_EQ(report_.identities.size(), 4u);
-  for (auto id : {"robot1", "robot2", "station", "teleop"}) EXPECT_EQ(problem(root_ / "ks", id), "") << id;
+  for (auto id : {"robot1", "robot2", "station", "teleop"})
+    EXPECT_EQ(problem(root_ / "ks", id), "") << id;
   auto s = check_identity(identity_files((root_ / "ks").string(), "robot1"));
   EXPECT_EQ(s.subject, "CN=robot1");
   EXPECT_NEAR(static_cast<double>(s.not_after - std::time(nullptr)), 30 * 86400.0, 120.0);
   // The CA key is private to its owner.
   auto perms = fs::status(root_ / "ks/private/ca.key.pem").permissions();
   EXPECT_EQ(perms & (fs::perms::group_all | fs::perms::others_all), fs::perms::none);
-  EXPECT_THROW(init_keystore({(root_ / "ks").string(), {"robot"}, 30, {}}), SecurityError) << "refuses to overwrite";
+  EXPECT_THROW(init_keystore({(root_ / "ks").string(), {"robot"}, 30, {}}), SecurityError)
+      << "refuses to overwrite";
 }
 
 TEST_F(Keystore, PermissionsMatchTheRoles) {
@@ -81,14 +85,18 @@ TEST_F(Keystore, PermissionsMatchTheRoles) {
   const std::string teleop = read(root_ / "ks/identities/teleop/permissions.xml");
   // robot: commands only as a subscriber, denied as a publisher before the general allow.
   EXPECT_LT(robot.find("<deny_rule>"), robot.find("<publish><topics><topic>rt/*</topic>"));
-  EXPECT_NE(robot.find("<subscribe><topics><topic>rt/cmd/manual</topic><topic>rt/goal</topic><topic>rt/map/save</topic>"),
+  EXPECT_NE(robot.find("<subscribe><topics><topic>rt/cmd/manual</topic><topic>rt/goal</"
+                       "topic><topic>rt/map/save</topic>"),
             std::string::npos);
-  EXPECT_NE(station.find("<deny_rule><domains><id_range><min>0</min><max>232</max></id_range></domains><publish><topics><topic>rt/*"),
+  EXPECT_NE(station.find("<deny_rule><domains><id_range><min>0</min><max>232</max></id_range></"
+                         "domains><publish><topics><topic>rt/*"),
             std::string::npos);
   // station publishes only its own health (every host does), before the deny of everything else
-  EXPECT_LT(station.find("<publish><topics><topic>rt/diagnostics</topic></topics></publish>"), station.find("<deny_rule>"));
+  EXPECT_LT(station.find("<publish><topics><topic>rt/diagnostics</topic></topics></publish>"),
+            station.find("<deny_rule>"));
   EXPECT_EQ(station.find("cmd/manual"), std::string::npos);
-  EXPECT_NE(teleop.find("<publish><topics><topic>rt/cmd/manual</topic><topic>rt/goal</topic><topic>rt/diagnostics</topic></topics></publish>"),
+  EXPECT_NE(teleop.find("<publish><topics><topic>rt/cmd/manual</topic><topic>rt/goal</"
+                        "topic><topic>rt/diagnostics</topic></topics></publish>"),
             std::string::npos);
   const std::string gov = read(root_ / "ks/governance.xml");
   EXPECT_NE(gov.find("<allow_unauthenticated_participants>false"), std::string::npos);
@@ -99,7 +107,8 @@ TEST_F(Keystore, MissingFileIsNamed) {
   auto d = copy("missing");
   fs::remove(d / "identities/station/key.pem");
   auto p = problem(d, "station");
-  EXPECT_NE(p.find((d / "identities/station/key.pem").string() + ": not found"), std::string::npos) << p;
+  EXPECT_NE(p.find((d / "identities/station/key.pem").string() + ": not found"), std::string::npos)
+      << p;
   EXPECT_NE(problem(d, "nobody").find("no identity 'nobody'"), std::string::npos);
 }
 
@@ -133,41 +142,53 @@ TEST_F(Keystore, TamperedGovernanceIsRejected) {
 
 TEST_F(Keystore, FilesOfAnotherCaAreRejected) {
   auto d = copy("foreign");
-  fs::copy_file(root_ / "other/identities/station/permissions.p7s", d / "identities/station/permissions.p7s",
-                fs::copy_options::overwrite_existing);
+  fs::copy_file(root_ / "other/identities/station/permissions.p7s",
+                d / "identities/station/permissions.p7s", fs::copy_options::overwrite_existing);
   auto p = problem(d, "station");
-  EXPECT_NE(p.find("identities/station/permissions.p7s: signature does not verify against the CA"), std::string::npos) << p;
+  EXPECT_NE(p.find("identities/station/permissions.p7s: signature does not verify against the CA"),
+            std::string::npos)
+      << p;
   auto d2 = copy("foreign_cert");
   fs::copy_file(root_ / "other/identities/station/cert.pem", d2 / "identities/station/cert.pem",
                 fs::copy_options::overwrite_existing);
   p = problem(d2, "station");
-  EXPECT_NE(p.find("identities/station/cert.pem: not a valid certificate of the CA"), std::string::npos) << p;
+  EXPECT_NE(p.find("identities/station/cert.pem: not a valid certificate of the CA"),
+            std::string::npos)
+      << p;
 }
 
 TEST_F(Keystore, SomeoneElsesKeyOrPermissionsAreRejected) {
   auto d = copy("swapped");
-  fs::copy_file(d / "identities/teleop/key.pem", d / "identities/station/key.pem", fs::copy_options::overwrite_existing);
+  fs::copy_file(d / "identities/teleop/key.pem", d / "identities/station/key.pem",
+                fs::copy_options::overwrite_existing);
   auto p = problem(d, "station");
-  EXPECT_NE(p.find("identities/station/key.pem: is not the private key of"), std::string::npos) << p;
+  EXPECT_NE(p.find("identities/station/key.pem: is not the private key of"), std::string::npos)
+      << p;
   auto d2 = copy("swapped_perm");
   fs::copy_file(d2 / "identities/teleop/permissions.p7s", d2 / "identities/station/permissions.p7s",
                 fs::copy_options::overwrite_existing);
   p = problem(d2, "station");
-  EXPECT_NE(p.find("identities/station/permissions.p7s: no grant for CN=station"), std::string::npos) << p;
+  EXPECT_NE(p.find("identities/station/permissions.p7s: no grant for CN=station"),
+            std::string::npos)
+      << p;
 }
 
 TEST_F(Keystore, ExpiredAndNotYetValidIdentities) {
   auto d = copy("expired");
-  issue_identity(d.string(), "robot1", Role::Robot, {parse_iso_utc("2020-01-01T00:00:00"), parse_iso_utc("2021-01-01T00:00:00")});
+  issue_identity(d.string(), "robot1", Role::Robot,
+                 {parse_iso_utc("2020-01-01T00:00:00"), parse_iso_utc("2021-01-01T00:00:00")});
   auto p = problem(d, "robot1");
-  EXPECT_NE(p.find("identities/robot1/cert.pem: the certificate of 'robot1' expired on 2021-01-01T00:00:00 UTC"),
-            std::string::npos) << p;
+  EXPECT_NE(p.find("identities/robot1/cert.pem: the certificate of 'robot1' expired on "
+                   "2021-01-01T00:00:00 UTC"),
+            std::string::npos)
+      << p;
   const std::time_t now = std::time(nullptr);
   issue_identity(d.string(), "robot2", Role::Robot, {now + 86400, now + 2 * 86400});
   p = problem(d, "robot2");
   EXPECT_NE(p.find("is not valid before"), std::string::npos) << p;
   // A grant checked on its own dates too (certificate still valid at that instant).
-  EXPECT_THROW(check_identity(identity_files((root_ / "ks").string(), "teleop"), now + 40 * 86400), SecurityError);
+  EXPECT_THROW(check_identity(identity_files((root_ / "ks").string(), "teleop"), now + 40 * 86400),
+               SecurityError);
 }
 
 TEST_F(Keystore, RevokedIdentityIsRejectedAndRotationIssuesAFreshOne) {

@@ -18,7 +18,8 @@ const World& lab() {
 std::vector<Ray> mid360_rays(std::size_t n) {
   Mid360Model m;
   std::vector<Ray> rays(n);
-  for (std::size_t k = 0; k < n; ++k) rays[k] = {Eigen::Vector3f(-2.5f, -1.6f, 0.3f), m.direction(k)};
+  for (std::size_t k = 0; k < n; ++k)
+    rays[k] = {Eigen::Vector3f(-2.5f, -1.6f, 0.3f), m.direction(k)};
   return rays;
 }
 }  // namespace
@@ -31,7 +32,8 @@ static void BM_RayCastMid360Frame(benchmark::State& st) {
     rc.cast(rays, 0.f, 40.f, hits);
     benchmark::DoNotOptimize(hits.data());
   }
-  st.counters["rays_per_s"] = benchmark::Counter(double(rays.size()) * double(st.iterations()), benchmark::Counter::kIsRate);
+  st.counters["rays_per_s"] = benchmark::Counter(double(rays.size()) * double(st.iterations()),
+                                                 benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RayCastMid360Frame)->Unit(benchmark::kMillisecond);
 
@@ -47,7 +49,8 @@ static void BM_RayCastMid360FrameCoherent(benchmark::State& st) {
     rc.cast(rays, 0.f, 40.f, hits, true);
     benchmark::DoNotOptimize(hits.data());
   }
-  st.counters["rays_per_s"] = benchmark::Counter(double(rays.size()) * double(st.iterations()), benchmark::Counter::kIsRate);
+  st.counters["rays_per_s"] = benchmark::Counter(double(rays.size()) * double(st.iterations()),
+                                                 benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RayCastMid360FrameCoherent)->Unit(benchmark::kMillisecond);
 
@@ -56,15 +59,18 @@ static void BM_RayCastRandom(benchmark::State& st) {
   Rng rng(1);
   std::vector<Ray> rays(100000);
   for (auto& r : rays) {
-    const Eigen::Vector3f o(float(-3.5 + 7 * rng.uniform()), float(-2.5 + 5 * rng.uniform()), float(0.2 + 2.5 * rng.uniform()));
-    r = {o, Eigen::Vector3f(float(rng.gauss()), float(rng.gauss()), float(rng.gauss())).normalized()};
+    const Eigen::Vector3f o(float(-3.5 + 7 * rng.uniform()), float(-2.5 + 5 * rng.uniform()),
+                            float(0.2 + 2.5 * rng.uniform()));
+    r = {o,
+         Eigen::Vector3f(float(rng.gauss()), float(rng.gauss()), float(rng.gauss())).normalized()};
   }
   std::vector<RayHit> hits(rays.size());
   for (auto _ : st) {
     rc.cast(rays, 0.f, 40.f, hits);
     benchmark::DoNotOptimize(hits.data());
   }
-  st.counters["rays_per_s"] = benchmark::Counter(double(rays.size()) * double(st.iterations()), benchmark::Counter::kIsRate);
+  st.counters["rays_per_s"] = benchmark::Counter(double(rays.size()) * double(st.iterations()),
+                                                 benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RayCastRandom)->Unit(benchmark::kMillisecond);
 
@@ -81,7 +87,8 @@ static void BM_SimulatorLabRealtimeFactor(benchmark::State& st) {
     benchmark::DoNotOptimize(out.frames.data());
   }
   // Each iteration simulates 0.1 s: realtime factor = 0.1 s / wall time per iteration.
-  st.counters["sim_s_per_s"] = benchmark::Counter(0.1 * double(st.iterations()), benchmark::Counter::kIsRate);
+  st.counters["sim_s_per_s"] =
+      benchmark::Counter(0.1 * double(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SimulatorLabRealtimeFactor)->Unit(benchmark::kMillisecond);
 

@@ -22,7 +22,8 @@ static void BM_SimComponentLabLockstep(benchmark::State& st) {
     clouds.clear();
   }
   const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
-  st.counters["sim_s_per_s"] = benchmark::Counter(double(st.iterations()), benchmark::Counter::kIsRate);
+  st.counters["sim_s_per_s"] =
+      benchmark::Counter(double(st.iterations()), benchmark::Counter::kIsRate);
   st.counters["sim_s_per_process_cpu_s"] = double(st.iterations()) / cpu;
 }
 BENCHMARK(BM_SimComponentLabLockstep)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -23,7 +23,9 @@ bool same(const SimOutput& a, const SimOutput& b) {
   for (std::size_t i = 0; i < a.frames.size(); ++i) {
     const auto& pa = a.frames[i].points;
     const auto& pb = b.frames[i].points;
-    if (pa.size() != pb.size() || std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(LidarPoint)) != 0) return false;
+    if (pa.size() != pb.size() ||
+        std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(LidarPoint)) != 0)
+      return false;
   }
   for (std::size_t i = 0; i < a.imu.size(); ++i)
     if (a.imu[i].gyro != b.imu[i].gyro || a.imu[i].accel != b.imu[i].accel) return false;

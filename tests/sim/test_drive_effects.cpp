@@ -13,7 +13,9 @@ using namespace peral::sim;
 
 namespace {
 
-SphereConfig built_sphere() { return platform_defaults(PlatformKind::Sphere).sphere; }
+SphereConfig built_sphere() {
+  return platform_defaults(PlatformKind::Sphere).sphere;
+}
 
 /// Distance [m] the shell rolls in `seconds` under a constant command u on both wheels.
 double roll_distance(const SphereConfig& c, double u, double seconds) {
@@ -70,7 +72,8 @@ TEST(DriveEffects, SphereCommandBelowTheDeadbandDoesNotMoveIt) {
   ASSERT_GT(c.deadband, 0.0);
   EXPECT_LT(std::abs(roll_distance(c, 0.9 * c.deadband, 3.0)), 1e-3);
   // The same command moves an ideal drive, and a command above the deadband moves the real one.
-  EXPECT_GT(roll_distance(ideal_drive(c), 0.9 * c.deadband, 3.0), 0.5 * 0.9 * c.deadband * c.wheel_radius * 3.0);
+  EXPECT_GT(roll_distance(ideal_drive(c), 0.9 * c.deadband, 3.0),
+            0.5 * 0.9 * c.deadband * c.wheel_radius * 3.0);
   EXPECT_GT(roll_distance(c, 1.2 * c.deadband, 3.0), 0.5 * 1.2 * c.deadband * c.wheel_radius * 3.0);
 }
 
@@ -85,7 +88,8 @@ TEST(DriveEffects, MecanumCommandBelowTheDeadbandDoesNotMoveIt) {
     return b.speed();
   };
   EXPECT_EQ(speed_after(c, 0.9 * c.deadband), 0.0);
-  EXPECT_GT(speed_after(c, 1.2 * c.deadband), 0.8 * c.roller_efficiency * 1.2 * c.deadband * c.wheel_radius);
+  EXPECT_GT(speed_after(c, 1.2 * c.deadband),
+            0.8 * c.roller_efficiency * 1.2 * c.deadband * c.wheel_radius);
   MecanumConfig no_db = c;
   no_db.deadband = 0;
   EXPECT_GT(speed_after(no_db, 0.9 * c.deadband), 0.0);
@@ -123,7 +127,8 @@ TEST(DriveEffects, WheelOdometryOverestimatesTheClimbByTheCreepSlip) {
   SphereDynamics rigid(ideal_drive(c));
   rigid.set_command(0.2 / c.wheel_radius, 0.2 / c.wheel_radius);
   for (int i = 0; i < 5000; ++i) rigid.step(1e-3, 10.0 * M_PI / 180);
-  EXPECT_NEAR(c.wheel_radius * rigid.state().wheel_angle, c.shell_radius * (rigid.state().phi + rigid.state().theta), 1e-6);
+  EXPECT_NEAR(c.wheel_radius * rigid.state().wheel_angle,
+              c.shell_radius * (rigid.state().phi + rigid.state().theta), 1e-6);
 }
 
 TEST(DriveEffects, FrictionLimitsTheShellTorqueAndTheSlope) {
@@ -134,7 +139,9 @@ TEST(DriveEffects, FrictionLimitsTheShellTorqueAndTheSlope) {
   for (int i = 0; i < 3000; ++i) {
     s.step(1e-3, 0.0);
     slid = slid || s.sliding();
-    ASSERT_LE(std::abs(s.torque()), c.traction_mu * s.normal_force(s.state()) * c.shell_radius * 1.02 + 1e-6) << i;
+    ASSERT_LE(std::abs(s.torque()),
+              c.traction_mu * s.normal_force(s.state()) * c.shell_radius * 1.02 + 1e-6)
+        << i;
   }
   EXPECT_TRUE(slid);
   // The traction limit is below the pendulum's: a slope between the two cannot be climbed with
@@ -192,9 +199,11 @@ TEST(DriveEffects, FeedbackIsQuantisedToWholeEncoderCounts) {
   }
   for (const auto& g : out.truth)
     if (g.t > 2.0) truth += g.state.wheel_left, ++k;
-  // Counting loses nothing on average: the mean report equals the true mean speed to a fraction of a count.
+  // Counting loses nothing on average: the mean report equals the true mean speed to a fraction of
+  // a count.
   EXPECT_NEAR(sum / n, truth / k, 0.05 * step);
-  EXPECT_GT(step, 0.2);  // 0.28 rad/s per count at 100 Hz: coarse next to a 0.3 m/s (8.6 rad/s) wheel
+  EXPECT_GT(step,
+            0.2);  // 0.28 rad/s per count at 100 Hz: coarse next to a 0.3 m/s (8.6 rad/s) wheel
 }
 
 TEST(DriveEffects, MecanumWheelOdometryRunsAheadOfTheBodyByTheRollerSlip) {
@@ -209,7 +218,8 @@ TEST(DriveEffects, MecanumWheelOdometryRunsAheadOfTheBodyByTheRollerSlip) {
   SimOutput out;
   sim.advance_to(10.0, out);
   double wheel = 0;
-  for (const auto& f : out.feedback) wheel += 0.5 * (f.left + f.right) * cfg.platform.mecanum.command_radius / cfg.feedback_rate;
+  for (const auto& f : out.feedback)
+    wheel += 0.5 * (f.left + f.right) * cfg.platform.mecanum.command_radius / cfg.feedback_rate;
   const double body = sim.truth().distance;
   const double eta = cfg.platform.mecanum.roller_efficiency;
   EXPECT_NEAR(body / wheel, eta, 0.03) << "body " << body << " wheel odometry " << wheel;

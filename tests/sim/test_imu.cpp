@@ -8,7 +8,9 @@
 using namespace peral::sim;
 
 namespace {
-World lab() { return World::load(World::resolve("lab")); }
+World lab() {
+  return World::load(World::resolve("lab"));
+}
 
 Eigen::Vector3d mean_accel(const std::vector<ImuSample>& s) {
   Eigen::Vector3d m = Eigen::Vector3d::Zero();

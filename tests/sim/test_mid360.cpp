@@ -23,7 +23,8 @@ double coverage(const Mid360Model& m, std::uint64_t n) {
   std::set<int> cells;
   for (std::uint64_t k = 0; k < n; ++k) {
     const Eigen::Vector3f d = m.direction(k);
-    const double az = std::atan2(d.y(), d.x()) * 180 / M_PI + 180, el = std::asin(d.z()) * 180 / M_PI + 7;
+    const double az = std::atan2(d.y(), d.x()) * 180 / M_PI + 180,
+                 el = std::asin(d.z()) * 180 / M_PI + 7;
     cells.insert(int(std::floor(az)) * 100 + int(std::floor(el)));
   }
   return double(cells.size()) / (360.0 * 59.0);
@@ -76,13 +77,16 @@ TEST(Mid360, CoverageGrowsWithIntegrationTime) {
 
 TEST(Mid360, RayToPlaneAndBoxReturnsAnalyticDistance) {
   const World w = World::parse(
-      "name: t\nfloor: {x: [-50, 50], y: [-50, 50]}\nobjects:\n  - box: {center: [6, 0, 1], size: [2, 4, 2]}\n",
+      "name: t\nfloor: {x: [-50, 50], y: [-50, 50]}\nobjects:\n  - box: {center: [6, 0, 1], size: "
+      "[2, 4, 2]}\n",
       "analytic", ".");
   RayCaster rc(w.mesh);
   const Eigen::Vector3f o(0, 0, 1.0);
   for (double el_deg : {-5.0, -10.0, -30.0, -60.0}) {  // floor plane: range = h / sin(-el)
     const double el = el_deg * M_PI / 180;
-    const Ray r{o, Eigen::Vector3f(-float(std::cos(el)), 0.3f * float(std::cos(el)), float(std::sin(el))).normalized()};  // away from the box
+    const Ray r{
+        o, Eigen::Vector3f(-float(std::cos(el)), 0.3f * float(std::cos(el)), float(std::sin(el)))
+               .normalized()};  // away from the box
     const RayHit h = rc.cast_one(r);
     ASSERT_TRUE(h.hit());
     EXPECT_NEAR(h.range, 1.0 / -r.dir.z(), 1e-4) << el_deg;
@@ -138,7 +142,8 @@ TEST(Mid360, BatchDirectionsMatchSingle) {
   std::vector<Eigen::Vector3f> batch(5000);
   const std::uint64_t k0 = 123456789;
   m.directions(k0, batch.size(), batch.data());
-  for (std::size_t i = 0; i < batch.size(); i += 7) EXPECT_LT((batch[i] - m.direction(k0 + i)).norm(), 1e-5f) << i;
+  for (std::size_t i = 0; i < batch.size(); i += 7)
+    EXPECT_LT((batch[i] - m.direction(k0 + i)).norm(), 1e-5f) << i;
 }
 
 // Embree selects AVX2/AVX-512 kernels at run time; their hit distances differ from SSE's in the
@@ -148,7 +153,8 @@ TEST(RayCaster, DefaultDeviceGivesTheSameBitsAsTheBaselineIsa) {
 #if !(defined(__x86_64__) && defined(__GNUC__))
   GTEST_SKIP() << "ISA pinning applies to x86-64 only";
 #else
-  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma")) GTEST_SKIP() << "CPU without AVX2/FMA";
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma"))
+    GTEST_SKIP() << "CPU without AVX2/FMA";
   const World w = World::load(World::resolve("lab"));
   RayCaster pinned(w.mesh);
   RayCaster baseline(w.mesh, {}, "threads=1,set_affinity=0,isa=avx2");
@@ -167,7 +173,9 @@ TEST(RayCaster, DefaultDeviceGivesTheSameBitsAsTheBaselineIsa) {
   baseline.cast(rays, 0.1f, 70.f, b);
   std::size_t differ = 0;
   for (std::size_t i = 0; i < rays.size(); ++i)
-    if (std::memcmp(&a[i].range, &b[i].range, sizeof(float)) != 0 || a[i].primitive != b[i].primitive) ++differ;
+    if (std::memcmp(&a[i].range, &b[i].range, sizeof(float)) != 0 ||
+        a[i].primitive != b[i].primitive)
+      ++differ;
   EXPECT_EQ(differ, 0u) << "of " << rays.size() << " rays";
 #endif
 }

@@ -19,7 +19,8 @@ const World& open_floor() {
   return w;
 }
 
-std::unique_ptr<Simulator> make(PlatformKind k, double seconds, double v, double w, SimOutput& out) {
+std::unique_ptr<Simulator> make(PlatformKind k, double seconds, double v, double w,
+                                SimOutput& out) {
   SimConfig cfg;
   cfg.lidar_enabled = false;
   cfg.platform = platform_defaults(k);
@@ -44,7 +45,8 @@ TEST(Platform, MecanumBaseStaysLevelAndTracksSpeedWithRollerSlip) {
   SimOutput out;
   auto sim = make(PlatformKind::Wheeled, 3.0, 0.5, 0.0, out);
   double worst = 0;
-  for (const auto& g : out.truth) worst = std::max({worst, std::abs(g.state.unit_pitch), std::abs(g.state.unit_roll)});
+  for (const auto& g : out.truth)
+    worst = std::max({worst, std::abs(g.state.unit_pitch), std::abs(g.state.unit_roll)});
   EXPECT_LT(worst, 0.01);
   EXPECT_GT(worst, 0.0);  // a little vibration and load-transfer pitch
   const auto& mc = sim->platform().config().mecanum;
@@ -55,14 +57,17 @@ TEST(Platform, MecanumBaseStaysLevelAndTracksSpeedWithRollerSlip) {
 
 TEST(Platform, MecanumWheelSaturationAndTractionLimitedSlope) {
   const MecanumConfig mc;
-  EXPECT_NEAR(MecanumBase(mc).max_slope() * 180 / M_PI, std::atan(0.30 / std::sqrt(2.0)) * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(MecanumBase(mc).max_slope() * 180 / M_PI,
+              std::atan(0.30 / std::sqrt(2.0)) * 180 / M_PI, 1e-9);
   EXPECT_LT(MecanumBase(mc).max_slope(), 14 * M_PI / 180);  // cannot climb the tactical 14 deg ramp
   for (double deg : {6.0, 14.0}) {
     MecanumBase b(mc);
     b.set_command(0.4 / 0.035, 0.4 / 0.035);
     for (int i = 0; i < 5000; ++i) b.step(0.001, deg * M_PI / 180);
-    if (deg < 10) EXPECT_GT(b.speed(), 0.3) << deg;  // climbs
-    else EXPECT_LT(b.speed(), 0.0) << deg;           // wheels spin, the base slides back
+    if (deg < 10)
+      EXPECT_GT(b.speed(), 0.3) << deg;  // climbs
+    else
+      EXPECT_LT(b.speed(), 0.0) << deg;  // wheels spin, the base slides back
     EXPECT_EQ(b.traction_limited(), deg > 10) << deg;
   }
   MecanumBase fast(mc);  // 5 m/s asked: wheels saturate at max_wheel_speed
@@ -121,10 +126,12 @@ TEST(Platform, RotatingMountKeepsTheImuOnTheBase) {
   EXPECT_NEAR((s.imu.translation() - s.lidar.translation()).norm(), 0.0, 1e-12);
   EXPECT_NEAR(Eigen::AngleAxisd(s.imu.linear().transpose() * s.robot.linear()).angle(), 0.0, 1e-6);
   const Eigen::Matrix3d spin = s.imu.linear().transpose() * s.lidar.linear();
-  EXPECT_TRUE(spin.isApprox(Eigen::AngleAxisd(s.mount_angle, Eigen::Vector3d::UnitX()).toRotationMatrix(), 1e-9));
+  EXPECT_TRUE(spin.isApprox(
+      Eigen::AngleAxisd(s.mount_angle, Eigen::Vector3d::UnitX()).toRotationMatrix(), 1e-9));
   ASSERT_GT(out.imu.size(), 300u);
   Eigen::Vector3d gyro = Eigen::Vector3d::Zero(), acc = Eigen::Vector3d::Zero();
-  for (const auto& m : out.imu) gyro += m.gyro / double(out.imu.size()), acc += m.accel / double(out.imu.size());
+  for (const auto& m : out.imu)
+    gyro += m.gyro / double(out.imu.size()), acc += m.accel / double(out.imu.size());
   EXPECT_LT(gyro.norm(), 0.01);  // bias only; a spinning IMU would read 1 rad/s
   EXPECT_NEAR(acc.z(), 9.81, 0.1);
   EXPECT_LT(acc.head<2>().norm(), 0.1);
@@ -146,8 +153,10 @@ TEST(Platform, SphereLeansIntoALeftTurn) {
   const double expected = sim->platform().sphere().quasi_static_roll(0.4 * 0.8);
   EXPECT_GT(mean_roll, 0.005);  // COM swings in (left) ...
   EXPECT_NEAR(mean_roll, expected, 0.2 * expected);
-  const Eigen::Vector3d up_in_robot = sim->truth().robot.linear().transpose() * sim->truth().lidar.linear().col(2);
-  EXPECT_LT(up_in_robot.y(), 0.0);  // ... so the LiDAR above the centre tilts out of the turn (right)
+  const Eigen::Vector3d up_in_robot =
+      sim->truth().robot.linear().transpose() * sim->truth().lidar.linear().col(2);
+  EXPECT_LT(up_in_robot.y(),
+            0.0);  // ... so the LiDAR above the centre tilts out of the turn (right)
   EXPECT_NEAR(sim->truth().yaw_rate, 0.8, 0.03);
 }
 
@@ -174,26 +183,30 @@ TEST(Platform, SphereBuiltFromItsPartsKeepsTheLidarInsideTheShell) {
       pf.sphere().state().theta = th;
       pf.sphere().state().psi = ps;
       pf.place({});
-      const double d_centre = (pf.state().lidar.translation() - pf.state().robot.translation()).norm();
+      const double d_centre =
+          (pf.state().lidar.translation() - pf.state().robot.translation()).norm();
       ASSERT_LT(d_centre, s.shell_radius - kPeralShellThickness) << th << " " << ps;
     }
-  PlatformConfig high = c;  // the MID360 raised until its top corners leave the shell
+  PlatformConfig high = c;       // the MID360 raised until its top corners leave the shell
   high.lidar_offset.z() = 0.11;  // optical centre still inside, top corners out
   EXPECT_NE(validate_platform(high).find("stick out"), std::string::npos);
   EXPECT_THROW(Platform(high, Pose2D{}, Rng(1)), std::invalid_argument);
 }
 
 TEST(Platform, LidarHeightsAndBlindRadiiAtRest) {
-  const auto sphere = platform_defaults(PlatformKind::Sphere), mec = platform_defaults(PlatformKind::Wheeled),
-             tilt = platform_defaults(PlatformKind::StaticTilt), quad = platform_defaults(PlatformKind::Rotating);
+  const auto sphere = platform_defaults(PlatformKind::Sphere),
+             mec = platform_defaults(PlatformKind::Wheeled),
+             tilt = platform_defaults(PlatformKind::StaticTilt),
+             quad = platform_defaults(PlatformKind::Rotating);
   EXPECT_NEAR(lidar_height_at_rest(sphere), 0.172, 1e-9);
   EXPECT_NEAR(lidar_height_at_rest(mec), 0.207, 1e-9);
   const double t7 = std::tan(7 * M_PI / 180);
   EXPECT_NEAR(floor_blind_radius(sphere, -7).min, 0.172 / t7, 1e-3);
   EXPECT_NEAR(floor_blind_radius(mec, -7).max, 0.207 / t7, 1e-3);
   EXPECT_NEAR(floor_blind_radius(tilt, -7).min, 0.207 / std::tan(17 * M_PI / 180), 1e-3);  // ahead
-  EXPECT_NEAR(floor_blind_radius(quad, -7).min, 0.70 / t7, 1e-3);                         // mount at 0
-  EXPECT_LT(floor_blind_radius(quad, -7, M_PI / 2).min, 0.01);  // rolled 90 deg: looks straight down
+  EXPECT_NEAR(floor_blind_radius(quad, -7).min, 0.70 / t7, 1e-3);  // mount at 0
+  EXPECT_LT(floor_blind_radius(quad, -7, M_PI / 2).min,
+            0.01);  // rolled 90 deg: looks straight down
 }
 
 TEST(Platform, ObstaclesStopTheRobot) {

@@ -29,11 +29,13 @@ TEST(ReferenceScan, LabScanCoversFloorWallsAndFurniture) {
   }
   EXPECT_GT(floor, 2500u);
   EXPECT_GT(desk, 100u);
-  const fs::path dir = fs::temp_directory_path() / ("peral_sim_ref_test_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("peral_sim_ref_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::string why;
   ASSERT_TRUE(write_pcd((dir / "lab.pcd").string(), res.voxel_points, &why)) << why;
-  ASSERT_TRUE(write_octomap_bt((dir / "lab.bt").string(), res.voxel_points, cfg.resolution, &why)) << why;
+  ASSERT_TRUE(write_octomap_bt((dir / "lab.bt").string(), res.voxel_points, cfg.resolution, &why))
+      << why;
   std::ifstream pcd(dir / "lab.pcd");
   std::string first;
   std::getline(pcd, first);
@@ -69,7 +71,8 @@ TEST(ReferenceScan, LabelsHeightsAndWhatTheSurveyCannotSee) {
     if (res.labels[i] == 0) {
       ++floor;
       floor_low += std::abs(res.heights[i]) < 0.05f;
-      if (p.z() > 0.2f) ++ramp_top, ramp_top_low += std::abs(res.heights[i]) < 0.05f;  // top or sides
+      if (p.z() > 0.2f)
+        ++ramp_top, ramp_top_low += std::abs(res.heights[i]) < 0.05f;  // top or sides
     }
     targets += res.labels[i] == 5;
   }
@@ -77,7 +80,7 @@ TEST(ReferenceScan, LabelsHeightsAndWhatTheSurveyCannotSee) {
   EXPECT_GT(double(floor_low), 0.5 * floor);
   EXPECT_GT(ramp_top, 20u);       // the ramp (slope, platform, sides), 0.2-0.6 m up
   EXPECT_GT(ramp_top_low, 100u);  // its walkable surface is ground: height ~0 above it
-  EXPECT_GT(targets, 5u);  // the lying dummy
+  EXPECT_GT(targets, 5u);         // the lying dummy
   EXPECT_GT(res.surface_surveyed, 0.5);
   EXPECT_LT(res.surface_surveyed, 1.0);
   // A far less sensitive scanner (the MID360's 40 m at 10 %) loses grazing floor returns.
@@ -86,7 +89,8 @@ TEST(ReferenceScan, LabelsHeightsAndWhatTheSurveyCannotSee) {
 }
 
 TEST(WorldPreview, WritesAPngForEveryShippedWorld) {
-  const fs::path dir = fs::temp_directory_path() / ("peral_sim_preview_test_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("peral_sim_preview_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   for (const char* name : {"lab", "corridor", "tactical"}) {
     const World w = World::load(World::resolve(name));

@@ -30,8 +30,9 @@ double returned_share(const ReturnModel& m, const RayHit& hit, int n, std::uint6
 }
 
 World flat_floor(double half, double reflectivity) {
-  return World::parse("name: f\nfloor: {x: [" + std::to_string(-half) + ", " + std::to_string(half) + "], y: [" +
-                          std::to_string(-half) + ", " + std::to_string(half) +
+  return World::parse("name: f\nfloor: {x: [" + std::to_string(-half) + ", " +
+                          std::to_string(half) + "], y: [" + std::to_string(-half) + ", " +
+                          std::to_string(half) +
                           "], reflectivity: " + std::to_string(reflectivity) + "}\n",
                       "floor", ".");
 }
@@ -48,17 +49,20 @@ TEST(ReturnModel, FloorLosesReturnsWithIncidenceAsTheModelSays) {
   double prev = 1.1;
   for (double inc_deg : {0.0, 60.0, 80.0, 84.0, 86.0, 88.0}) {
     const double inc = inc_deg * kDeg, h = r * std::cos(inc);
-    const Ray ray{Eigen::Vector3f(0, 0, float(h)), Eigen::Vector3f(float(std::sin(inc)), 0, -float(std::cos(inc)))};
+    const Ray ray{Eigen::Vector3f(0, 0, float(h)),
+                  Eigen::Vector3f(float(std::sin(inc)), 0, -float(std::cos(inc)))};
     const RayHit hit = rc.cast_one(ray);
     ASSERT_TRUE(hit.hit());
     ASSERT_NEAR(hit.range, r, 1e-3);
     ASSERT_NEAR(hit.cos_incidence, std::cos(inc), 1e-4);
     ASSERT_FLOAT_EQ(hit.reflectivity, 0.24f);
     const double p = expected_p(0.24, std::cos(inc), r);
-    EXPECT_NEAR(model.probability(hit.reflectivity, hit.cos_incidence, hit.range), p, 1e-4) << inc_deg;
+    EXPECT_NEAR(model.probability(hit.reflectivity, hit.cos_incidence, hit.range), p, 1e-4)
+        << inc_deg;
     const int n = 20000;
     const double share = returned_share(model, hit, n, 7 + std::uint64_t(inc_deg));
-    EXPECT_NEAR(share, p, 4 * std::sqrt(p * (1 - p) / n) + 2e-3) << "incidence " << inc_deg << " deg";
+    EXPECT_NEAR(share, p, 4 * std::sqrt(p * (1 - p) / n) + 2e-3)
+        << "incidence " << inc_deg << " deg";
     EXPECT_LT(share, prev) << "returns must thin out as incidence grows (" << inc_deg << " deg)";
     prev = share;
   }
@@ -70,13 +74,15 @@ TEST(ReturnModel, WallAtTenAndEightyPercentGivesTheDatasheetRanges) {
   EXPECT_NEAR(model.range_at(0.10), 40.0, 1e-9);
   EXPECT_NEAR(model.range_at(0.80), 70.0, 1e-9);  // the ceiling, below the r^2 law's 113 m
   for (double rho : {0.10, 0.80}) {
-    const World w = World::parse("name: wall\nfloor: {x: [-1, 1], y: [-1, 1]}\nobjects:\n"
-                                 "  - box: {center: [100, 0, 0], size: [1, 100, 100], reflectivity: " +
-                                     std::to_string(rho) + "}\n",
-                                 "wall", ".");
+    const World w = World::parse(
+        "name: wall\nfloor: {x: [-1, 1], y: [-1, 1]}\nobjects:\n"
+        "  - box: {center: [100, 0, 0], size: [1, 100, 100], reflectivity: " +
+            std::to_string(rho) + "}\n",
+        "wall", ".");
     RayCaster rc(w.mesh);
     auto share_at = [&](double d) {  // sensor d metres in front of the wall face (x = 99.5)
-      const RayHit hit = rc.cast_one({Eigen::Vector3f(float(99.5 - d), 0, 0), Eigen::Vector3f(1, 0, 0)});
+      const RayHit hit =
+          rc.cast_one({Eigen::Vector3f(float(99.5 - d), 0, 0), Eigen::Vector3f(1, 0, 0)});
       EXPECT_TRUE(hit.hit());
       EXPECT_NEAR(hit.range, d, 1e-3);
       return returned_share(model, hit, 10000, 3);
@@ -96,10 +102,12 @@ TEST(ReturnModel, WallAtTenAndEightyPercentGivesTheDatasheetRanges) {
 
 TEST(ReturnModel, RangeNoiseGrowsWithTheFootprintOnInclinedSurfaces) {
   const ReturnModel model;
-  EXPECT_NEAR(model.range_sigma(0.10, 1.0, 10.0), 0.02, 1e-9);  // datasheet 2 cm at normal incidence
+  EXPECT_NEAR(model.range_sigma(0.10, 1.0, 10.0), 0.02,
+              1e-9);  // datasheet 2 cm at normal incidence
   EXPECT_NEAR(model.range_sigma(0.10, 1.0, 40.0), 0.02 * 4.0, 1e-9);  // q = 1: sigma0 sqrt(16/1)
   // Floor at 4 m from 0.19 m: tan θ = sqrt(4² − 0.19²)/0.19, σ_fp = r δ tan θ / √12.
-  const double c = 0.19 / 4.0, tn = std::sqrt(1 - c * c) / c, fp = 4.0 * 0.0049 * tn / std::sqrt(12.0);
+  const double c = 0.19 / 4.0, tn = std::sqrt(1 - c * c) / c,
+               fp = 4.0 * 0.0049 * tn / std::sqrt(12.0);
   EXPECT_NEAR(model.range_sigma(1.0, c, 4.0), std::hypot(0.02, fp), 1e-9);  // bright: q > 16
   // Sampled: mean unbiased, σ as stated (a bright floor so almost all draws return).
   RayHit hit;
@@ -134,11 +142,13 @@ TEST(Mid360Pattern, ElevationDensityIsUniformOverTheBand) {
     ++bins[std::clamp(int(std::floor(el + 7.0)), 0, 58)];
   }
   EXPECT_NEAR(double(low5) / n, 5.0 / 59.0, 0.005);  // was 19 % with the sinusoidal sweep
-  for (int b = 0; b < 59; ++b) EXPECT_NEAR(double(bins[b]) / n, 1.0 / 59.0, 0.25 / 59.0) << "bin " << b - 7 << " deg";
+  for (int b = 0; b < 59; ++b)
+    EXPECT_NEAR(double(bins[b]) / n, 1.0 / 59.0, 0.25 / 59.0) << "bin " << b - 7 << " deg";
 }
 
 TEST(Mid360Pattern, HorizontalSensorAt019mGetsThePredictedFloorDensity) {
-  // Fixed horizontal MID360 at 0.19 m (the mecanum baseline's optical centre) over a concrete floor.
+  // Fixed horizontal MID360 at 0.19 m (the mecanum baseline's optical centre) over a concrete
+  // floor.
   const double h = 0.19, rho = 0.24;
   const World w = flat_floor(30, rho);
   RayCaster rc(w.mesh);
@@ -173,6 +183,7 @@ TEST(Mid360Pattern, HorizontalSensorAt019mGetsThePredictedFloorDensity) {
     EXPECT_GT(predicted, 100.0) << rc_m;
     // Range noise moves a few points across the ring edges (symmetric), hence 8 % + 4 sigma.
     EXPECT_NEAR(double(returned), predicted, 0.08 * predicted + 4 * std::sqrt(predicted))
-        << "floor ring at " << rc_m << " m: " << returned << " returns, model predicts " << predicted;
+        << "floor ring at " << rc_m << " m: " << returned << " returns, model predicts "
+        << predicted;
   }
 }

@@ -65,20 +65,25 @@ TEST(SimComponent, BadParamsAreConfigErrors) {
   Harness h2;
   EXPECT_ANY_THROW(h2.add("sim", "b", "platform: hovercraft\n"));
   // A broken world file: the error names the file and line.
-  const auto bad = std::filesystem::temp_directory_path() / ("peral_sim_component_bad_world_" + std::to_string(::getpid()) + ".yaml");
-  std::ofstream(bad) << "name: x\nfloor: {x: [0, 1], y: [0, 1]}\nobjects:\n  - box: {center: [0, 0, 0], size: [1, -1, 1]}\n";
+  const auto bad = std::filesystem::temp_directory_path() /
+                   ("peral_sim_component_bad_world_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(bad) << "name: x\nfloor: {x: [0, 1], y: [0, 1]}\nobjects:\n  - box: {center: [0, "
+                        "0, 0], size: [1, -1, 1]}\n";
   Harness h3;
   try {
     h3.add("sim", "c", "world: " + bad.string() + "\n");
     ADD_FAILURE() << "no error for a negative box size";
   } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find(bad.filename().string() + ":4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(bad.filename().string() + ":4"), std::string::npos)
+        << e.what();
   }
 }
 
 TEST(SimComponent, EveryPlatformRuns) {
-  // Each platform carries its LiDAR at its own height (PLATFORMS.md): 0.172 / 0.207 / 0.207 / 0.70 m.
-  const std::map<std::string, double> height{{"sphere", 0.172}, {"wheeled", 0.207}, {"static_tilt", 0.207}, {"rotating", 0.70}};
+  // Each platform carries its LiDAR at its own height (PLATFORMS.md): 0.172 / 0.207 / 0.207 / 0.70
+  // m.
+  const std::map<std::string, double> height{
+      {"sphere", 0.172}, {"wheeled", 0.207}, {"static_tilt", 0.207}, {"rotating", 0.70}};
   for (const char* p : {"sphere", "wheeled", "static_tilt", "rotating"}) {
     Harness h;
     h.add("sim", "sim", std::string("world: corridor\nplatform: ") + p + "\n");
@@ -98,7 +103,8 @@ TEST(SimComponent, SensorsAndFeedbackArriveAfterTheirLatency) {
   // dynamics step); ground truth, for metrics only, is not delayed.
   Harness h;
   h.add("sim", "sim",
-        "world: lab\nplatform: sphere\nlidar_latency: 0.040\nimu_latency: 0.007\nfeedback_latency: 0.012\n");
+        "world: lab\nplatform: sphere\nlidar_latency: 0.040\nimu_latency: 0.007\nfeedback_latency: "
+        "0.012\n");
   auto& clouds = h.record<sensor_msgs::msg::PointCloud2>("lidar/raw", peral::Qos::sensor());
   auto& imu = h.record<sensor_msgs::msg::Imu>("imu", peral::Qos::sensor(200));
   auto& fb = h.record<peral::msg::WheelCommand>("drive/feedback", peral::Qos::sensor(20));
@@ -107,7 +113,8 @@ TEST(SimComponent, SensorsAndFeedbackArriveAfterTheirLatency) {
   h.run_for(1.0);
   auto age = [](const auto& r) { return (r.at - peral::from_msg(r.msg->header().stamp())).sec(); };
   ASSERT_GE(clouds.size(), 8u);
-  for (const auto& c : clouds) EXPECT_NEAR(age(c), 0.100 + 0.040, 1.1e-3);  // stamp = frame start, 0.1 s frames
+  for (const auto& c : clouds)
+    EXPECT_NEAR(age(c), 0.100 + 0.040, 1.1e-3);  // stamp = frame start, 0.1 s frames
   ASSERT_GE(imu.size(), 150u);
   for (const auto& s : imu) EXPECT_NEAR(age(s), 0.007, 1.1e-3);
   ASSERT_GE(fb.size(), 80u);
@@ -123,5 +130,6 @@ TEST(SimComponent, IdealDriveTurnsTheLatenciesOff) {
   h.start();
   h.run_for(0.5);
   ASSERT_FALSE(clouds.empty());
-  EXPECT_NEAR((clouds.back().at - peral::from_msg(clouds.back().msg->header().stamp())).sec(), 0.1, 1e-6);
+  EXPECT_NEAR((clouds.back().at - peral::from_msg(clouds.back().msg->header().stamp())).sec(), 0.1,
+              1e-6);
 }

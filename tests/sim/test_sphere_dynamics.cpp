@@ -52,7 +52,8 @@ TEST(SphereDynamics, EnergyConservedWithoutTorqueOrDamping) {
       worst = std::max(worst, std::abs(s.energy(0.0) - e0));
     }
     // Relative to the energy scale of the motion (kinetic + potential swing), < 0.5 %.
-    const double scale = std::abs(e0 - (-2 * s.config().unit_mass * 9.81 * s.config().unit_com_offset));
+    const double scale =
+        std::abs(e0 - (-2 * s.config().unit_mass * 9.81 * s.config().unit_com_offset));
     EXPECT_LT(worst / scale, 0.005) << "mode " << int(mode);
   }
 }
@@ -74,7 +75,8 @@ TEST(SphereDynamics, FreeJointPitchFrequencyMatchesLinearisedValue) {
   SphereDynamics s(undamped(JointMode::Free));
   s.state().theta = 0.02;
   const double w = measured_frequency(s, 1e-3, 10.0);
-  EXPECT_NEAR(w / s.free_frequency(), 1.0, 0.05) << "measured " << w << " analytic " << s.free_frequency();
+  EXPECT_NEAR(w / s.free_frequency(), 1.0, 0.05)
+      << "measured " << w << " analytic " << s.free_frequency();
   EXPECT_NEAR(s.free_frequency() / (2 * M_PI), 1.77, 0.02);  // built from its parts (PLATFORMS.md)
 }
 
@@ -82,7 +84,8 @@ TEST(SphereDynamics, LockedJointPitchFrequencyMatchesRigidRocking) {
   SphereDynamics s(undamped(JointMode::Locked));
   s.state().theta = 0.02;
   const double w = measured_frequency(s, 1e-3, 10.0);
-  EXPECT_NEAR(w / s.locked_frequency(), 1.0, 0.05) << "measured " << w << " analytic " << s.locked_frequency();
+  EXPECT_NEAR(w / s.locked_frequency(), 1.0, 0.05)
+      << "measured " << w << " analytic " << s.locked_frequency();
   // Rigid body rocking about the contact point: I = A - 2B + C, not A + 2B + C.
   const auto& c = s.config();
   EXPECT_GT(s.locked_frequency(),
@@ -145,7 +148,8 @@ TEST(SphereDynamics, RollingConstraintAndSteadyStateMapping) {
 TEST(SphereDynamics, SlopeLimitFromPendulum) {
   SphereDynamics s;
   const auto& c = s.config();
-  EXPECT_NEAR(std::sin(s.pendulum_slope_limit()), c.unit_mass * c.unit_com_offset / ((c.shell_mass + c.unit_mass) * c.shell_radius),
+  EXPECT_NEAR(std::sin(s.pendulum_slope_limit()),
+              c.unit_mass * c.unit_com_offset / ((c.shell_mass + c.unit_mass) * c.shell_radius),
               1e-12);
   EXPECT_LE(s.max_slope(), s.pendulum_slope_limit());
   EXPECT_GT(s.max_slope(), 14.0 * M_PI / 180.0);
@@ -193,7 +197,8 @@ TEST(SphereDynamics, ClimbsThe14DegreeRampOfTheTacticalWorld) {
   SimOutput out;
   // Up the ramp the creep slip (~7 %) and the speed loop's droop slow it to ~0.1 m/s: drive until
   // it is 0.2 m onto the platform (or 30 s).
-  for (double t = 0.1; t <= 30.0 && sim.truth().robot.translation().x() <= r.foot.x + r.length + 0.2; t += 0.1)
+  for (double t = 0.1;
+       t <= 30.0 && sim.truth().robot.translation().x() <= r.foot.x + r.length + 0.2; t += 0.1)
     sim.advance_to(t, out);
   const double top = r.length * std::tan(r.angle);
   const auto p = sim.truth().robot.translation();
@@ -204,11 +209,13 @@ TEST(SphereDynamics, ClimbsThe14DegreeRampOfTheTacticalWorld) {
 TEST(SphereDynamics, RampSteeperThanTheLimitIsNotClimbed) {
   SphereDynamics ref;
   const double steep_deg = ref.max_slope() * 180 / M_PI + 4.0;
-  const std::string yaml = "name: steep\nfloor: {x: [-5, 10], y: [-3, 3]}\nobjects:\n"
-                           "  - ramp: {foot: [0, 0], length: 2.0, width: 2.0, platform: 1.0, angle_deg: " +
-                           std::to_string(steep_deg) + "}\n";
-  const std::string ok = "name: ok\nfloor: {x: [-5, 10], y: [-3, 3]}\nobjects:\n"
-                         "  - ramp: {foot: [0, 0], length: 2.0, width: 2.0, platform: 1.0, angle_deg: 14}\n";
+  const std::string yaml =
+      "name: steep\nfloor: {x: [-5, 10], y: [-3, 3]}\nobjects:\n"
+      "  - ramp: {foot: [0, 0], length: 2.0, width: 2.0, platform: 1.0, angle_deg: " +
+      std::to_string(steep_deg) + "}\n";
+  const std::string ok =
+      "name: ok\nfloor: {x: [-5, 10], y: [-3, 3]}\nobjects:\n"
+      "  - ramp: {foot: [0, 0], length: 2.0, width: 2.0, platform: 1.0, angle_deg: 14}\n";
   double xs = 0, xo = 0;
   const double z_steep = climb(yaml, -1.0, 0, 15.0, &xs);
   const double z_ok = climb(ok, -1.0, 0, 15.0, &xo);
@@ -224,9 +231,10 @@ TEST(SphereDynamics, RampAFewDegreesBelowTheStaticLimitIsClimbedDynamically) {
   // from a standstill 1 m before the foot: the transient at the foot must not swing the unit over.
   SphereDynamics ref;
   const double deg = ref.max_slope() * 180 / M_PI - 3.0;
-  const std::string yaml = "name: near\nfloor: {x: [-5, 10], y: [-3, 3]}\nobjects:\n"
-                           "  - ramp: {foot: [0, 0], length: 2.0, width: 2.0, platform: 1.0, angle_deg: " +
-                           std::to_string(deg) + "}\n";
+  const std::string yaml =
+      "name: near\nfloor: {x: [-5, 10], y: [-3, 3]}\nobjects:\n"
+      "  - ramp: {foot: [0, 0], length: 2.0, width: 2.0, platform: 1.0, angle_deg: " +
+      std::to_string(deg) + "}\n";
   double x = 0;
   const double z = climb(yaml, -1.0, 0, 15.0, &x);
   EXPECT_GT(z, 0.125 + 2.0 * std::tan(deg * M_PI / 180) - 0.03) << deg << " deg";

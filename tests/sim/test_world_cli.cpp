@@ -12,12 +12,15 @@ namespace fs = std::filesystem;
 
 namespace {
 const fs::path kPeral = fs::path(PERAL_BIN_DIR) / "peral";
-const fs::path kTmp = fs::temp_directory_path() / ("peral_sim_cli_test_" + std::to_string(::getpid()));
+const fs::path kTmp =
+    fs::temp_directory_path() / ("peral_sim_cli_test_" + std::to_string(::getpid()));
 
 int run(const std::string& args, std::string* err = nullptr) {
   fs::create_directories(kTmp);
   const fs::path e = kTmp / "stderr.txt";
-  const int rc = std::system((kPeral.string() + " " + args + " > " + (kTmp / "stdout.txt").string() + " 2> " + e.string()).c_str());
+  const int rc = std::system(
+      (kPeral.string() + " " + args + " > " + (kTmp / "stdout.txt").string() + " 2> " + e.string())
+          .c_str());
   if (err) {
     std::ifstream in(e);
     std::stringstream ss;
@@ -44,7 +47,8 @@ TEST(WorldCli, BrokenWorldIsExitCode2WithFileAndLine) {
   if (!fs::exists(kPeral)) GTEST_SKIP() << "peral CLI not built: " << kPeral;
   fs::create_directories(kTmp);
   const fs::path bad = kTmp / "broken.yaml";
-  std::ofstream(bad) << "name: x\nfloor: {x: [0, 1], y: [0, 1]}\nobjects:\n  - mesh: {file: missing.obj}\n";
+  std::ofstream(bad)
+      << "name: x\nfloor: {x: [0, 1], y: [0, 1]}\nobjects:\n  - mesh: {file: missing.obj}\n";
   std::string err;
   EXPECT_EQ(run("world preview " + bad.string() + " --out " + (kTmp / "x.png").string(), &err), 2);
   EXPECT_NE(err.find("broken.yaml:4"), std::string::npos) << err;

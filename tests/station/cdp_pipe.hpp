@@ -26,7 +26,8 @@ inline std::string find_chromium() {
 class Chromium {
  public:
   /// Starts `binary` headless with a fresh profile in `profile_dir`; its output goes to `log`.
-  Chromium(const std::string& binary, const std::filesystem::path& profile_dir, const std::filesystem::path& log) {
+  Chromium(const std::string& binary, const std::filesystem::path& profile_dir,
+           const std::filesystem::path& log) {
     int in[2], out[2];
     if (::pipe(in) != 0 || ::pipe(out) != 0) return;
     pid_ = ::fork();
@@ -40,10 +41,21 @@ class Chromium {
       for (int fd = 5; fd < 1024; ++fd) ::close(fd);
       std::string prof = "--user-data-dir=" + profile_dir.string();
       // The flags a root, offline, GPU-less machine needs (see the machine notes).
-      const char* argv[] = {binary.c_str(), "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                            "--no-first-run", "--disable-background-networking", "--disable-component-update",
-                            "--disable-sync", "--disable-dev-shm-usage", "--window-size=1400,900",
-                            "--remote-debugging-pipe", prof.c_str(), "about:blank", nullptr};
+      const char* argv[] = {binary.c_str(),
+                            "--headless",
+                            "--no-sandbox",
+                            "--disable-gpu",
+                            "--disable-quic",
+                            "--no-first-run",
+                            "--disable-background-networking",
+                            "--disable-component-update",
+                            "--disable-sync",
+                            "--disable-dev-shm-usage",
+                            "--window-size=1400,900",
+                            "--remote-debugging-pipe",
+                            prof.c_str(),
+                            "about:blank",
+                            nullptr};
       ::execv(argv[0], const_cast<char* const*>(argv));
       ::_exit(127);
     }
@@ -84,7 +96,8 @@ class Chromium {
       off += static_cast<std::size_t>(n);
     }
     auto deadline = std::chrono::steady_clock::now() +
-                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(timeout_s));
+                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double>(timeout_s));
     for (;;) {
       auto reply = next(deadline);
       if (reply.contains("error") && !reply.contains("id")) return reply;
@@ -96,7 +109,8 @@ class Chromium {
   bool open(const std::string& url) {
     auto t = call("Target.createTarget", {{"url", url}}, 30, true);
     if (!t.contains("targetId")) return false;
-    auto a = call("Target.attachToTarget", {{"targetId", t["targetId"]}, {"flatten", true}}, 30, true);
+    auto a =
+        call("Target.attachToTarget", {{"targetId", t["targetId"]}, {"flatten", true}}, 30, true);
     if (!a.contains("sessionId")) return false;
     session_ = a["sessionId"].get<std::string>();
     call("Page.enable");
@@ -116,7 +130,8 @@ class Chromium {
     auto r = call("Page.captureScreenshot", {{"format", "png"}}, 60);
     if (!r.contains("data")) return false;
     auto png = base64_decode(r["data"].get<std::string>());
-    std::ofstream(file, std::ios::binary).write(png.data(), static_cast<std::streamsize>(png.size()));
+    std::ofstream(file, std::ios::binary)
+        .write(png.data(), static_cast<std::streamsize>(png.size()));
     return png.size() > 8 && png.compare(1, 3, "PNG") == 0;
   }
 
@@ -130,7 +145,9 @@ class Chromium {
         if (!j.is_discarded()) return j;
         continue;
       }
-      auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+      auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                      deadline - std::chrono::steady_clock::now())
+                      .count();
       if (left <= 0) return {{"error", "timeout waiting for chromium"}};
       pollfd p{rd_, POLLIN, 0};
       if (::poll(&p, 1, static_cast<int>(left)) <= 0) continue;
@@ -144,8 +161,12 @@ class Chromium {
     std::string out;
     int val = 0, bits = -8;
     for (unsigned char c : in) {
-      int d = c >= 'A' && c <= 'Z' ? c - 'A' : c >= 'a' && c <= 'z' ? c - 'a' + 26 : c >= '0' && c <= '9' ? c - '0' + 52
-              : c == '+' ? 62 : c == '/' ? 63 : -1;
+      int d = c >= 'A' && c <= 'Z'   ? c - 'A'
+              : c >= 'a' && c <= 'z' ? c - 'a' + 26
+              : c >= '0' && c <= '9' ? c - '0' + 52
+              : c == '+'             ? 62
+              : c == '/'             ? 63
+                                     : -1;
       if (d < 0) continue;
       val = (val << 6) + d;
       bits += 6;

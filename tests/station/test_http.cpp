@@ -27,7 +27,8 @@ int status_of(const std::string& s) {
 
 TEST(HttpRequest, ParsesAValidRequestSplitAtEveryByte) {
   const std::string req =
-      "POST /api/teleop?v=0.25&w=-1.5&name=a%20b HTTP/1.1\r\nHost: x\r\nContent-Length: 7\r\nX-A:  1 \r\n\r\nv=1&w=2";
+      "POST /api/teleop?v=0.25&w=-1.5&name=a%20b HTTP/1.1\r\nHost: x\r\nContent-Length: 7\r\nX-A:  "
+      "1 \r\n\r\nv=1&w=2";
   for (std::size_t cut = 0; cut <= req.size(); ++cut) {
     HttpRequestParser p;
     auto a = p.feed(std::string_view(req).substr(0, cut));
@@ -84,7 +85,8 @@ TEST(HttpRequest, EachBadInputGetsItsStatus) {
 
 TEST(HttpRequest, RandomAndMutatedBytesNeverCrash) {
   std::mt19937 rng(7);
-  const std::string seed = "POST /api/teleop?v=1&w=2 HTTP/1.1\r\nHost: a\r\nContent-Length: 3\r\n\r\nabc";
+  const std::string seed =
+      "POST /api/teleop?v=1&w=2 HTTP/1.1\r\nHost: a\r\nContent-Length: 3\r\n\r\nabc";
   int complete = 0, errors = 0;
   for (int i = 0; i < 20000; ++i) {
     std::string s;
@@ -147,7 +149,8 @@ std::string exchange(int port, const std::string& req) {
   ::send(fd, req.data(), req.size(), MSG_NOSIGNAL);
   std::string out;
   char buf[4096];
-  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;)
+    out.append(buf, static_cast<std::size_t>(n));
   ::close(fd);
   return out;
 }
@@ -159,7 +162,13 @@ TEST(HttpServer, AnswersRequestsErrorsAndEvents) {
   o.port = 0;
   o.max_output = 64 * 1024;
   std::string err;
-  ASSERT_TRUE(s.start(o, [](const HttpRequest& r) { return HttpResponse{200, "text/plain", "hi " + r.path, {}}; }, &err)) << err;
+  ASSERT_TRUE(s.start(
+      o,
+      [](const HttpRequest& r) {
+        return HttpResponse{200, "text/plain", "hi " + r.path, {}};
+      },
+      &err))
+      << err;
   auto ok = exchange(s.port(), "GET /x HTTP/1.1\r\nConnection: close\r\n\r\n");
   EXPECT_EQ(ok.rfind("HTTP/1.1 200 OK\r\n", 0), 0u) << ok;
   EXPECT_NE(ok.find("\r\n\r\nhi /x"), std::string::npos);
@@ -176,7 +185,8 @@ TEST(HttpServer, AnswersRequestsErrorsAndEvents) {
   char buf[4096];
   auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   bool sent_live = false;
-  while (got.find("event: state\ndata: live") == std::string::npos && std::chrono::steady_clock::now() < deadline) {
+  while (got.find("event: state\ndata: live") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline) {
     ssize_t n = ::recv(fd, buf, sizeof buf, 0);
     if (n <= 0) break;
     got.append(buf, static_cast<std::size_t>(n));
@@ -191,7 +201,8 @@ TEST(HttpServer, AnswersRequestsErrorsAndEvents) {
   // A client that stops reading is dropped, and broadcasting never blocks.
   auto t0 = std::chrono::steady_clock::now();
   std::string big(16 * 1024, 'x');
-  while (s.stats().dropped_slow == 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
+  while (s.stats().dropped_slow == 0 &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
     s.broadcast("state", big, false);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }

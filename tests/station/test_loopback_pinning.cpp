@@ -24,7 +24,8 @@ std::string run(const std::string& cmd) {
 }  // namespace
 
 TEST(Loopback, EveryTestPinsDdsToLoopback) {
-  const std::string json = run(std::string("'") + PERAL_CTEST + "' --test-dir '" + PERAL_BUILD_DIR + "' --show-only=json-v1 2>/dev/null");
+  const std::string json = run(std::string("'") + PERAL_CTEST + "' --test-dir '" + PERAL_BUILD_DIR +
+                               "' --show-only=json-v1 2>/dev/null");
   const auto doc = nlohmann::json::parse(json, nullptr, false);
   ASSERT_FALSE(doc.is_discarded()) << "ctest --show-only=json-v1 printed no JSON";
   ASSERT_TRUE(doc.contains("tests"));
@@ -32,7 +33,8 @@ TEST(Loopback, EveryTestPinsDdsToLoopback) {
   int checked = 0;
   for (const auto& t : doc["tests"]) {
     const std::string name = t.value("name", "");
-    if (name.size() > 10 && name.ends_with("_NOT_BUILT")) continue;  // placeholder of an unbuilt binary
+    if (name.size() > 10 && name.ends_with("_NOT_BUILT"))
+      continue;  // placeholder of an unbuilt binary
     ++checked;
     bool pinned = false;
     for (const auto& p : t.value("properties", nlohmann::json::array()))
@@ -43,6 +45,7 @@ TEST(Loopback, EveryTestPinsDdsToLoopback) {
   EXPECT_GT(checked, 50) << "fewer registered tests than expected: is this the right build dir?";
   std::string list;
   for (const auto& n : unpinned) list += "\n  " + n;
-  EXPECT_TRUE(unpinned.empty()) << unpinned.size() << " tests without PERAL_LOCALHOST_ONLY=1 (use peral_test() or "
+  EXPECT_TRUE(unpinned.empty()) << unpinned.size()
+                                << " tests without PERAL_LOCALHOST_ONLY=1 (use peral_test() or "
                                 << "call peral_pin_tests_to_loopback() after add_test()):" << list;
 }

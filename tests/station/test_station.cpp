@@ -29,18 +29,24 @@ TEST(Station, FollowsSimulatedRobotOverDds) {
   fs::create_directories(kDir);
   const int domain = 60 + ::getpid() % 150;
   const std::string peral = std::string(PERAL_BIN_DIR) + "/peral";
-  std::ofstream(kDir / "robot.yaml") << "host: {name: robot, domain_id: " << domain << ", clock: sim, pace: 1.0}\n"
-      "components:\n"
-      "  - {name: sim, type: sim, params: {world: lab, platform: sphere}}\n"
-      "  - {name: ingest, type: lidar_ingest}\n"
-      "  - {name: odometry, type: odometry}\n"
-      "  - {name: mapping, type: mapping, params: {octomap_period: 1.0, stats_period: 0.5}}\n";
-  std::ofstream(kDir / "station.yaml") << "host: {name: station, domain_id: " << domain << ", clock: system}\n"
-      "components:\n"
-      "  - {name: station, type: station, params: {map_out: " << (kDir / "map.bt").string() << ", stats_every: 1}}\n";
-  auto station = spawn({peral, "run", (kDir / "station.yaml").string(), "--for", "9"}, kDir / "station.log");
+  std::ofstream(kDir / "robot.yaml")
+      << "host: {name: robot, domain_id: " << domain
+      << ", clock: sim, pace: 1.0}\n"
+         "components:\n"
+         "  - {name: sim, type: sim, params: {world: lab, platform: sphere}}\n"
+         "  - {name: ingest, type: lidar_ingest}\n"
+         "  - {name: odometry, type: odometry}\n"
+         "  - {name: mapping, type: mapping, params: {octomap_period: 1.0, stats_period: 0.5}}\n";
+  std::ofstream(kDir / "station.yaml") << "host: {name: station, domain_id: " << domain
+                                       << ", clock: system}\n"
+                                          "components:\n"
+                                          "  - {name: station, type: station, params: {map_out: "
+                                       << (kDir / "map.bt").string() << ", stats_every: 1}}\n";
+  auto station =
+      spawn({peral, "run", (kDir / "station.yaml").string(), "--for", "9"}, kDir / "station.log");
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  auto robot = spawn({peral, "run", (kDir / "robot.yaml").string(), "--for", "6"}, kDir / "robot.log");
+  auto robot =
+      spawn({peral, "run", (kDir / "robot.yaml").string(), "--for", "6"}, kDir / "robot.log");
   EXPECT_EQ(wait_exit(robot), 0) << slurp(kDir / "robot.log");
   EXPECT_EQ(wait_exit(station), 0) << slurp(kDir / "station.log");
   auto log = slurp(kDir / "station.log");
@@ -48,8 +54,9 @@ TEST(Station, FollowsSimulatedRobotOverDds) {
   ASSERT_TRUE(fs::exists(kDir / "map.bt")) << log;
   EXPECT_GT(fs::file_size(kDir / "map.bt"), 1000u);
   // The saved map is a valid OctoMap: scoring it against itself gives 100%.
-  auto check = spawn({peral, "map", "completeness", (kDir / "map.bt").string(), (kDir / "map.bt").string()},
-                     kDir / "check.log");
+  auto check =
+      spawn({peral, "map", "completeness", (kDir / "map.bt").string(), (kDir / "map.bt").string()},
+            kDir / "check.log");
   EXPECT_EQ(wait_exit(check), 0) << slurp(kDir / "check.log");
   EXPECT_NE(slurp(kDir / "check.log").find("1"), std::string::npos);
 }

@@ -23,14 +23,16 @@ TEST(StationState, TrailRatesAndStaleness) {
   EXPECT_EQ(j["trail"].size(), 25u) << "points at least 2 cm apart";
   EXPECT_FALSE(j["pose"]["stale"].get<bool>());
   auto rate_of = [&](const json& jj, const std::string& topic) {
-    for (auto& t : jj["topics"]) if (t["topic"] == topic) return t;
+    for (auto& t : jj["topics"])
+      if (t["topic"] == topic) return t;
     return json();
   };
   EXPECT_NEAR(rate_of(j, "odom")["rate"].get<double>(), 10.0, 0.2);
   auto later = json::parse(s.state_json(20.0));
   EXPECT_TRUE(later["pose"]["stale"].get<bool>()) << "15 s without odom";
   EXPECT_EQ(rate_of(later, "odom")["rate"].get<double>(), 0.0);
-  EXPECT_FALSE(rate_of(later, "map/octomap")["stale"].get<bool>()) << "latched topics are not stale";
+  EXPECT_FALSE(rate_of(later, "map/octomap")["stale"].get<bool>())
+      << "latched topics are not stale";
 }
 
 TEST(StationState, TargetsAreKeptAndMarkedAndRestartsStartANewTrail) {
@@ -60,7 +62,8 @@ TEST(StationState, HistoryStaysBounded) {
   StationStateOptions o;
   o.max_history = 100;
   StationState s(o);
-  for (int i = 0; i < 10000; ++i) s.on_stats(i / 10000.0, 0, static_cast<std::uint32_t>(i), 10, i * 0.5);
+  for (int i = 0; i < 10000; ++i)
+    s.on_stats(i / 10000.0, 0, static_cast<std::uint32_t>(i), 10, i * 0.5);
   auto h = json::parse(s.state_json(0))["completeness"]["history"];
   EXPECT_LE(h.size(), 100u);
   EXPECT_GE(h.size(), 50u);
@@ -69,7 +72,8 @@ TEST(StationState, HistoryStaysBounded) {
 
 TEST(TopDownMap, HeightsOfTheHighestVoxelPerCell) {
   octomap::OcTree tree(0.1);
-  for (int i = 0; i < 10; ++i) tree.updateNode(octomap::point3d(0.05f + 0.1f * i, 0.05f, 0.05f), true);
+  for (int i = 0; i < 10; ++i)
+    tree.updateNode(octomap::point3d(0.05f + 0.1f * i, 0.05f, 0.05f), true);
   tree.updateNode(octomap::point3d(0.05f, 0.05f, 1.05f), true);
   auto g = top_down(tree);
   EXPECT_EQ(g.width, 10);
@@ -86,7 +90,9 @@ TEST(TopDownMap, HeightsOfTheHighestVoxelPerCell) {
 
 TEST(VoxelPreview, OnePointPerVoxelAndNeverMoreThanTheCap) {
   std::vector<PreviewPoint> in;
-  for (int i = 0; i < 100000; ++i) in.push_back({static_cast<float>(i % 1000) * 0.01f, static_cast<float>(i / 1000) * 0.01f, 0.f, 1.f});
+  for (int i = 0; i < 100000; ++i)
+    in.push_back(
+        {static_cast<float>(i % 1000) * 0.01f, static_cast<float>(i / 1000) * 0.01f, 0.f, 1.f});
   in.push_back({NAN, 0, 0, 0});
   auto r = voxel_preview(in, 0.1, 1000000);
   EXPECT_EQ(r.input, 100000u);

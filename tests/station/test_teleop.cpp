@@ -31,32 +31,39 @@ int port_of(const fs::path& log) {
   return 0;
 }
 std::string post(int port, const std::string& query) {
-  return http(port, "POST /api/teleop?" + query + " HTTP/1.1\r\nHost: s\r\nContent-Length: 0\r\nConnection: close\r\n\r\n");
+  return http(port, "POST /api/teleop?" + query +
+                        " HTTP/1.1\r\nHost: s\r\nContent-Length: 0\r\nConnection: close\r\n\r\n");
 }
 }  // namespace
 
 TEST(Teleop, OnlyWithTheFlagAndBounded) {
-  if (!fs::exists(fs::path(PERAL_PLUGIN_DIR) / "libperal_component_station.so")) GTEST_SKIP() << "station plugin not built";
+  if (!fs::exists(fs::path(PERAL_PLUGIN_DIR) / "libperal_component_station.so"))
+    GTEST_SKIP() << "station plugin not built";
   auto dir = fs::temp_directory_path() / ("peral_teleop_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string peral = std::string(PERAL_BIN_DIR) + "/peral";
   const std::string domain = std::to_string(50 + ::getpid() % 150);
 
-  pid_t off = spawn({peral, "station", "--domain", domain, "--port", "0", "--map-out", "", "--for", "60"}, dir / "off.log");
+  pid_t off =
+      spawn({peral, "station", "--domain", domain, "--port", "0", "--map-out", "", "--for", "60"},
+            dir / "off.log");
   int p = port_of(dir / "off.log");
   ASSERT_GT(p, 0) << slurp(dir / "off.log");
   EXPECT_NE(post(p, "v=0.1&w=0").find("HTTP/1.1 403"), std::string::npos);
   ::kill(off, SIGINT);
   wait_exit(off);
 
-  pid_t on = spawn({peral, "station", "--teleop", "--domain", domain, "--port", "0", "--map-out", "", "--for", "90"},
+  pid_t on = spawn({peral, "station", "--teleop", "--domain", domain, "--port", "0", "--map-out",
+                    "", "--for", "90"},
                    dir / "on.log");
   p = port_of(dir / "on.log");
   ASSERT_GT(p, 0) << slurp(dir / "on.log");
   EXPECT_NE(post(p, "v=9&w=0").find("HTTP/1.1 400"), std::string::npos) << "beyond teleop_max_v";
   EXPECT_NE(post(p, "v=abc&w=0").find("HTTP/1.1 400"), std::string::npos);
   EXPECT_NE(post(p, "w=0").find("HTTP/1.1 400"), std::string::npos);
-  pid_t echo = spawn({peral, "echo", "cmd/manual", "--domain", domain, "--count", "1", "--timeout", "40"}, dir / "echo.log");
+  pid_t echo =
+      spawn({peral, "echo", "cmd/manual", "--domain", domain, "--count", "1", "--timeout", "40"},
+            dir / "echo.log");
   // Keep "holding the key" until the echo process has seen a command.
   int status = 0;
   pid_t done = 0;

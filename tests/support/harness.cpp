@@ -17,7 +17,9 @@ Harness::Harness(HarnessOptions opts) {
   host_->configure();
 }
 
-Harness::~Harness() { stop(); }
+Harness::~Harness() {
+  stop();
+}
 
 void Harness::add(const std::string& type, const std::string& name, const std::string& params_yaml,
                   const std::string& remaps_yaml) {
@@ -28,21 +30,35 @@ void Harness::add(const std::string& type, const std::string& name, const std::s
   if (c.params.IsNull()) c.params = YAML::Node(YAML::NodeType::Map);
   auto r = YAML::Load(remaps_yaml);
   if (r.IsMap())
-    for (auto it = r.begin(); it != r.end(); ++it) c.remaps[it->first.as<std::string>()] = it->second.as<std::string>();
+    for (auto it = r.begin(); it != r.end(); ++it)
+      c.remaps[it->first.as<std::string>()] = it->second.as<std::string>();
   host_->add_component(c);
 }
 
-void Harness::start() { host_->start(); }
-void Harness::run_for(double seconds) { host_->run_for(seconds); }
-void Harness::spin() { host_->spin(); }
-Time Harness::now() const { return host_->now(); }
-bool Harness::failed(const std::string& name) const { return host_->failed(name); }
+void Harness::start() {
+  host_->start();
+}
+void Harness::run_for(double seconds) {
+  host_->run_for(seconds);
+}
+void Harness::spin() {
+  host_->spin();
+}
+Time Harness::now() const {
+  return host_->now();
+}
+bool Harness::failed(const std::string& name) const {
+  return host_->failed(name);
+}
 void Harness::stop() {
   if (host_) host_->stop();
 }
-host::Host& Harness::host() { return *host_; }
+host::Host& Harness::host() {
+  return *host_;
+}
 
-void Harness::inject_erased(const std::string& topic, const TypeOps& ops, Qos qos, std::shared_ptr<const void> msg) {
+void Harness::inject_erased(const std::string& topic, const TypeOps& ops, Qos qos,
+                            std::shared_ptr<const void> msg) {
   host_->publish_external(topic, ops, qos, std::move(msg));
 }
 void Harness::subscribe_erased(const std::string& topic, const TypeOps& ops, Qos qos,

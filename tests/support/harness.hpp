@@ -25,7 +25,7 @@ namespace peral::testing {
 
 template <class T>
 struct Recorded {
-  Time at;                          ///< host time of delivery
+  Time at;  ///< host time of delivery
   std::shared_ptr<const T> msg;
 };
 
@@ -35,7 +35,7 @@ using Recorder = std::vector<Recorded<T>>;
 struct HarnessOptions {
   std::uint64_t seed{1};
   std::string plugin_dir{PERAL_PLUGIN_DIR};
-  bool dds{false};        ///< also bridge to Fast DDS (then give a unique domain id)
+  bool dds{false};  ///< also bridge to Fast DDS (then give a unique domain id)
   int domain_id{0};
 };
 
@@ -83,7 +83,8 @@ class Harness {
   host::Host& host();
 
  private:
-  void inject_erased(const std::string& topic, const TypeOps& ops, Qos qos, std::shared_ptr<const void> msg);
+  void inject_erased(const std::string& topic, const TypeOps& ops, Qos qos,
+                     std::shared_ptr<const void> msg);
   void subscribe_erased(const std::string& topic, const TypeOps& ops, Qos qos,
                         std::function<void(const std::shared_ptr<const void>&)> cb);
   std::unique_ptr<host::Host> host_;

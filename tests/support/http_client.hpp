@@ -24,7 +24,8 @@ inline std::string http(int port, const std::string& request) {
   if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) {
     ::send(fd, request.data(), request.size(), MSG_NOSIGNAL);
     char buf[4096];
-    for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+    for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;)
+      out.append(buf, static_cast<std::size_t>(n));
   }
   ::close(fd);
   return out;

@@ -43,10 +43,14 @@ RecordableType entry() {
   };
   r.advertise = [](Context& ctx, const std::string& topic, const Qos& qos) -> ErasedPublish {
     auto pub = std::make_shared<Publisher<T>>(ctx.publish<T>(topic, qos));
-    return [pub](std::shared_ptr<const void> m) { pub->publish(std::static_pointer_cast<const T>(std::move(m))); };
+    return [pub](std::shared_ptr<const void> m) {
+      pub->publish(std::static_pointer_cast<const T>(std::move(m)));
+    };
   };
-  r.subscribe = [](Context& ctx, const std::string& topic, const Qos& qos, detail::ErasedCallback cb) {
-    ctx.subscribe<T>(topic, [cb = std::move(cb)](const std::shared_ptr<const T>& m) { cb(m); }, qos);
+  r.subscribe = [](Context& ctx, const std::string& topic, const Qos& qos,
+                   detail::ErasedCallback cb) {
+    ctx.subscribe<T>(
+        topic, [cb = std::move(cb)](const std::shared_ptr<const T>& m) { cb(m); }, qos);
   };
   return r;
 }

@@ -25,13 +25,14 @@ std::optional<CloudView> CloudView::make(const sensor_msgs::msg::PointCloud2& m,
   if (n > 0) {
     if (step == 0) return reject("point_step is 0");
     if (h > 1 && row != step * w)
-      return reject("row_step " + std::to_string(row) + " disagrees with point_step*width " + std::to_string(step * w) +
-                    " (padded rows are not supported)");
+      return reject("row_step " + std::to_string(row) + " disagrees with point_step*width " +
+                    std::to_string(step * w) + " (padded rows are not supported)");
     if (h == 1 && row != 0 && row < step * w)
-      return reject("row_step " + std::to_string(row) + " shorter than point_step*width " + std::to_string(step * w));
+      return reject("row_step " + std::to_string(row) + " shorter than point_step*width " +
+                    std::to_string(step * w));
     if (step * n > bytes)
-      return reject("data truncated: " + std::to_string(bytes) + " bytes for " + std::to_string(n) + " points of " +
-                    std::to_string(step));
+      return reject("data truncated: " + std::to_string(bytes) + " bytes for " + std::to_string(n) +
+                    " points of " + std::to_string(step));
   }
   CloudView v;
   const char* names[5] = {"x", "y", "z", "intensity", "t"};
@@ -41,10 +42,11 @@ std::optional<CloudView> CloudView::make(const sensor_msgs::msg::PointCloud2& m,
       if (f.name() != names[k]) continue;
       const std::string field = std::string("field '") + names[k] + "'";
       if (*offs[k] != kAbsent) return reject(field + " appears twice");
-      if (f.datatype() != kFloat32 || f.count() != 1) return reject(field + " is not a single float32");
+      if (f.datatype() != kFloat32 || f.count() != 1)
+        return reject(field + " is not a single float32");
       if (static_cast<std::uint64_t>(f.offset()) + sizeof(float) > step && !(n == 0 && step == 0))
-        return reject(field + " at offset " + std::to_string(f.offset()) + " lies outside point_step " +
-                      std::to_string(step));
+        return reject(field + " at offset " + std::to_string(f.offset()) +
+                      " lies outside point_step " + std::to_string(step));
       *offs[k] = f.offset();  // < step - 3 < 2^32 - 1, so never kAbsent
     }
   }
@@ -53,8 +55,9 @@ std::optional<CloudView> CloudView::make(const sensor_msgs::msg::PointCloud2& m,
   v.data_ = m.data().data();
   v.n_ = static_cast<std::size_t>(n);
   v.step_ = m.point_step();
-  if (v.step_ == sizeof(PointXYZIT) && v.off_x_ == 0 && v.off_y_ == 4 && v.off_z_ == 8 && v.off_i_ == 12 &&
-      v.off_t_ == 16 && reinterpret_cast<std::uintptr_t>(v.data_) % alignof(PointXYZIT) == 0)
+  if (v.step_ == sizeof(PointXYZIT) && v.off_x_ == 0 && v.off_y_ == 4 && v.off_z_ == 8 &&
+      v.off_i_ == 12 && v.off_t_ == 16 &&
+      reinterpret_cast<std::uintptr_t>(v.data_) % alignof(PointXYZIT) == 0)
     v.packed_ = reinterpret_cast<const PointXYZIT*>(v.data_);
   return v;
 }
@@ -65,8 +68,9 @@ float CloudView::f(std::size_t i, std::uint32_t off) const {
   return out;
 }
 
-sensor_msgs::msg::PointCloud2 make_cloud(const std::vector<PointXYZIT>& pts, const std::string& frame_id,
-                                         std::int32_t sec, std::uint32_t nanosec) {
+sensor_msgs::msg::PointCloud2 make_cloud(const std::vector<PointXYZIT>& pts,
+                                         const std::string& frame_id, std::int32_t sec,
+                                         std::uint32_t nanosec) {
   sensor_msgs::msg::PointCloud2 m;
   m.header().frame_id(frame_id);
   m.header().stamp().sec(sec);

@@ -18,11 +18,12 @@ class Relay : public peral::Component {
     ctx.param("out", cfg_.out, "Topic to write");
     ctx.param("offset", cfg_.offset, "Added to each sequence number");
     pub_ = ctx.publish<peral::msg::Blob>(cfg_.out, peral::Qos::state());
-    ctx.subscribe<peral::msg::Blob>(cfg_.in, [this](const std::shared_ptr<const peral::msg::Blob>& m) {
-      peral::msg::Blob b = *m;
-      b.seq(m->seq() + static_cast<std::uint64_t>(cfg_.offset));
-      pub_.publish(std::move(b));
-    });
+    ctx.subscribe<peral::msg::Blob>(cfg_.in,
+                                    [this](const std::shared_ptr<const peral::msg::Blob>& m) {
+                                      peral::msg::Blob b = *m;
+                                      b.seq(m->seq() + static_cast<std::uint64_t>(cfg_.offset));
+                                      pub_.publish(std::move(b));
+                                    });
   }
 
  private:
@@ -32,4 +33,5 @@ class Relay : public peral::Component {
 
 }  // namespace relay
 
-PERAL_REGISTER_COMPONENT(relay::Relay, "relay", "Republishes Blob samples on another topic (out-of-tree example)")
+PERAL_REGISTER_COMPONENT(relay::Relay, "relay",
+                         "Republishes Blob samples on another topic (out-of-tree example)")

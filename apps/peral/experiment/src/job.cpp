@@ -63,8 +63,8 @@ std::vector<Job> expand_jobs(const ExperimentSpec& spec) {
           j.trajectory = t;
           j.seed = seed;
           j.duration_s = spec.duration_s;
-          j.id = spec.worlds[w].name + "/" + spec.platforms[p].name + "/" + spec.trajectories[t].name + "/s" +
-                 std::to_string(seed);
+          j.id = spec.worlds[w].name + "/" + spec.platforms[p].name + "/" +
+                 spec.trajectories[t].name + "/s" + std::to_string(seed);
           jobs.push_back(j);
         }
   return jobs;
@@ -89,7 +89,8 @@ void substitute(YAML::Node& node, const std::vector<std::pair<std::string, std::
     auto s = node.Scalar();
     bool changed = false;
     for (const auto& [k, v] : vars)
-      for (auto pos = s.find("${" + k + "}"); pos != std::string::npos; pos = s.find("${" + k + "}", pos + v.size())) {
+      for (auto pos = s.find("${" + k + "}"); pos != std::string::npos;
+           pos = s.find("${" + k + "}", pos + v.size())) {
         s.replace(pos, k.size() + 3, v);
         changed = true;
       }
@@ -106,7 +107,8 @@ YAML::Node make_host_config(const ExperimentSpec& spec, const Job& job, const st
   const auto& world = spec.worlds[job.world];
   YAML::Node cfg = YAML::Clone(spec.stack);
   auto start = world.start;
-  if (auto it = world.starts.find(spec.trajectories[job.trajectory].name); it != world.starts.end()) start = it->second;
+  if (auto it = world.starts.find(spec.trajectories[job.trajectory].name); it != world.starts.end())
+    start = it->second;
   // Step 1: overrides, most general first.
   apply(cfg, world.overrides);
   apply(cfg, spec.platforms[job.platform].overrides);

@@ -31,18 +31,22 @@ struct Column {
   std::function<void(RunResult&, const std::string&)> set;
 };
 
-double parse_num(const std::string& s) { return s.empty() ? -1.0 : std::strtod(s.c_str(), nullptr); }
+double parse_num(const std::string& s) {
+  return s.empty() ? -1.0 : std::strtod(s.c_str(), nullptr);
+}
 
 Column dbl(const char* name, double metrics::RunMetrics::*f, int decimals) {
   return {name, [f, decimals](const RunResult& r) { return num(r.m.*f, decimals); },
           [f](RunResult& r, const std::string& s) { r.m.*f = parse_num(s); }};
 }
 Column integer(const char* name, int metrics::RunMetrics::*f) {
-  return {name, [f](const RunResult& r) { return r.m.*f < 0 ? std::string() : std::to_string(r.m.*f); },
-          [f](RunResult& r, const std::string& s) { r.m.*f = s.empty() ? -1 : std::atoi(s.c_str()); }};
+  return {
+      name, [f](const RunResult& r) { return r.m.*f < 0 ? std::string() : std::to_string(r.m.*f); },
+      [f](RunResult& r, const std::string& s) { r.m.*f = s.empty() ? -1 : std::atoi(s.c_str()); }};
 }
 Column recall(const char* category) {
-  return {nullptr, [category](const RunResult& r) {
+  return {nullptr,
+          [category](const RunResult& r) {
             auto it = r.m.recall.find(category);
             return it == r.m.recall.end() ? std::string() : num(it->second, 5);
           },
@@ -51,19 +55,23 @@ Column recall(const char* category) {
           }};
 }
 
-const std::vector<std::string> kRecallCategories{"floor", "wall", "ceiling", "furniture", "low_object", "target"};
+const std::vector<std::string> kRecallCategories{"floor",     "wall",       "ceiling",
+                                                 "furniture", "low_object", "target"};
 
 const std::vector<Column>& columns() {
   using M = metrics::RunMetrics;
   static const std::vector<Column> cols = [] {
     std::vector<Column> c{
-        {"world", [](const RunResult& r) { return r.world; }, [](RunResult& r, const std::string& s) { r.world = s; }},
+        {"world", [](const RunResult& r) { return r.world; },
+         [](RunResult& r, const std::string& s) { r.world = s; }},
         {"platform", [](const RunResult& r) { return r.platform; },
          [](RunResult& r, const std::string& s) { r.platform = s; }},
         {"trajectory", [](const RunResult& r) { return r.trajectory; },
          [](RunResult& r, const std::string& s) { r.trajectory = s; }},
         {"seed", [](const RunResult& r) { return std::to_string(r.job.seed); },
-         [](RunResult& r, const std::string& s) { r.job.seed = std::strtoull(s.c_str(), nullptr, 10); }},
+         [](RunResult& r, const std::string& s) {
+           r.job.seed = std::strtoull(s.c_str(), nullptr, 10);
+         }},
         dbl("duration_s", &M::duration_s, 3),
         dbl("completeness", &M::completeness, 5),
         dbl("completeness_near_ground", &M::completeness_near_ground, 5),
@@ -75,9 +83,12 @@ const std::vector<Column>& columns() {
         dbl("target_error_m", &M::target_error_m, 4),
         dbl("time_to_detect_s", &M::time_to_detect_s, 3),
         {"realtime_factor", [](const RunResult& r) { return num(r.realtime_factor, 2); },
-         [](RunResult& r, const std::string& s) { r.realtime_factor = std::max(0.0, parse_num(s)); }},
+         [](RunResult& r, const std::string& s) {
+           r.realtime_factor = std::max(0.0, parse_num(s));
+         }},
         // extras after the fixed columns
-        {"status", [](const RunResult& r) { return r.m.status; }, [](RunResult& r, const std::string& s) { r.m.status = s; }},
+        {"status", [](const RunResult& r) { return r.m.status; },
+         [](RunResult& r, const std::string& s) { r.m.status = s; }},
         {"reason", [](const RunResult& r) { return quote(r.m.reason); },
          [](RunResult& r, const std::string& s) { r.m.reason = s; }},
         dbl("completeness_roi", &M::completeness_roi, 5),
@@ -100,13 +111,16 @@ const std::vector<Column>& columns() {
       c.push_back(col);
     }
     // Timing: machine- and load-dependent, the only columns a rerun may change.
-    c.push_back({"wall_s", [](const RunResult& r) { return num(r.wall_s, 2); },
-                 [](RunResult& r, const std::string& s) { r.wall_s = std::max(0.0, parse_num(s)); }});
-    c.push_back({"cpu_s", [](const RunResult& r) { return num(r.cpu_s, 2); },
-                 [](RunResult& r, const std::string& s) { r.cpu_s = std::max(0.0, parse_num(s)); }});
-    c.push_back({"cpu_realtime_factor",
-                 [](const RunResult& r) { return num(r.cpu_s > 0 ? r.m.duration_s / r.cpu_s : -1.0, 2); },
-                 [](RunResult&, const std::string&) {}});
+    c.push_back(
+        {"wall_s", [](const RunResult& r) { return num(r.wall_s, 2); },
+         [](RunResult& r, const std::string& s) { r.wall_s = std::max(0.0, parse_num(s)); }});
+    c.push_back(
+        {"cpu_s", [](const RunResult& r) { return num(r.cpu_s, 2); },
+         [](RunResult& r, const std::string& s) { r.cpu_s = std::max(0.0, parse_num(s)); }});
+    c.push_back(
+        {"cpu_realtime_factor",
+         [](const RunResult& r) { return num(r.cpu_s > 0 ? r.m.duration_s / r.cpu_s : -1.0, 2); },
+         [](RunResult&, const std::string&) {}});
     c.push_back({"run_dir", [](const RunResult& r) { return r.run_dir; },
                  [](RunResult& r, const std::string& s) { r.run_dir = s; }});
     return c;
@@ -126,7 +140,8 @@ const std::vector<std::string>& runs_csv_columns() {
 }
 
 const std::vector<std::string>& timing_columns() {
-  static const std::vector<std::string> t{"realtime_factor", "wall_s", "cpu_s", "cpu_realtime_factor"};
+  static const std::vector<std::string> t{"realtime_factor", "wall_s", "cpu_s",
+                                          "cpu_realtime_factor"};
   return t;
 }
 
@@ -163,8 +178,9 @@ bool read_runs_csv(const std::string& text, std::vector<RunResult>& out, std::st
     }
   for (std::size_t r = 1; r < rows.size(); ++r) {
     if (rows[r].size() != head.size()) {
-      if (why) *why = "runs.csv row " + std::to_string(r + 1) + " has " + std::to_string(rows[r].size()) +
-                      " cells, the header " + std::to_string(head.size());
+      if (why)
+        *why = "runs.csv row " + std::to_string(r + 1) + " has " + std::to_string(rows[r].size()) +
+               " cells, the header " + std::to_string(head.size());
       return false;
     }
     RunResult res;
@@ -183,9 +199,12 @@ std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (quoted) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') cell += '"', ++i;
-      else if (c == '"') quoted = false;
-      else cell += c;
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"')
+        cell += '"', ++i;
+      else if (c == '"')
+        quoted = false;
+      else
+        cell += c;
     } else if (c == '"') {
       quoted = true;
     } else if (c == ',') {

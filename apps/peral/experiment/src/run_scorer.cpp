@@ -22,11 +22,14 @@ std::vector<Eigen::Vector2d> planned_path(const std::string& run_dir) {
   const auto rows = parse_csv(text);
   for (std::size_t i = 1; i < rows.size(); ++i)
     if (rows[i].size() >= 3 && !rows[i][1].empty() && !rows[i][2].empty())
-      path.emplace_back(std::strtod(rows[i][1].c_str(), nullptr), std::strtod(rows[i][2].c_str(), nullptr));
+      path.emplace_back(std::strtod(rows[i][1].c_str(), nullptr),
+                        std::strtod(rows[i][2].c_str(), nullptr));
   return path;
 }
 
-double ratio(std::size_t a, std::size_t b) { return b > 0 ? double(a) / double(b) : -1.0; }
+double ratio(std::size_t a, std::size_t b) {
+  return b > 0 ? double(a) / double(b) : -1.0;
+}
 
 }  // namespace
 
@@ -41,7 +44,8 @@ std::vector<double> RunScorer::sweep_radii(std::size_t w) const {
   return d;
 }
 
-const mapping::CompletenessEvaluator* RunScorer::evaluator(std::size_t world, const std::string& file,
+const mapping::CompletenessEvaluator* RunScorer::evaluator(std::size_t world,
+                                                           const std::string& file,
                                                            std::string* why) {
   if (auto it = evaluators_.find(world); it != evaluators_.end()) return it->second.get();
   auto pcd = mapping::read_pcd(file);
@@ -57,13 +61,15 @@ const mapping::CompletenessEvaluator* RunScorer::evaluator(std::size_t world, co
   const auto& h = pcd.extra["height"];
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     const float l = i < lab.size() ? lab[i] : float(mapping::SurveyCategory::Unknown);
-    s.category.push_back(l >= 0 && l < mapping::kSurveyCategories ? mapping::SurveyCategory(int(l))
-                                                                   : mapping::SurveyCategory::Unknown);
+    s.category.push_back(l >= 0 && l < mapping::kSurveyCategories
+                             ? mapping::SurveyCategory(int(l))
+                             : mapping::SurveyCategory::Unknown);
     s.height.push_back(i < h.size() ? h[i] : s.points[i].z());
   }
   mapping::CompletenessConfig cfg;
   cfg.tolerance = spec_.reference.tolerance;
-  auto ev = std::make_unique<mapping::CompletenessEvaluator>(std::move(s), spec_.reference.resolution, cfg);
+  auto ev = std::make_unique<mapping::CompletenessEvaluator>(std::move(s),
+                                                             spec_.reference.resolution, cfg);
   return (evaluators_[world] = std::move(ev)).get();
 }
 
@@ -101,12 +107,14 @@ bool RunScorer::score(const Job& job, const std::string& run_dir, const std::str
   m.recall.clear();
   for (int c = 0; c < mapping::kSurveyCategories; ++c)
     if (r.reference_by_category[c] > 0)
-      m.recall[mapping::to_string(mapping::SurveyCategory(c))] = ratio(r.matched_by_category[c], r.reference_by_category[c]);
+      m.recall[mapping::to_string(mapping::SurveyCategory(c))] =
+          ratio(r.matched_by_category[c], r.reference_by_category[c]);
   // 2. Region of interest and the sweep over D, per reference voxel column.
   const auto& world = spec_.worlds[job.world];
   const Region roi(world.roi, planned_path(run_dir), world.floor);
   const auto radii = sweep_radii(job.world);
-  std::vector<std::size_t> ref_d(radii.size()), hit_d(radii.size()), ref_dn(radii.size()), hit_dn(radii.size());
+  std::vector<std::size_t> ref_d(radii.size()), hit_d(radii.size()), ref_dn(radii.size()),
+      hit_dn(radii.size());
   std::size_t ref_roi = 0, hit_roi = 0, ref_roin = 0, hit_roin = 0;
   const auto& keys = ev->reference().keys();
   for (std::size_t v = 0; v < keys.size(); ++v) {
@@ -126,8 +134,8 @@ bool RunScorer::score(const Job& job, const std::string& run_dir, const std::str
   std::string csv = "radius_m,reference_voxels,completeness,completeness_near_ground\n";
   for (std::size_t i = 0; i < radii.size() && std::isfinite(roi.path_distance(0, 0)); ++i) {
     char b[128];
-    std::snprintf(b, sizeof b, "%.3f,%zu,%.5f,%.5f\n", radii[i], ref_d[i], ratio(hit_d[i], ref_d[i]),
-                  ratio(hit_dn[i], ref_dn[i]));
+    std::snprintf(b, sizeof b, "%.3f,%zu,%.5f,%.5f\n", radii[i], ref_d[i],
+                  ratio(hit_d[i], ref_d[i]), ratio(hit_dn[i], ref_dn[i]));
     csv += b;
   }
   return metrics::write_file_atomic(run_dir + "/roi_sweep.csv", csv, why);

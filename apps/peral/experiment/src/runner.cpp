@@ -31,7 +31,9 @@ namespace peral::experiment {
 namespace {
 
 volatile std::sig_atomic_t g_interrupted = 0;
-void on_signal(int) { g_interrupted = 1; }
+void on_signal(int) {
+  g_interrupted = 1;
+}
 
 // SIGINT/SIGTERM only set a flag while the runner is active; the old handlers come back after.
 class SignalGuard {
@@ -50,7 +52,8 @@ class SignalGuard {
   }
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 // Start `args` as a child in its own process group (so a terminal Ctrl-C reaches only the
@@ -100,15 +103,17 @@ std::string log_hint(const std::string& log) {
 }
 
 // summary.md, plots and the terminal table from `out.results`.
-void write_outputs(const ExperimentSpec& spec, const std::string& out_dir, bool with_plots, ExperimentOutcome& out) {
+void write_outputs(const ExperimentSpec& spec, const std::string& out_dir, bool with_plots,
+                   ExperimentOutcome& out) {
   out.failed = 0;
   for (const auto& r : out.results) out.failed += r.m.status != "ok";
   std::vector<std::string> plots, notes;
   if (with_plots && !out.results.empty()) plots = make_plots(spec, out.results, out_dir, &notes);
   for (const auto& n : notes) std::fprintf(stderr, "plots: %s\n", n.c_str());
   std::string why;
-  if (!metrics::write_file_atomic(out_dir + "/summary.md",
-                                  summary_markdown(spec, out.results, out.planned, plots, out.interrupted), &why))
+  if (!metrics::write_file_atomic(
+          out_dir + "/summary.md",
+          summary_markdown(spec, out.results, out.planned, plots, out.interrupted), &why))
     std::fprintf(stderr, "warning: %s\n", why.c_str());
   out.summary_table = summary_table(spec, out.results);
 }
@@ -134,9 +139,11 @@ class Runner {
       jobs = std::move(mine);
     }
     out_.planned = jobs.size();
-    if (jobs.empty()) throw ExperimentError("no runs match filter '" + o_.filter + "'" +
-                                            (o_.shards > 1 ? " in shard " + std::to_string(o_.shard) + "/" +
-                                                                 std::to_string(o_.shards) : ""));
+    if (jobs.empty())
+      throw ExperimentError(
+          "no runs match filter '" + o_.filter + "'" +
+          (o_.shards > 1 ? " in shard " + std::to_string(o_.shard) + "/" + std::to_string(o_.shards)
+                         : ""));
     for (const auto& j : jobs) write_host_config(j);
     if (o_.dry_run) return out_;
     SignalGuard guard;
@@ -148,21 +155,27 @@ class Runner {
   }
 
  private:
-  std::string run_dir(const Job& j) const { return (fs::path(o_.out_dir) / "runs" / j.id).string(); }
+  std::string run_dir(const Job& j) const {
+    return (fs::path(o_.out_dir) / "runs" / j.id).string();
+  }
 
   void setup() {
     if (o_.out_dir.empty()) throw ExperimentError("no output directory given (--out DIR)");
     std::error_code ec;
     fs::create_directories(fs::path(o_.out_dir) / "runs", ec);
-    if (ec) throw ExperimentError("cannot create output directory " + o_.out_dir + ": " + ec.message());
+    if (ec)
+      throw ExperimentError("cannot create output directory " + o_.out_dir + ": " + ec.message());
     if (!o_.dry_run && ::access(o_.peral_exe.c_str(), X_OK) != 0)
       throw ExperimentError("peral executable not found or not executable: " + o_.peral_exe);
-    fs::copy_file(spec_.file, fs::path(o_.out_dir) / "experiment.yaml", fs::copy_options::overwrite_existing, ec);
+    fs::copy_file(spec_.file, fs::path(o_.out_dir) / "experiment.yaml",
+                  fs::copy_options::overwrite_existing, ec);
     // What `peral experiment merge` needs to put shards back together.
     std::string why;
-    const std::string shard = "experiment_file: \"" + spec_.file + "\"\nshard: " + std::to_string(o_.shard) +
-                              "\nshards: " + std::to_string(o_.shards) + "\nfilter: \"" + o_.filter + "\"\n";
-    if (!metrics::write_file_atomic(o_.out_dir + "/shard.yaml", shard, &why)) throw ExperimentError(why);
+    const std::string shard =
+        "experiment_file: \"" + spec_.file + "\"\nshard: " + std::to_string(o_.shard) +
+        "\nshards: " + std::to_string(o_.shards) + "\nfilter: \"" + o_.filter + "\"\n";
+    if (!metrics::write_file_atomic(o_.out_dir + "/shard.yaml", shard, &why))
+      throw ExperimentError(why);
     jobs_ = o_.jobs > 0 ? o_.jobs : std::max(1u, std::thread::hardware_concurrency());
   }
 
@@ -198,7 +211,8 @@ class Runner {
     fs::create_directories(fs::path(o_.out_dir) / "references");
     std::vector<std::size_t> todo;
     for (const auto& j : jobs)
-      if (std::find(todo.begin(), todo.end(), j.world) == todo.end() && !fs::exists(reference_file(j.world)))
+      if (std::find(todo.begin(), todo.end(), j.world) == todo.end() &&
+          !fs::exists(reference_file(j.world)))
         todo.push_back(j.world);
     std::map<pid_t, std::size_t> running;
     std::size_t next = 0;
@@ -206,15 +220,19 @@ class Runner {
       while (next < todo.size() && running.size() < jobs_) {
         const std::size_t w = todo[next++];
         const std::string ref = reference_file(w), tmp = part_file(ref);
-        std::vector<std::string> args{o_.peral_exe, "world", "reference", spec_.worlds[w].file, "--out", tmp};
+        std::vector<std::string> args{o_.peral_exe,         "world", "reference",
+                                      spec_.worlds[w].file, "--out", tmp};
         for (auto a : spec_.reference.args) {
           YAML::Node n(a);
           char res[32];
           std::snprintf(res, sizeof res, "%g", spec_.reference.resolution);
-          substitute(n, {{"resolution", res}, {"world", spec_.worlds[w].name}, {"world_file", spec_.worlds[w].file}});
+          substitute(n, {{"resolution", res},
+                         {"world", spec_.worlds[w].name},
+                         {"world_file", spec_.worlds[w].file}});
           args.push_back(n.as<std::string>());
         }
-        std::fprintf(stderr, "building reference map for world %s -> %s\n", spec_.worlds[w].name.c_str(),
+        std::fprintf(stderr, "building reference map for world %s -> %s\n",
+                     spec_.worlds[w].name.c_str(),
                      fs::relative(ref, fs::absolute(o_.out_dir)).c_str());
         running[spawn(args, ref + ".log")] = w;
       }
@@ -235,8 +253,8 @@ class Runner {
         if (fs::exists(tmp_bt)) fs::rename(tmp_bt, fs::path(ref).replace_extension(".bt"), ec);
       }
       if (!fs::exists(ref))
-        ref_error_[w] = "reference map for world " + spec_.worlds[w].name + " failed (" + describe_exit(st) +
-                        "): " + log_hint(ref + ".log");
+        ref_error_[w] = "reference map for world " + spec_.worlds[w].name + " failed (" +
+                        describe_exit(st) + "): " + log_hint(ref + ".log");
     }
     for (const auto& [pid, w] : running) ::kill(-pid, SIGTERM), ::waitpid(pid, nullptr, 0);
   }
@@ -259,7 +277,8 @@ class Runner {
         char dur[32];
         std::snprintf(dur, sizeof dur, "%g", j.duration_s);
         const std::string dir = run_dir(j);
-        const pid_t pid = spawn({o_.peral_exe, "run", dir + "/host.yaml", "--for", dur}, dir + "/log.txt");
+        const pid_t pid =
+            spawn({o_.peral_exe, "run", dir + "/host.yaml", "--for", dur}, dir + "/log.txt");
         const double timeout = spec_.timeout_s > 0 ? spec_.timeout_s : 60.0 + 10.0 * j.duration_s;
         running.push_back({j, pid, Clock::now(), timeout});
       }
@@ -277,7 +296,9 @@ class Runner {
         } else if (wall > it->timeout_s) {
           ::kill(-it->pid, SIGKILL);
           ::waitpid(it->pid, &st, 0);
-          record(it->job, verdict(it->job, st, wall, "timeout after " + Progress::format_duration(wall) + " wall"),
+          record(it->job,
+                 verdict(it->job, st, wall,
+                         "timeout after " + Progress::format_duration(wall) + " wall"),
                  wall, progress);
         } else {
           ++it;
@@ -342,7 +363,8 @@ class Runner {
     RunResult r = base(j);
     const std::string dir = run_dir(j);
     std::string text, why;
-    const bool have = metrics::read_file(dir + "/metrics.yaml", text) && metrics::from_yaml(text, r.m, &why);
+    const bool have =
+        metrics::read_file(dir + "/metrics.yaml", text) && metrics::from_yaml(text, r.m, &why);
     const bool exit_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
     if (!forced.empty()) {
       r.m.status = "failed";
@@ -351,10 +373,12 @@ class Runner {
       const std::string metric_reason = have && r.m.status != "ok" ? r.m.reason + "; " : "";
       r.m.status = "failed";
       const std::string hint = log_hint(dir + "/log.txt");
-      r.m.reason = metric_reason + "peral run " + describe_exit(status) + (hint.empty() ? "" : ": " + hint);
+      r.m.reason =
+          metric_reason + "peral run " + describe_exit(status) + (hint.empty() ? "" : ": " + hint);
     } else if (!have) {
       r.m.status = "failed";
-      r.m.reason = "no metrics.yaml written" + (why.empty() ? "" : " (" + why + ")") + ": " + log_hint(dir + "/log.txt");
+      r.m.reason = "no metrics.yaml written" + (why.empty() ? "" : " (" + why + ")") + ": " +
+                   log_hint(dir + "/log.txt");
     }
     // The map is scored here, after the run: nothing in the robot's process reads the reference.
     if (have && spec_.reference.enabled && r.m.status == "ok") {
@@ -373,7 +397,8 @@ class Runner {
     r.wall_s = wall;
     progress.finished(j.id, r.m.status, wall, j.duration_s, r.realtime_factor);
     results_.push_back(std::move(r));
-    std::sort(results_.begin(), results_.end(), [](const auto& a, const auto& b) { return a.job.index < b.job.index; });
+    std::sort(results_.begin(), results_.end(),
+              [](const auto& a, const auto& b) { return a.job.index < b.job.index; });
     write_csv();
   }
 
@@ -406,12 +431,14 @@ ExperimentOutcome run_experiment(const ExperimentSpec& spec, const RunnerOptions
 std::pair<int, int> parse_shard(const std::string& text) {
   int k = -1, n = 0;
   char slash = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &k, &slash, &n, &extra) != 3 || slash != '/' || n < 1 || k < 0 || k >= n)
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &k, &slash, &n, &extra) != 3 || slash != '/' || n < 1 ||
+      k < 0 || k >= n)
     throw ExperimentError("--shard '" + text + "': expected K/N with 0 <= K < N (e.g. 0/4 .. 3/4)");
   return {k, n};
 }
 
-ExperimentOutcome merge_experiment(const std::string& out_dir, const std::vector<std::string>& shard_dirs, bool plots) {
+ExperimentOutcome merge_experiment(const std::string& out_dir,
+                                   const std::vector<std::string>& shard_dirs, bool plots) {
   if (shard_dirs.empty()) throw ExperimentError("merge: no shard directories given");
   std::string file, filter;
   int shards = 0;
@@ -420,13 +447,14 @@ ExperimentOutcome merge_experiment(const std::string& out_dir, const std::vector
     try {
       n = YAML::LoadFile(d + "/shard.yaml");
     } catch (const YAML::Exception& e) {
-      throw ExperimentError("merge: " + d + "/shard.yaml: " + e.what() + " (not an experiment output directory?)");
+      throw ExperimentError("merge: " + d + "/shard.yaml: " + e.what() +
+                            " (not an experiment output directory?)");
     }
     const auto f = n["experiment_file"].as<std::string>(""), fl = n["filter"].as<std::string>("");
     if (file.empty()) file = f, filter = fl, shards = n["shards"].as<int>(1);
     if (f != file || fl != filter)
-      throw ExperimentError("merge: " + d + " ran " + f + " (filter '" + fl + "'), " + shard_dirs.front() + " ran " + file +
-                            " (filter '" + filter + "')");
+      throw ExperimentError("merge: " + d + " ran " + f + " (filter '" + fl + "'), " +
+                            shard_dirs.front() + " ran " + file + " (filter '" + filter + "')");
   }
   const auto spec = load_experiment(file);
   const auto planned = filter_jobs(expand_jobs(spec), filter);
@@ -444,9 +472,12 @@ ExperimentOutcome merge_experiment(const std::string& out_dir, const std::vector
     if (!metrics::read_file(d + "/runs.csv", text) || !read_runs_csv(text, rows, &why))
       throw ExperimentError("merge: " + d + "/runs.csv: " + (why.empty() ? "cannot read" : why));
     for (auto& r : rows) {
-      const std::string id = r.world + "/" + r.platform + "/" + r.trajectory + "/s" + std::to_string(r.job.seed);
+      const std::string id =
+          r.world + "/" + r.platform + "/" + r.trajectory + "/s" + std::to_string(r.job.seed);
       auto it = by_id.find(id);
-      if (it == by_id.end()) throw ExperimentError("merge: " + d + " has run " + id + ", which " + file + " does not plan");
+      if (it == by_id.end())
+        throw ExperimentError("merge: " + d + " has run " + id + ", which " + file +
+                              " does not plan");
       if (auto s = seen.find(id); s != seen.end())
         throw ExperimentError("merge: run " + id + " is in both " + s->second + " and " + d);
       seen[id] = d;
@@ -455,7 +486,9 @@ ExperimentOutcome merge_experiment(const std::string& out_dir, const std::vector
         fs::create_directories(fs::path(out_dir) / r.run_dir, ec);
         fs::copy(fs::path(d) / r.run_dir, fs::path(out_dir) / r.run_dir,
                  fs::copy_options::recursive | fs::copy_options::overwrite_existing, ec);
-        if (ec) throw ExperimentError("merge: copying " + (fs::path(d) / r.run_dir).string() + ": " + ec.message());
+        if (ec)
+          throw ExperimentError("merge: copying " + (fs::path(d) / r.run_dir).string() + ": " +
+                                ec.message());
       }
       out.results.push_back(std::move(r));
     }
@@ -463,14 +496,17 @@ ExperimentOutcome merge_experiment(const std::string& out_dir, const std::vector
       fs::copy(fs::path(d) / "references", fs::path(out_dir) / "references",
                fs::copy_options::recursive | fs::copy_options::skip_existing, ec);
   }
-  std::sort(out.results.begin(), out.results.end(), [](const auto& a, const auto& b) { return a.job.index < b.job.index; });
+  std::sort(out.results.begin(), out.results.end(),
+            [](const auto& a, const auto& b) { return a.job.index < b.job.index; });
   std::string why;
-  if (!metrics::write_file_atomic(out_dir + "/runs.csv", runs_csv(out.results), &why)) throw ExperimentError(why);
-  const std::string shard = "experiment_file: \"" + file + "\"\nshard: 0\nshards: 1\nfilter: \"" + filter +
-                            "\"\nmerged_from: " + std::to_string(shard_dirs.size()) + "\n";
+  if (!metrics::write_file_atomic(out_dir + "/runs.csv", runs_csv(out.results), &why))
+    throw ExperimentError(why);
+  const std::string shard = "experiment_file: \"" + file + "\"\nshard: 0\nshards: 1\nfilter: \"" +
+                            filter + "\"\nmerged_from: " + std::to_string(shard_dirs.size()) + "\n";
   metrics::write_file_atomic(out_dir + "/shard.yaml", shard, &why);
   if (seen.size() < planned.size())
-    std::fprintf(stderr, "merge: %zu of %zu planned runs present (%d shards expected)\n", seen.size(), planned.size(), shards);
+    std::fprintf(stderr, "merge: %zu of %zu planned runs present (%d shards expected)\n",
+                 seen.size(), planned.size(), shards);
   write_outputs(spec, out_dir, plots, out);
   return out;
 }

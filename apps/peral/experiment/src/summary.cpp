@@ -14,7 +14,8 @@ struct Stat {
 };
 
 // Mean and sample std over the ok runs where the value applies (>= 0).
-Stat stat(const std::vector<const RunResult*>& runs, const std::function<double(const RunResult&)>& f) {
+Stat stat(const std::vector<const RunResult*>& runs,
+          const std::function<double(const RunResult&)>& f) {
   Stat s;
   double sum = 0, sq = 0;
   for (const auto* r : runs) {
@@ -49,15 +50,18 @@ struct Row {
   std::vector<std::string> cells;
 };
 
-const std::vector<std::string> kBaseHeads{"runs ok", "completeness [%]", "ROI [%]", "near-ground [%]",
-                                          "ROI near-ground [%]", "precision [%]", "exact [%]", "track err mean [m]",
-                                          "track err max [m]", "ATE [m]", "energy [J]", "target found",
-                                          "false targets", "time to detect [s]", "LiDAR height [m]",
-                                          "realtime factor"};
+const std::vector<std::string> kBaseHeads{
+    "runs ok",         "completeness [%]",    "ROI [%]",
+    "near-ground [%]", "ROI near-ground [%]", "precision [%]",
+    "exact [%]",       "track err mean [m]",  "track err max [m]",
+    "ATE [m]",         "energy [J]",          "target found",
+    "false targets",   "time to detect [s]",  "LiDAR height [m]",
+    "realtime factor"};
 
 // The climb column only matters for slopes: shown when some run got 10 cm above its start.
 bool show_climb(const std::vector<RunResult>& results) {
-  return std::any_of(results.begin(), results.end(), [](const RunResult& r) { return r.m.reached_height_m > 0.1; });
+  return std::any_of(results.begin(), results.end(),
+                     [](const RunResult& r) { return r.m.reached_height_m > 0.1; });
 }
 
 std::vector<std::string> heads(const std::vector<RunResult>& results) {
@@ -99,7 +103,8 @@ std::vector<Row> rows(const ExperimentSpec& spec, const std::vector<RunResult>& 
                  pm(stat(ok, [](auto& r) { return r.m.time_to_detect_s; }), 1, 1),
                  pm(stat(ok, [](auto& r) { return r.m.lidar_height_m; }), 1, 3),
                  pm(stat(ok, [](auto& r) { return r.realtime_factor; }), 1, 2)};
-    if (climb) row.cells.push_back(pm(stat(ok, [](auto& r) { return r.m.reached_height_m; }), 1, 2));
+    if (climb)
+      row.cells.push_back(pm(stat(ok, [](auto& r) { return r.m.reached_height_m; }), 1, 2));
     out.push_back(row);
   }
   return out;
@@ -110,31 +115,36 @@ std::vector<Row> rows(const ExperimentSpec& spec, const std::vector<RunResult>& 
 std::string energy_overhead(const ExperimentSpec& spec, const std::vector<RunResult>& results) {
   std::size_t base = 0;
   while (base < spec.platforms.size() && spec.platforms[base].name != spec.energy_baseline) ++base;
-  std::string s = "\n## Energy relative to " + spec.platforms[base].label + "\n\n| platform | energy [%] | paired runs |\n|---|---|---|\n";
+  std::string s = "\n## Energy relative to " + spec.platforms[base].label +
+                  "\n\n| platform | energy [%] | paired runs |\n|---|---|---|\n";
   for (std::size_t p = 0; p < spec.platforms.size(); ++p) {
     double e = 0, eb = 0;
     std::size_t n = 0;
     for (const auto& r : results) {
       if (r.job.platform != p || r.m.status != "ok" || r.m.energy_j < 0) continue;
       for (const auto& b : results)
-        if (b.job.platform == base && b.job.world == r.job.world && b.job.trajectory == r.job.trajectory &&
-            b.job.seed == r.job.seed && b.m.status == "ok" && b.m.energy_j > 0) {
+        if (b.job.platform == base && b.job.world == r.job.world &&
+            b.job.trajectory == r.job.trajectory && b.job.seed == r.job.seed &&
+            b.m.status == "ok" && b.m.energy_j > 0) {
           e += r.m.energy_j, eb += b.m.energy_j, ++n;
         }
     }
     char b[96];
     if (n > 0) std::snprintf(b, sizeof b, "%.1f", 100.0 * e / eb);
-    s += "| " + spec.platforms[p].label + " | " + (n > 0 ? std::string(b) : "–") + " | " + std::to_string(n) + " |\n";
+    s += "| " + spec.platforms[p].label + " | " + (n > 0 ? std::string(b) : "–") + " | " +
+         std::to_string(n) + " |\n";
   }
   return s;
 }
 
 // Robust completeness per survey category (labels the world primitives carry).
 std::string recall_table(const ExperimentSpec& spec, const std::vector<RunResult>& results) {
-  const std::vector<std::string> cats{"floor", "wall", "ceiling", "furniture", "low_object", "target"};
+  const std::vector<std::string> cats{"floor",     "wall",       "ceiling",
+                                      "furniture", "low_object", "target"};
   std::vector<std::string> shown;
   for (const auto& c : cats)
-    if (std::any_of(results.begin(), results.end(), [&](const RunResult& r) { return r.m.recall.count(c) > 0; }))
+    if (std::any_of(results.begin(), results.end(),
+                    [&](const RunResult& r) { return r.m.recall.count(c) > 0; }))
       shown.push_back(c);
   if (shown.empty()) return "";
   std::string s = "\n## Completeness per category [%] (whole reference)\n\n| platform |";
@@ -149,10 +159,12 @@ std::string recall_table(const ExperimentSpec& spec, const std::vector<RunResult
     if (ok.empty()) continue;
     s += "| " + spec.platforms[p].label + " |";
     for (const auto& c : shown) {
-      const auto cell = pm(stat(ok, [&](const RunResult& r) {
-        auto it = r.m.recall.find(c);
-        return it == r.m.recall.end() ? -1.0 : it->second;
-      }), 100, 1);
+      const auto cell = pm(stat(ok,
+                                [&](const RunResult& r) {
+                                  auto it = r.m.recall.find(c);
+                                  return it == r.m.recall.end() ? -1.0 : it->second;
+                                }),
+                           100, 1);
       s.append(" ").append(cell).append(" |");
     }
     s += "\n";
@@ -163,13 +175,16 @@ std::string recall_table(const ExperimentSpec& spec, const std::vector<RunResult
 // What a run costs: CPU seconds per run and simulated seconds per CPU second, per platform
 // (wall-clock realtime factors depend on how loaded the machine is; CPU time much less).
 std::string cost_table(const ExperimentSpec& spec, const std::vector<RunResult>& results) {
-  std::string s = "\n## Cost per run\n\n| platform | CPU s per run | sim s per CPU s | sim s per wall s |\n|---|---|---|---|\n";
+  std::string s =
+      "\n## Cost per run\n\n| platform | CPU s per run | sim s per CPU s | sim s per wall s "
+      "|\n|---|---|---|---|\n";
   for (std::size_t p = 0; p < spec.platforms.size(); ++p) {
     std::vector<const RunResult*> runs;
     for (const auto& r : results)
       if (r.job.platform == p && r.cpu_s > 0) runs.push_back(&r);
     if (runs.empty()) continue;
-    s += "| " + spec.platforms[p].label + " | " + pm(stat(runs, [](auto& r) { return r.cpu_s; }), 1, 1) + " | " +
+    s += "| " + spec.platforms[p].label + " | " +
+         pm(stat(runs, [](auto& r) { return r.cpu_s; }), 1, 1) + " | " +
          pm(stat(runs, [](auto& r) { return r.m.duration_s / r.cpu_s; }), 1, 2) + " | " +
          pm(stat(runs, [](auto& r) { return r.realtime_factor; }), 1, 2) + " |\n";
   }
@@ -178,25 +193,33 @@ std::string cost_table(const ExperimentSpec& spec, const std::vector<RunResult>&
 
 }  // namespace
 
-std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunResult>& results, std::size_t planned,
-                             const std::vector<std::string>& plots, bool interrupted) {
+std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunResult>& results,
+                             std::size_t planned, const std::vector<std::string>& plots,
+                             bool interrupted) {
   std::size_t failed = 0;
   for (const auto& r : results) failed += r.m.status != "ok";
   std::string s = "# Experiment `" + spec.name + "`\n\n";
   if (!spec.description.empty()) s += spec.description + "\n\n";
   char b[256];
-  std::snprintf(b, sizeof b, "%zu of %zu planned runs finished, %zu failed%s. Simulated %.0f s per run; seeds:",
-                results.size(), planned, failed, interrupted ? " (INTERRUPTED)" : "", spec.duration_s);
+  std::snprintf(b, sizeof b,
+                "%zu of %zu planned runs finished, %zu failed%s. Simulated %.0f s per run; seeds:",
+                results.size(), planned, failed, interrupted ? " (INTERRUPTED)" : "",
+                spec.duration_s);
   s += b;
   for (auto seed : spec.seeds) s.append(" ").append(std::to_string(seed));
-  std::snprintf(b, sizeof b, ". Map resolution %.2f m. Values: mean ± std over the successful runs.\n\n",
+  std::snprintf(b, sizeof b,
+                ". Map resolution %.2f m. Values: mean ± std over the successful runs.\n\n",
                 spec.reference.resolution);
   s += b;
   if (spec.reference.enabled) {
-    std::snprintf(b, sizeof b, "%.3g", spec.reference.tolerance >= 0 ? spec.reference.tolerance : spec.reference.resolution);
+    std::snprintf(
+        b, sizeof b, "%.3g",
+        spec.reference.tolerance >= 0 ? spec.reference.tolerance : spec.reference.resolution);
     s += "Completeness: share of the survey's " + fmt_res(spec.reference.resolution) +
-         " voxels with a map voxel centre within " + b + " m (robust; *exact* = voxel-key intersection); " +
-         "precision: share of map voxels within that distance of the survey; near-ground: 0–0.3 m above the " +
+         " voxels with a map voxel centre within " + b +
+         " m (robust; *exact* = voxel-key intersection); " +
+         "precision: share of map voxels within that distance of the survey; near-ground: 0–0.3 m "
+         "above the " +
          "local floor. ROI (declared in the experiment file): ";
     std::string rois;
     for (const auto& w : spec.worlds) {
@@ -230,7 +253,9 @@ std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunRe
         for (const auto& r : results)
           if (r.job.platform == p && r.job.world == w && r.m.status == "ok") ok.push_back(&r);
         s.append(" ").append(pm(stat(ok, [](auto& r) { return r.m.completeness; }), 100, 1));
-        s.append(" / ").append(pm(stat(ok, [](auto& r) { return r.m.completeness_roi; }), 100, 1)).append(" |");
+        s.append(" / ")
+            .append(pm(stat(ok, [](auto& r) { return r.m.completeness_roi; }), 100, 1))
+            .append(" |");
       }
       s += "\n";
     }
@@ -239,7 +264,8 @@ std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunRe
   if (failed > 0) {
     s += "\n## Failed runs\n\n";
     for (const auto& r : results)
-      if (r.m.status != "ok") s += "- `" + r.job.id + "` (" + r.m.status + "): " + r.m.reason + "\n";
+      if (r.m.status != "ok")
+        s += "- `" + r.job.id + "` (" + r.m.status + "): " + r.m.reason + "\n";
   }
   if (!spec.energy_baseline.empty()) s += energy_overhead(spec, results);
   s += cost_table(spec, results);
@@ -266,7 +292,9 @@ std::string summary_table(const ExperimentSpec& spec, const std::vector<RunResul
     w[i + 1] = len(kHeads[i]);
     for (const auto& r : rs) w[i + 1] = std::max(w[i + 1], len(r.cells[i]));
   }
-  auto pad = [&](const std::string& t, std::size_t n) { return t + std::string(n > len(t) ? n - len(t) : 0, ' '); };
+  auto pad = [&](const std::string& t, std::size_t n) {
+    return t + std::string(n > len(t) ? n - len(t) : 0, ' ');
+  };
   std::string s = pad("platform", w[0]);
   for (std::size_t i = 0; i < kHeads.size(); ++i) s += "  " + pad(kHeads[i], w[i + 1]);
   s += "\n";

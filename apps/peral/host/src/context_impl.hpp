@@ -9,7 +9,9 @@ namespace peral::host {
 class ContextImpl : public Context {
  public:
   ContextImpl(Host::Impl* h, Slot* s) : h_(h), s_(s) {}
-  void timer(double period_s, std::function<void()> cb) override { h_->add_timer(s_, period_s, std::move(cb)); }
+  void timer(double period_s, std::function<void()> cb) override {
+    h_->add_timer(s_, period_s, std::move(cb));
+  }
   Time now() const override { return h_->clock.now(); }
   bool sim_clock() const override { return h_->cfg.sim_clock; }
   const std::string& name() const override { return s_->name; }
@@ -28,7 +30,8 @@ class ContextImpl : public Context {
   void declare_param(ParamDecl d) override {
     ParamBinder(s_->cfg.params, !h_->partial).declare(std::move(d), s_->params);
   }
-  std::shared_ptr<detail::PublisherBase> make_publisher(const std::string& topic, const TypeOps& ops,
+  std::shared_ptr<detail::PublisherBase> make_publisher(const std::string& topic,
+                                                        const TypeOps& ops,
                                                         const Qos& qos) override {
     return h_->make_publisher(s_, topic, ops, qos);
   }

@@ -35,27 +35,34 @@ using eprosima::fastrtps::rtps::GuidPrefix_t;
 namespace {
 
 void apply_qos(const Qos& q, dds::DataWriterQos& w) {
-  w.reliability().kind = q.kind == Qos::Kind::Sensor ? dds::BEST_EFFORT_RELIABILITY_QOS : dds::RELIABLE_RELIABILITY_QOS;
-  w.durability().kind = q.kind == Qos::Kind::Latched ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  w.reliability().kind = q.kind == Qos::Kind::Sensor ? dds::BEST_EFFORT_RELIABILITY_QOS
+                                                     : dds::RELIABLE_RELIABILITY_QOS;
+  w.durability().kind = q.kind == Qos::Kind::Latched ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                     : dds::VOLATILE_DURABILITY_QOS;
   w.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   w.history().depth = q.depth;
   w.data_sharing().off();  // it ignores transport settings; SHM transport is used instead
-  w.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  w.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 }
 void apply_qos(const Qos& q, dds::DataReaderQos& r) {
-  r.reliability().kind = q.kind == Qos::Kind::Sensor ? dds::BEST_EFFORT_RELIABILITY_QOS : dds::RELIABLE_RELIABILITY_QOS;
-  r.durability().kind = q.kind == Qos::Kind::Latched ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  r.reliability().kind = q.kind == Qos::Kind::Sensor ? dds::BEST_EFFORT_RELIABILITY_QOS
+                                                     : dds::RELIABLE_RELIABILITY_QOS;
+  r.durability().kind = q.kind == Qos::Kind::Latched ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                     : dds::VOLATILE_DURABILITY_QOS;
   r.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   r.history().depth = q.depth;
   r.data_sharing().off();
-  r.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  r.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 }
 
 // Participant QoS from the host's dds settings. Discovery as ROS 2 does it by default:
 // SPDP multicast (239.255.0.1, port 7400 + 250 * domain) on every interface, plus unicast to the
 // configured peers; `localhost_only` keeps everything on 127.0.0.1. User data may travel over
 // any transport both sides share; Fast DDS prefers shared memory between processes of one host.
-dds::DomainParticipantQos participant_qos(const DdsConfig& cfg, const std::string& name, int domain_id) {
+dds::DomainParticipantQos participant_qos(const DdsConfig& cfg, const std::string& name,
+                                          int domain_id) {
   dds::DomainParticipantQos pq;
   pq.name(name);
   pq.transport().use_builtin_transports = false;
@@ -68,10 +75,13 @@ dds::DomainParticipantQos participant_qos(const DdsConfig& cfg, const std::strin
   }
   if (cfg.udp) {
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-    if (cfg.localhost_only) udp->interfaceWhiteList.push_back("127.0.0.1");
-    else for (const auto& i : cfg.interfaces) udp->interfaceWhiteList.push_back(i);
+    if (cfg.localhost_only)
+      udp->interfaceWhiteList.push_back("127.0.0.1");
+    else
+      for (const auto& i : cfg.interfaces) udp->interfaceWhiteList.push_back(i);
     pq.transport().user_transports.push_back(udp);
-    std::vector<std::string> peers = cfg.localhost_only ? std::vector<std::string>{"127.0.0.1"} : cfg.peers;
+    std::vector<std::string> peers =
+        cfg.localhost_only ? std::vector<std::string>{"127.0.0.1"} : cfg.peers;
     auto add_peer = [&](const std::string& ip, std::uint32_t port) {
       eprosima::fastrtps::rtps::Locator_t loc;
       loc.kind = LOCATOR_KIND_UDPv4;
@@ -130,7 +140,9 @@ struct DdsBridge::Impl : public dds::DomainParticipantListener {
     std::atomic<int> remote{0};
     void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
       GUID_t g = eprosima::fastrtps::rtps::iHandle2GUID(s.last_subscription_handle);
-      if (std::getenv("PERAL_DDS_DEBUG")) std::fprintf(stderr, "matched change %d self=%d\n", s.current_count_change, int(g.guidPrefix == self));
+      if (std::getenv("PERAL_DDS_DEBUG"))
+        std::fprintf(stderr, "matched change %d self=%d\n", s.current_count_change,
+                     int(g.guidPrefix == self));
       if (g.guidPrefix == self) return;  // our own reader of the same topic
       remote += s.current_count_change;
     }
@@ -145,7 +157,8 @@ struct DdsBridge::Impl : public dds::DomainParticipantListener {
         auto sample = ops->make_sample();
         if (reader->take_next_sample(sample.get(), &info) != ReturnCode_t::RETCODE_OK) break;
         if (!info.valid_data) continue;
-        if (info.sample_identity.writer_guid().guidPrefix == self) continue;  // delivered in-process
+        if (info.sample_identity.writer_guid().guidPrefix == self)
+          continue;  // delivered in-process
         on_sample(std::const_pointer_cast<const void>(sample));
       }
     }
@@ -164,8 +177,9 @@ struct DdsBridge::Impl : public dds::DomainParticipantListener {
   dds::Subscriber* subscriber{nullptr};
   std::map<std::string, Endpoint> endpoints;
   std::map<std::string, dds::TypeSupport> types;
-  mutable std::mutex mu;       // endpoints
-  mutable std::mutex seen_mu;  // discovery; separate: create_datawriter reports our own writer synchronously
+  mutable std::mutex mu;  // endpoints
+  mutable std::mutex
+      seen_mu;  // discovery; separate: create_datawriter reports our own writer synchronously
   std::map<std::string, DiscoveredTopic> seen;  // keyed by topic name
 
   dds::Topic* topic_for(const std::string& name, const TypeOps& ops) {
@@ -177,21 +191,28 @@ struct DdsBridge::Impl : public dds::DomainParticipantListener {
       ts.register_type(participant);
       it = types.emplace(ops.name, ts).first;
     }
-    ep.topic = participant->create_topic(dds_topic_name(name), it->second.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    ep.topic = participant->create_topic(dds_topic_name(name), it->second.get_type_name(),
+                                         dds::TOPIC_QOS_DEFAULT);
     if (!ep.topic && sec.enabled())
-      throw ConfigProblem("DDS Security: the permissions of identity '" + sec.identity + "' (" + permissions_file() +
-                          ") allow neither publishing nor subscribing to '" + name + "'");
+      throw ConfigProblem("DDS Security: the permissions of identity '" + sec.identity + "' (" +
+                          permissions_file() + ") allow neither publishing nor subscribing to '" +
+                          name + "'");
     if (!ep.topic) throw std::runtime_error("DDS: cannot create topic " + name);
     return ep.topic;
   }
   SecurityConfig sec;  // of this participant (off when sec.dir is empty)
-  std::string permissions_file() const { return security::identity_files(sec.dir, sec.identity).permissions; }
-
-  void on_publisher_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
-    note(info.info.topicName().to_string(), info.info.typeName().to_string(),
-         info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER ? 1 : 0, 0);
+  std::string permissions_file() const {
+    return security::identity_files(sec.dir, sec.identity).permissions;
   }
-  void on_subscriber_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+
+  void on_publisher_discovery(dds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    note(info.info.topicName().to_string(), info.info.typeName().to_string(),
+         info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER ? 1 : 0,
+         0);
+  }
+  void on_subscriber_discovery(dds::DomainParticipant*,
+                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
     note(info.info.topicName().to_string(), info.info.typeName().to_string(), 0,
          info.status == eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVERED_READER ? 1 : 0);
   }
@@ -219,13 +240,18 @@ DdsBridge::DdsBridge(int domain_id, const DdsConfig& config, const std::string& 
   dds::StatusMask mask = dds::StatusMask::none();
   const DdsConfig cfg = effective_dds_config(config);
   if (!cfg.profile.empty() && cfg.security.enabled())
-    throw ConfigProblem("host.security cannot be combined with host.dds.profile (put the DDS Security properties in the profile)");
+    throw ConfigProblem(
+        "host.security cannot be combined with host.dds.profile (put the DDS Security properties "
+        "in the profile)");
   if (!cfg.profile.empty()) {
     if (factory->load_XML_profiles_file(cfg.profile) != ReturnCode_t::RETCODE_OK)
       throw std::runtime_error("DDS profile " + cfg.profile + " could not be loaded");
-    impl_->participant = cfg.participant_profile.empty()
-                             ? factory->create_participant(domain_id, factory->get_default_participant_qos(), impl_.get(), mask)
-                             : factory->create_participant_with_profile(domain_id, cfg.participant_profile, impl_.get(), mask);
+    impl_->participant =
+        cfg.participant_profile.empty()
+            ? factory->create_participant(domain_id, factory->get_default_participant_qos(),
+                                          impl_.get(), mask)
+            : factory->create_participant_with_profile(domain_id, cfg.participant_profile,
+                                                       impl_.get(), mask);
   } else {
     auto pq = participant_qos(cfg, participant_name, domain_id);
     if (cfg.security.enabled()) apply_security(cfg.security, pq);
@@ -233,9 +259,13 @@ DdsBridge::DdsBridge(int domain_id, const DdsConfig& config, const std::string& 
     impl_->participant = factory->create_participant(domain_id, pq, impl_.get(), mask);
   }
   if (!impl_->participant && cfg.security.enabled())
-    throw ConfigProblem("DDS Security: Fast DDS refused the participant of identity '" + cfg.security.identity + "' (keystore " +
-                        cfg.security.dir + ") although its files passed the checks; run with FASTDDS log output for details");
-  if (!impl_->participant) throw std::runtime_error("DDS: cannot create participant on domain " + std::to_string(domain_id));
+    throw ConfigProblem(
+        "DDS Security: Fast DDS refused the participant of identity '" + cfg.security.identity +
+        "' (keystore " + cfg.security.dir +
+        ") although its files passed the checks; run with FASTDDS log output for details");
+  if (!impl_->participant)
+    throw std::runtime_error("DDS: cannot create participant on domain " +
+                             std::to_string(domain_id));
   impl_->participant->set_listener(impl_.get(), dds::StatusMask::none());
   impl_->publisher = impl_->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   impl_->subscriber = impl_->participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
@@ -262,14 +292,16 @@ void DdsBridge::add_writer(const std::string& topic, const TypeOps& ops, const Q
   ep.latched = qos.kind == Qos::Kind::Latched;
   ep.wl = std::make_unique<Impl::WriterListener>();
   ep.wl->self = impl_->participant->guid().guidPrefix;
-  ep.writer = impl_->publisher->create_datawriter(t, wq, ep.wl.get(), dds::StatusMask::publication_matched());
+  ep.writer = impl_->publisher->create_datawriter(t, wq, ep.wl.get(),
+                                                  dds::StatusMask::publication_matched());
   if (!ep.writer && impl_->sec.enabled())
-    throw ConfigProblem("DDS Security: identity '" + impl_->sec.identity + "' may not publish '" + topic +
-                        "' (its permissions: " + impl_->permissions_file() + ")");
+    throw ConfigProblem("DDS Security: identity '" + impl_->sec.identity + "' may not publish '" +
+                        topic + "' (its permissions: " + impl_->permissions_file() + ")");
   if (!ep.writer) throw std::runtime_error("DDS: cannot create writer for " + topic);
 }
 
-void DdsBridge::add_reader(const std::string& topic, const TypeOps& ops, const Qos& qos, SampleFn on_sample) {
+void DdsBridge::add_reader(const std::string& topic, const TypeOps& ops, const Qos& qos,
+                           SampleFn on_sample) {
   std::lock_guard lk(impl_->mu);
   auto* t = impl_->topic_for(topic, ops);
   auto& ep = impl_->endpoints[topic];
@@ -280,12 +312,14 @@ void DdsBridge::add_reader(const std::string& topic, const TypeOps& ops, const Q
   ep.rl->self = impl_->participant->guid().guidPrefix;
   ep.rl->ops = &ops;
   ep.rl->on_sample = std::move(on_sample);
-  ep.reader = impl_->subscriber->create_datareader(t, rq, ep.rl.get(), dds::StatusMask::data_available());
+  ep.reader =
+      impl_->subscriber->create_datareader(t, rq, ep.rl.get(), dds::StatusMask::data_available());
   if (!ep.reader && impl_->sec.enabled()) {
     // A robot's own components subscribe to its telemetry in-process; only commands come from
     // outside, so a reader its permissions deny is not an error: the topic stays in-process.
-    std::fprintf(stderr, "DDS Security: identity '%s' may not subscribe to '%s' over DDS: in-process only\n",
-                 impl_->sec.identity.c_str(), topic.c_str());
+    std::fprintf(
+        stderr, "DDS Security: identity '%s' may not subscribe to '%s' over DDS: in-process only\n",
+        impl_->sec.identity.c_str(), topic.c_str());
     return;
   }
   if (!ep.reader) throw std::runtime_error("DDS: cannot create reader for " + topic);
@@ -299,7 +333,8 @@ void DdsBridge::write(const std::string& topic, const void* msg) {
     if (it == impl_->endpoints.end() || !it->second.writer) return;
     ep = &it->second;
   }
-  if (!ep->latched && ep->wl->remote.load() <= 0) return;  // nobody outside listens: skip serialization
+  if (!ep->latched && ep->wl->remote.load() <= 0)
+    return;  // nobody outside listens: skip serialization
   ep->writer->write(const_cast<void*>(msg));
 }
 

@@ -19,7 +19,8 @@ namespace peral::host {
 Host::Impl::Impl(const HostConfig& c)
     : cfg(c),
       clock(c.sim_clock),
-      supervisor(clock, c.on_failure == "stop", log, [this](const std::string& r) { request_shutdown(r); }),
+      supervisor(clock, c.on_failure == "stop", log,
+                 [this](const std::string& r) { request_shutdown(r); }),
       lockstep(slots, external, timers, clock, supervisor, [this] { return stopping(); }),
       threaded(slots, external, timers, supervisor, [this] { return stopping(); }),
       profiler(c.profile.enabled ? std::make_unique<Profiler>() : nullptr) {}
@@ -28,7 +29,9 @@ CallbackStats* Host::Impl::stats_for(const Slot* s, const std::string& callback)
   return profiler ? profiler->add(s ? s->name : "host", callback) : nullptr;
 }
 
-bool Host::Impl::stopping() const { return shutdown || signals::received() > 0; }
+bool Host::Impl::stopping() const {
+  return shutdown || signals::received() > 0;
+}
 
 void Host::Impl::request_shutdown(const std::string& reason) {
   {
@@ -56,8 +59,10 @@ void Host::Impl::wire_dds_writer(TopicEntry& t, const TypeOps& ops, const Qos& q
   t.dds_writer = true;
 }
 
-std::shared_ptr<detail::PublisherBase> Host::Impl::make_publisher(Slot* s, const std::string& topic_in,
-                                                                  const TypeOps& ops, const Qos& qos) {
+std::shared_ptr<detail::PublisherBase> Host::Impl::make_publisher(Slot* s,
+                                                                  const std::string& topic_in,
+                                                                  const TypeOps& ops,
+                                                                  const Qos& qos) {
   std::string topic = resolve(s, topic_in);
   std::lock_guard lk(topics.mutex());
   auto& t = topics.entry(topic, ops, qos, s ? s->name : "host");
@@ -66,21 +71,24 @@ std::shared_ptr<detail::PublisherBase> Host::Impl::make_publisher(Slot* s, const
   return std::make_shared<LocalPublisher>(this, &t);
 }
 
-void Host::Impl::make_subscription(Slot* s, const std::string& topic_in, const TypeOps& ops, const Qos& qos,
-                                   detail::ErasedCallback cb) {
+void Host::Impl::make_subscription(Slot* s, const std::string& topic_in, const TypeOps& ops,
+                                   const Qos& qos, detail::ErasedCallback cb) {
   std::string topic = resolve(s, topic_in);
   std::lock_guard lk(topics.mutex());
-  if (started && s != &external) throw std::runtime_error("subscribe after start is not supported (topic " + topic + ")");
+  if (started && s != &external)
+    throw std::runtime_error("subscribe after start is not supported (topic " + topic + ")");
   if (qos.depth < 1 || qos.depth > kMaxQueueDepth)
-    throw ConfigError("topic " + topic, "subscription to '" + topic + "': QoS depth must be in [1, " +
-                                            std::to_string(kMaxQueueDepth) + "], got " + std::to_string(qos.depth));
+    throw ConfigError("topic " + topic,
+                      "subscription to '" + topic + "': QoS depth must be in [1, " +
+                          std::to_string(kMaxQueueDepth) + "], got " + std::to_string(qos.depth));
   auto& t = topics.entry(topic, ops, qos, s->name);
-  t.add_subscriber({s, std::make_shared<const detail::ErasedCallback>(std::move(cb)), stats_for(s, "sub " + topic),
-                    static_cast<std::size_t>(qos.depth)});
+  t.add_subscriber({s, std::make_shared<const detail::ErasedCallback>(std::move(cb)),
+                    stats_for(s, "sub " + topic), static_cast<std::size_t>(qos.depth)});
   t.subscribers.push_back(s->name);
   if (bridge && !t.dds_reader) {
     TopicEntry* tp = &t;
-    bridge->add_reader(topic, ops, qos, [tp](std::shared_ptr<const void> m) { TopicRegistry::deliver(*tp, m); });
+    bridge->add_reader(topic, ops, qos,
+                       [tp](std::shared_ptr<const void> m) { TopicRegistry::deliver(*tp, m); });
     t.dds_reader = true;
   }
 }
@@ -89,7 +97,8 @@ void Host::Impl::add_timer(Slot* s, double period_s, std::function<void()> cb) {
   // Bounded both ways: a period of 1e-12 s never lets a lockstep run advance, one of 1e12 s
   // overflows the nanosecond clock. Components bound their rate params tighter (Range).
   if (!kTimerPeriods.contains(period_s))
-    throw std::invalid_argument("timer period " + kTimerPeriods.violation(period_s, "s") + " (a rate or period param out of bounds?)");
+    throw std::invalid_argument("timer period " + kTimerPeriods.violation(period_s, "s") +
+                                " (a rate or period param out of bounds?)");
   if (dry_run) return;
   // Sim clock, or added while running: armed now. System clock before start: armed by start().
   const bool arm = started || cfg.sim_clock;
@@ -140,11 +149,13 @@ void Host::configure(bool dry_run, bool partial) {
   if (!dry_run && cfg_.dds.enabled && !impl_->bridge)
     impl_->bridge = std::make_unique<DdsBridge>(cfg_.domain_id, cfg_.dds, cfg_.name);
   if (!impl_->diag_pub) {
-    impl_->diag_pub = impl_->make_publisher(nullptr, "diagnostics", type_ops<peral::msg::Diagnostics>(), Qos::state(50));
+    impl_->diag_pub = impl_->make_publisher(nullptr, "diagnostics",
+                                            type_ops<peral::msg::Diagnostics>(), Qos::state(50));
     impl_->supervisor.set_diagnostics(impl_->diag_pub);
     impl_->add_timer(&impl_->external, Impl::kDropReportPeriod, [this] { impl_->report_drops(); });
     if (cfg_.sim_clock) {
-      impl_->clock_pub = impl_->make_publisher(nullptr, "clock", type_ops<peral::msg::Clock>(), Qos::sensor(1));
+      impl_->clock_pub =
+          impl_->make_publisher(nullptr, "clock", type_ops<peral::msg::Clock>(), Qos::sensor(1));
       impl_->add_timer(&impl_->external, cfg_.clock_period, [this] {
         peral::msg::Clock c;
         c.clock(to_msg(now()));
@@ -158,7 +169,8 @@ void Host::configure(bool dry_run, bool partial) {
 void Host::add_component(const ComponentConfig& c) {
   const ConfigLocator locate(cfg_.source);
   for (auto& s : impl_->slots)
-    if (s->name == c.name) throw ConfigProblem(locate.component(c) + ": duplicate component name '" + c.name + "'");
+    if (s->name == c.name)
+      throw ConfigProblem(locate.component(c) + ": duplicate component name '" + c.name + "'");
   const ComponentInfo* info;
   try {
     info = &plugins_->load(c.type);
@@ -177,7 +189,8 @@ void Host::add_component(const ComponentConfig& c) {
   impl_->slots.push_back(std::move(s));
   try {
     sp->comp->configure(*sp->ctx);
-    ParamBinder(c.params, !impl_->partial).reject_undeclared(sp->params, c.type);  // every key given was declared
+    ParamBinder(c.params, !impl_->partial)
+        .reject_undeclared(sp->params, c.type);  // every key given was declared
   } catch (const ConfigError& e) {
     impl_->slots.pop_back();
     throw ConfigProblem(locate.param(c, e.key()) + ": " + e.what());
@@ -193,15 +206,20 @@ void Host::start() {
   impl_->started = true;
   if (impl_->profiler) impl_->profiler->begin();
   for (auto& s : impl_->slots)
-    impl_->supervisor.execute(*s, Job{[&] { s->comp->start(); }, impl_->stats_for(s.get(), "start"), 0});
+    impl_->supervisor.execute(
+        *s, Job{[&] { s->comp->start(); }, impl_->stats_for(s.get(), "start"), 0});
 }
 
 RunSummary Host::run_for(double duration_s) {
   if (!impl_->started) start();
-  RunSummary r = cfg_.sim_clock ? impl_->lockstep.run_for(duration_s, cfg_.pace) : impl_->threaded.run_for(duration_s);
-  if (signals::received()) r.stop_reason = "signal";
-  else if (impl_->shutdown) r.stop_reason = impl_->shutdown_reason;
-  else r.stop_reason = "duration";
+  RunSummary r = cfg_.sim_clock ? impl_->lockstep.run_for(duration_s, cfg_.pace)
+                                : impl_->threaded.run_for(duration_s);
+  if (signals::received())
+    r.stop_reason = "signal";
+  else if (impl_->shutdown)
+    r.stop_reason = impl_->shutdown_reason;
+  else
+    r.stop_reason = "duration";
   for (auto& s : impl_->slots)
     if (s->failed) r.failed.push_back(s->name);
   return r;
@@ -226,7 +244,8 @@ void Host::stop() {
   }
   if (!cfg_.profile.path.empty()) {
     std::string why;
-    if (!write_profile(cfg_.profile.path, profile(), &why)) impl_->log->error("profile not written: {}", why);
+    if (!write_profile(cfg_.profile.path, profile(), &why))
+      impl_->log->error("profile not written: {}", why);
   }
 }
 
@@ -237,7 +256,9 @@ ProfileReport Host::profile() const {
   return impl_->profiler->report(names, impl_->topics.counters());
 }
 
-Time Host::now() const { return impl_->clock.now(); }
+Time Host::now() const {
+  return impl_->clock.now();
+}
 
 std::vector<ComponentStatus> Host::status() const {
   std::vector<ComponentStatus> out;
@@ -257,9 +278,13 @@ std::vector<ParamDecl> Host::params_of(const std::string& name) const {
   return {};
 }
 
-std::vector<Host::TopicInfo> Host::topics() const { return impl_->topics.info(); }
+std::vector<Host::TopicInfo> Host::topics() const {
+  return impl_->topics.info();
+}
 
-std::vector<TopicProfile> Host::topic_counters() const { return impl_->topics.counters(); }
+std::vector<TopicProfile> Host::topic_counters() const {
+  return impl_->topics.counters();
+}
 
 void Host::publish_external(const std::string& topic, const TypeOps& ops, const Qos& qos,
                             std::shared_ptr<const void> msg) {
@@ -272,14 +297,21 @@ void Host::publish_external(const std::string& topic, const TypeOps& ops, const 
   impl_->publish(*t, std::move(msg));
 }
 
-void Host::subscribe_external(const std::string& topic, const TypeOps& ops, const Qos& qos, detail::ErasedCallback cb) {
+void Host::subscribe_external(const std::string& topic, const TypeOps& ops, const Qos& qos,
+                              detail::ErasedCallback cb) {
   impl_->make_subscription(&impl_->external, topic, ops, qos, std::move(cb));
 }
 
-DdsBridge* Host::dds() { return impl_->bridge.get(); }
+DdsBridge* Host::dds() {
+  return impl_->bridge.get();
+}
 
-void Host::install_signal_handlers() { signals::install(); }
+void Host::install_signal_handlers() {
+  signals::install();
+}
 
-bool Host::signal_received() { return signals::received() > 0; }
+bool Host::signal_received() {
+  return signals::received() > 0;
+}
 
 }  // namespace peral::host

@@ -18,7 +18,8 @@ class HostClock {
   std::int64_t sim_ns() const { return sim_ns_.load(); }
 
   static std::int64_t wall_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::system_clock::now().time_since_epoch())
         .count();
   }
 

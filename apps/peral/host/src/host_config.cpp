@@ -19,7 +19,8 @@ std::string where(const std::string& src, const YAML::Node& n) {
   return src + ":" + std::to_string(n.Mark().line + 1);
 }
 
-[[noreturn]] void problem(const std::string& src, const YAML::Node& n, const std::string& key, const std::string& msg) {
+[[noreturn]] void problem(const std::string& src, const YAML::Node& n, const std::string& key,
+                          const std::string& msg) {
   throw ConfigProblem(where(src, n) + ": " + key + ": " + msg);
 }
 
@@ -37,7 +38,8 @@ void check_keys(const std::string& src, const YAML::Node& map, const std::string
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     std::string hint = did_you_mean(key, allowed);
     problem(src, it->first, ctx + key,
-            "unknown key" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; valid: " + join(allowed));
+            "unknown key" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+                "; valid: " + join(allowed));
   }
 }
 
@@ -51,8 +53,8 @@ T get(const std::string& src, const YAML::Node& n, const std::string& key, const
 }
 
 // A number of the host section within `range` (NaN never is).
-double number(const std::string& src, const YAML::Node& n, const std::string& key, const Range& range,
-              const std::string& unit) {
+double number(const std::string& src, const YAML::Node& n, const std::string& key,
+              const Range& range, const std::string& unit) {
   const double v = get<double>(src, n, key, "double");
   if (std::isnan(v)) problem(src, n, key, "NaN is not a valid value");
   if (!range.contains(v)) problem(src, n, key, range.violation(v, unit));
@@ -68,15 +70,19 @@ void reject_duplicate_keys(const std::string& src, const YAML::Node& n, const st
       const std::string key = it->first.IsScalar() ? it->first.Scalar() : YAML::Dump(it->first);
       const std::string at = path.empty() ? key : path + "." + key;
       const auto [pos, fresh] = first_line.emplace(key, it->first.Mark().line + 1);
-      if (!fresh) problem(src, it->first, at, "duplicate key (first given at line " + std::to_string(pos->second) + ")");
+      if (!fresh)
+        problem(src, it->first, at,
+                "duplicate key (first given at line " + std::to_string(pos->second) + ")");
       reject_duplicate_keys(src, it->second, at);
     }
   } else if (n.IsSequence()) {
-    for (std::size_t i = 0; i < n.size(); ++i) reject_duplicate_keys(src, n[i], path + "[" + std::to_string(i) + "]");
+    for (std::size_t i = 0; i < n.size(); ++i)
+      reject_duplicate_keys(src, n[i], path + "[" + std::to_string(i) + "]");
   }
 }
 
-std::vector<std::string> string_list(const std::string& src, const YAML::Node& n, const std::string& key) {
+std::vector<std::string> string_list(const std::string& src, const YAML::Node& n,
+                                     const std::string& key) {
   if (n.IsScalar()) return {n.as<std::string>()};
   return get<std::vector<std::string>>(src, n, key, "a string or a list of strings");
 }
@@ -88,22 +94,30 @@ void parse_dds(HostConfig& cfg, const YAML::Node& n) {
     return;
   }
   if (!n.IsMap()) problem(src, n, "host.dds", "expected bool or map");
-  check_keys(src, n, "host.dds.", {"enabled", "peers", "interfaces", "localhost_only", "shared_memory", "udp", "profile", "participant_profile"});
+  check_keys(src, n, "host.dds.",
+             {"enabled", "peers", "interfaces", "localhost_only", "shared_memory", "udp", "profile",
+              "participant_profile"});
   if (n["enabled"]) cfg.dds.enabled = get<bool>(src, n["enabled"], "host.dds.enabled", "bool");
   if (n["peers"]) cfg.dds.peers = string_list(src, n["peers"], "host.dds.peers");
-  if (n["interfaces"]) cfg.dds.interfaces = string_list(src, n["interfaces"], "host.dds.interfaces");
-  if (n["localhost_only"]) cfg.dds.localhost_only = get<bool>(src, n["localhost_only"], "host.dds.localhost_only", "bool");
-  if (n["shared_memory"]) cfg.dds.shared_memory = get<bool>(src, n["shared_memory"], "host.dds.shared_memory", "bool");
+  if (n["interfaces"])
+    cfg.dds.interfaces = string_list(src, n["interfaces"], "host.dds.interfaces");
+  if (n["localhost_only"])
+    cfg.dds.localhost_only = get<bool>(src, n["localhost_only"], "host.dds.localhost_only", "bool");
+  if (n["shared_memory"])
+    cfg.dds.shared_memory = get<bool>(src, n["shared_memory"], "host.dds.shared_memory", "bool");
   if (n["udp"]) cfg.dds.udp = get<bool>(src, n["udp"], "host.dds.udp", "bool");
-  if (!cfg.dds.udp && !cfg.dds.shared_memory) problem(src, n, "host.dds", "udp and shared_memory cannot both be false");
+  if (!cfg.dds.udp && !cfg.dds.shared_memory)
+    problem(src, n, "host.dds", "udp and shared_memory cannot both be false");
   if (n["profile"]) {
     std::filesystem::path p = get<std::string>(src, n["profile"], "host.dds.profile", "string");
     if (p.is_relative()) p = std::filesystem::path(cfg.base_dir) / p;
-    if (!std::filesystem::exists(p)) problem(src, n["profile"], "host.dds.profile", "file not found: " + p.string());
+    if (!std::filesystem::exists(p))
+      problem(src, n["profile"], "host.dds.profile", "file not found: " + p.string());
     cfg.dds.profile = p.string();
   }
   if (n["participant_profile"])
-    cfg.dds.participant_profile = get<std::string>(src, n["participant_profile"], "host.dds.participant_profile", "string");
+    cfg.dds.participant_profile =
+        get<std::string>(src, n["participant_profile"], "host.dds.participant_profile", "string");
 }
 
 // host.security: DIR (identity "robot") or {dir: DIR, identity: NAME}; DIR relative to the file.
@@ -114,9 +128,12 @@ void parse_security(HostConfig& cfg, const YAML::Node& n) {
     dir = get<std::string>(src, n, "host.security", "keystore directory or {dir, identity}");
   } else if (n.IsMap()) {
     check_keys(src, n, "host.security.", {"dir", "identity"});
-    if (!n["dir"]) problem(src, n, "host.security.dir", "missing required value (the keystore of peral security init)");
+    if (!n["dir"])
+      problem(src, n, "host.security.dir",
+              "missing required value (the keystore of peral security init)");
     dir = get<std::string>(src, n["dir"], "host.security.dir", "string");
-    if (n["identity"]) identity = get<std::string>(src, n["identity"], "host.security.identity", "string");
+    if (n["identity"])
+      identity = get<std::string>(src, n["identity"], "host.security.identity", "string");
   } else {
     problem(src, n, "host.security", "expected a keystore directory or {dir, identity}");
   }
@@ -130,24 +147,28 @@ void parse_host(HostConfig& cfg, const YAML::Node& h) {
   const auto& src = cfg.source;
   if (!h.IsMap()) problem(src, h, "host", "expected a map");
   check_keys(src, h, "host.",
-             {"name", "domain_id", "clock", "pace", "clock_period", "seed", "plugin_path", "on_failure", "dds",
-              "profile", "security"});
+             {"name", "domain_id", "clock", "pace", "clock_period", "seed", "plugin_path",
+              "on_failure", "dds", "profile", "security"});
   if (h["name"]) cfg.name = get<std::string>(src, h["name"], "host.name", "string");
   if (h["domain_id"]) {
     cfg.domain_id = get<int>(src, h["domain_id"], "host.domain_id", "int");
     if (cfg.domain_id < 0 || cfg.domain_id > 232)
-      problem(src, h["domain_id"], "host.domain_id", "must be in 0..232, got " + std::to_string(cfg.domain_id));
+      problem(src, h["domain_id"], "host.domain_id",
+              "must be in 0..232, got " + std::to_string(cfg.domain_id));
   }
   if (h["clock"]) {
     auto c = get<std::string>(src, h["clock"], "host.clock", "string");
-    if (c != "sim" && c != "system") problem(src, h["clock"], "host.clock", "'" + c + "' is not valid; valid: system, sim");
+    if (c != "sim" && c != "system")
+      problem(src, h["clock"], "host.clock", "'" + c + "' is not valid; valid: system, sim");
     cfg.sim_clock = c == "sim";
   }
   // pace: 0 = as fast as possible, else a multiple of real time; clock_period within the
   // host's timer bounds (10 us .. 1 h is all a Clock topic needs).
-  if (h["pace"]) cfg.pace = number(src, h["pace"], "host.pace", Range::closed(0.0, 1e4), "x real time");
+  if (h["pace"])
+    cfg.pace = number(src, h["pace"], "host.pace", Range::closed(0.0, 1e4), "x real time");
   if (h["clock_period"])
-    cfg.clock_period = number(src, h["clock_period"], "host.clock_period", Range::closed(1e-5, 3600.0), "s");
+    cfg.clock_period =
+        number(src, h["clock_period"], "host.clock_period", Range::closed(1e-5, 3600.0), "s");
   if (h["seed"]) cfg.seed = get<std::uint64_t>(src, h["seed"], "host.seed", "unsigned int");
   if (h["plugin_path"]) {
     cfg.plugin_path.clear();
@@ -160,7 +181,8 @@ void parse_host(HostConfig& cfg, const YAML::Node& h) {
   if (h["on_failure"]) {
     cfg.on_failure = get<std::string>(src, h["on_failure"], "host.on_failure", "string");
     if (cfg.on_failure != "continue" && cfg.on_failure != "stop")
-      problem(src, h["on_failure"], "host.on_failure", "'" + cfg.on_failure + "' is not valid; valid: continue, stop");
+      problem(src, h["on_failure"], "host.on_failure",
+              "'" + cfg.on_failure + "' is not valid; valid: continue, stop");
   }
   if (h["dds"]) parse_dds(cfg, h["dds"]);
   if (h["security"]) parse_security(cfg, h["security"]);
@@ -181,7 +203,8 @@ void parse_host(HostConfig& cfg, const YAML::Node& h) {
 
 void parse_components(HostConfig& cfg, const YAML::Node& list) {
   const auto& src = cfg.source;
-  if (!list.IsSequence()) problem(src, list, "components", "expected a list of {name, type, params, remaps}");
+  if (!list.IsSequence())
+    problem(src, list, "components", "expected a list of {name, type, params, remaps}");
   std::set<std::string> names;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YAML::Node c = list[i];
@@ -195,16 +218,22 @@ void parse_components(HostConfig& cfg, const YAML::Node& list) {
     cc.type = get<std::string>(src, c["type"], ctx + ".type", "string");
     cc.name = c["name"] ? get<std::string>(src, c["name"], ctx + ".name", "string") : cc.type;
     if (cc.name.empty() || cc.name.find_first_of(" ./") != std::string::npos)
-      problem(src, c["name"] ? c["name"] : c, ctx + ".name", "'" + cc.name + "' must be non-empty without spaces, '.' or '/'");
+      problem(src, c["name"] ? c["name"] : c, ctx + ".name",
+              "'" + cc.name + "' must be non-empty without spaces, '.' or '/'");
     if (!names.insert(cc.name).second)
-      problem(src, c["name"] ? c["name"] : c, ctx + ".name", "duplicate component name '" + cc.name + "'");
-    cc.params = c["params"] ? c["params"] : YAML::Node(YAML::NodeType::Map);  // not cloned: keeps line marks
+      problem(src, c["name"] ? c["name"] : c, ctx + ".name",
+              "duplicate component name '" + cc.name + "'");
+    cc.params = c["params"] ? c["params"]
+                            : YAML::Node(YAML::NodeType::Map);  // not cloned: keeps line marks
     if (cc.params.IsNull()) cc.params = YAML::Node(YAML::NodeType::Map);
-    if (!cc.params.IsMap()) problem(src, c["params"], ctx + ".params", "expected a map of param: value");
+    if (!cc.params.IsMap())
+      problem(src, c["params"], ctx + ".params", "expected a map of param: value");
     if (c["remaps"]) {
-      if (!c["remaps"].IsMap()) problem(src, c["remaps"], ctx + ".remaps", "expected a map of from: to topic names");
+      if (!c["remaps"].IsMap())
+        problem(src, c["remaps"], ctx + ".remaps", "expected a map of from: to topic names");
       for (auto it = c["remaps"].begin(); it != c["remaps"].end(); ++it)
-        cc.remaps[it->first.as<std::string>()] = get<std::string>(src, it->second, ctx + ".remaps", "string");
+        cc.remaps[it->first.as<std::string>()] =
+            get<std::string>(src, it->second, ctx + ".remaps", "string");
     }
     cfg.components.push_back(std::move(cc));
   }
@@ -212,12 +241,14 @@ void parse_components(HostConfig& cfg, const YAML::Node& list) {
 
 }  // namespace
 
-HostConfig parse_host_config(const YAML::Node& root, const std::string& source, const std::string& base_dir) {
+HostConfig parse_host_config(const YAML::Node& root, const std::string& source,
+                             const std::string& base_dir) {
   HostConfig cfg;
   cfg.source = source;
   cfg.base_dir = base_dir;
   cfg.plugin_path = default_plugin_path();
-  if (!root.IsMap()) throw ConfigProblem(source + ":1: expected a map with 'host' and 'components'");
+  if (!root.IsMap())
+    throw ConfigProblem(source + ":1: expected a map with 'host' and 'components'");
   reject_duplicate_keys(source, root, "");
   check_keys(source, root, "", {"host", "components"});
   if (root["host"]) parse_host(cfg, root["host"]);
@@ -232,7 +263,8 @@ HostConfig load_host_config(const std::string& file) {
   try {
     root = YAML::LoadFile(file);
   } catch (const YAML::Exception& e) {
-    throw ConfigProblem(file + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    throw ConfigProblem(file + ":" + std::to_string(e.mark.line + 1) +
+                        ": YAML syntax error: " + e.msg);
   }
   auto dir = std::filesystem::absolute(file).parent_path().string();
   return parse_host_config(root, file, dir);
@@ -243,7 +275,8 @@ void apply_override(HostConfig& cfg, const std::string& a) {
   auto dot = a.find('.');
   if (eq == std::string::npos || dot == std::string::npos || dot > eq)
     throw ConfigProblem("--set " + a + ": expected COMPONENT.PARAM=VALUE");
-  std::string comp = a.substr(0, dot), key = a.substr(dot + 1, eq - dot - 1), value = a.substr(eq + 1);
+  std::string comp = a.substr(0, dot), key = a.substr(dot + 1, eq - dot - 1),
+              value = a.substr(eq + 1);
   std::vector<std::string> names;
   for (auto& c : cfg.components) {
     names.push_back(c.name);
@@ -257,7 +290,8 @@ void apply_override(HostConfig& cfg, const std::string& a) {
   }
   std::string hint = did_you_mean(comp, names);
   throw ConfigProblem("--set " + a + ": no component named '" + comp + "'" +
-                      (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; components: " + join(names));
+                      (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+                      "; components: " + join(names));
 }
 
 std::string did_you_mean(const std::string& key, const std::vector<std::string>& candidates) {
@@ -267,7 +301,8 @@ std::string did_you_mean(const std::string& key, const std::vector<std::string>&
     for (std::size_t i = 1; i <= a.size(); ++i) {
       cur[0] = i;
       for (std::size_t j = 1; j <= b.size(); ++j)
-        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        cur[j] =
+            std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
       std::swap(prev, cur);
     }
     return prev[b.size()];
@@ -293,7 +328,8 @@ std::vector<std::string> default_plugin_path() {
   auto n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
   if (n > 0) {
     buf[n] = 0;
-    out.push_back((std::filesystem::path(buf).parent_path().parent_path() / "lib" / "peral").string());
+    out.push_back(
+        (std::filesystem::path(buf).parent_path().parent_path() / "lib" / "peral").string());
   }
   return out;
 }

@@ -33,8 +33,8 @@ struct Host::Impl {
 
   const HostConfig& cfg;
   bool dry_run{false};
-  bool partial{false};                  ///< required params may be missing (describe)
-  std::uint64_t drops_reported{0};      ///< total drops at the last report
+  bool partial{false};              ///< required params may be missing (describe)
+  std::uint64_t drops_reported{0};  ///< total drops at the last report
   bool started{false}, stopped{false};
   std::vector<std::unique_ptr<Slot>> slots;  // config order
   Slot external;                             // harness/CLI endpoints
@@ -62,8 +62,8 @@ struct Host::Impl {
   /// Apply the slot's remaps (nullptr: the host's own topics).
   std::string resolve(const Slot* s, const std::string& topic) const;
   void publish(TopicEntry& t, std::shared_ptr<const void> msg);
-  std::shared_ptr<detail::PublisherBase> make_publisher(Slot* s, const std::string& topic, const TypeOps& ops,
-                                                        const Qos& qos);
+  std::shared_ptr<detail::PublisherBase> make_publisher(Slot* s, const std::string& topic,
+                                                        const TypeOps& ops, const Qos& qos);
   void make_subscription(Slot* s, const std::string& topic, const TypeOps& ops, const Qos& qos,
                          detail::ErasedCallback cb);
   void add_timer(Slot* s, double period_s, std::function<void()> cb);

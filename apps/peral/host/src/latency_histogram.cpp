@@ -30,7 +30,8 @@ void LatencyHistogram::add(std::int64_t ns) {
 
 std::int64_t LatencyHistogram::percentile(double q) const {
   if (count_ == 0) return 0;
-  const auto rank = static_cast<std::uint64_t>(std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(count_)));
+  const auto rank =
+      static_cast<std::uint64_t>(std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(count_)));
   std::uint64_t seen = 0;
   for (std::size_t b = 0; b < n_.size(); ++b) {
     seen += n_[b];

@@ -16,7 +16,7 @@ class LatencyHistogram {
   std::int64_t percentile(double q) const;
 
  private:
-  static constexpr int kSub = 16;   // buckets per octave
+  static constexpr int kSub = 16;  // buckets per octave
   static constexpr int kOctaves = 40;
   static int bucket(std::int64_t ns);
   static std::int64_t upper_bound(int bucket);

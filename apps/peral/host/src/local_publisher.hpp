@@ -12,7 +12,15 @@ class LocalPublisher : public detail::PublisherBase {
     if (!h_->dry_run) h_->publish(*t_, std::move(msg));
   }
   const std::string& topic() const override { return t_->name; }
-  std::size_t remote_subscribers() const override { return h_->bridge ? h_->bridge->remote_readers(t_->name) : 0; }
+  std::size_t remote_subscribers() const override {
+    return h_->bridge ? h_->bridge->remote_readers(t_->name) : 0;
+  }
+  std::size_t local_subscribers() const override {
+    std::size_t n = 0;
+    for (const auto& s : *t_->subscribers_now())
+      if (!s.slot->failed) ++n;
+    return n;
+  }
 
  private:
   Host::Impl* h_;

@@ -33,14 +33,16 @@ RunSummary LockstepExecutor::run_for(double duration_s, double pace) {
   RunSummary r;
   const auto w0 = std::chrono::steady_clock::now();
   const std::int64_t t0 = clock_.sim_ns();
-  const std::int64_t end = duration_s > 0 ? t0 + Time::from_sec(duration_s).ns : INT64_MAX;  // <= 0: until shutdown
+  const std::int64_t end =
+      duration_s > 0 ? t0 + Time::from_sec(duration_s).ns : INT64_MAX;  // <= 0: until shutdown
   drain();
   while (!stopping_()) {
     Timer* t = timers_.pop_due(end);
     if (!t) break;
     clock_.set_sim(t->next);
     if (pace > 0) {
-      auto target = w0 + std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(t->next - t0) / pace));
+      auto target = w0 + std::chrono::nanoseconds(
+                             static_cast<std::int64_t>(static_cast<double>(t->next - t0) / pace));
       std::this_thread::sleep_until(target);
     }
     t->slot->box.post(make_job(*t));

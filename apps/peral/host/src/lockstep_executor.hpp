@@ -17,9 +17,14 @@ class Supervisor;
 
 class LockstepExecutor {
  public:
-  LockstepExecutor(const std::vector<std::unique_ptr<Slot>>& slots, Slot& external, TimerQueue& timers,
-                   HostClock& clock, Supervisor& supervisor, std::function<bool()> stopping)
-      : slots_(slots), external_(external), timers_(timers), clock_(clock), sup_(supervisor),
+  LockstepExecutor(const std::vector<std::unique_ptr<Slot>>& slots, Slot& external,
+                   TimerQueue& timers, HostClock& clock, Supervisor& supervisor,
+                   std::function<bool()> stopping)
+      : slots_(slots),
+        external_(external),
+        timers_(timers),
+        clock_(clock),
+        sup_(supervisor),
         stopping_(std::move(stopping)) {}
 
   /// Deliver everything pending without advancing time.

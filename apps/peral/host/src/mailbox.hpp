@@ -21,8 +21,9 @@ struct Job {
   std::function<void()> fn;
   CallbackStats* stats{nullptr};
   std::int64_t posted_ns{0};  ///< steady clock at post, when profiled
-  const void* queue{nullptr};  ///< bounded queue this job counts against (a subscription, a timer); null: none
-  std::size_t depth{0};        ///< at most this many jobs of `queue` wait (0: unbounded)
+  const void* queue{
+      nullptr};  ///< bounded queue this job counts against (a subscription, a timer); null: none
+  std::size_t depth{0};  ///< at most this many jobs of `queue` wait (0: unbounded)
 };
 
 class Mailbox {
@@ -38,7 +39,8 @@ class Mailbox {
       if (job.queue) {
         std::size_t& n = waiting_[job.queue];
         if (job.depth > 0 && n >= job.depth) {
-          auto it = std::find_if(q_.begin(), q_.end(), [&](const Job& j) { return j.queue == job.queue; });
+          auto it = std::find_if(q_.begin(), q_.end(),
+                                 [&](const Job& j) { return j.queue == job.queue; });
           displaced = std::move(*it);
           q_.erase(it);
           --n;

@@ -17,7 +17,8 @@ std::string join(const std::vector<std::string>& v) {
 
 void ParamBinder::declare(ParamDecl d, std::vector<ParamDecl>& declared) const {
   for (auto& p : declared)
-    if (p.key == d.key) throw ConfigError(d.key, "param '" + d.key + "' declared twice by the component");
+    if (p.key == d.key)
+      throw ConfigError(d.key, "param '" + d.key + "' declared twice by the component");
   const bool given = static_cast<bool>(params_[d.key]);
   if (given) {
     const YAML::Node v = params_[d.key];
@@ -39,13 +40,15 @@ void ParamBinder::declare(ParamDecl d, std::vector<ParamDecl>& declared) const {
       d.validate();
     } catch (const ConfigError& e) {
       if (given) throw;
-      throw ConfigError(d.key, std::string(e.what()) + " (the component's default: a bug in the component)");
+      throw ConfigError(
+          d.key, std::string(e.what()) + " (the component's default: a bug in the component)");
     }
   }
   declared.push_back(std::move(d));
 }
 
-void ParamBinder::reject_undeclared(const std::vector<ParamDecl>& declared, const std::string& type) const {
+void ParamBinder::reject_undeclared(const std::vector<ParamDecl>& declared,
+                                    const std::string& type) const {
   std::vector<std::string> keys;
   for (auto& p : declared) keys.push_back(p.key);
   for (auto it = params_.begin(); it != params_.end(); ++it) {

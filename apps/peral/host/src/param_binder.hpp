@@ -15,7 +15,8 @@ class ParamBinder {
  public:
   /// `params`: the component's YAML map. `enforce_required`: false only for `peral components
   /// describe` (a type without a config); `peral check` enforces what `peral run` does.
-  ParamBinder(const YAML::Node& params, bool enforce_required) : params_(params), enforce_required_(enforce_required) {}
+  ParamBinder(const YAML::Node& params, bool enforce_required)
+      : params_(params), enforce_required_(enforce_required) {}
 
   /// Assign the configured value (if any) through `d.assign` and remember the declaration.
   void declare(ParamDecl d, std::vector<ParamDecl>& declared) const;

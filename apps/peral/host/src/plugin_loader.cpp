@@ -59,7 +59,9 @@ const ComponentInfo& PluginLoader::load(const std::string& type) {
   auto fn = reinterpret_cast<InfoFn>(::dlsym(h, "peral_component_info"));
   if (!fn) {
     ::dlclose(h);
-    throw std::runtime_error("plugin " + file + " has no peral_component_info (not built with PERAL_REGISTER_COMPONENT)");
+    throw std::runtime_error(
+        "plugin " + file +
+        " has no peral_component_info (not built with PERAL_REGISTER_COMPONENT)");
   }
   const ComponentInfo* info = fn();
   if (!info || info->abi != kSdkAbi) {

@@ -33,30 +33,34 @@ std::string json_str(const std::string& s) {
   return out + "\"";
 }
 std::string json_pct(const Percentiles& p) {
-  return "{\"p50_us\": " + fmt(p.p50, 3) + ", \"p90_us\": " + fmt(p.p90, 3) + ", \"p99_us\": " + fmt(p.p99, 3) +
-         ", \"max_us\": " + fmt(p.max, 3) + "}";
+  return "{\"p50_us\": " + fmt(p.p50, 3) + ", \"p90_us\": " + fmt(p.p90, 3) +
+         ", \"p99_us\": " + fmt(p.p99, 3) + ", \"max_us\": " + fmt(p.max, 3) + "}";
 }
 
 bool write_json(std::ostream& o, const ProfileReport& r) {
-  o << "{\n  \"wall_s\": " << fmt(r.wall_s, 6) << ",\n  \"process_cpu_s\": " << fmt(r.process_cpu_s, 6)
+  o << "{\n  \"wall_s\": " << fmt(r.wall_s, 6)
+    << ",\n  \"process_cpu_s\": " << fmt(r.process_cpu_s, 6)
     << ",\n  \"callbacks_cpu_s\": " << fmt(r.callbacks_cpu_s, 6) << ",\n  \"components\": [";
   for (std::size_t i = 0; i < r.components.size(); ++i) {
     const auto& c = r.components[i];
-    o << (i ? "," : "") << "\n    {\"name\": " << json_str(c.name) << ", \"type\": " << json_str(c.type)
-      << ", \"calls\": " << c.calls << ", \"cpu_s\": " << fmt(c.cpu_s, 6) << "}";
+    o << (i ? "," : "") << "\n    {\"name\": " << json_str(c.name)
+      << ", \"type\": " << json_str(c.type) << ", \"calls\": " << c.calls
+      << ", \"cpu_s\": " << fmt(c.cpu_s, 6) << "}";
   }
   o << "\n  ],\n  \"callbacks\": [";
   for (std::size_t i = 0; i < r.callbacks.size(); ++i) {
     const auto& c = r.callbacks[i];
-    o << (i ? "," : "") << "\n    {\"component\": " << json_str(c.component) << ", \"callback\": " << json_str(c.callback)
-      << ", \"calls\": " << c.calls << ", \"cpu_s\": " << fmt(c.cpu_s, 6) << ", \"wall_s\": " << fmt(c.wall_s, 6)
+    o << (i ? "," : "") << "\n    {\"component\": " << json_str(c.component)
+      << ", \"callback\": " << json_str(c.callback) << ", \"calls\": " << c.calls
+      << ", \"cpu_s\": " << fmt(c.cpu_s, 6) << ", \"wall_s\": " << fmt(c.wall_s, 6)
       << ", \"run\": " << json_pct(c.run) << ", \"delay\": " << json_pct(c.delay) << "}";
   }
   o << "\n  ],\n  \"topics\": [";
   for (std::size_t i = 0; i < r.topics.size(); ++i) {
     const auto& t = r.topics[i];
-    o << (i ? "," : "") << "\n    {\"topic\": " << json_str(t.topic) << ", \"published\": " << t.published
-      << ", \"delivered\": " << t.delivered << ", \"dropped\": " << t.dropped << "}";
+    o << (i ? "," : "") << "\n    {\"topic\": " << json_str(t.topic)
+      << ", \"published\": " << t.published << ", \"delivered\": " << t.delivered
+      << ", \"dropped\": " << t.dropped << "}";
   }
   o << "\n  ]\n}\n";
   return bool(o);
@@ -80,38 +84,48 @@ bool write_csv(std::ostream& o, const ProfileReport& r) {
   for (const auto& c : r.components)
     csv_row(o, {"component", c.name, c.type, std::to_string(c.calls), fmt(c.cpu_s, 6)});
   for (const auto& c : r.callbacks)
-    csv_row(o, {"callback", c.component, c.callback, std::to_string(c.calls), fmt(c.cpu_s, 6), fmt(c.wall_s, 6),
-                fmt(c.run.p50, 3), fmt(c.run.p90, 3), fmt(c.run.p99, 3), fmt(c.run.max, 3), fmt(c.delay.p50, 3),
-                fmt(c.delay.p90, 3), fmt(c.delay.p99, 3), fmt(c.delay.max, 3)});
+    csv_row(o, {"callback", c.component, c.callback, std::to_string(c.calls), fmt(c.cpu_s, 6),
+                fmt(c.wall_s, 6), fmt(c.run.p50, 3), fmt(c.run.p90, 3), fmt(c.run.p99, 3),
+                fmt(c.run.max, 3), fmt(c.delay.p50, 3), fmt(c.delay.p90, 3), fmt(c.delay.p99, 3),
+                fmt(c.delay.max, 3)});
   for (const auto& t : r.topics)
-    csv_row(o, {"topic", "", t.topic, "", "", "", "", "", "", "", "", "", "", "", std::to_string(t.published),
-                std::to_string(t.delivered), std::to_string(t.dropped)});
+    csv_row(o,
+            {"topic", "", t.topic, "", "", "", "", "", "", "", "", "", "", "",
+             std::to_string(t.published), std::to_string(t.delivered), std::to_string(t.dropped)});
   return bool(o);
 }
 
 }  // namespace
 
 void print_profile(std::ostream& os, const ProfileReport& r) {
-  auto share = [&](double cpu) { return r.process_cpu_s > 0 ? fmt(100.0 * cpu / r.process_cpu_s, 1) : "-"; };
-  os << "profile: " << fmt(r.wall_s, 2) << " s wall, process CPU " << fmt(r.process_cpu_s, 2) << " s, in callbacks "
-     << fmt(r.callbacks_cpu_s, 2) << " s (" << share(r.callbacks_cpu_s)
+  auto share = [&](double cpu) {
+    return r.process_cpu_s > 0 ? fmt(100.0 * cpu / r.process_cpu_s, 1) : "-";
+  };
+  os << "profile: " << fmt(r.wall_s, 2) << " s wall, process CPU " << fmt(r.process_cpu_s, 2)
+     << " s, in callbacks " << fmt(r.callbacks_cpu_s, 2) << " s (" << share(r.callbacks_cpu_s)
      << " %; the rest: DDS threads, executors, start-up)\n\n";
-  os << std::left << std::setw(22) << "component" << std::setw(16) << "type" << std::right << std::setw(10) << "calls"
-     << std::setw(11) << "CPU [s]" << std::setw(8) << "CPU %" << "\n";
+  os << std::left << std::setw(22) << "component" << std::setw(16) << "type" << std::right
+     << std::setw(10) << "calls" << std::setw(11) << "CPU [s]" << std::setw(8) << "CPU %"
+     << "\n";
   for (const auto& c : r.components)
-    os << std::left << std::setw(22) << c.name << std::setw(16) << c.type << std::right << std::setw(10) << c.calls
-       << std::setw(11) << fmt(c.cpu_s, 3) << std::setw(8) << share(c.cpu_s) << "\n";
-  os << "\n" << std::left << std::setw(22) << "component" << std::setw(28) << "callback" << std::right << std::setw(9)
-     << "calls" << std::setw(10) << "CPU [s]" << "   run p50/p90/p99/max [us]      delay p50/p90/p99/max [us]\n";
+    os << std::left << std::setw(22) << c.name << std::setw(16) << c.type << std::right
+       << std::setw(10) << c.calls << std::setw(11) << fmt(c.cpu_s, 3) << std::setw(8)
+       << share(c.cpu_s) << "\n";
+  os << "\n"
+     << std::left << std::setw(22) << "component" << std::setw(28) << "callback" << std::right
+     << std::setw(9) << "calls" << std::setw(10) << "CPU [s]"
+     << "   run p50/p90/p99/max [us]      delay p50/p90/p99/max [us]\n";
   for (const auto& c : r.callbacks)
-    os << std::left << std::setw(22) << c.component << std::setw(28) << c.callback << std::right << std::setw(9) << c.calls
-       << std::setw(10) << fmt(c.cpu_s, 3) << "   " << std::left << std::setw(30) << pct(c.run) << " " << pct(c.delay)
-       << "\n";
-  os << "\n" << std::left << std::setw(28) << "topic" << std::right << std::setw(12) << "published" << std::setw(12)
-     << "delivered" << std::setw(10) << "dropped" << "\n";
+    os << std::left << std::setw(22) << c.component << std::setw(28) << c.callback << std::right
+       << std::setw(9) << c.calls << std::setw(10) << fmt(c.cpu_s, 3) << "   " << std::left
+       << std::setw(30) << pct(c.run) << " " << pct(c.delay) << "\n";
+  os << "\n"
+     << std::left << std::setw(28) << "topic" << std::right << std::setw(12) << "published"
+     << std::setw(12) << "delivered" << std::setw(10) << "dropped"
+     << "\n";
   for (const auto& t : r.topics)
-    os << std::left << std::setw(28) << t.topic << std::right << std::setw(12) << t.published << std::setw(12)
-       << t.delivered << std::setw(10) << t.dropped << "\n";
+    os << std::left << std::setw(28) << t.topic << std::right << std::setw(12) << t.published
+       << std::setw(12) << t.delivered << std::setw(10) << t.dropped << "\n";
 }
 
 bool write_profile(const std::string& path, const ProfileReport& r, std::string* why) {

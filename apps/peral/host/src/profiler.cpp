@@ -8,7 +8,8 @@ namespace peral::host {
 namespace {
 
 Percentiles percentiles(const LatencyHistogram& h) {
-  return {static_cast<double>(h.percentile(0.50)) * 1e-3, static_cast<double>(h.percentile(0.90)) * 1e-3,
+  return {static_cast<double>(h.percentile(0.50)) * 1e-3,
+          static_cast<double>(h.percentile(0.90)) * 1e-3,
           static_cast<double>(h.percentile(0.99)) * 1e-3, static_cast<double>(h.max()) * 1e-3};
 }
 
@@ -18,7 +19,9 @@ CallbackStats* Profiler::add(const std::string& component, const std::string& ca
   std::lock_guard lk(mu_);
   int same = 0;
   for (auto& s : stats_)
-    if (s.component == component && (s.callback == callback || s.callback.rfind(callback + " #", 0) == 0)) ++same;
+    if (s.component == component &&
+        (s.callback == callback || s.callback.rfind(callback + " #", 0) == 0))
+      ++same;
   auto& s = stats_.emplace_back();
   s.component = component;
   s.callback = same ? callback + " #" + std::to_string(same + 1) : callback;
@@ -42,7 +45,8 @@ std::int64_t Profiler::process_cpu_ns() {
   return std::int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
 }
 
-ProfileReport Profiler::report(const std::vector<ComponentName>& components, std::vector<TopicProfile> topics) const {
+ProfileReport Profiler::report(const std::vector<ComponentName>& components,
+                               std::vector<TopicProfile> topics) const {
   std::lock_guard lk(mu_);
   ProfileReport r;
   r.wall_s = static_cast<double>(steady_ns() - wall0_) * 1e-9;
@@ -58,7 +62,8 @@ ProfileReport Profiler::report(const std::vector<ComponentName>& components, std
     c.wall_s = static_cast<double>(s.wall_ns) * 1e-9;
     c.run = percentiles(s.run);
     c.delay = percentiles(s.delay);
-    auto [it, fresh] = by_name.try_emplace(s.component, ComponentProfile{s.component, std::string("-"), 0, 0.0});
+    auto [it, fresh] =
+        by_name.try_emplace(s.component, ComponentProfile{s.component, std::string("-"), 0, 0.0});
     auto& comp = it->second;
     comp.calls += s.calls;
     comp.cpu_s += c.cpu_s;
@@ -69,7 +74,8 @@ ProfileReport Profiler::report(const std::vector<ComponentName>& components, std
   auto by_cpu = [](const auto& a, const auto& b) { return a.cpu_s > b.cpu_s; };
   std::stable_sort(r.components.begin(), r.components.end(), by_cpu);
   std::stable_sort(r.callbacks.begin(), r.callbacks.end(), by_cpu);
-  std::sort(topics.begin(), topics.end(), [](const auto& a, const auto& b) { return a.topic < b.topic; });
+  std::sort(topics.begin(), topics.end(),
+            [](const auto& a, const auto& b) { return a.topic < b.topic; });
   r.topics = std::move(topics);
   return r;
 }

@@ -33,10 +33,12 @@ class Profiler {
   struct ComponentName {
     std::string name, type;
   };
-  ProfileReport report(const std::vector<ComponentName>& components, std::vector<TopicProfile> topics) const;
+  ProfileReport report(const std::vector<ComponentName>& components,
+                       std::vector<TopicProfile> topics) const;
 
   static std::int64_t steady_ns() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
         .count();
   }
   static std::int64_t thread_cpu_ns();
@@ -59,7 +61,8 @@ class CallbackTimer {
   }
   ~CallbackTimer() {
     if (!s_) return;
-    const std::int64_t cpu = Profiler::thread_cpu_ns() - cpu0_, wall = Profiler::steady_ns() - wall0_;
+    const std::int64_t cpu = Profiler::thread_cpu_ns() - cpu0_,
+                       wall = Profiler::steady_ns() - wall0_;
     ++s_->calls;
     s_->cpu_ns += cpu;
     s_->wall_ns += wall;

@@ -24,6 +24,8 @@ void install() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-int received() { return g_signals.load(); }
+int received() {
+  return g_signals.load();
+}
 
 }  // namespace peral::host::signals

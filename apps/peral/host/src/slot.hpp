@@ -19,11 +19,11 @@ struct Slot {
   ComponentConfig cfg;
   std::unique_ptr<Component> comp;
   std::unique_ptr<Context> ctx;
-  Mailbox box;                     ///< this component's callbacks, run one at a time
-  std::thread thread;              ///< threaded executor only
+  Mailbox box;         ///< this component's callbacks, run one at a time
+  std::thread thread;  ///< threaded executor only
   std::atomic<bool> failed{false};
   std::string failure;
-  std::vector<ParamDecl> params;   ///< as declared in configure()
+  std::vector<ParamDecl> params;  ///< as declared in configure()
   std::shared_ptr<spdlog::logger> log;
   std::uint64_t seed{0};
 };

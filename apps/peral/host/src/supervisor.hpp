@@ -21,8 +21,12 @@ class HostClock;
 class Supervisor {
  public:
   using StopFn = std::function<void(const std::string& reason)>;
-  Supervisor(const HostClock& clock, bool stop_on_failure, std::shared_ptr<spdlog::logger> log, StopFn stop)
-      : clock_(clock), stop_on_failure_(stop_on_failure), log_(std::move(log)), stop_(std::move(stop)) {}
+  Supervisor(const HostClock& clock, bool stop_on_failure, std::shared_ptr<spdlog::logger> log,
+             StopFn stop)
+      : clock_(clock),
+        stop_on_failure_(stop_on_failure),
+        log_(std::move(log)),
+        stop_(std::move(stop)) {}
 
   /// The `diagnostics` publisher (created by the host once topics exist).
   void set_diagnostics(std::shared_ptr<detail::PublisherBase> pub) { diag_ = std::move(pub); }

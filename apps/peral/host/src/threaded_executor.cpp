@@ -26,7 +26,8 @@ RunSummary ThreadedExecutor::run_for(double duration_s) {
   const bool forever = duration_s <= 0;
   const auto deadline = w0 + std::chrono::nanoseconds(Time::from_sec(std::max(0.0, duration_s)).ns);
   while (!stopping_()) {
-    auto wake = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);  // re-check stopping_
+    auto wake =
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(50);  // re-check stopping_
     if (!forever) wake = std::min(wake, deadline);
     timers_.wait(wake, HostClock::wall_ns());
     timers_.fire_due(HostClock::wall_ns(), [](Timer& t) { t.slot->box.post(make_job(t)); });

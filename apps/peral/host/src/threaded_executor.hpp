@@ -16,9 +16,13 @@ class Supervisor;
 
 class ThreadedExecutor {
  public:
-  ThreadedExecutor(const std::vector<std::unique_ptr<Slot>>& slots, Slot& external, TimerQueue& timers,
-                   Supervisor& supervisor, std::function<bool()> stopping)
-      : slots_(slots), external_(external), timers_(timers), sup_(supervisor), stopping_(std::move(stopping)) {}
+  ThreadedExecutor(const std::vector<std::unique_ptr<Slot>>& slots, Slot& external,
+                   TimerQueue& timers, Supervisor& supervisor, std::function<bool()> stopping)
+      : slots_(slots),
+        external_(external),
+        timers_(timers),
+        sup_(supervisor),
+        stopping_(std::move(stopping)) {}
 
   /// Run `duration_s` wall seconds (<= 0: until stopping()); joins every thread before returning.
   RunSummary run_for(double duration_s);

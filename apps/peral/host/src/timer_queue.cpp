@@ -8,10 +8,12 @@ namespace peral::host {
 
 // Depth 1: a call still waiting when the next is due is replaced (an overrunning component
 // skips periods instead of growing a backlog).
-Job make_job(const Timer& t) { return Job{t.cb, t.stats, t.stats ? Profiler::steady_ns() : 0, &t, 1}; }
+Job make_job(const Timer& t) {
+  return Job{t.cb, t.stats, t.stats ? Profiler::steady_ns() : 0, &t, 1};
+}
 
-void TimerQueue::add(Slot* slot, std::int64_t period_ns, std::function<void()> cb, const std::int64_t* first_due,
-                     CallbackStats* stats) {
+void TimerQueue::add(Slot* slot, std::int64_t period_ns, std::function<void()> cb,
+                     const std::int64_t* first_due, CallbackStats* stats) {
   {
     std::lock_guard lk(mu_);
     auto t = std::make_unique<Timer>();
@@ -55,7 +57,8 @@ void TimerQueue::wait(std::chrono::steady_clock::time_point limit, std::int64_t 
   std::unique_lock lk(mu_);
   auto wake_at = limit;
   if (!due_.empty())
-    wake_at = std::min(wake_at, std::chrono::steady_clock::now() + std::chrono::nanoseconds(due_.top()->next - now_ns));
+    wake_at = std::min(wake_at, std::chrono::steady_clock::now() +
+                                    std::chrono::nanoseconds(due_.top()->next - now_ns));
   cv_.wait_until(lk, wake_at);
 }
 

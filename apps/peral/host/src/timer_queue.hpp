@@ -32,8 +32,8 @@ Job make_job(const Timer& t);
 class TimerQueue {
  public:
   /// Add a timer; `first_due` [ns] arms it now, without it the timer waits for arm_all().
-  void add(Slot* slot, std::int64_t period_ns, std::function<void()> cb, const std::int64_t* first_due,
-           CallbackStats* stats = nullptr);
+  void add(Slot* slot, std::int64_t period_ns, std::function<void()> cb,
+           const std::int64_t* first_due, CallbackStats* stats = nullptr);
   /// Arm every timer at `from_ns` + its period (system clock: wall time at start).
   void arm_all(std::int64_t from_ns);
   /// Lockstep: remove and return the earliest timer due at or before `limit_ns`, else nullptr.

@@ -5,11 +5,12 @@
 
 namespace peral::host {
 
-TopicEntry& TopicRegistry::entry(const std::string& name, const TypeOps& ops, const Qos& qos, const std::string& who) {
+TopicEntry& TopicRegistry::entry(const std::string& name, const TypeOps& ops, const Qos& qos,
+                                 const std::string& who) {
   auto& t = topics_[name];
   if (t.ops && t.ops->name != ops.name)
-    throw ConfigError("topic " + name,
-                      "topic '" + name + "' has type " + t.ops->name + " but " + who + " uses " + ops.name);
+    throw ConfigError("topic " + name, "topic '" + name + "' has type " + t.ops->name + " but " +
+                                           who + " uses " + ops.name);
   if (!t.ops) {
     t.name = name;
     t.ops = &ops;
@@ -47,7 +48,8 @@ void TopicRegistry::deliver(TopicEntry& t, const std::shared_ptr<const void>& ms
 std::vector<Host::TopicInfo> TopicRegistry::info() const {
   std::lock_guard lk(mu_);
   std::vector<Host::TopicInfo> out;
-  for (auto& [n, t] : topics_) out.push_back({n, t.ops->name, t.qos.name(), t.publishers, t.subscribers});
+  for (auto& [n, t] : topics_)
+    out.push_back({n, t.ops->name, t.qos.name(), t.publishers, t.subscribers});
   return out;
 }
 
@@ -61,7 +63,8 @@ std::vector<TopicRegistry::Drops> TopicRegistry::drops() const {
 std::vector<TopicProfile> TopicRegistry::counters() const {
   std::lock_guard lk(mu_);
   std::vector<TopicProfile> out;
-  for (auto& [n, t] : topics_) out.push_back({n, t.published.load(), t.delivered.load(), t.dropped.load()});
+  for (auto& [n, t] : topics_)
+    out.push_back({n, t.published.load(), t.delivered.load(), t.dropped.load()});
   return out;
 }
 

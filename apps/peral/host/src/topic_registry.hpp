@@ -21,9 +21,10 @@ struct CallbackStats;
 
 struct Subscriber {
   Slot* slot;
-  std::shared_ptr<const detail::ErasedCallback> cb;  // shared: queued deliveries outlive list growth
-  CallbackStats* stats{nullptr};                     // profiling off: null
-  std::size_t depth{1};                              ///< the subscription's QoS depth: most samples waiting
+  std::shared_ptr<const detail::ErasedCallback>
+      cb;                         // shared: queued deliveries outlive list growth
+  CallbackStats* stats{nullptr};  // profiling off: null
+  std::size_t depth{1};           ///< the subscription's QoS depth: most samples waiting
 };
 
 struct TopicEntry {
@@ -43,14 +44,16 @@ struct TopicEntry {
 
  private:
   mutable std::mutex subs_mu_;
-  std::shared_ptr<const std::vector<Subscriber>> subs_{std::make_shared<const std::vector<Subscriber>>()};
+  std::shared_ptr<const std::vector<Subscriber>> subs_{
+      std::make_shared<const std::vector<Subscriber>>()};
 };
 
 class TopicRegistry {
  public:
   /// Find or create `name` (the first user sets type and QoS). Throws ConfigError when `ops`
   /// differs from the topic's type. Call with mutex() held.
-  TopicEntry& entry(const std::string& name, const TypeOps& ops, const Qos& qos, const std::string& who);
+  TopicEntry& entry(const std::string& name, const TypeOps& ops, const Qos& qos,
+                    const std::string& who);
   /// Post `msg` to every subscriber that has not failed; a subscriber with `depth` samples
   /// already waiting loses its oldest (counted in `dropped`).
   static void deliver(TopicEntry& t, const std::shared_ptr<const void>& msg);

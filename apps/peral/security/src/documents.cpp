@@ -19,8 +19,8 @@ const char* const kTeleopTopics[] = {"rt/cmd/manual", "rt/goal", "rt/diagnostics
 const char* const kStationTopics[] = {"rt/diagnostics"};
 
 std::string domains(const DomainRange& d) {
-  return "<domains><id_range><min>" + std::to_string(d.min) + "</min><max>" + std::to_string(d.max) +
-         "</max></id_range></domains>";
+  return "<domains><id_range><min>" + std::to_string(d.min) + "</min><max>" +
+         std::to_string(d.max) + "</max></id_range></domains>";
 }
 template <std::size_t N>
 std::string topics(const char* const (&list)[N]) {
@@ -41,9 +41,12 @@ Role parse_role(const std::string& s) {
 
 const char* to_string(Role r) {
   switch (r) {
-    case Role::Robot: return "robot";
-    case Role::Station: return "station";
-    case Role::Teleop: return "teleop";
+    case Role::Robot:
+      return "robot";
+    case Role::Station:
+      return "station";
+    case Role::Teleop:
+      return "teleop";
   }
   return "?";
 }
@@ -60,7 +63,8 @@ std::time_t parse_iso_utc(const std::string& s) {
   std::tm tm{};
   int y, mo, d, h, mi, sec;
   char tail = 0;
-  if (std::sscanf(s.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d%c", &y, &mo, &d, &h, &mi, &sec, &tail) < 6) return -1;
+  if (std::sscanf(s.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d%c", &y, &mo, &d, &h, &mi, &sec, &tail) < 6)
+    return -1;
   if (tail != 0 && tail != 'Z') return -1;
   if (mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || sec > 60) return -1;
   tm.tm_year = y - 1900;
@@ -84,10 +88,13 @@ std::string governance_xml(const DomainRange& d) {
        "     encrypted; every topic needs a permissions grant to be read or written; payloads are\n"
        "     encrypted (AES-GCM), submessages signed (GMAC). -->\n"
        "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
-       "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd\">\n"
+       "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/"
+       "omg_shared_ca_governance.xsd\">\n"
        "  <domain_access_rules>\n"
        "    <domain_rule>\n"
-       "      " << domains(d) << "\n"
+       "      "
+    << domains(d)
+    << "\n"
        "      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>\n"
        "      <enable_join_access_control>true</enable_join_access_control>\n"
        "      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>\n"
@@ -110,32 +117,42 @@ std::string governance_xml(const DomainRange& d) {
   return x.str();
 }
 
-std::string permissions_xml(const std::string& subject, Role role, const Validity& v, const DomainRange& d) {
+std::string permissions_xml(const std::string& subject, Role role, const Validity& v,
+                            const DomainRange& d) {
   std::ostringstream x;
   const std::string dom = domains(d);
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
        "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
-       "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd\">\n"
+       "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/"
+       "omg_shared_ca_permissions.xsd\">\n"
        "  <permissions>\n"
-       "    <grant name=\"" << to_string(role) << "_" << subject.substr(subject.find('=') + 1) << "\">\n"
-       "      <subject_name>" << subject << "</subject_name>\n"
-       "      <validity><not_before>" << iso_utc(v.not_before) << "</not_before><not_after>" << iso_utc(v.not_after)
+       "    <grant name=\""
+    << to_string(role) << "_" << subject.substr(subject.find('=') + 1)
+    << "\">\n"
+       "      <subject_name>"
+    << subject
+    << "</subject_name>\n"
+       "      <validity><not_before>"
+    << iso_utc(v.not_before) << "</not_before><not_after>" << iso_utc(v.not_after)
     << "</not_after></validity>\n";
   // Rules apply in order; the first that matches a (topic, publish|subscribe) decides.
   switch (role) {
     case Role::Robot:
-      x << "      <allow_rule>" << dom << "<subscribe>" << topics(kCommandTopics) << "</subscribe></allow_rule>\n"
-        << "      <deny_rule>" << dom << "<publish>" << topics(kCommandTopics) << "</publish></deny_rule>\n"
+      x << "      <allow_rule>" << dom << "<subscribe>" << topics(kCommandTopics)
+        << "</subscribe></allow_rule>\n"
+        << "      <deny_rule>" << dom << "<publish>" << topics(kCommandTopics)
+        << "</publish></deny_rule>\n"
         << "      <allow_rule>" << dom << "<publish>" << kAll << "</publish></allow_rule>\n";
       break;
     case Role::Station:
-      x << "      <allow_rule>" << dom << "<publish>" << topics(kStationTopics) << "</publish></allow_rule>\n"
+      x << "      <allow_rule>" << dom << "<publish>" << topics(kStationTopics)
+        << "</publish></allow_rule>\n"
         << "      <deny_rule>" << dom << "<publish>" << kAll << "</publish></deny_rule>\n"
         << "      <allow_rule>" << dom << "<subscribe>" << kAll << "</subscribe></allow_rule>\n";
       break;
     case Role::Teleop:
-      x << "      <allow_rule>" << dom << "<publish>" << topics(kTeleopTopics) << "</publish><subscribe>" << kAll
-        << "</subscribe></allow_rule>\n";
+      x << "      <allow_rule>" << dom << "<publish>" << topics(kTeleopTopics)
+        << "</publish><subscribe>" << kAll << "</subscribe></allow_rule>\n";
       break;
   }
   x << "      <default>DENY</default>\n"

@@ -48,7 +48,9 @@ Ptr<EVP_PKEY> new_key() {
   return k;
 }
 
-void set_time(ASN1_TIME* t, std::time_t when) { check(ASN1_TIME_set(t, when) != nullptr, "certificate time"); }
+void set_time(ASN1_TIME* t, std::time_t when) {
+  check(ASN1_TIME_set(t, when) != nullptr, "certificate time");
+}
 
 void add_ext(X509* cert, X509* issuer, int nid, const char* value) {
   X509V3_CTX ctx;
@@ -60,7 +62,8 @@ void add_ext(X509* cert, X509* issuer, int nid, const char* value) {
 }
 
 // CA when issuer/issuer_key are null (self-signed).
-Ptr<X509> make_cert(const std::string& cn, EVP_PKEY* key, const Validity& v, X509* issuer, EVP_PKEY* issuer_key) {
+Ptr<X509> make_cert(const std::string& cn, EVP_PKEY* key, const Validity& v, X509* issuer,
+                    EVP_PKEY* issuer_key) {
   Ptr<X509> c(X509_new());
   check(c != nullptr, "X509_new");
   X509_set_version(c.get(), 2);  // v3
@@ -70,7 +73,8 @@ Ptr<X509> make_cert(const std::string& cn, EVP_PKEY* key, const Validity& v, X50
   set_time(X509_getm_notBefore(c.get()), v.not_before);
   set_time(X509_getm_notAfter(c.get()), v.not_after);
   X509_NAME* name = X509_get_subject_name(c.get());
-  X509_NAME_add_entry_by_txt(name, "CN", MBSTRING_ASC, reinterpret_cast<const unsigned char*>(cn.c_str()), -1, -1, 0);
+  X509_NAME_add_entry_by_txt(name, "CN", MBSTRING_ASC,
+                             reinterpret_cast<const unsigned char*>(cn.c_str()), -1, -1, 0);
   X509_set_issuer_name(c.get(), issuer ? X509_get_subject_name(issuer) : name);
   X509_set_pubkey(c.get(), key);
   X509* signer = issuer ? issuer : c.get();
@@ -82,7 +86,8 @@ Ptr<X509> make_cert(const std::string& cn, EVP_PKEY* key, const Validity& v, X50
     add_ext(c.get(), signer, NID_key_usage, "critical,digitalSignature,keyAgreement");
   }
   add_ext(c.get(), signer, NID_subject_key_identifier, "hash");
-  check(X509_sign(c.get(), issuer_key ? issuer_key : key, EVP_sha256()) > 0, "certificate signature");
+  check(X509_sign(c.get(), issuer_key ? issuer_key : key, EVP_sha256()) > 0,
+        "certificate signature");
   return c;
 }
 
@@ -111,10 +116,11 @@ Ca load_ca(const KeystorePaths& k) {
   return ca;
 }
 
-void write_identity(const KeystorePaths& k, const Ca& ca, const std::string& name, Role role, const Validity& v,
-                    const DomainRange& domains) {
+void write_identity(const KeystorePaths& k, const Ca& ca, const std::string& name, Role role,
+                    const Validity& v, const DomainRange& domains) {
   if (name.empty() || name.find_first_of("/ ,=+<>#;\"\\") != std::string::npos)
-    throw SecurityError("", "identity name '" + name + "' must be non-empty without '/', spaces or ,=+<>#;\"\\");
+    throw SecurityError(
+        "", "identity name '" + name + "' must be non-empty without '/', spaces or ,=+<>#;\"\\");
   const auto p = k.identity(name);
   fs::create_directories(p.dir);
   auto key = new_key();
@@ -130,7 +136,9 @@ void write_identity(const KeystorePaths& k, const Ca& ca, const std::string& nam
 
 KeystoreReport init_keystore(const KeystoreOptions& opt) {
   const auto k = KeystorePaths::of(opt.dir);
-  if (fs::exists(k.ca_cert)) throw SecurityError(k.ca_cert, "a keystore exists here already (rotate with `peral security issue`)");
+  if (fs::exists(k.ca_cert))
+    throw SecurityError(k.ca_cert,
+                        "a keystore exists here already (rotate with `peral security issue`)");
   if (opt.days < 1) throw SecurityError("", "--days must be >= 1, got " + std::to_string(opt.days));
   if (opt.robots.empty()) throw SecurityError("", "at least one robot identity is needed");
   if (opt.domains.min < 0 || opt.domains.max > 232 || opt.domains.min > opt.domains.max)
@@ -154,7 +162,8 @@ KeystoreReport init_keystore(const KeystoreOptions& opt) {
     r.files.push_back(k.identity(name).dir + "/");
   };
   for (const auto& robot : opt.robots) {
-    if (robot == "station" || robot == "teleop") throw SecurityError("", "robot name '" + robot + "' is reserved");
+    if (robot == "station" || robot == "teleop")
+      throw SecurityError("", "robot name '" + robot + "' is reserved");
     add(robot, Role::Robot);
   }
   add("station", Role::Station);
@@ -188,7 +197,9 @@ std::uint64_t revoke_identity(const std::string& dir, const std::string& name) {
     STACK_OF(X509_REVOKED)* list = X509_CRL_get_REVOKED(old.get());
     for (int i = 0; i < sk_X509_REVOKED_num(list); ++i) {
       const X509_REVOKED* r = sk_X509_REVOKED_value(list, i);
-      if (ASN1_INTEGER_cmp(X509_REVOKED_get0_serialNumber(r), X509_get0_serialNumber(cert.get())) == 0) continue;
+      if (ASN1_INTEGER_cmp(X509_REVOKED_get0_serialNumber(r), X509_get0_serialNumber(cert.get())) ==
+          0)
+        continue;
       add(X509_REVOKED_get0_serialNumber(r), X509_REVOKED_get0_revocationDate(r));
     }
   }

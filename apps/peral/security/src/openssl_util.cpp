@@ -50,11 +50,14 @@ void write_file(const std::string& path, const std::string& data, bool secret) {
   }
   ::fsync(fd);
   ::close(fd);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw SecurityError(path, "cannot be written (rename)");
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw SecurityError(path, "cannot be written (rename)");
 }
 
 namespace {
-Ptr<BIO> mem(const std::string& s) { return Ptr<BIO>(BIO_new_mem_buf(s.data(), static_cast<int>(s.size()))); }
+Ptr<BIO> mem(const std::string& s) {
+  return Ptr<BIO>(BIO_new_mem_buf(s.data(), static_cast<int>(s.size())));
+}
 std::string drain(BIO* b) {
   char* p = nullptr;
   long n = BIO_get_mem_data(b, &p);
@@ -72,8 +75,12 @@ Ptr<T> read_pem(const std::string& path, R reader, const char* what) {
   return x;
 }
 
-Ptr<X509> read_cert(const std::string& path) { return read_pem<X509>(path, PEM_read_bio_X509, "certificate"); }
-Ptr<EVP_PKEY> read_key(const std::string& path) { return read_pem<EVP_PKEY>(path, PEM_read_bio_PrivateKey, "private key"); }
+Ptr<X509> read_cert(const std::string& path) {
+  return read_pem<X509>(path, PEM_read_bio_X509, "certificate");
+}
+Ptr<EVP_PKEY> read_key(const std::string& path) {
+  return read_pem<EVP_PKEY>(path, PEM_read_bio_PrivateKey, "private key");
+}
 Ptr<X509_CRL> read_crl(const std::string& path) {
   return read_pem<X509_CRL>(path, PEM_read_bio_X509_CRL, "certificate revocation list");
 }

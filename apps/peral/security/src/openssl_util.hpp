@@ -34,9 +34,9 @@ std::string read_file(const std::string& path);
 /// Writes atomically-enough for key material: mode 0600 when `secret`, else 0644.
 void write_file(const std::string& path, const std::string& data, bool secret = false);
 
-Ptr<X509> read_cert(const std::string& path);       ///< PEM certificate, else SecurityError
-Ptr<EVP_PKEY> read_key(const std::string& path);    ///< PEM private key, else SecurityError
-Ptr<X509_CRL> read_crl(const std::string& path);    ///< PEM CRL, else SecurityError
+Ptr<X509> read_cert(const std::string& path);     ///< PEM certificate, else SecurityError
+Ptr<EVP_PKEY> read_key(const std::string& path);  ///< PEM private key, else SecurityError
+Ptr<X509_CRL> read_crl(const std::string& path);  ///< PEM CRL, else SecurityError
 std::string pem(X509* c);
 std::string pem(EVP_PKEY* k);
 std::string pem(X509_CRL* c);

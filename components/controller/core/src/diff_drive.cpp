@@ -15,7 +15,8 @@ Twist2 DiffDrive::to_twist(const WheelSpeeds& w) const {
           cfg_.wheel_radius * (w.right - w.left) / cfg_.wheel_track};
 }
 
-WheelSpeeds DiffDrive::limit(const WheelSpeeds& desired, const WheelSpeeds& previous, double dt) const {
+WheelSpeeds DiffDrive::limit(const WheelSpeeds& desired, const WheelSpeeds& previous,
+                             double dt) const {
   const double vmax = std::abs(cfg_.max_wheel_speed);
   auto sane = [vmax](double u) { return std::isfinite(u) ? std::clamp(u, -vmax, vmax) : 0.0; };
   // Any non-finite wheel voids the whole command (a half-valid command would turn on the spot).

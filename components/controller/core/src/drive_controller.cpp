@@ -13,7 +13,8 @@ DriveController::DriveController(DriveConfig cfg, std::uint64_t seed)
       shaper_(cfg.excitation, seed),
       safety_(cfg.safety) {}
 
-bool DriveController::set_reference(std::vector<RefSample> samples, double start_time, std::string* why) {
+bool DriveController::set_reference(std::vector<RefSample> samples, double start_time,
+                                    std::string* why) {
   if (!std::isfinite(start_time) || !track_.load(std::move(samples), why)) {
     ++counters_.rejected_reference;
     return false;
@@ -23,10 +24,14 @@ bool DriveController::set_reference(std::vector<RefSample> samples, double start
   return true;
 }
 
-void DriveController::set_plan(const std::vector<Pose2>& path) { pursuit_.set_path(path); }
+void DriveController::set_plan(const std::vector<Pose2>& path) {
+  pursuit_.set_path(path);
+}
 
-bool DriveController::odometry(double t_rx, double t_stamp, const Pose2& pose, double position_var) {
-  if (!all_finite(t_rx, t_stamp, pose.x, pose.y, pose.yaw) || std::abs(pose.x) > 1e4 || std::abs(pose.y) > 1e4) {
+bool DriveController::odometry(double t_rx, double t_stamp, const Pose2& pose,
+                               double position_var) {
+  if (!all_finite(t_rx, t_stamp, pose.x, pose.y, pose.yaw) || std::abs(pose.x) > 1e4 ||
+      std::abs(pose.y) > 1e4) {
     ++counters_.rejected_odom;
     return false;
   }
@@ -83,9 +88,10 @@ DriveOutput DriveController::step(double now) {
   // 1. Safety first; manual may bypass odometry checks when configured (never upstream failure).
   const StopReason safety = safety_.check(now);
   const bool manual_fresh = now - manual_t_ <= cfg_.manual_timeout;
-  const bool manual_allowed = safety == StopReason::None ||
-                              (cfg_.manual_ignores_odometry && safety != StopReason::UpstreamFailed);
-  if (safety != StopReason::None && !(manual_fresh && manual_allowed)) return stop_output(safety, DriveMode::Stop);
+  const bool manual_allowed = safety == StopReason::None || (cfg_.manual_ignores_odometry &&
+                                                             safety != StopReason::UpstreamFailed);
+  if (safety != StopReason::None && !(manual_fresh && manual_allowed))
+    return stop_output(safety, DriveMode::Stop);
 
   // 2. Nominal command by mode.
   DriveOutput out;

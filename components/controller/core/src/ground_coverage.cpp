@@ -7,7 +7,8 @@
 
 namespace peral::controller {
 
-double GroundCoverage::compute(const octomap::OcTree& tree, double x, double y, const GroundCoverageConfig& cfg) {
+double GroundCoverage::compute(const octomap::OcTree& tree, double x, double y,
+                               const GroundCoverageConfig& cfg) {
   if (tree.size() == 0 || !std::isfinite(x) || !std::isfinite(y)) return 0.0;
   const double res = tree.getResolution();
   const double step = std::max(cfg.cell, 1e-3);

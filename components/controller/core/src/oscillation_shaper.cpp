@@ -21,15 +21,18 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 struct Interval {
   double lo, hi;
 };
-Interval intersect(Interval a, Interval b) { return {std::max(a.lo, b.lo), std::min(a.hi, b.hi)}; }
+Interval intersect(Interval a, Interval b) {
+  return {std::max(a.lo, b.lo), std::min(a.hi, b.hi)};
 }
+}  // namespace
 
 OscillationShaper::OscillationShaper(ExcitationConfig cfg, std::uint64_t seed)
     : cfg_(cfg), rng_(seed ^ 0x9e3779b97f4a7c15ULL), total_(cfg.pitch), nominal_(cfg.pitch) {
   const int n = std::max(1, cfg_.components);
-  band_ = cfg_.band_low > 0.0 && cfg_.band_high > 0.0 ? Band{std::min(cfg_.band_low, cfg_.band_high),
-                                                              std::max(cfg_.band_low, cfg_.band_high)}
-                                                       : half_power_band(cfg_.pitch);
+  band_ =
+      cfg_.band_low > 0.0 && cfg_.band_high > 0.0
+          ? Band{std::min(cfg_.band_low, cfg_.band_high), std::max(cfg_.band_low, cfg_.band_high)}
+          : half_power_band(cfg_.pitch);
   const double lo = band_.low, hi = band_.high;
   std::uniform_real_distribution<double> jitter(-0.35, 0.35), phase(0.0, kTwoPi);
   for (int i = 0; i < n; ++i) {
@@ -54,13 +57,18 @@ double OscillationShaper::requested_amplitude(const ExcitationInput& in) const {
         const double span = std::max(1e-6, cfg_.coverage_target - cfg_.coverage_full_need);
         need = clampd((cfg_.coverage_target - in.coverage) / span, 0.0, 1.0);
       }
-      const double fe = std::isfinite(in.tracking_error)
-                            ? clampd(1.0 - std::abs(in.tracking_error) / std::max(1e-6, cfg_.error_limit), 0.0, 1.0)
-                            : 0.0;
-      const double fk = std::isfinite(in.curvature)
-                            ? clampd(1.0 - std::abs(in.curvature) / std::max(1e-6, cfg_.curvature_limit), 0.0, 1.0)
-                            : 0.0;
-      return std::max(0.0, cfg_.adaptive_min + (cfg_.adaptive_max - cfg_.adaptive_min) * need * fe * fk);
+      const double fe =
+          std::isfinite(in.tracking_error)
+              ? clampd(1.0 - std::abs(in.tracking_error) / std::max(1e-6, cfg_.error_limit), 0.0,
+                       1.0)
+              : 0.0;
+      const double fk =
+          std::isfinite(in.curvature)
+              ? clampd(1.0 - std::abs(in.curvature) / std::max(1e-6, cfg_.curvature_limit), 0.0,
+                       1.0)
+              : 0.0;
+      return std::max(0.0,
+                      cfg_.adaptive_min + (cfg_.adaptive_max - cfg_.adaptive_min) * need * fe * fk);
     }
   }
   return 0.0;
@@ -113,8 +121,11 @@ ExcitationOutput OscillationShaper::step(const ExcitationInput& in) {
   const double lim = std::max(0.0, cfg_.max_pitch);
   double target = on ? std::min(requested_amplitude(in), vmax) : 0.0;
   if (band_gain_ > 0.0)
-    target = std::min(target, std::max(0.0, cfg_.pitch_margin * lim - std::abs(nominal_.pitch())) / band_gain_);
-  amplitude_ = target < amplitude_ ? target : std::min(target, amplitude_ + std::max(0.0, cfg_.amplitude_rise) * dt);
+    target = std::min(
+        target, std::max(0.0, cfg_.pitch_margin * lim - std::abs(nominal_.pitch())) / band_gain_);
+  amplitude_ = target < amplitude_
+                   ? target
+                   : std::min(target, amplitude_ + std::max(0.0, cfg_.amplitude_rise) * dt);
 
   // 2. Raw excitation; the phases run continuously so switching on/off never restarts a pattern.
   const bool generate = cfg_.mode != ExcitationMode::Off;
@@ -154,7 +165,8 @@ ExcitationOutput OscillationShaper::step(const ExcitationInput& in) {
     const double disc = qb * qb - 4.0 * qa * qc;
     bool env_ok = false;
     if (qa > 0.0 && disc >= 0.0) {
-      const Interval env = intersect(step, {(-qb - std::sqrt(disc)) / (2 * qa), (-qb + std::sqrt(disc)) / (2 * qa)});
+      const Interval env =
+          intersect(step, {(-qb - std::sqrt(disc)) / (2 * qa), (-qb + std::sqrt(disc)) / (2 * qa)});
       if (env.lo <= env.hi) use = env, env_ok = true;
     }
     if (use.lo > use.hi) use = speed;
@@ -169,8 +181,8 @@ ExcitationOutput OscillationShaper::step(const ExcitationInput& in) {
     added = c;
   }
   out.added_v = added;
-  out.added_w = on ? clampd(amplitude_ * cfg_.yaw_amplitude * sw, -std::abs(cfg_.max_added_yaw_rate),
-                            std::abs(cfg_.max_added_yaw_rate))
+  out.added_w = on ? clampd(amplitude_ * cfg_.yaw_amplitude * sw,
+                            -std::abs(cfg_.max_added_yaw_rate), std::abs(cfg_.max_added_yaw_rate))
                    : 0.0;
 
   // 4. Advance the predictors with what is actually commanded.

@@ -20,7 +20,8 @@ Next advance(const PitchModel& m, double theta, double theta_dot, double accel, 
 
 PitchModel pitch_model(const SphereModel& s, double damping) {
   const double R = s.shell_radius, M = s.shell_mass, m = s.unit_mass, l = s.unit_com_offset;
-  const double A = 2.0 / 3.0 * M * R * R + (M + m) * R * R, B = m * R * l, C = s.unit_inertia + m * l * l;
+  const double A = 2.0 / 3.0 * M * R * R + (M + m) * R * R, B = m * R * l,
+               C = s.unit_inertia + m * l * l;
   PitchModel pm;
   pm.gain = (A - B) / (m * s.gravity * l * R);
   pm.natural_freq = std::sqrt(m * s.gravity * l / (A - 2.0 * B + C)) / (2.0 * std::numbers::pi);

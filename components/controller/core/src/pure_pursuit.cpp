@@ -40,7 +40,8 @@ PursuitResult PurePursuit::step(const Pose2& robot) {
     r.cmd = {0.0, std::copysign(0.6 * cfg_.max_w, alpha)};
     return r;
   }
-  double v = std::max(cfg_.min_speed, cfg_.speed * std::min(1.0, d_goal / std::max(1e-6, cfg_.slow_radius)));
+  double v = std::max(cfg_.min_speed,
+                      cfg_.speed * std::min(1.0, d_goal / std::max(1e-6, cfg_.slow_radius)));
   r.curvature = 2.0 * ly / l2;
   double w = v * r.curvature;
   if (std::abs(w) > cfg_.max_w) {  // keep the curvature, slow down instead

@@ -10,15 +10,18 @@ bool ReferenceTrack::load(std::vector<RefSample> samples, std::string* why) {
     if (why) *why = w;
     return false;
   };
-  if (samples.size() < 2) return fail("reference needs at least 2 samples, got " + std::to_string(samples.size()));
+  if (samples.size() < 2)
+    return fail("reference needs at least 2 samples, got " + std::to_string(samples.size()));
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const auto& s = samples[i];
     if (!all_finite(s.t, s.x, s.y, s.yaw, s.v, s.w))
       return fail("reference sample " + std::to_string(i) + " has a non-finite field");
-    if (std::abs(s.x) > 1e5 || std::abs(s.y) > 1e5 || std::abs(s.v) > 100.0 || std::abs(s.w) > 1000.0)
+    if (std::abs(s.x) > 1e5 || std::abs(s.y) > 1e5 || std::abs(s.v) > 100.0 ||
+        std::abs(s.w) > 1000.0)
       return fail("reference sample " + std::to_string(i) + " is out of range");
     if (i > 0 && !(s.t > samples[i - 1].t))
-      return fail("reference sample times must increase strictly (sample " + std::to_string(i) + ")");
+      return fail("reference sample times must increase strictly (sample " + std::to_string(i) +
+                  ")");
   }
   s_ = std::move(samples);
   return true;
@@ -38,7 +41,8 @@ RefSample ReferenceTrack::at(double t) const {
     r.v = r.w = 0.0;
     return r;
   }
-  auto it = std::upper_bound(s_.begin(), s_.end(), t, [](double v, const RefSample& s) { return v < s.t; });
+  auto it = std::upper_bound(s_.begin(), s_.end(), t,
+                             [](double v, const RefSample& s) { return v < s.t; });
   const RefSample& b = *it;
   const RefSample& a = *(it - 1);
   const double f = (t - a.t) / (b.t - a.t);

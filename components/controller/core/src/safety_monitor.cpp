@@ -8,12 +8,18 @@ namespace peral::controller {
 
 const char* to_string(StopReason r) {
   switch (r) {
-    case StopReason::None: return "none";
-    case StopReason::NoOdometry: return "no odometry yet";
-    case StopReason::OdometryStale: return "odometry stale";
-    case StopReason::OdometryDegraded: return "odometry degraded";
-    case StopReason::UpstreamFailed: return "upstream component failed";
-    case StopReason::OdometryImplausible: return "odometry implausible (jump beyond the platform's limits)";
+    case StopReason::None:
+      return "none";
+    case StopReason::NoOdometry:
+      return "no odometry yet";
+    case StopReason::OdometryStale:
+      return "odometry stale";
+    case StopReason::OdometryDegraded:
+      return "odometry degraded";
+    case StopReason::UpstreamFailed:
+      return "upstream component failed";
+    case StopReason::OdometryImplausible:
+      return "odometry implausible (jump beyond the platform's limits)";
   }
   return "?";
 }
@@ -29,7 +35,8 @@ void SafetyMonitor::odometry(double t, double var) {
 bool SafetyMonitor::plausibility(double t_rx, const OdomSample& s) {
   bool ok = true;
   char why[160] = "";
-  if (!std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.z) || !std::isfinite(s.speed)) {
+  if (!std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.z) ||
+      !std::isfinite(s.speed)) {
     ok = false;
     std::snprintf(why, sizeof why, "non-finite pose or twist");
   } else if (s.speed > cfg_.max_speed) {
@@ -39,11 +46,14 @@ bool SafetyMonitor::plausibility(double t_rx, const OdomSample& s) {
     // Interval by the stamps; by the receive clock when the stamps do not move forward sanely.
     double dt = s.stamp - last_.stamp;
     if (!(dt > 0 && dt < 2.0)) dt = std::max(0.0, t_rx - last_rx_);
-    const double dp = std::sqrt((s.x - last_.x) * (s.x - last_.x) + (s.y - last_.y) * (s.y - last_.y) +
-                                (s.z - last_.z) * (s.z - last_.z));
-    const double dot = std::abs(s.qw * last_.qw + s.qx * last_.qx + s.qy * last_.qy + s.qz * last_.qz) /
-                       std::sqrt((s.qw * s.qw + s.qx * s.qx + s.qy * s.qy + s.qz * s.qz) *
-                                 (last_.qw * last_.qw + last_.qx * last_.qx + last_.qy * last_.qy + last_.qz * last_.qz));
+    const double dp =
+        std::sqrt((s.x - last_.x) * (s.x - last_.x) + (s.y - last_.y) * (s.y - last_.y) +
+                  (s.z - last_.z) * (s.z - last_.z));
+    const double dot =
+        std::abs(s.qw * last_.qw + s.qx * last_.qx + s.qy * last_.qy + s.qz * last_.qz) /
+        std::sqrt((s.qw * s.qw + s.qx * s.qx + s.qy * s.qy + s.qz * s.qz) *
+                  (last_.qw * last_.qw + last_.qx * last_.qx + last_.qy * last_.qy +
+                   last_.qz * last_.qz));
     const double dang = 2.0 * std::acos(std::min(1.0, dot));
     if (dp > cfg_.max_speed * dt + cfg_.position_slack) {
       ok = false;
@@ -65,7 +75,9 @@ bool SafetyMonitor::plausibility(double t_rx, const OdomSample& s) {
   return ok;
 }
 
-void SafetyMonitor::diagnostics(const std::string& component, bool error) { failed_[component] = error; }
+void SafetyMonitor::diagnostics(const std::string& component, bool error) {
+  failed_[component] = error;
+}
 
 std::string SafetyMonitor::failed_component() const {
   for (const auto& [name, failed] : failed_)
@@ -81,7 +93,8 @@ StopReason SafetyMonitor::check(double now) const {
   if (cov_degraded_ || odom_diag_degraded_) return StopReason::OdometryDegraded;
   // Latched by an implausible sample; released by healthy_for of plausible, valid odometry
   // (check() runs at the control rate, so the release is measured against now).
-  if (implausible_ && now - healthy_since_ < cfg_.healthy_for) return StopReason::OdometryImplausible;
+  if (implausible_ && now - healthy_since_ < cfg_.healthy_for)
+    return StopReason::OdometryImplausible;
   return StopReason::None;
 }
 

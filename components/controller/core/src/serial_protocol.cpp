@@ -16,7 +16,8 @@ void put_f32(std::vector<std::uint8_t>& b, float f) {
   for (int i = 0; i < 4; ++i) b.push_back(static_cast<std::uint8_t>((u >> (8 * i)) & 0xFF));
 }
 float get_f32(const std::uint8_t* p) {
-  const std::uint32_t u = p[0] | (p[1] << 8) | (p[2] << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+  const std::uint32_t u =
+      p[0] | (p[1] << 8) | (p[2] << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
   float f;
   std::memcpy(&f, &u, 4);
   return f;
@@ -27,7 +28,9 @@ constexpr std::size_t kWheelPayload = 11;
 std::uint16_t crc16_ccitt(const std::uint8_t* data, std::size_t n, std::uint16_t crc) {
   for (std::size_t i = 0; i < n; ++i) {
     crc ^= static_cast<std::uint16_t>(data[i]) << 8;
-    for (int b = 0; b < 8; ++b) crc = (crc & 0x8000) ? static_cast<std::uint16_t>((crc << 1) ^ 0x1021) : static_cast<std::uint16_t>(crc << 1);
+    for (int b = 0; b < 8; ++b)
+      crc = (crc & 0x8000) ? static_cast<std::uint16_t>((crc << 1) ^ 0x1021)
+                           : static_cast<std::uint16_t>(crc << 1);
   }
   return crc;
 }
@@ -76,7 +79,8 @@ void FrameDecoder::drain(std::vector<WheelFrame>& out) {
     }
     const std::uint8_t type = buf_[2];
     const std::uint8_t* p = buf_.data() + 4;
-    if ((type != kWheelCmd && type != kHeartbeat && type != kWheelFeedback) || len != kWheelPayload) {
+    if ((type != kWheelCmd && type != kHeartbeat && type != kWheelFeedback) ||
+        len != kWheelPayload) {
       ++c_.unknown_type;  // a well-formed frame of another kind: skip it whole
       drop(total);
       continue;

@@ -17,22 +17,41 @@ CloudFilterStats CloudFilter::apply(const std::vector<RawPoint>& in, std::vector
   float last_t = -1e30f;
   for (const auto& p : in) {
     // 1. Invalid values (NaN/inf, the all-zero "no return" point).
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) { ++st.nonfinite; continue; }
-    if (p.x == 0.f && p.y == 0.f && p.z == 0.f) { ++st.zero; continue; }
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+      ++st.nonfinite;
+      continue;
+    }
+    if (p.x == 0.f && p.y == 0.f && p.z == 0.f) {
+      ++st.zero;
+      continue;
+    }
     // 2. Time offset must be finite and inside the frame.
-    if (!std::isfinite(p.t) || p.t < 0.f || p.t > cfg_.max_time_span) { ++st.bad_time; continue; }
+    if (!std::isfinite(p.t) || p.t < 0.f || p.t > cfg_.max_time_span) {
+      ++st.bad_time;
+      continue;
+    }
     // 3. Range: blind zone and far crop.
     const double d2 = double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z;
-    if (d2 < blind2) { ++st.blind; continue; }
-    if (d2 > max2) { ++st.range; continue; }
+    if (d2 < blind2) {
+      ++st.blind;
+      continue;
+    }
+    if (d2 > max2) {
+      ++st.range;
+      continue;
+    }
     // 4. The robot itself: shell sphere and mast box in the LiDAR frame.
     if (cfg_.self_sphere) {
       const double dx = p.x - cfg_.self_sphere_centre[0], dy = p.y - cfg_.self_sphere_centre[1],
                    dz = p.z - cfg_.self_sphere_centre[2];
-      if (dx * dx + dy * dy + dz * dz < r2) { ++st.self; continue; }
+      if (dx * dx + dy * dy + dz * dz < r2) {
+        ++st.self;
+        continue;
+      }
     }
-    if (cfg_.self_box && p.x >= cfg_.self_box_min[0] && p.x <= cfg_.self_box_max[0] && p.y >= cfg_.self_box_min[1] &&
-        p.y <= cfg_.self_box_max[1] && p.z >= cfg_.self_box_min[2] && p.z <= cfg_.self_box_max[2]) {
+    if (cfg_.self_box && p.x >= cfg_.self_box_min[0] && p.x <= cfg_.self_box_max[0] &&
+        p.y >= cfg_.self_box_min[1] && p.y <= cfg_.self_box_max[1] && p.z >= cfg_.self_box_min[2] &&
+        p.z <= cfg_.self_box_max[2]) {
       ++st.self;
       continue;
     }
@@ -48,14 +67,16 @@ CloudFilterStats CloudFilter::apply(const std::vector<RawPoint>& in, std::vector
       out.clear();
       return st;
     }
-    std::stable_sort(out.begin(), out.end(), [](const RawPoint& a, const RawPoint& b) { return a.t < b.t; });
+    std::stable_sort(out.begin(), out.end(),
+                     [](const RawPoint& a, const RawPoint& b) { return a.t < b.t; });
     st.sorted = true;
   }
   // 6. Optional downsampling (keeps time order).
   const std::size_t before = out.size();
   if (cfg_.downsample == "skip" && cfg_.skip > 1) {
     std::size_t w = 0;
-    for (std::size_t i = 0; i < out.size(); i += static_cast<std::size_t>(cfg_.skip)) out[w++] = out[i];
+    for (std::size_t i = 0; i < out.size(); i += static_cast<std::size_t>(cfg_.skip))
+      out[w++] = out[i];
     out.resize(w);
   } else if (cfg_.downsample == "voxel" && cfg_.voxel > 0) {
     // Open-addressing set of voxel keys, reused between frames (slot free when stamp != gen).
@@ -65,14 +86,21 @@ CloudFilterStats CloudFilter::apply(const std::vector<RawPoint>& in, std::vector
     if (++gen_ == 0) std::fill(stamp_.begin(), stamp_.end(), 0), gen_ = 1;
     const std::size_t mask = keys_.size() - 1;
     const double inv = 1.0 / cfg_.voxel;
-    const auto u = [&](float v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inv)) + (1 << 20)) & 0x1FFFFF; };
+    const auto u = [&](float v) {
+      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inv)) +
+                                        (1 << 20)) &
+             0x1FFFFF;
+    };
     std::size_t w = 0;
     for (std::size_t i = 0; i < out.size(); ++i) {
       const std::uint64_t key = (u(out[i].x) << 42) | (u(out[i].y) << 21) | u(out[i].z);
       std::size_t s = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
       bool seen = false;
       for (; stamp_[s] == gen_; s = (s + 1) & mask)
-        if (keys_[s] == key) { seen = true; break; }
+        if (keys_[s] == key) {
+          seen = true;
+          break;
+        }
       if (seen) continue;
       stamp_[s] = gen_, keys_[s] = key;
       out[w++] = out[i];

@@ -4,11 +4,16 @@
 
 namespace peral::ingest {
 namespace {
-std::uint64_t to_ns(double s) { return s > 0 ? static_cast<std::uint64_t>(std::llround(s * 1e9)) : 0; }
+std::uint64_t to_ns(double s) {
+  return s > 0 ? static_cast<std::uint64_t>(std::llround(s * 1e9)) : 0;
+}
 }  // namespace
 
 LivoxFrameAssembler::LivoxFrameAssembler(AssemblerConfig cfg)
-    : cfg_(cfg), period_ns_(to_ns(cfg.period)), max_jump_ns_(to_ns(cfg.max_jump)), max_open_ns_(to_ns(cfg.max_open)) {}
+    : cfg_(cfg),
+      period_ns_(to_ns(cfg.period)),
+      max_jump_ns_(to_ns(cfg.max_jump)),
+      max_open_ns_(to_ns(cfg.max_open)) {}
 
 std::vector<AssembledFrame> LivoxFrameAssembler::add(const LivoxPacket& p, std::int64_t host_ns) {
   std::vector<AssembledFrame> done;
@@ -53,7 +58,8 @@ std::vector<AssembledFrame> LivoxFrameAssembler::add(const LivoxPacket& p, std::
   return done;
 }
 
-void LivoxFrameAssembler::insert(const std::vector<LivoxPoint>& pts, std::int64_t host_ns, std::vector<AssembledFrame>& done) {
+void LivoxFrameAssembler::insert(const std::vector<LivoxPoint>& pts, std::int64_t host_ns,
+                                 std::vector<AssembledFrame>& done) {
   for (const auto& q : pts) {
     if (q.t_ns < window_) {
       ++st_.late_points;
@@ -89,7 +95,8 @@ void LivoxFrameAssembler::restart(std::vector<AssembledFrame>& done) {
 }
 
 std::optional<AssembledFrame> LivoxFrameAssembler::tick(std::int64_t host_ns) {
-  if (!started_ || cur_.points.empty() || host_ns - opened_host_ < static_cast<std::int64_t>(period_ns_ + max_open_ns_))
+  if (!started_ || cur_.points.empty() ||
+      host_ns - opened_host_ < static_cast<std::int64_t>(period_ns_ + max_open_ns_))
     return std::nullopt;
   AssembledFrame f = std::move(cur_);
   window_ += period_ns_;  // the rest of this window is late from now on

@@ -30,11 +30,16 @@ std::array<std::uint32_t, 256> make_table() {
 
 std::size_t sample_size(std::uint8_t type) {
   switch (type) {
-    case kImu: return 24;
-    case kCartesianHigh: return 14;
-    case kCartesianLow: return 8;
-    case kSpherical: return 10;
-    default: return 0;
+    case kImu:
+      return 24;
+    case kCartesianHigh:
+      return 14;
+    case kCartesianLow:
+      return 8;
+    case kSpherical:
+      return 10;
+    default:
+      return 0;
   }
 }
 
@@ -108,14 +113,17 @@ LivoxPacket parse(const std::uint8_t* d, std::size_t n, bool check_crc) {
   for (std::size_t i = 0; i < h.dot_num; ++i, s += ss) {
     LivoxPoint q{};
     if (h.data_type == kCartesianHigh) {
-      q.x = rd<std::int32_t>(s) * 1e-3f, q.y = rd<std::int32_t>(s + 4) * 1e-3f, q.z = rd<std::int32_t>(s + 8) * 1e-3f;
+      q.x = rd<std::int32_t>(s) * 1e-3f, q.y = rd<std::int32_t>(s + 4) * 1e-3f,
+      q.z = rd<std::int32_t>(s + 8) * 1e-3f;
       q.reflectivity = s[12], q.tag = s[13];
     } else if (h.data_type == kCartesianLow) {
-      q.x = rd<std::int16_t>(s) * 1e-2f, q.y = rd<std::int16_t>(s + 2) * 1e-2f, q.z = rd<std::int16_t>(s + 4) * 1e-2f;
+      q.x = rd<std::int16_t>(s) * 1e-2f, q.y = rd<std::int16_t>(s + 2) * 1e-2f,
+      q.z = rd<std::int16_t>(s + 4) * 1e-2f;
       q.reflectivity = s[6], q.tag = s[7];
     } else {  // spherical: depth [mm], zenith theta and azimuth phi [0.01 deg]
       const double r = rd<std::uint32_t>(s) * 1e-3;
-      const double th = rd<std::uint16_t>(s + 4) * 0.01 * M_PI / 180, ph = rd<std::uint16_t>(s + 6) * 0.01 * M_PI / 180;
+      const double th = rd<std::uint16_t>(s + 4) * 0.01 * M_PI / 180,
+                   ph = rd<std::uint16_t>(s + 6) * 0.01 * M_PI / 180;
       q.x = static_cast<float>(r * std::sin(th) * std::cos(ph));
       q.y = static_cast<float>(r * std::sin(th) * std::sin(ph));
       q.z = static_cast<float>(r * std::cos(th));
@@ -148,7 +156,8 @@ std::vector<std::uint8_t> encode_imu(LivoxHeader h, const LivoxImu& m) {
   h.data_type = kImu;
   h.dot_num = 1;
   std::vector<std::uint8_t> b(kHeaderSize + 24, 0);
-  for (int k = 0; k < 3; ++k) wr<float>(b, kHeaderSize + 4 * k, m.gyro[k]), wr<float>(b, kHeaderSize + 12 + 4 * k, m.acc[k]);
+  for (int k = 0; k < 3; ++k)
+    wr<float>(b, kHeaderSize + 4 * k, m.gyro[k]), wr<float>(b, kHeaderSize + 12 + 4 * k, m.acc[k]);
   write_header(b, h);
   return b;
 }

@@ -5,7 +5,8 @@
 namespace peral::ingest {
 
 MountDerotator::MountDerotator(MountConfig cfg) : rate_(cfg.rate) {
-  const double n = std::sqrt(cfg.axis[0] * cfg.axis[0] + cfg.axis[1] * cfg.axis[1] + cfg.axis[2] * cfg.axis[2]);
+  const double n =
+      std::sqrt(cfg.axis[0] * cfg.axis[0] + cfg.axis[1] * cfg.axis[1] + cfg.axis[2] * cfg.axis[2]);
   enabled_ = std::isfinite(n) && n > 1e-12 && std::isfinite(rate_);
   if (enabled_) u_ = {cfg.axis[0] / n, cfg.axis[1] / n, cfg.axis[2] / n};
 }

@@ -9,7 +9,8 @@ PacketSequence::Kind PacketSequence::add(std::uint16_t seq) {
     last_ = seq;
     return Kind::First;
   }
-  const int d = static_cast<std::int16_t>(static_cast<std::uint16_t>(seq - *last_));  // +1: next in order
+  const int d =
+      static_cast<std::int16_t>(static_cast<std::uint16_t>(seq - *last_));  // +1: next in order
   if (d > 0) {
     if (d > kWindow) {
       seen_.reset();

@@ -11,8 +11,12 @@
 
 namespace peral::ingest {
 
-UdpSocket::~UdpSocket() { close(); }
-UdpSocket::UdpSocket(UdpSocket&& o) noexcept : fd_(o.fd_), port_(o.port_) { o.fd_ = -1; }
+UdpSocket::~UdpSocket() {
+  close();
+}
+UdpSocket::UdpSocket(UdpSocket&& o) noexcept : fd_(o.fd_), port_(o.port_) {
+  o.fd_ = -1;
+}
 UdpSocket& UdpSocket::operator=(UdpSocket&& o) noexcept {
   if (this != &o) {
     close();
@@ -71,7 +75,8 @@ bool UdpSocket::receive(std::vector<std::uint8_t>& buf) {
   return true;
 }
 
-bool UdpSocket::send_to(const std::string& ip, std::uint16_t port, const std::vector<std::uint8_t>& data) {
+bool UdpSocket::send_to(const std::string& ip, std::uint16_t port,
+                        const std::vector<std::uint8_t>& data) {
   if (fd_ < 0) {
     fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
     if (fd_ < 0) return false;

@@ -12,7 +12,8 @@ namespace livox = peral::ingest::livox;
 LivoxPacketizer::LivoxPacketizer(PacketizerConfig cfg)
     : cfg_(cfg), shot_ns_(1e9 / cfg.points_per_second), rng_(cfg.seed) {}
 
-std::vector<OutPacket> LivoxPacketizer::frame(std::uint64_t stamp_ns, const std::vector<ingest::RawPoint>& pts) {
+std::vector<OutPacket> LivoxPacketizer::frame(std::uint64_t stamp_ns,
+                                              const std::vector<ingest::RawPoint>& pts) {
   // 1. Place every return on the sensor's shot grid (absolute shot index from its time).
   const auto n_pp = static_cast<std::int64_t>(cfg_.points_per_packet);
   std::int64_t last_shot = -1;
@@ -20,17 +21,20 @@ std::vector<OutPacket> LivoxPacketizer::frame(std::uint64_t stamp_ns, const std:
   // shot period); integer nanoseconds keep it exact over hours.
   if (!have_origin_) origin_ns_ = stamp_ns, have_origin_ = true;
   for (const auto& p : pts) {
-    const std::int64_t t_ns = static_cast<std::int64_t>(stamp_ns - origin_ns_) + std::llround(static_cast<double>(p.t) * 1e9);
+    const std::int64_t t_ns = static_cast<std::int64_t>(stamp_ns - origin_ns_) +
+                              std::llround(static_cast<double>(p.t) * 1e9);
     const double k = static_cast<double>(t_ns) / shot_ns_;
     const auto shot = static_cast<std::int64_t>(std::llround(k));
-    if (std::abs(k - static_cast<double>(shot)) > 0.25) ++st_.off_grid;  // not from a sensor at this rate
+    if (std::abs(k - static_cast<double>(shot)) > 0.25)
+      ++st_.off_grid;  // not from a sensor at this rate
     pending_.emplace_back(shot, p);
     last_shot = std::max(last_shot, shot);
   }
   ++frame_cnt_;
   std::vector<OutPacket> out;
   if (last_shot < 0) return out;
-  std::sort(pending_.begin(), pending_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(pending_.begin(), pending_.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
   if (next_block_ < 0) next_block_ = pending_.front().first / n_pp;
   // 2. Every block before the one holding the newest shot is complete: send it.
   emit_until(last_shot / n_pp, out);
@@ -44,13 +48,15 @@ std::vector<OutPacket> LivoxPacketizer::flush() {
 }
 
 void LivoxPacketizer::emit_until(std::int64_t block_end, std::vector<OutPacket>& out) {
-  for (; next_block_ >= 0 && next_block_ < block_end; ++next_block_) out.push_back(encode_block(next_block_));
+  for (; next_block_ >= 0 && next_block_ < block_end; ++next_block_)
+    out.push_back(encode_block(next_block_));
 }
 
 OutPacket LivoxPacketizer::encode_block(std::int64_t block) {
   const auto n_pp = static_cast<std::int64_t>(cfg_.points_per_packet);
   const std::int64_t first = block * n_pp;
-  std::vector<ingest::LivoxPoint> shots(static_cast<std::size_t>(n_pp), ingest::LivoxPoint{0.f, 0.f, 0.f, 0, 0, 0});
+  std::vector<ingest::LivoxPoint> shots(static_cast<std::size_t>(n_pp),
+                                        ingest::LivoxPoint{0.f, 0.f, 0.f, 0, 0, 0});
   // Returns of this block leave `pending_` (it is sorted, so they are at its front).
   auto it = pending_.begin();
   for (; it != pending_.end() && it->first < first + n_pp; ++it) {
@@ -66,10 +72,13 @@ OutPacket LivoxPacketizer::encode_block(std::int64_t block) {
   h.udp_cnt = udp_cnt_++;
   h.frame_cnt = frame_cnt_;
   h.time_type = 0;  // since power-on
-  h.time_interval = static_cast<std::uint16_t>(std::llround((n_pp - 1) * shot_ns_ / 100.0));  // [0.1 us]
-  h.timestamp = origin_ns_ + static_cast<std::uint64_t>(std::llround(first * shot_ns_) + clock_offset_);
+  h.time_interval =
+      static_cast<std::uint16_t>(std::llround((n_pp - 1) * shot_ns_ / 100.0));  // [0.1 us]
+  h.timestamp =
+      origin_ns_ + static_cast<std::uint64_t>(std::llround(first * shot_ns_) + clock_offset_);
   OutPacket p;
-  p.sensor_ns = origin_ns_ + static_cast<std::uint64_t>(std::llround((first + n_pp - 1) * shot_ns_));
+  p.sensor_ns =
+      origin_ns_ + static_cast<std::uint64_t>(std::llround((first + n_pp - 1) * shot_ns_));
   p.bytes = livox::encode_points(h, shots);
   st_.shots += static_cast<std::uint64_t>(n_pp);
   ++st_.packets;

@@ -10,7 +10,8 @@ namespace {
 
 /// Nearest-rank percentile (q in [0, 1]) of a non-empty vector (reordered).
 double percentile(std::vector<double>& v, double q) {
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(std::floor(q * double(v.size() - 1) + 0.5)));
+  const std::size_t k =
+      std::min(v.size() - 1, static_cast<std::size_t>(std::floor(q * double(v.size() - 1) + 0.5)));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }
@@ -41,7 +42,8 @@ BodyShape measure_body_shape(const std::vector<Column>& columns, const Eigen::Ve
   tops.reserve(columns.size());
   for (const auto& c : columns) {
     const double a = c.xy.dot(axis), b = c.xy.dot(across);
-    auto& sl = slices[std::min<std::size_t>(static_cast<std::size_t>((a - a0) / cfg.slice), slices.size() - 1)];
+    auto& sl = slices[std::min<std::size_t>(static_cast<std::size_t>((a - a0) / cfg.slice),
+                                            slices.size() - 1)];
     sl.tops.push_back(c.top);
     sl.b0 = std::min(sl.b0, b);
     sl.b1 = std::max(sl.b1, b);
@@ -74,12 +76,14 @@ BodyShape measure_body_shape(const std::vector<Column>& columns, const Eigen::Ve
     std::size_t under = 0;
     for (const auto& c : columns) {
       if (c.bottom < cfg.raised_min) continue;
-      const Eigen::Vector3f below(float(c.xy.x()), float(c.xy.y()), c.ground + c.bottom - float(cfg.voxel));
+      const Eigen::Vector3f below(float(c.xy.x()), float(c.xy.y()),
+                                  c.ground + c.bottom - float(cfg.voxel));
       under += query(below) == VoxelState::Free ? 1 : 0;
     }
     s.under_free = double(under) / double(columns.size());
   }
-  s.cues = (s.contrast >= cfg.contrast_min ? 1u : 0u) | (s.end_width_ratio <= cfg.end_width_ratio_max ? 2u : 0u) |
+  s.cues = (s.contrast >= cfg.contrast_min ? 1u : 0u) |
+           (s.end_width_ratio <= cfg.end_width_ratio_max ? 2u : 0u) |
            (s.flat_top <= cfg.flat_top_max ? 4u : 0u);
   s.veto = s.under_free > cfg.under_free_max;
   // The narrow end is necessary: at 5 cm voxels the height cues of a 0.15-0.3 m object swing

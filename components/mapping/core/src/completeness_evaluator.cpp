@@ -16,7 +16,8 @@ class PointGrid {
     entries_.reserve(pts.size());
     for (std::uint32_t i = 0; i < pts.size(); ++i) {
       std::uint64_t k;
-      if (VoxelSet::key_of(cell_, pts[i].x(), pts[i].y(), pts[i].z(), k)) entries_.push_back({k, i});
+      if (VoxelSet::key_of(cell_, pts[i].x(), pts[i].y(), pts[i].z(), k))
+        entries_.push_back({k, i});
     }
     std::sort(entries_.begin(), entries_.end());
   }
@@ -31,8 +32,10 @@ class PointGrid {
         for (int dz = -1; dz <= 1; ++dz) {
           const int kx = c[0] + dx, ky = c[1] + dy, kz = c[2] + dz;
           if (kx < 0 || ky < 0 || kz < 0 || kx > 0xFFFF || ky > 0xFFFF || kz > 0xFFFF) continue;
-          const std::uint64_t k = (std::uint64_t(kx) << 32) | (std::uint64_t(ky) << 16) | std::uint64_t(kz);
-          auto it = std::lower_bound(entries_.begin(), entries_.end(), std::pair<std::uint64_t, std::uint32_t>{k, 0});
+          const std::uint64_t k =
+              (std::uint64_t(kx) << 32) | (std::uint64_t(ky) << 16) | std::uint64_t(kz);
+          auto it = std::lower_bound(entries_.begin(), entries_.end(),
+                                     std::pair<std::uint64_t, std::uint32_t>{k, 0});
           for (; it != entries_.end() && it->first == k; ++it)
             if ((pts_[it->second] - q).squaredNorm() <= r2) return true;
         }
@@ -45,13 +48,15 @@ class PointGrid {
   std::vector<std::pair<std::uint64_t, std::uint32_t>> entries_;
 };
 
-bool same_resolution(double a, double b) { return std::abs(a - b) <= 1e-9 * b; }
+bool same_resolution(double a, double b) {
+  return std::abs(a - b) <= 1e-9 * b;
+}
 
 }  // namespace
 
 const char* to_string(SurveyCategory c) {
-  static const char* names[kSurveyCategories] = {"floor", "wall", "ceiling", "furniture", "low_object", "target",
-                                                 "unknown"};
+  static const char* names[kSurveyCategories] = {"floor",      "wall",   "ceiling", "furniture",
+                                                 "low_object", "target", "unknown"};
   const auto i = static_cast<std::size_t>(c);
   return i < kSurveyCategories ? names[i] : "unknown";
 }
@@ -71,8 +76,11 @@ CompletenessEvaluator::CompletenessEvaluator(VoxelSet reference, CompletenessCon
   build_voxels(cfg_.floor_height);
 }
 
-CompletenessEvaluator::CompletenessEvaluator(SurveyReference survey, double resolution, CompletenessConfig cfg)
-    : ref_(VoxelSet::from_points(survey.points, resolution)), cfg_(cfg), survey_(std::move(survey)) {
+CompletenessEvaluator::CompletenessEvaluator(SurveyReference survey, double resolution,
+                                             CompletenessConfig cfg)
+    : ref_(VoxelSet::from_points(survey.points, resolution)),
+      cfg_(cfg),
+      survey_(std::move(survey)) {
   survey_.category.resize(survey_.points.size(), SurveyCategory::Unknown);
   for (std::size_t i = survey_.height.size(); i < survey_.points.size(); ++i)
     survey_.height.push_back(static_cast<float>(survey_.points[i].z() - cfg_.floor_height));
@@ -86,7 +94,8 @@ void CompletenessEvaluator::build_voxels(double floor_height) {
   point_voxel_.assign(survey_.points.size(), UINT32_MAX);
   std::vector<double> hsum(keys.size(), 0.0);
   std::vector<std::uint32_t> n(keys.size(), 0);
-  std::vector<std::array<std::uint32_t, kSurveyCategories>> votes(keys.size(), std::array<std::uint32_t, kSurveyCategories>{});
+  std::vector<std::array<std::uint32_t, kSurveyCategories>> votes(
+      keys.size(), std::array<std::uint32_t, kSurveyCategories>{});
   for (std::size_t i = 0; i < survey_.points.size(); ++i) {
     const auto& p = survey_.points[i];
     std::uint64_t k;
@@ -96,13 +105,16 @@ void CompletenessEvaluator::build_voxels(double floor_height) {
     point_voxel_[i] = v;
     hsum[v] += survey_.height[i];
     ++n[v];
-    ++votes[v][std::min<std::size_t>(static_cast<std::size_t>(survey_.category[i]), kSurveyCategories - 1)];
+    ++votes[v][std::min<std::size_t>(static_cast<std::size_t>(survey_.category[i]),
+                                     kSurveyCategories - 1)];
   }
   voxel_height_.resize(keys.size());
   voxel_category_.resize(keys.size());
   for (std::size_t v = 0; v < keys.size(); ++v) {
-    voxel_height_[v] = n[v] ? static_cast<float>(hsum[v] / n[v]) : static_cast<float>(ref_.centre(keys[v]).z() - floor_height);
-    voxel_category_[v] = static_cast<SurveyCategory>(std::max_element(votes[v].begin(), votes[v].end()) - votes[v].begin());
+    voxel_height_[v] = n[v] ? static_cast<float>(hsum[v] / n[v])
+                            : static_cast<float>(ref_.centre(keys[v]).z() - floor_height);
+    voxel_category_[v] = static_cast<SurveyCategory>(
+        std::max_element(votes[v].begin(), votes[v].end()) - votes[v].begin());
   }
 }
 
@@ -113,13 +125,14 @@ CompletenessResult CompletenessEvaluator::evaluate(const VoxelSet& est) const {
   r.reference_near_ground = ref_near_.size();
   r.estimate_voxels = est.size();
   if (!same_resolution(est.resolution(), ref_.resolution())) {
-    r.error = "estimate resolution " + std::to_string(est.resolution()) + " m differs from reference resolution " +
-              std::to_string(ref_.resolution()) + " m";
+    r.error = "estimate resolution " + std::to_string(est.resolution()) +
+              " m differs from reference resolution " + std::to_string(ref_.resolution()) + " m";
     return r;
   }
   r.matched_voxels = ref_.intersection_size(est);
   r.matched_near_ground = ref_near_.intersection_size(est);
-  if (r.reference_voxels > 0) r.completeness = double(r.matched_voxels) / double(r.reference_voxels);
+  if (r.reference_voxels > 0)
+    r.completeness = double(r.matched_voxels) / double(r.reference_voxels);
   if (r.reference_near_ground > 0)
     r.completeness_near_ground = double(r.matched_near_ground) / double(r.reference_near_ground);
   r.ok = true;
@@ -146,8 +159,8 @@ CompletenessResult CompletenessEvaluator::score(const VoxelSet& est) const {
   r.reference_voxels = ref_.size();
   r.estimate_voxels = est.size();
   if (est.resolution() > ref_.resolution() * (1 + 1e-9)) {
-    r.error = "estimate resolution " + std::to_string(est.resolution()) + " m is coarser than the reference's " +
-              std::to_string(ref_.resolution()) + " m";
+    r.error = "estimate resolution " + std::to_string(est.resolution()) +
+              " m is coarser than the reference's " + std::to_string(ref_.resolution()) + " m";
     return r;
   }
   const float tol = static_cast<float>(r.tolerance);
@@ -171,7 +184,8 @@ CompletenessResult CompletenessEvaluator::score(const VoxelSet& est) const {
     ++r.reference_by_category[c];
     r.matched_by_category[c] += r.matched[v];
   }
-  if (r.reference_voxels > 0) r.completeness = double(r.matched_voxels) / double(r.reference_voxels);
+  if (r.reference_voxels > 0)
+    r.completeness = double(r.matched_voxels) / double(r.reference_voxels);
   if (r.reference_near_ground > 0)
     r.completeness_near_ground = double(r.matched_near_ground) / double(r.reference_near_ground);
   // 3. Precision: estimated voxels near a survey point.
@@ -180,7 +194,8 @@ CompletenessResult CompletenessEvaluator::score(const VoxelSet& est) const {
   if (!est_pts.empty()) r.precision = double(r.precise_voxels) / double(est_pts.size());
   // 4. The exact figure, for comparison with the paper's style of counting.
   if (r.reference_voxels > 0)
-    r.completeness_exact = double(ref_.intersection_size(est.rekeyed(ref_.resolution()))) / double(r.reference_voxels);
+    r.completeness_exact =
+        double(ref_.intersection_size(est.rekeyed(ref_.resolution()))) / double(r.reference_voxels);
   r.ok = true;
   return r;
 }

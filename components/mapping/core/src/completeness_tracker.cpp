@@ -9,12 +9,13 @@ namespace {
 constexpr int kMaxVal = 32768;  // octomap tree_max_val for depth 16
 }
 
-CompletenessTracker::CompletenessTracker(VoxelSet reference, double map_resolution, CompletenessConfig cfg)
+CompletenessTracker::CompletenessTracker(VoxelSet reference, double map_resolution,
+                                         CompletenessConfig cfg)
     : ref_(std::move(reference)), map_res_(map_resolution), cfg_(cfg) {
   same_res_ = std::abs(ref_.resolution() - map_res_) < 1e-9 * map_res_;
   if (ref_.resolution() < map_res_ * (1.0 - 1e-9))
-    error_ = "evaluation resolution " + std::to_string(ref_.resolution()) + " m is finer than the map resolution " +
-             std::to_string(map_res_) + " m";
+    error_ = "evaluation resolution " + std::to_string(ref_.resolution()) +
+             " m is finer than the map resolution " + std::to_string(map_res_) + " m";
   hits_.assign(ref_.size(), 0);
   near_.resize(ref_.size());
   // Same band predicate as CompletenessEvaluator (VoxelSet::band on voxel centres).
@@ -31,7 +32,8 @@ void CompletenessTracker::add(const octomap::OcTreeKey& k, int delta) {
   if (same_res_) {
     key = VoxelSet::pack(k);
   } else {  // re-key the map voxel's centre, as VoxelSet::from_octree does
-    const double c[3] = {(int(k[0]) - kMaxVal + 0.5) * map_res_, (int(k[1]) - kMaxVal + 0.5) * map_res_,
+    const double c[3] = {(int(k[0]) - kMaxVal + 0.5) * map_res_,
+                         (int(k[1]) - kMaxVal + 0.5) * map_res_,
                          (int(k[2]) - kMaxVal + 0.5) * map_res_};
     if (!VoxelSet::key_of(ref_.resolution(), c[0], c[1], c[2], key)) return;
   }

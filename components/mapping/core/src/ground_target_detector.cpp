@@ -26,7 +26,7 @@ struct Cell {
   float zmin{std::numeric_limits<float>::infinity()};
   float ground{kNaN};  ///< local ground height, NaN = unknown
   bool is_ground{false};
-  int tall{0};         ///< voxels between band_max and clearance_max
+  int tall{0};  ///< voxels between band_max and clearance_max
 };
 
 struct Grid {
@@ -34,10 +34,13 @@ struct Grid {
   int nx{0}, ny{0};
   std::vector<Cell> cells;
   int index(float x, float y) const {
-    const int ix = static_cast<int>(std::floor((x - x0) / cell)), iy = static_cast<int>(std::floor((y - y0) / cell));
+    const int ix = static_cast<int>(std::floor((x - x0) / cell)),
+              iy = static_cast<int>(std::floor((y - y0) / cell));
     return (ix < 0 || iy < 0 || ix >= nx || iy >= ny) ? -1 : iy * nx + ix;
   }
-  Eigen::Vector2d centre(int i) const { return {x0 + (i % nx + 0.5) * cell, y0 + (i / nx + 0.5) * cell}; }
+  Eigen::Vector2d centre(int i) const {
+    return {x0 + (i % nx + 0.5) * cell, y0 + (i / nx + 0.5) * cell};
+  }
 };
 
 /// Grow ground cells from seeds near the floor height through slope-limited steps.
@@ -106,7 +109,8 @@ float fit_ground(const Grid& g, int i, double radius) {
 
 /// Band voxels (step 2) with what every later step needs per voxel.
 struct Band {
-  std::shared_ptr<pcl::PointCloud<pcl::PointXYZ>> cloud{std::make_shared<pcl::PointCloud<pcl::PointXYZ>>()};
+  std::shared_ptr<pcl::PointCloud<pcl::PointXYZ>> cloud{
+      std::make_shared<pcl::PointCloud<pcl::PointXYZ>>()};
   std::vector<float> height;  ///< above the local ground [m]
   std::vector<float> ground;  ///< local ground under it [m]
   std::vector<int> cell;      ///< ground-grid cell
@@ -115,13 +119,14 @@ struct Band {
 enum class Reject { None, Size, Extent, Height, Fill, Tall, Shape, Under };
 
 std::int64_t column_key(float x, float y, double v) {
-  const auto ix = static_cast<std::int64_t>(std::floor(x / v)), iy = static_cast<std::int64_t>(std::floor(y / v));
+  const auto ix = static_cast<std::int64_t>(std::floor(x / v)),
+             iy = static_cast<std::int64_t>(std::floor(y / v));
   return (ix << 32) ^ (iy & 0xffffffffLL);
 }
 
 /// Step 5 for one candidate: the box test (extent, height, fill, clearance), then body evidence.
-Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g, const DetectorConfig& cfg,
-                const VoxelQuery& query, Detection& d) {
+Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g,
+                const DetectorConfig& cfg, const VoxelQuery& query, Detection& d) {
   if (static_cast<int>(idx.size()) < cfg.min_cluster_voxels) return Reject::Size;
   const auto& pts = band.cloud->points;
   const double v = cfg.voxel;
@@ -141,8 +146,10 @@ Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g, co
   for (int i : idx) {
     const Eigen::Vector2d dd = pts[i].getVector3fMap().head<2>().cast<double>() - mean.head<2>();
     const double a = dd.dot(major), b = dd.dot(minor);
-    a0 = std::min(a0, a); a1 = std::max(a1, a);
-    b0 = std::min(b0, b); b1 = std::max(b1, b);
+    a0 = std::min(a0, a);
+    a1 = std::max(a1, a);
+    b0 = std::min(b0, b);
+    b1 = std::max(b1, b);
     hmax = std::max(hmax, double(band.height[i]));
     auto [it, fresh] = columns.try_emplace(column_key(pts[i].x, pts[i].y, v));
     auto& c = it->second;
@@ -161,8 +168,8 @@ Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g, co
   d.position = mean;
   d.voxels = idx.size();
   d.fill = double(columns.size()) * v * v / (d.extent.x() * d.extent.y());
-  if (d.extent.x() < cfg.length_min || d.extent.x() > cfg.length_max || d.extent.y() < cfg.width_min ||
-      d.extent.y() > cfg.width_max)
+  if (d.extent.x() < cfg.length_min || d.extent.x() > cfg.length_max ||
+      d.extent.y() < cfg.width_min || d.extent.y() > cfg.width_max)
     return Reject::Extent;
   if (d.extent.z() < cfg.height_min || d.extent.z() > cfg.height_max) return Reject::Height;
   if (d.fill < cfg.min_fill) return Reject::Fill;
@@ -190,10 +197,12 @@ Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g, co
 /// Step 4: drop the columns whose top is above `level` (a taller object touching the body) and
 /// split what is left into connected column groups (neighbours up to 3 columns apart: the map of
 /// a low body seen from 0.3 m is sparse, and what touched it has just been cut away).
-std::vector<std::vector<int>> peel(const Band& band, const std::vector<int>& idx, double level, double v) {
+std::vector<std::vector<int>> peel(const Band& band, const std::vector<int>& idx, double level,
+                                   double v) {
   std::unordered_map<std::int64_t, float> top;
   for (int i : idx) {
-    auto [it, fresh] = top.try_emplace(column_key(band.cloud->points[i].x, band.cloud->points[i].y, v), band.height[i]);
+    auto [it, fresh] = top.try_emplace(
+        column_key(band.cloud->points[i].x, band.cloud->points[i].y, v), band.height[i]);
     if (!fresh) it->second = std::max(it->second, band.height[i]);
   }
   std::unordered_map<std::int64_t, std::vector<int>> kept;
@@ -233,28 +242,47 @@ std::vector<std::vector<int>> peel(const Band& band, const std::vector<int>& idx
 
 void count(DetectorResult& r, Reject why) {
   switch (why) {
-    case Reject::Size: ++r.rejected_size; break;
-    case Reject::Extent: ++r.rejected_extent; break;
-    case Reject::Height: ++r.rejected_height; break;
-    case Reject::Fill: ++r.rejected_fill; break;
-    case Reject::Tall: ++r.rejected_tall; break;
-    case Reject::Shape: ++r.rejected_shape; break;
-    case Reject::Under: ++r.rejected_under; break;
-    case Reject::None: break;
+    case Reject::Size:
+      ++r.rejected_size;
+      break;
+    case Reject::Extent:
+      ++r.rejected_extent;
+      break;
+    case Reject::Height:
+      ++r.rejected_height;
+      break;
+    case Reject::Fill:
+      ++r.rejected_fill;
+      break;
+    case Reject::Tall:
+      ++r.rejected_tall;
+      break;
+    case Reject::Shape:
+      ++r.rejected_shape;
+      break;
+    case Reject::Under:
+      ++r.rejected_under;
+      break;
+    case Reject::None:
+      break;
   }
 }
 
 }  // namespace
 
-GroundTargetDetector::GroundTargetDetector(const DetectorConfig& cfg) : cfg_(cfg) { cfg_.shape.voxel = cfg_.voxel; }
+GroundTargetDetector::GroundTargetDetector(const DetectorConfig& cfg) : cfg_(cfg) {
+  cfg_.shape.voxel = cfg_.voxel;
+}
 
-DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& occupied, const VoxelQuery& query) const {
+DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& occupied,
+                                            const VoxelQuery& query) const {
   DetectorResult r;
   r.input_voxels = occupied.size();
   if (occupied.empty()) return r;
 
   // 1. Ground grid: lowest voxel per cell, grown from the floor, planes under objects.
-  Eigen::Vector2f lo(std::numeric_limits<float>::max(), std::numeric_limits<float>::max()), hi = -lo;
+  Eigen::Vector2f lo(std::numeric_limits<float>::max(), std::numeric_limits<float>::max()),
+      hi = -lo;
   for (const auto& p : occupied) {
     lo = lo.cwiseMin(p.head<2>());
     hi = hi.cwiseMax(p.head<2>());
@@ -274,8 +302,10 @@ DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& 
   r.ground_cells = grow_ground(g, cfg_);
   for (int i = 0; i < static_cast<int>(g.cells.size()); ++i) {
     auto& c = g.cells[i];
-    if (c.is_ground) c.ground = c.zmin;
-    else if (std::isfinite(c.zmin)) c.ground = fit_ground(g, i, cfg_.fit_radius);
+    if (c.is_ground)
+      c.ground = c.zmin;
+    else if (std::isfinite(c.zmin))
+      c.ground = fit_ground(g, i, cfg_.fit_radius);
   }
 
   // 2. Height band above the local ground; voxels above it mark furniture-like cells.
@@ -321,7 +351,8 @@ DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& 
     }
     bool found = false;
     if (why == Reject::Extent || why == Reject::Height || why == Reject::Tall) {
-      for (double level = cfg_.height_max; level >= cfg_.peel_min - 1e-9 && !found; level -= cfg_.voxel) {
+      for (double level = cfg_.height_max; level >= cfg_.peel_min - 1e-9 && !found;
+           level -= cfg_.voxel) {
         for (const auto& piece : peel(band, cl.indices, level, cfg_.voxel)) {
           if (piece.size() == cl.indices.size()) continue;  // nothing peeled at this level
           Detection p;
@@ -332,8 +363,10 @@ DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& 
         }
       }
     }
-    if (found) ++r.split_clusters;
-    else count(r, why);
+    if (found)
+      ++r.split_clusters;
+    else
+      count(r, why);
   }
   return r;
 }

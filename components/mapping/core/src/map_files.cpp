@@ -29,7 +29,8 @@ MapFileKind classify_map_file(const std::string& path) {
   std::getline(in, first);
   if (first.rfind("# Octomap OcTree", 0) == 0) return MapFileKind::Octree;
   const std::string lf = lower(first);
-  if (lf.rfind("# .pcd", 0) == 0 || lf.rfind("version", 0) == 0 || lf.rfind("fields", 0) == 0) return MapFileKind::Pcd;
+  if (lf.rfind("# .pcd", 0) == 0 || lf.rfind("version", 0) == 0 || lf.rfind("fields", 0) == 0)
+    return MapFileKind::Pcd;
   const std::string ext = lower(std::filesystem::path(path).extension().string());
   if (ext == ".pcd" && lf.rfind("#", 0) == 0) return MapFileKind::Pcd;  // leading comment lines
   return MapFileKind::Unknown;
@@ -44,7 +45,8 @@ std::unique_ptr<octomap::OcTree> read_octree(const std::string& path, std::strin
   if (!file) return fail("cannot open");
   const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   // OctoMap's readers trust their input (a garbage body crashes them): check the structure first.
-  const auto check = util::check_octree_file(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  const auto check =
+      util::check_octree_file(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
   if (!check.ok) return fail(check.why);
   std::istringstream in(bytes);
   if (bytes.rfind("# Octomap OcTree binary file", 0) == 0) {
@@ -60,28 +62,38 @@ std::unique_ptr<octomap::OcTree> read_octree(const std::string& path, std::strin
 }
 
 bool write_octree(const octomap::OcTree& tree, const std::string& path, std::string* why) {
-  return write_atomically(path, [&](std::ostream& out) { return tree.writeBinaryConst(out); }, why);
+  return write_atomically(
+      path, [&](std::ostream& out) { return tree.writeBinaryConst(out); }, why);
 }
 
 VoxelSetLoad load_voxel_set(const std::string& path, double resolution) {
   VoxelSetLoad r;
-  auto fail = [&](const std::string& m) { r.ok = false; r.error = m; return r; };
+  auto fail = [&](const std::string& m) {
+    r.ok = false;
+    r.error = m;
+    return r;
+  };
   switch (classify_map_file(path)) {
-    case MapFileKind::Missing: return fail("map file '" + path + "' does not exist (or is not a regular file)");
-    case MapFileKind::Empty: return fail("map file '" + path + "' is empty");
+    case MapFileKind::Missing:
+      return fail("map file '" + path + "' does not exist (or is not a regular file)");
+    case MapFileKind::Empty:
+      return fail("map file '" + path + "' is empty");
     case MapFileKind::Unknown:
-      return fail("map file '" + path + "' is not a map: expected an OctoMap .bt/.ot or a PCD file");
+      return fail("map file '" + path +
+                  "' is not a map: expected an OctoMap .bt/.ot or a PCD file");
     case MapFileKind::Octree: {
       std::string why;
       auto tree = read_octree(path, &why);
       if (!tree) return fail(why);
       r.native_resolution = tree->getResolution();
       const double res = resolution > 0 ? resolution : r.native_resolution;
-      if (!VoxelSet::from_octree(*tree, res, r.voxels, &why)) return fail("map file '" + path + "': " + why);
+      if (!VoxelSet::from_octree(*tree, res, r.voxels, &why))
+        return fail("map file '" + path + "': " + why);
       break;
     }
     case MapFileKind::Pcd: {
-      if (resolution <= 0) return fail("map file '" + path + "' is a point cloud: give an evaluation resolution");
+      if (resolution <= 0)
+        return fail("map file '" + path + "' is a point cloud: give an evaluation resolution");
       auto pcd = read_pcd(path);
       if (!pcd.ok) return fail(pcd.error);
       if (pcd.points.empty()) return fail("map file '" + path + "' contains no (finite) points");

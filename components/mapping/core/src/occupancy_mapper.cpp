@@ -14,7 +14,8 @@ namespace peral::mapping {
 namespace {
 
 VoxelState state_of(float log_odds, float occ_thres) {
-  return log_odds >= occ_thres ? VoxelState::Occupied : VoxelState::Free;  // as OcTree::isNodeOccupied
+  return log_odds >= occ_thres ? VoxelState::Occupied
+                               : VoxelState::Free;  // as OcTree::isNodeOccupied
 }
 
 /// a -= b (both sorted, unique).
@@ -31,7 +32,8 @@ OccupancyMapper::OccupancyMapper(const MapperConfig& cfg) : cfg_(cfg), tree_(cfg
   tree_.setClampingThresMax(cfg.clamp_max);
 }
 
-InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& origin) {
+InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points,
+                                     const Eigen::Vector3f& origin) {
   if (cfg_.plain) return insert_plain(points, origin);
   InsertResult r;
   r.points = points.size();
@@ -42,21 +44,33 @@ InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points,
   occ_.clear();
   free_.clear();
   valid_.clear();
-  const float max_r = static_cast<float>(cfg_.max_range), min_r = static_cast<float>(cfg_.min_range);
+  const float max_r = static_cast<float>(cfg_.max_range),
+              min_r = static_cast<float>(cfg_.min_range);
   const float carve_r = static_cast<float>(std::min(cfg_.carve_range, cfg_.max_range));
   const float margin = static_cast<float>(cfg_.carve_end_margin);
 
   // 1. Endpoints within range -> occupied keys; every finite point is a carving candidate.
   for (std::uint32_t i = 0; i < points.size(); ++i) {
     const auto& p = points[i];
-    if (!p.allFinite()) { ++r.non_finite; continue; }
+    if (!p.allFinite()) {
+      ++r.non_finite;
+      continue;
+    }
     const float range = (p - origin).norm();
-    if (range < min_r) { ++r.too_close; continue; }
+    if (range < min_r) {
+      ++r.too_close;
+      continue;
+    }
     valid_.push_back(i);
-    if (range > max_r) { ++r.out_of_range; continue; }
+    if (range > max_r) {
+      ++r.out_of_range;
+      continue;
+    }
     octomap::OcTreeKey k;
-    if (tree_.coordToKeyChecked(p.x(), p.y(), p.z(), k)) occ_.push_back(morton::encode(k));
-    else ++r.out_of_range;
+    if (tree_.coordToKeyChecked(p.x(), p.y(), p.z(), k))
+      occ_.push_back(morton::encode(k));
+    else
+      ++r.out_of_range;
   }
   // 2. Free keys along an evenly spaced, per-frame rotating subset of the rays, each ray
   //    bounded by carve_range and stopped `margin` short of its endpoint.
@@ -95,7 +109,8 @@ InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points,
     for (const auto i : valid_) {
       const Eigen::Vector3f d = points[i] - origin;
       const float range = d.norm();
-      const Eigen::Vector3f e = range > st_r ? Eigen::Vector3f(origin + d * (st_r / range)) : points[i];
+      const Eigen::Vector3f e =
+          range > st_r ? Eigen::Vector3f(origin + d * (st_r / range)) : points[i];
       r.see_through_steps += walker.walk(origin, e, margin, through_);
     }
     for (auto& k : through_) k = morton::encode(VoxelSet::unpack(k));
@@ -120,17 +135,25 @@ InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points,
   return r;
 }
 
-InsertResult OccupancyMapper::insert_plain(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& origin) {
+InsertResult OccupancyMapper::insert_plain(const std::vector<Eigen::Vector3f>& points,
+                                           const Eigen::Vector3f& origin) {
   InsertResult r;
   r.points = points.size();
   octomap::Pointcloud pc;
   pc.reserve(points.size());
   for (const auto& p : points) {
-    if (!p.allFinite()) { ++r.non_finite; continue; }
-    if ((p - origin).norm() < cfg_.min_range) { ++r.too_close; continue; }
+    if (!p.allFinite()) {
+      ++r.non_finite;
+      continue;
+    }
+    if ((p - origin).norm() < cfg_.min_range) {
+      ++r.too_close;
+      continue;
+    }
     pc.push_back(p.x(), p.y(), p.z());
   }
-  tree_.insertPointCloud(pc, octomap::point3d(origin.x(), origin.y(), origin.z()), cfg_.max_range, false, false);
+  tree_.insertPointCloud(pc, octomap::point3d(origin.x(), origin.y(), origin.z()), cfg_.max_range,
+                         false, false);
   r.rays = pc.size();
   r.inserted = true;
   ++frames_;
@@ -143,20 +166,25 @@ InsertResult OccupancyMapper::insert_plain(const std::vector<Eigen::Vector3f>& p
 // clamping and early exit as updateNode, so the tree is the one updateNode would build; on the
 // way it records each voxel's state before and after (counts, journal) and new inner nodes.
 // The cached path stays valid: lazy updates only add nodes.
-void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Update op, InsertResult& r) {
+void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Update op,
+                                    InsertResult& r) {
   const float miss = tree_.getProbMissLog();
   const float delta = op == Update::Hit ? tree_.getProbHitLog() : miss;
   const float lmin = tree_.getClampingThresMinLog(), lmax = tree_.getClampingThresMaxLog();
   const float thres = tree_.getOccupancyThresLog();
   // Nothing to do: clamped in the update's direction (Hit, Miss), or no longer above a single
   // miss (SeenThrough).
-  auto clamped = [&](float v) { return op == Update::Hit ? v >= lmax : op == Update::Miss ? v <= lmin : v <= miss; };
+  auto clamped = [&](float v) {
+    return op == Update::Hit ? v >= lmax : op == Update::Miss ? v <= lmin : v <= miss;
+  };
   octomap::OcTreeNode* path[17]{};
   octomap::OcTreeKey prev(0, 0, 0);
   int reached = -1;  // path[0..reached] valid for `prev`
   // Voxels known to be clamped in this update's direction are skipped without a descent (the
   // bits are exact: set and cleared below from every value this mapper writes).
-  const OccupiedIndex* known = op == Update::Hit ? &clamped_hit_ : op == Update::Miss ? &clamped_miss_ : nullptr;
+  const OccupiedIndex* known = op == Update::Hit    ? &clamped_hit_
+                               : op == Update::Miss ? &clamped_miss_
+                                                    : nullptr;
   // Bits change only when a voxel enters or leaves a clamp (most updates do neither).
   auto remember = [&](const octomap::OcTreeKey& k, float was, float v) {
     if ((was >= lmax) != (v >= lmax)) clamped_hit_.set(k, v >= lmax);
@@ -164,7 +192,10 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
   };
   for (const auto m : keys) {
     const auto k = morton::decode(m);
-    if (known && known->contains(k)) { ++r.clamped_skips; continue; }
+    if (known && known->contains(k)) {
+      ++r.clamped_skips;
+      continue;
+    }
     if (!tree_.getRoot()) {  // first voxel of the map: let OcTree create the root
       auto* leaf = tree_.updateNode(k, delta, true);  // (SeenThrough never sees an empty tree)
       inner_nodes_ = 16;
@@ -175,7 +206,8 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
     }
     int d = 0;
     if (reached >= 0) {
-      const unsigned diff = unsigned(k[0] ^ prev[0]) | unsigned(k[1] ^ prev[1]) | unsigned(k[2] ^ prev[2]);
+      const unsigned diff =
+          unsigned(k[0] ^ prev[0]) | unsigned(k[1] ^ prev[1]) | unsigned(k[2] ^ prev[2]);
       d = std::min(diff == 0 ? 16 : 15 - (31 - __builtin_clz(diff)), reached);
     }
     path[0] = tree_.getRoot();
@@ -187,7 +219,11 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
       const unsigned pos = octomap::computeChildIdx(k, 15 - i);
       if (!tree_.nodeChildExists(node, pos)) {
         if (!created && !expanded && !tree_.nodeHasChildren(node)) {  // pruned leaf covering k
-          if (clamped(node->getLogOdds())) { reached = i; skip = true; break; }
+          if (clamped(node->getLogOdds())) {
+            reached = i;
+            skip = true;
+            break;
+          }
           before = state_of(node->getLogOdds(), thres);
           expanded = true;
         }
@@ -203,25 +239,36 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
       node = tree_.getNodeChild(node, pos);
       path[i + 1] = node;
     }
-    if (skip) { ++r.clamped_skips; continue; }
+    if (skip) {
+      ++r.clamped_skips;
+      continue;
+    }
     reached = 16;
     if (!created && !expanded) {
-      if (clamped(node->getLogOdds())) { ++r.clamped_skips; continue; }
+      if (clamped(node->getLogOdds())) {
+        ++r.clamped_skips;
+        continue;
+      }
       before = state_of(node->getLogOdds(), thres);
     }
     const float was = node->getLogOdds();  // new: 0; expanded: the pruned value it copied
-    if (op == Update::SeenThrough) node->setLogOdds(miss);
-    else tree_.updateNodeLogOdds(node, delta);
+    if (op == Update::SeenThrough)
+      node->setLogOdds(miss);
+    else
+      tree_.updateNodeLogOdds(node, delta);
     note(k, before, state_of(node->getLogOdds(), thres), 1);
     remember(k, was, node->getLogOdds());
     touched_.push_back(m);
   }
 }
 
-void OccupancyMapper::note(const octomap::OcTreeKey& k, VoxelState from, VoxelState to, std::size_t voxels) {
+void OccupancyMapper::note(const octomap::OcTreeKey& k, VoxelState from, VoxelState to,
+                           std::size_t voxels) {
   if (from == to) return;
   auto count = [&](VoxelState s) -> std::size_t* {
-    return s == VoxelState::Occupied ? &counts_.occupied : s == VoxelState::Free ? &counts_.free : nullptr;
+    return s == VoxelState::Occupied ? &counts_.occupied
+           : s == VoxelState::Free   ? &counts_.free
+                                     : nullptr;
   };
   if (auto* c = count(from)) *c -= voxels;
   if (auto* c = count(to)) *c += voxels;
@@ -251,7 +298,8 @@ ChangeBatch OccupancyMapper::changes_since(std::uint64_t cursor) const {
     cursor = journal_base_;
   }
   if (cursor >= b.next) return b;
-  b.changes = std::span<const VoxelChange>(journal_.data() + (cursor - journal_base_), journal_.data() + journal_.size());
+  b.changes = std::span<const VoxelChange>(journal_.data() + (cursor - journal_base_),
+                                           journal_.data() + journal_.size());
   return b;
 }
 
@@ -301,18 +349,23 @@ std::size_t OccupancyMapper::memory_bytes() const {
   if (cfg_.plain) return tree_.memoryUsage();
   using Base = octomap::OcTreeBaseImpl<octomap::OcTreeNode, octomap::AbstractOccupancyOcTree>;
   // Same formula as OcTreeBaseImpl::memoryUsage(), whose leaf count walks the whole tree.
-  return sizeof(Base) + tree_.memoryUsageNode() * tree_.size() + inner_nodes_ * sizeof(octomap::OcTreeNode* [8]);
+  return sizeof(Base) + tree_.memoryUsageNode() * tree_.size() +
+         inner_nodes_ * sizeof(octomap::OcTreeNode* [8]);
 }
 
-VoxelCounts OccupancyMapper::voxel_counts() const { return cfg_.plain ? count_voxels() : counts_; }
+VoxelCounts OccupancyMapper::voxel_counts() const {
+  return cfg_.plain ? count_voxels() : counts_;
+}
 
 VoxelCounts OccupancyMapper::count_voxels() const {
   VoxelCounts c;
   const unsigned depth = tree_.getTreeDepth();
   for (auto it = tree_.begin_leafs(), end = tree_.end_leafs(); it != end; ++it) {
     const std::size_t n = std::size_t{1} << (3 * (depth - it.getDepth()));
-    if (tree_.isNodeOccupied(*it)) c.occupied += n;
-    else c.free += n;
+    if (tree_.isNodeOccupied(*it))
+      c.occupied += n;
+    else
+      c.free += n;
   }
   return c;
 }
@@ -323,10 +376,12 @@ std::vector<Eigen::Vector3f> OccupancyMapper::occupied_centres() const {
   return s.centres();
 }
 
-std::vector<Eigen::Vector3f> OccupancyMapper::occupied_centres(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) const {
+std::vector<Eigen::Vector3f> OccupancyMapper::occupied_centres(const Eigen::Vector3f& lo,
+                                                               const Eigen::Vector3f& hi) const {
   std::vector<Eigen::Vector3f> out;
   octomap::OcTreeKey klo, khi;
-  if (!tree_.coordToKeyChecked(lo.x(), lo.y(), lo.z(), klo) || !tree_.coordToKeyChecked(hi.x(), hi.y(), hi.z(), khi))
+  if (!tree_.coordToKeyChecked(lo.x(), lo.y(), lo.z(), klo) ||
+      !tree_.coordToKeyChecked(hi.x(), hi.y(), hi.z(), khi))
     return occupied_centres();
   if (!cfg_.plain) {
     // From the occupied-voxel index (kept from the journal): no tree walk, and the voxels and

@@ -19,8 +19,10 @@ void OccupiedIndex::set(const octomap::OcTreeKey& k, bool occupied) {
     cache_[slot_of(key)] = {key, b};  // write-through: the cache never holds a stale "none"
   }
   const std::uint64_t bit = std::uint64_t{1} << ((k[1] & 7) * 8 + (k[0] & 7));
-  if (occupied) masks_[b][k[2] & 7] |= bit;
-  else masks_[b][k[2] & 7] &= ~bit;
+  if (occupied)
+    masks_[b][k[2] & 7] |= bit;
+  else
+    masks_[b][k[2] & 7] &= ~bit;
 }
 
 std::uint32_t OccupiedIndex::find(std::uint32_t bx, std::uint32_t by, std::uint32_t bz) const {
@@ -39,7 +41,8 @@ void OccupiedIndex::keys_in(const octomap::OcTreeKey& lo, const octomap::OcTreeK
     std::array<std::array<std::uint8_t, 3>, 512> t{};
     for (std::uint32_t l = 0; l < 512; ++l) {
       const auto k = morton::decode(l);
-      t[l] = {static_cast<std::uint8_t>(k[0]), static_cast<std::uint8_t>(k[1]), static_cast<std::uint8_t>(k[2])};
+      t[l] = {static_cast<std::uint8_t>(k[0]), static_cast<std::uint8_t>(k[1]),
+              static_cast<std::uint8_t>(k[2])};
     }
     return t;
   }();
@@ -60,15 +63,19 @@ void OccupiedIndex::keys_in(const octomap::OcTreeKey& lo, const octomap::OcTreeK
   // 2. Their occupied voxels inside the box, in local Morton order.
   for (const auto& [code, b] : blocks) {
     const auto base = morton::decode(code);
-    const std::uint32_t x0 = std::uint32_t(base[0]) << kShift, y0 = std::uint32_t(base[1]) << kShift,
+    const std::uint32_t x0 = std::uint32_t(base[0]) << kShift,
+                        y0 = std::uint32_t(base[1]) << kShift,
                         z0 = std::uint32_t(base[2]) << kShift;
-    const bool inside = x0 >= lo[0] && x0 + 7 <= hi[0] && y0 >= lo[1] && y0 + 7 <= hi[1] && z0 >= lo[2] && z0 + 7 <= hi[2];
+    const bool inside = x0 >= lo[0] && x0 + 7 <= hi[0] && y0 >= lo[1] && y0 + 7 <= hi[1] &&
+                        z0 >= lo[2] && z0 + 7 <= hi[2];
     const auto& m = masks_[b];
     for (const auto& [x, y, z] : local) {
       if (!test(m, x, y, z)) continue;
-      const octomap::OcTreeKey k(static_cast<octomap::key_type>(x0 + x), static_cast<octomap::key_type>(y0 + y),
+      const octomap::OcTreeKey k(static_cast<octomap::key_type>(x0 + x),
+                                 static_cast<octomap::key_type>(y0 + y),
                                  static_cast<octomap::key_type>(z0 + z));
-      if (inside || (k[0] >= lo[0] && k[0] <= hi[0] && k[1] >= lo[1] && k[1] <= hi[1] && k[2] >= lo[2] && k[2] <= hi[2]))
+      if (inside || (k[0] >= lo[0] && k[0] <= hi[0] && k[1] >= lo[1] && k[1] <= hi[1] &&
+                     k[2] >= lo[2] && k[2] <= hi[2]))
         out.push_back(k);
     }
   }

@@ -14,7 +14,8 @@ constexpr double kMaxVal = 32768.0;  // octomap tree_max_val: key = floor(coord 
 struct Dda {
   int c[3], step[3];
   double t_max[3], t_delta[3];
-  Dda(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t0, double cell, const int lo[3], const int hi[3]) {
+  Dda(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t0, double cell, const int lo[3],
+      const int hi[3]) {
     for (int a = 0; a < 3; ++a) {
       const double p = o[a] + d[a] * t0;
       c[a] = std::clamp(static_cast<int>(std::floor(p / cell)), lo[a], hi[a]);
@@ -33,7 +34,9 @@ struct Dda {
       }
     }
   }
-  int axis() const { return t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2); }
+  int axis() const {
+    return t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+  }
 };
 
 std::uint64_t pack(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
@@ -47,25 +50,29 @@ void SeeThroughWalker::confirm() {
   run_.clear();
 }
 
-void SeeThroughWalker::voxel(std::uint32_t x, std::uint32_t y, std::uint32_t z, bool occupied, double t_out) {
-  if (occupied) run_.push_back({pack(x, y, z), t_out});
-  else if (!run_.empty()) confirm();  // free space behind the run: it was seen through
+void SeeThroughWalker::voxel(std::uint32_t x, std::uint32_t y, std::uint32_t z, bool occupied,
+                             double t_out) {
+  if (occupied)
+    run_.push_back({pack(x, y, z), t_out});
+  else if (!run_.empty())
+    confirm();  // free space behind the run: it was seen through
 }
 
-std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::Vector3f& end, float margin,
-                                   std::vector<std::uint64_t>& out) {
+std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::Vector3f& end,
+                                   float margin, std::vector<std::uint64_t>& out) {
   // Key space: u = coord / res + 2^15, voxel = floor(u), block = floor(u / 8).
   const Eigen::Vector3d o = origin.cast<double>() * inv_res_ + Eigen::Vector3d::Constant(kMaxVal);
   const Eigen::Vector3d e = end.cast<double>() * inv_res_ + Eigen::Vector3d::Constant(kMaxVal);
   const Eigen::Vector3d d = e - o;
   const double len_vox = d.norm();
-  if (!(len_vox > 0) || (o.array() < 1).any() || (o.array() > 65534).any() || (e.array() < 1).any() ||
-      (e.array() > 65534).any())
+  if (!(len_vox > 0) || (o.array() < 1).any() || (o.array() > 65534).any() ||
+      (e.array() < 1).any() || (e.array() > 65534).any())
     return 0;
   out_ = &out;
   run_.clear();
   t_limit_ = 1.0 - margin * inv_res_ / len_vox;
-  const std::uint32_t ex = static_cast<std::uint32_t>(std::floor(e.x())), ey = static_cast<std::uint32_t>(std::floor(e.y())),
+  const std::uint32_t ex = static_cast<std::uint32_t>(std::floor(e.x())),
+                      ey = static_cast<std::uint32_t>(std::floor(e.y())),
                       ez = static_cast<std::uint32_t>(std::floor(e.z()));
   constexpr int B = 1 << OccupiedIndex::kShift;
   const int blo[3] = {0, 0, 0}, bhi[3] = {65535 / B, 65535 / B, 65535 / B};
@@ -76,7 +83,8 @@ std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::V
     const int a = blk.axis();
     const double t_exit = std::min(blk.t_max[a], 1.0);
     const std::uint32_t b = index_.find(blk.c[0], blk.c[1], blk.c[2]);
-    const bool holds_end = int(ex) / B == blk.c[0] && int(ey) / B == blk.c[1] && int(ez) / B == blk.c[2];
+    const bool holds_end =
+        int(ex) / B == blk.c[0] && int(ey) / B == blk.c[1] && int(ez) / B == blk.c[2];
     if (b == OccupiedIndex::kNone && !holds_end) {
       if (!run_.empty()) confirm();  // an empty block: every voxel crossed in it is free
     } else {

@@ -24,7 +24,8 @@ double TargetTracker::support(const Track& t, const VoxelQuery& map) const {
   return known == 0 ? 1.0 : double(occupied) / double(known);
 }
 
-TrackerEvents TargetTracker::update(const std::vector<Detection>& dets, std::int64_t t_ns, const VoxelQuery& map) {
+TrackerEvents TargetTracker::update(const std::vector<Detection>& dets, std::int64_t t_ns,
+                                    const VoxelQuery& map) {
   TrackerEvents ev;
   std::vector<bool> matched(tracks_.size(), false);
   // 1. Associate: greedy nearest live (not retracted) track in XY within the gate.
@@ -34,7 +35,10 @@ TrackerEvents TargetTracker::update(const std::vector<Detection>& dets, std::int
     for (std::size_t i = 0; i < tracks_.size(); ++i) {
       if (matched[i] || tracks_[i].state == TrackState::Retracted) continue;
       const double dist = (tracks_[i].det.position - d.position).head<2>().norm();
-      if (dist <= best_d) { best_d = dist; best = static_cast<int>(i); }
+      if (dist <= best_d) {
+        best_d = dist;
+        best = static_cast<int>(i);
+      }
     }
     if (best < 0) {
       Track t;
@@ -88,7 +92,10 @@ TrackerEvents TargetTracker::update(const std::vector<Detection>& dets, std::int
   }
   // 4. Forget tentative tracks that stopped appearing and the oldest retracted ones.
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
-                               [&](const Track& t) { return t.state == TrackState::Tentative && t.misses >= cfg_.max_misses; }),
+                               [&](const Track& t) {
+                                 return t.state == TrackState::Tentative &&
+                                        t.misses >= cfg_.max_misses;
+                               }),
                 tracks_.end());
   std::size_t retracted = 0;
   for (const auto& t : tracks_) retracted += t.state == TrackState::Retracted ? 1 : 0;

@@ -19,7 +19,9 @@ float sqr_dist(const pcl::PointXYZ& a, const pcl::PointXYZ& b) {
 void sort_by_distance(pcl::Indices& idx, std::vector<float>& d) {
   std::vector<std::size_t> p(idx.size());
   std::iota(p.begin(), p.end(), std::size_t{0});
-  std::sort(p.begin(), p.end(), [&](std::size_t a, std::size_t b) { return d[a] != d[b] ? d[a] < d[b] : idx[a] < idx[b]; });
+  std::sort(p.begin(), p.end(), [&](std::size_t a, std::size_t b) {
+    return d[a] != d[b] ? d[a] < d[b] : idx[a] < idx[b];
+  });
   pcl::Indices i2(idx.size());
   std::vector<float> d2(d.size());
   for (std::size_t j = 0; j < p.size(); ++j) i2[j] = idx[p[j]], d2[j] = d[p[j]];
@@ -32,7 +34,9 @@ void sort_by_distance(pcl::Indices& idx, std::vector<float>& d) {
 VoxelHashSearch::VoxelHashSearch(double cell, bool sorted)
     : pcl::search::Search<pcl::PointXYZ>("VoxelHashSearch", sorted), cell_(cell > 0 ? cell : 1.0) {}
 
-std::int64_t VoxelHashSearch::cell_of(float v) const { return static_cast<std::int64_t>(std::floor(double(v) / cell_)); }
+std::int64_t VoxelHashSearch::cell_of(float v) const {
+  return static_cast<std::int64_t>(std::floor(double(v) / cell_));
+}
 
 // 21 bits per axis; cells 2^21 apart share a key, which costs only extra distance tests.
 std::uint64_t VoxelHashSearch::key(std::int64_t x, std::int64_t y, std::int64_t z) const {
@@ -41,7 +45,8 @@ std::uint64_t VoxelHashSearch::key(std::int64_t x, std::int64_t y, std::int64_t 
          (static_cast<std::uint64_t>(z) & m) << 42;
 }
 
-void VoxelHashSearch::setInputCloud(const PointCloudConstPtr& cloud, const IndicesConstPtr& indices) {
+void VoxelHashSearch::setInputCloud(const PointCloudConstPtr& cloud,
+                                    const IndicesConstPtr& indices) {
   input_ = cloud;
   indices_ = indices;
   order_.clear();
@@ -57,8 +62,10 @@ void VoxelHashSearch::setInputCloud(const PointCloudConstPtr& cloud, const Indic
     idx.push_back(i);
     cc.push_back({cell_of(p.x), cell_of(p.y), cell_of(p.z)});
   };
-  if (indices) for (const auto i : *indices) add(i);
-  else for (int i = 0; i < static_cast<int>(cloud->size()); ++i) add(i);
+  if (indices)
+    for (const auto i : *indices) add(i);
+  else
+    for (int i = 0; i < static_cast<int>(cloud->size()); ++i) add(i);
   if (idx.empty()) return;
   std::int64_t hi[3];
   for (int a = 0; a < 3; ++a) {
@@ -72,7 +79,8 @@ void VoxelHashSearch::setInputCloud(const PointCloudConstPtr& cloud, const Indic
     start_.assign(cells + 1, 0);
     std::vector<std::uint32_t> cell(idx.size());
     for (std::size_t j = 0; j < idx.size(); ++j) {
-      cell[j] = static_cast<std::uint32_t>(((cc[j][2] - lo_[2]) * n_[1] + (cc[j][1] - lo_[1])) * n_[0] + (cc[j][0] - lo_[0]));
+      cell[j] = static_cast<std::uint32_t>(
+          ((cc[j][2] - lo_[2]) * n_[1] + (cc[j][1] - lo_[1])) * n_[0] + (cc[j][0] - lo_[0]));
       ++start_[cell[j] + 1];
     }
     for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
@@ -82,21 +90,25 @@ void VoxelHashSearch::setInputCloud(const PointCloudConstPtr& cloud, const Indic
     return;
   }
   std::vector<std::pair<std::uint64_t, int>> keyed(idx.size());
-  for (std::size_t j = 0; j < idx.size(); ++j) keyed[j] = {key(cc[j][0], cc[j][1], cc[j][2]), idx[j]};
+  for (std::size_t j = 0; j < idx.size(); ++j)
+    keyed[j] = {key(cc[j][0], cc[j][1], cc[j][2]), idx[j]};
   std::sort(keyed.begin(), keyed.end());
   order_.reserve(keyed.size());
   cells_.reserve(keyed.size());
   for (std::size_t j = 0; j < keyed.size();) {
     std::size_t e = j;
-    while (e < keyed.size() && keyed[e].first == keyed[j].first) order_.push_back(keyed[e++].second);
-    cells_.emplace(keyed[j].first, std::make_pair(static_cast<std::uint32_t>(j), static_cast<std::uint32_t>(e)));
+    while (e < keyed.size() && keyed[e].first == keyed[j].first)
+      order_.push_back(keyed[e++].second);
+    cells_.emplace(keyed[j].first,
+                   std::make_pair(static_cast<std::uint32_t>(j), static_cast<std::uint32_t>(e)));
     j = e;
   }
 }
 
 // f(j) for every order_ position j of the points in cells x0..x1 of row (y, z).
 template <class F>
-void VoxelHashSearch::visit(std::int64_t x0, std::int64_t x1, std::int64_t y, std::int64_t z, F&& f) const {
+void VoxelHashSearch::visit(std::int64_t x0, std::int64_t x1, std::int64_t y, std::int64_t z,
+                            F&& f) const {
   if (!start_.empty()) {
     y -= lo_[1], z -= lo_[2];
     if (y < 0 || y >= n_[1] || z < 0 || z >= n_[2]) return;
@@ -114,8 +126,9 @@ void VoxelHashSearch::visit(std::int64_t x0, std::int64_t x1, std::int64_t y, st
   }
 }
 
-int VoxelHashSearch::radiusSearch(const pcl::PointXYZ& point, double radius, pcl::Indices& k_indices,
-                                  std::vector<float>& k_sqr_distances, unsigned int max_nn) const {
+int VoxelHashSearch::radiusSearch(const pcl::PointXYZ& point, double radius,
+                                  pcl::Indices& k_indices, std::vector<float>& k_sqr_distances,
+                                  unsigned int max_nn) const {
   k_indices.clear();
   k_sqr_distances.clear();
   if (!input_ || order_.empty() || !(radius > 0)) return 0;
@@ -130,8 +143,10 @@ int VoxelHashSearch::radiusSearch(const pcl::PointXYZ& point, double radius, pcl
         const float d = sqr_dist(point, pts[static_cast<std::size_t>(i)]);
         if (d < r2) k_indices.push_back(i), k_sqr_distances.push_back(d);
       });
-  if (sorted_results_ || (max_nn > 0 && k_indices.size() > max_nn)) sort_by_distance(k_indices, k_sqr_distances);
-  if (max_nn > 0 && k_indices.size() > max_nn) k_indices.resize(max_nn), k_sqr_distances.resize(max_nn);
+  if (sorted_results_ || (max_nn > 0 && k_indices.size() > max_nn))
+    sort_by_distance(k_indices, k_sqr_distances);
+  if (max_nn > 0 && k_indices.size() > max_nn)
+    k_indices.resize(max_nn), k_sqr_distances.resize(max_nn);
   return static_cast<int>(k_indices.size());
 }
 

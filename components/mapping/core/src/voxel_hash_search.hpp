@@ -2,12 +2,13 @@
 // pcl::search::Search over a grid of cubic cells: a radius query visits the cells its ball
 // touches. The grid is dense (cells in one array, points sorted by cell: a row of x-neighbour
 // cells is one contiguous range) when the cloud's bounding box has at most kMaxDenseCells
-// cells, as the detector's box always does; otherwise a hash map of the occupied cells. The radius test is FLANN's (squared float distance < radius^2, radius^2 rounded to
-// float), so pcl::EuclideanClusterExtraction returns with it exactly the clusters it returns
-// with pcl::search::KdTree, without FLANN's kd-tree build and without the OpenMP parallel region
-// FLANN opens for every single query (libgomp's fork/join cost ~7 % of a whole-stack run, in
-// the calling thread: no environment setting removes it). Private to the mapping core (PCL
-// stays out of its public headers).
+// cells, as the detector's box always does; otherwise a hash map of the occupied cells. The radius
+// test is FLANN's (squared float distance < radius^2, radius^2 rounded to float), so
+// pcl::EuclideanClusterExtraction returns with it exactly the clusters it returns with
+// pcl::search::KdTree, without FLANN's kd-tree build and without the OpenMP parallel region FLANN
+// opens for every single query (libgomp's fork/join cost ~7 % of a whole-stack run, in the calling
+// thread: no environment setting removes it). Private to the mapping core (PCL stays out of its
+// public headers).
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/search.h>
@@ -24,7 +25,8 @@ class VoxelHashSearch : public pcl::search::Search<pcl::PointXYZ> {
   /// `cell` [m]: grid cell edge; radius queries are cheapest at radius <= cell (27 cells).
   explicit VoxelHashSearch(double cell, bool sorted = false);
 
-  void setInputCloud(const PointCloudConstPtr& cloud, const IndicesConstPtr& indices = IndicesConstPtr()) override;
+  void setInputCloud(const PointCloudConstPtr& cloud,
+                     const IndicesConstPtr& indices = IndicesConstPtr()) override;
   /// Points with squared distance < radius^2 (FLANN's test), cloud indices; sorted by distance
   /// when constructed sorted; at most max_nn (0 = all).
   int radiusSearch(const pcl::PointXYZ& point, double radius, pcl::Indices& k_indices,
@@ -47,7 +49,8 @@ class VoxelHashSearch : public pcl::search::Search<pcl::PointXYZ> {
   // order_[start_[c] .. start_[c + 1]). Empty when the hash map is used.
   std::int64_t lo_[3]{0, 0, 0}, n_[3]{0, 0, 0};
   std::vector<std::uint32_t> start_;
-  std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>> cells_;  ///< cell -> [begin, end) in order_
+  std::unordered_map<std::uint64_t, std::pair<std::uint32_t, std::uint32_t>>
+      cells_;  ///< cell -> [begin, end) in order_
 };
 
 }  // namespace peral::mapping

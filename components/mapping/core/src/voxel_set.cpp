@@ -30,27 +30,32 @@ void VoxelSet::assign(std::vector<std::uint64_t> keys) {
   keys_ = std::move(keys);
 }
 
-VoxelSet VoxelSet::from_points(const std::vector<Eigen::Vector3f>& pts, double resolution, std::size_t* dropped) {
+VoxelSet VoxelSet::from_points(const std::vector<Eigen::Vector3f>& pts, double resolution,
+                               std::size_t* dropped) {
   VoxelSet s(resolution);
   std::vector<std::uint64_t> keys;
   keys.reserve(pts.size());
   std::size_t bad = 0;
   for (const auto& p : pts) {
     std::uint64_t k;
-    if (key_of(resolution, p.x(), p.y(), p.z(), k)) keys.push_back(k);
-    else ++bad;
+    if (key_of(resolution, p.x(), p.y(), p.z(), k))
+      keys.push_back(k);
+    else
+      ++bad;
   }
   if (dropped) *dropped = bad;
   s.assign(std::move(keys));
   return s;
 }
 
-bool VoxelSet::from_octree(const octomap::OcTree& tree, double resolution, VoxelSet& out, std::string* why) {
+bool VoxelSet::from_octree(const octomap::OcTree& tree, double resolution, VoxelSet& out,
+                           std::string* why) {
   const double tres = tree.getResolution();
   if (resolution < tres * (1.0 - 1e-9)) {
     if (why)
-      *why = "evaluation resolution " + std::to_string(resolution) + " m is finer than the map resolution " +
-             std::to_string(tres) + " m (a coarse voxel cannot be split); use >= " + std::to_string(tres);
+      *why = "evaluation resolution " + std::to_string(resolution) +
+             " m is finer than the map resolution " + std::to_string(tres) +
+             " m (a coarse voxel cannot be split); use >= " + std::to_string(tres);
     return false;
   }
   const bool same = std::abs(resolution - tres) < 1e-9 * tres;
@@ -59,13 +64,15 @@ bool VoxelSet::from_octree(const octomap::OcTree& tree, double resolution, Voxel
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     if (!tree.isNodeOccupied(*it)) continue;
     const double size = it.getSize();
-    const int n = std::max(1, static_cast<int>(std::lround(size / tres)));  // pruned leaf: n^3 voxels
+    const int n =
+        std::max(1, static_cast<int>(std::lround(size / tres)));  // pruned leaf: n^3 voxels
     const octomap::point3d c = it.getCoordinate();
     const double lo[3] = {c.x() - size / 2, c.y() - size / 2, c.z() - size / 2};
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j)
         for (int k = 0; k < n; ++k) {
-          const double x = lo[0] + (i + 0.5) * tres, y = lo[1] + (j + 0.5) * tres, z = lo[2] + (k + 0.5) * tres;
+          const double x = lo[0] + (i + 0.5) * tres, y = lo[1] + (j + 0.5) * tres,
+                       z = lo[2] + (k + 0.5) * tres;
           std::uint64_t key;
           if (same) {
             key = pack(tree.coordToKey(x, y, z));
@@ -94,15 +101,23 @@ VoxelSet VoxelSet::rekeyed(double resolution) const {
   return s;
 }
 
-bool VoxelSet::contains(std::uint64_t key) const { return std::binary_search(keys_.begin(), keys_.end(), key); }
+bool VoxelSet::contains(std::uint64_t key) const {
+  return std::binary_search(keys_.begin(), keys_.end(), key);
+}
 
 std::size_t VoxelSet::intersection_size(const VoxelSet& other) const {
   std::size_t n = 0;
   auto a = keys_.begin(), b = other.keys_.begin();
   while (a != keys_.end() && b != other.keys_.end()) {
-    if (*a < *b) ++a;
-    else if (*b < *a) ++b;
-    else { ++n; ++a; ++b; }
+    if (*a < *b)
+      ++a;
+    else if (*b < *a)
+      ++b;
+    else {
+      ++n;
+      ++a;
+      ++b;
+    }
   }
   return n;
 }
@@ -118,7 +133,8 @@ VoxelSet VoxelSet::band(double z_min, double z_max) const {
 
 Eigen::Vector3d VoxelSet::centre(std::uint64_t key) const {
   const auto k = unpack(key);
-  return {(static_cast<int>(k[0]) - kMaxVal + 0.5) * res_, (static_cast<int>(k[1]) - kMaxVal + 0.5) * res_,
+  return {(static_cast<int>(k[0]) - kMaxVal + 0.5) * res_,
+          (static_cast<int>(k[1]) - kMaxVal + 0.5) * res_,
           (static_cast<int>(k[2]) - kMaxVal + 0.5) * res_};
 }
 

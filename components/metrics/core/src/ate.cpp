@@ -8,7 +8,8 @@ namespace peral::metrics {
 namespace {
 
 // Rigid transform (no scale) that maps `src` onto `dst` in the least-squares sense.
-Eigen::Isometry3d align_se3(const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& dst) {
+Eigen::Isometry3d align_se3(const std::vector<Eigen::Vector3d>& src,
+                            const std::vector<Eigen::Vector3d>& dst) {
   Eigen::Matrix3Xd a(3, src.size()), b(3, dst.size());
   for (std::size_t i = 0; i < src.size(); ++i) {
     a.col(static_cast<Eigen::Index>(i)) = src[i];
@@ -35,7 +36,8 @@ AteResult compute_ate(const Trajectory& estimate, const Trajectory& truth, AteAl
   }
   r.matched = est.size();
   if (est.empty()) return r;
-  // Step 2: optionally remove the best rigid offset (needs 3 non-collinear points to be meaningful).
+  // Step 2: optionally remove the best rigid offset (needs 3 non-collinear points to be
+  // meaningful).
   if (align == AteAlign::Se3 && est.size() >= 3) {
     const Eigen::Isometry3d T = align_se3(est, gt);
     for (auto& p : est) p = T * p;

@@ -6,7 +6,8 @@ namespace peral::metrics {
 
 bool interpolate_position(const Trajectory& traj, double t, Eigen::Vector3d& out) {
   if (traj.empty() || t < traj.front().t || t > traj.back().t) return false;
-  auto hi = std::lower_bound(traj.begin(), traj.end(), t, [](const PoseSample& s, double v) { return s.t < v; });
+  auto hi = std::lower_bound(traj.begin(), traj.end(), t,
+                             [](const PoseSample& s, double v) { return s.t < v; });
   if (hi == traj.begin()) {
     out = hi->p;
     return true;

@@ -81,9 +81,11 @@ bool from_yaml(const std::string& text, RunMetrics& m, std::string* why) {
     get(n, "completeness_roi_near_ground", m.completeness_roi_near_ground);
     get(n, "map_precision", m.map_precision);
     if (n["recall"] && n["recall"].IsMap())
-      for (const auto& kv : n["recall"]) m.recall[kv.first.as<std::string>()] = kv.second.as<double>();
+      for (const auto& kv : n["recall"])
+        m.recall[kv.first.as<std::string>()] = kv.second.as<double>();
     if (n["counters"] && n["counters"].IsMap())
-      for (const auto& kv : n["counters"]) m.counters[kv.first.as<std::string>()] = kv.second.as<double>();
+      for (const auto& kv : n["counters"])
+        m.counters[kv.first.as<std::string>()] = kv.second.as<double>();
     return true;
   } catch (const YAML::Exception& ex) {
     if (why) *why = ex.what();

@@ -12,7 +12,9 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
-Verdict failed(std::string why) { return {"failed", std::move(why)}; }
+Verdict failed(std::string why) {
+  return {"failed", std::move(why)};
+}
 
 }  // namespace
 
@@ -27,11 +29,14 @@ Verdict judge_run(const VerdictConfig& cfg, const VerdictEvidence& ev) {
   if (ev.truth_samples == 0) return failed("no ground truth received (is the sim running?)");
   // A flip explains the tracking loss that follows it, so it is reported first.
   if (ev.unit_pitch_max_rad > cfg.flip_pitch_rad)
-    return failed("drive unit flipped over (|unit pitch| " + fmt("%.0f", ev.unit_pitch_max_rad * 180.0 / M_PI) +
-                  " deg > " + fmt("%.0f", cfg.flip_pitch_rad * 180.0 / M_PI) + " deg): the robot rolled back");
+    return failed("drive unit flipped over (|unit pitch| " +
+                  fmt("%.0f", ev.unit_pitch_max_rad * 180.0 / M_PI) + " deg > " +
+                  fmt("%.0f", cfg.flip_pitch_rad * 180.0 / M_PI) + " deg): the robot rolled back");
   if (ev.tracking_beyond_s >= cfg.divergence_hold_s)
-    return failed("robot lost its path (tracking error > " + fmt("%.2f", cfg.divergence_tracking_m) + " m for " +
-                  fmt("%.1f", ev.tracking_beyond_s) + " s from t = " + fmt("%.1f", ev.tracking_beyond_at_s) +
+    return failed("robot lost its path (tracking error > " +
+                  fmt("%.2f", cfg.divergence_tracking_m) + " m for " +
+                  fmt("%.1f", ev.tracking_beyond_s) +
+                  " s from t = " + fmt("%.1f", ev.tracking_beyond_at_s) +
                   " s): stalled, slid back or never reached the goal");
   return {};
 }

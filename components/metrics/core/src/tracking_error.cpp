@@ -5,7 +5,8 @@
 
 namespace peral::metrics {
 
-std::optional<double> TrackingError::add(const ReferencePath& ref, double t, const Eigen::Vector3d& truth) {
+std::optional<double> TrackingError::add(const ReferencePath& ref, double t,
+                                         const Eigen::Vector3d& truth) {
   const auto x = ref.at(t);
   if (!x) return std::nullopt;
   const double e = (truth.head<2>() - *x).norm();

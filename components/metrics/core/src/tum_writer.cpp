@@ -11,8 +11,8 @@ std::string to_tum(const Trajectory& traj) {
   std::string out = "# timestamp tx ty tz qx qy qz qw\n";
   char line[256];
   for (const auto& s : traj) {
-    std::snprintf(line, sizeof line, "%.9f %.6f %.6f %.6f %.7f %.7f %.7f %.7f\n", s.t, s.p.x(), s.p.y(), s.p.z(),
-                  s.q.x(), s.q.y(), s.q.z(), s.q.w());
+    std::snprintf(line, sizeof line, "%.9f %.6f %.6f %.6f %.7f %.7f %.7f %.7f\n", s.t, s.p.x(),
+                  s.p.y(), s.p.z(), s.q.x(), s.q.y(), s.q.z(), s.q.w());
     out += line;
   }
   return out;

@@ -19,8 +19,10 @@ DegeneracyResult Degeneracy::analyse(const Mat6& H, int n, double mean_range2) c
   r.directions = es.eigenvectors();
   Mat6 Pg = Mat6::Zero();  // projector onto the strong eigenvectors (scaled coordinates)
   for (int i = 0; i < 6; ++i) {
-    if (r.eigenvalues(i) < cfg_.min_eigenvalue) ++r.weak;
-    else Pg += r.directions.col(i) * r.directions.col(i).transpose();
+    if (r.eigenvalues(i) < cfg_.min_eigenvalue)
+      ++r.weak;
+    else
+      Pg += r.directions.col(i) * r.directions.col(i).transpose();
   }
   // Back to [dp, dtheta]: x = S^-1 y, so the projector is S^-1 Pg S.
   Vec6 s;
@@ -36,8 +38,9 @@ std::string DegeneracyResult::describe() const {
     const Vec6 d = directions.col(i);
     const bool rot = d.tail<3>().squaredNorm() > d.head<3>().squaredNorm();
     const Eigen::Vector3d a = (rot ? d.tail<3>() : d.head<3>()).normalized();
-    std::snprintf(buf, sizeof buf, "%s%s about/along (%.2f, %.2f, %.2f) [eig %.4f]", out.empty() ? "" : "; ",
-                  rot ? "rotation" : "translation", a.x(), a.y(), a.z(), eigenvalues(i));
+    std::snprintf(buf, sizeof buf, "%s%s about/along (%.2f, %.2f, %.2f) [eig %.4f]",
+                  out.empty() ? "" : "; ", rot ? "rotation" : "translation", a.x(), a.y(), a.z(),
+                  eigenvalues(i));
     out += buf;
   }
   return out;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-
 namespace peral::odom {
 
 void deskew(const LidarFrame& frame, const std::vector<TrajSample>& traj, const NavState& end,
@@ -30,8 +29,10 @@ void deskew(const LidarFrame& frame, const std::vector<TrajSample>& traj, const 
     const bool in_cached = k_cached < traj.size() && traj[k_cached].t <= t &&
                            (k_cached + 1 == traj.size() || t < traj[k_cached + 1].t);
     if (!in_cached) {
-      auto it = std::upper_bound(traj.begin(), traj.end(), t, [](double v, const TrajSample& s) { return v < s.t; });
-      const std::size_t k = it == traj.begin() ? 0 : static_cast<std::size_t>(it - traj.begin()) - 1;
+      auto it = std::upper_bound(traj.begin(), traj.end(), t,
+                                 [](double v, const TrajSample& s) { return v < s.t; });
+      const std::size_t k =
+          it == traj.begin() ? 0 : static_cast<std::size_t>(it - traj.begin()) - 1;
       if (k != k_cached) {
         const TrajSample& s = traj[k];
         M = Rt_end * s.R;

@@ -13,7 +13,8 @@ std::optional<ImuInitResult> ImuInitializer::add(const ImuSample& s) {
   mg /= n, ma /= n;
   double vg = 0, va = 0;
   for (const auto& m : window_) vg += (m.gyro - mg).squaredNorm(), va += (m.acc - ma).squaredNorm();
-  if (std::sqrt(vg / n) > cfg_.max_gyro_std || std::sqrt(va / n) > cfg_.max_acc_std || ma.norm() < 1.0) {
+  if (std::sqrt(vg / n) > cfg_.max_gyro_std || std::sqrt(va / n) > cfg_.max_acc_std ||
+      ma.norm() < 1.0) {
     // Moving: keep waiting, start a fresh window from this sample.
     ++restarts_;
     window_.assign(1, s);
@@ -22,7 +23,8 @@ std::optional<ImuInitResult> ImuInitializer::add(const ImuSample& s) {
   ImuInitResult r;
   // At rest the accelerometer reads -g in body: find the tilt that maps it onto +z.
   const Eigen::Vector3d up_body = ma.normalized();
-  Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(up_body, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Eigen::Matrix3d R =
+      Eigen::Quaterniond::FromTwoVectors(up_body, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   // Remove the yaw FromTwoVectors may introduce so the caller's yaw is the heading.
   const double yaw = std::atan2(R(1, 0), R(0, 0));
   R = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R;

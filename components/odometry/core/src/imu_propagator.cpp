@@ -4,8 +4,9 @@
 
 namespace peral::odom {
 
-void ImuPropagator::step(NavState& x, Cov* P, const Eigen::Vector3d& gyro, const Eigen::Vector3d& acc,
-                         double t_to, std::vector<TrajSample>* traj) const {
+void ImuPropagator::step(NavState& x, Cov* P, const Eigen::Vector3d& gyro,
+                         const Eigen::Vector3d& acc, double t_to,
+                         std::vector<TrajSample>* traj) const {
   const double dt = t_to - x.t;
   if (dt <= 0) return;
   const Eigen::Vector3d w = gyro - x.bg;

@@ -22,14 +22,17 @@ struct Clock {
     return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
   }
 };
-double ms_since(double t0) { return Clock::now() - t0; }
+double ms_since(double t0) {
+  return Clock::now() - t0;
+}
 ImuSample mean(const ImuSample& a, const ImuSample& b) {
   return {b.t, 0.5 * (a.gyro + b.gyro), 0.5 * (a.acc + b.acc)};
 }
 // Unit error-state directions a weak pose direction leaves unobserved: a translation u (world)
 // leaves p and v along u and the accelerometer bias along R^T u; a rotation axis a (body)
 // leaves the attitude and the gyro bias about a.
-int weak_state_directions(const DegeneracyResult& deg, const Eigen::Matrix3d& R, std::array<Vec18, 12>& out) {
+int weak_state_directions(const DegeneracyResult& deg, const Eigen::Matrix3d& R,
+                          std::array<Vec18, 12>& out) {
   int n = 0;
   for (int i = 0; i < deg.weak && n + 3 <= 12; ++i) {
     const Vec6 d = deg.directions.col(i);
@@ -59,27 +62,42 @@ std::string fmt(const char* f, A... a) {
 
 const char* to_string(FrameResult::Status s) {
   switch (s) {
-    case FrameResult::Status::Ok: return "ok";
-    case FrameResult::Status::MapInitialised: return "map_initialised";
-    case FrameResult::Status::NotInitialised: return "not_initialised";
-    case FrameResult::Status::TimeBackwards: return "time_backwards";
-    case FrameResult::Status::TooFewPoints: return "too_few_points";
-    case FrameResult::Status::NoMatch: return "no_match";
-    case FrameResult::Status::ClockMismatch: return "clock_mismatch";
+    case FrameResult::Status::Ok:
+      return "ok";
+    case FrameResult::Status::MapInitialised:
+      return "map_initialised";
+    case FrameResult::Status::NotInitialised:
+      return "not_initialised";
+    case FrameResult::Status::TimeBackwards:
+      return "time_backwards";
+    case FrameResult::Status::TooFewPoints:
+      return "too_few_points";
+    case FrameResult::Status::NoMatch:
+      return "no_match";
+    case FrameResult::Status::ClockMismatch:
+      return "clock_mismatch";
   }
   return "?";
 }
 
 const char* to_string(Health h) {
   switch (h) {
-    case Health::Initialising: return "initialising";
-    case Health::Ok: return "ok";
-    case Health::Degenerate: return "degenerate";
-    case Health::Coasting: return "coasting";
-    case Health::Reinitialising: return "reinitialising";
-    case Health::ImuOutage: return "imu_outage";
-    case Health::ClockJump: return "clock_jump";
-    case Health::Diverged: return "diverged";
+    case Health::Initialising:
+      return "initialising";
+    case Health::Ok:
+      return "ok";
+    case Health::Degenerate:
+      return "degenerate";
+    case Health::Coasting:
+      return "coasting";
+    case Health::Reinitialising:
+      return "reinitialising";
+    case Health::ImuOutage:
+      return "imu_outage";
+    case Health::ClockJump:
+      return "clock_jump";
+    case Health::Diverged:
+      return "diverged";
   }
   return "?";
 }
@@ -101,9 +119,13 @@ Eigen::Isometry3d LidarInertialOdometry::lidar_pose(const NavState& x) const {
   return T * cfg_.lidar_in_body;
 }
 
-Health LidarInertialOdometry::health() const { return health_; }
+Health LidarInertialOdometry::health() const {
+  return health_;
+}
 
-std::string LidarInertialOdometry::reason() const { return reason_; }
+std::string LidarInertialOdometry::reason() const {
+  return reason_;
+}
 
 void LidarInertialOdometry::set_health(Health h, std::string why) {
   const bool was_valid = pose_valid(health_) || health_ == Health::Initialising;
@@ -133,7 +155,8 @@ void LidarInertialOdometry::start_reinit(const std::string& why) {
 }
 
 bool LidarInertialOdometry::diverged(const NavState& x, const Cov& P) const {
-  return !x.p.allFinite() || !x.R.allFinite() || !x.v.allFinite() || !P.allFinite() || x.v.norm() > cfg_.max_speed;
+  return !x.p.allFinite() || !x.R.allFinite() || !x.v.allFinite() || !P.allFinite() ||
+         x.v.norm() > cfg_.max_speed;
 }
 
 void LidarInertialOdometry::initialise(const ImuInitResult& r, const ImuSample& last) {
@@ -179,7 +202,8 @@ std::optional<NavState> LidarInertialOdometry::add_imu(const ImuSample& in, doub
   ++cnt_.imu;
   if (had && v != StampMonitor::Verdict::Jump && s.t - prev > cfg_.imu_stamps.gap) ++cnt_.imu_gaps;
   if (!initialised_) {
-    if (v == StampMonitor::Verdict::Jump || v == StampMonitor::Verdict::Gap) init_ = ImuInitializer(cfg_.init);
+    if (v == StampMonitor::Verdict::Jump || v == StampMonitor::Verdict::Gap)
+      init_ = ImuInitializer(cfg_.init);
     if (auto r = init_.add(s)) initialise(*r, s);
     cnt_.init_restarts = init_.restarts();
     return std::nullopt;
@@ -191,8 +215,10 @@ std::optional<NavState> LidarInertialOdometry::add_imu(const ImuSample& in, doub
     last_meas_ = s;
     imu_buf_.clear();
     start_reinit("");
-    set_health(Health::ClockJump, fmt("clock jump: IMU stamps moved %+.3f s against the receive clock at t=%.3f; "
-                                      "re-initialising against the kept map", imu_clock_.jump(), s.t));
+    set_health(Health::ClockJump,
+               fmt("clock jump: IMU stamps moved %+.3f s against the receive clock at t=%.3f; "
+                   "re-initialising against the kept map",
+                   imu_clock_.jump(), s.t));
     reset_fast();
     return std::nullopt;
   }
@@ -206,13 +232,15 @@ std::optional<NavState> LidarInertialOdometry::add_imu(const ImuSample& in, doub
     last_meas_ = s;
     start_reinit("");
     set_health(Health::Reinitialising,
-               fmt("re-initialising after a %.2f s IMU outage (map kept, velocity prior widened)", imu_clock_.gap()));
+               fmt("re-initialising after a %.2f s IMU outage (map kept, velocity prior widened)",
+                   imu_clock_.gap()));
     reset_fast();
     return fast_;
   }
   if (s.t > state_.t) imu_buf_.push_back(s);
   if (pose_valid(health_) && s.t - last_update_t_ > cfg_.max_coast)
-    set_health(Health::Coasting, fmt("no LiDAR update for %.2f s (IMU only), pose not valid", s.t - last_update_t_));
+    set_health(Health::Coasting,
+               fmt("no LiDAR update for %.2f s (IMU only), pose not valid", s.t - last_update_t_));
   const ImuSample m = mean(fast_last_, s);
   prop_.step(fast_, nullptr, m.gyro, m.acc, s.t);
   fast_last_ = s;
@@ -224,7 +252,8 @@ void LidarInertialOdometry::tick(double now) {
   const double silent = now - imu_clock_.last_arrival();
   if (silent > cfg_.imu_stamps.outage && health_ != Health::ImuOutage) {
     ++cnt_.imu_outages;
-    set_health(Health::ImuOutage, fmt("IMU outage: no sample for %.2f s; tracking LiDAR-only, map frozen", silent));
+    set_health(Health::ImuOutage,
+               fmt("IMU outage: no sample for %.2f s; tracking LiDAR-only, map frozen", silent));
   }
 }
 
@@ -248,8 +277,9 @@ void LidarInertialOdometry::propagate_lidar_only(double t_end, std::vector<TrajS
   P_.block<3, 3>(kV, kV).diagonal().array() += sq(cfg_.outage_acc_std) * T;
   P_.block<3, 3>(kP, kP).diagonal().array() += sq(0.5 * cfg_.outage_acc_std * T * T);
   P_.block<3, 3>(kTh, kTh).diagonal().array() += sq(cfg_.outage_rate_std * T);
-  if (traj) traj->push_back({state_.t, state_.R, state_.p, state_.v, traj->empty() ? w : traj->back().omega,
-                             Eigen::Vector3d::Zero()});
+  if (traj)
+    traj->push_back({state_.t, state_.R, state_.p, state_.v, traj->empty() ? w : traj->back().omega,
+                     Eigen::Vector3d::Zero()});
   last_meas_.t = state_.t;
   last_meas_.gyro = w + state_.bg;
   last_meas_.acc = state_.ba - state_.R.transpose() * state_.g;
@@ -272,8 +302,10 @@ void LidarInertialOdometry::propagate_to(double t_end, std::vector<TrajSample>* 
     }
     prop_.step(state_, &P_, m.gyro, m.acc, t_end, traj);
   }
-  if (traj) traj->push_back({state_.t, state_.R, state_.p, state_.v, traj->empty() ? Eigen::Vector3d::Zero() : traj->back().omega,
-                             traj->empty() ? Eigen::Vector3d::Zero() : traj->back().acc_w});
+  if (traj)
+    traj->push_back({state_.t, state_.R, state_.p, state_.v,
+                     traj->empty() ? Eigen::Vector3d::Zero() : traj->back().omega,
+                     traj->empty() ? Eigen::Vector3d::Zero() : traj->back().acc_w});
 }
 
 void LidarInertialOdometry::reset_fast() {
@@ -286,7 +318,8 @@ void LidarInertialOdometry::reset_fast() {
   }
 }
 
-int LidarInertialOdometry::iterated_update(const std::vector<Eigen::Vector3f>& pts, FrameResult& res) {
+int LidarInertialOdometry::iterated_update(const std::vector<Eigen::Vector3f>& pts,
+                                           FrameResult& res) {
   const NavState prior = state_;
   const Cov prior_P = P_;
   std::array<Vec18, 12> weak;
@@ -314,7 +347,8 @@ int LidarInertialOdometry::iterated_update(const std::vector<Eigen::Vector3f>& p
     // Degeneracy: eigen-analysis of the LiDAR information; weak directions are projected out
     // of the update (H' = K^T H K, g' = K^T g), so there the prior - the IMU - decides alone
     // and the posterior covariance keeps growing as the IMU's does.
-    const DegeneracyResult deg = degeneracy_.analyse(sys.HtH, sys.inliers, sys.sum_range2 / sys.inliers);
+    const DegeneracyResult deg =
+        degeneracy_.analyse(sys.HtH, sys.inliers, sys.sum_range2 / sys.inliers);
     Mat6 H = w * sys.HtH;
     Vec6 g = w * sys.Htz;
     if (deg.weak > 0) {
@@ -343,7 +377,9 @@ int LidarInertialOdometry::iterated_update(const std::vector<Eigen::Vector3f>& p
     nweak = weak_state_directions(deg, x.R, weak);
     for (int i = 0; i < nweak; ++i) {
       const Vec18& d = weak[static_cast<std::size_t>(i)];
-      if (d.segment<3>(kV).squaredNorm() + d.segment<3>(kBa).squaredNorm() + d.segment<3>(kBg).squaredNorm() > 0)
+      if (d.segment<3>(kV).squaredNorm() + d.segment<3>(kBa).squaredNorm() +
+              d.segment<3>(kBg).squaredNorm() >
+          0)
         dx -= d * d.dot(dx);
     }
     x.p += dx.segment<3>(kP);
@@ -352,7 +388,9 @@ int LidarInertialOdometry::iterated_update(const std::vector<Eigen::Vector3f>& p
     x.bg += dx.segment<3>(kBg);
     x.ba += dx.segment<3>(kBa);
     x.g += dx.segment<3>(kG);
-    if (dx.segment<3>(kP).norm() < cfg_.converged_step && dx.segment<3>(kTh).norm() < cfg_.converged_step) break;
+    if (dx.segment<3>(kP).norm() < cfg_.converged_step &&
+        dx.segment<3>(kTh).norm() < cfg_.converged_step)
+      break;
   }
   x.R = Eigen::Quaterniond(x.R).normalized().toRotationMatrix();
   const double dt = std::max(0.0, x.t - last_update_t_);
@@ -366,8 +404,10 @@ int LidarInertialOdometry::iterated_update(const std::vector<Eigen::Vector3f>& p
     const double deficit = d.dot(prior_P * d) - d.dot(P_ * d);
     if (deficit > 0) P_ += deficit * d * d.transpose();
     const auto sq = [](double v) { return v * v; };
-    if (d.segment<3>(kV).squaredNorm() > 0.5) P_ += sq(cfg_.degenerate_acc_std) * dt * d * d.transpose();
-    if (d.segment<3>(kTh).squaredNorm() > 0.5) P_ += sq(cfg_.degenerate_rate_std) * dt * d * d.transpose();
+    if (d.segment<3>(kV).squaredNorm() > 0.5)
+      P_ += sq(cfg_.degenerate_acc_std) * dt * d * d.transpose();
+    if (d.segment<3>(kTh).squaredNorm() > 0.5)
+      P_ += sq(cfg_.degenerate_rate_std) * dt * d * d.transpose();
   }
   P_ = 0.5 * (P_ + P_.transpose()).eval();
   return inliers;
@@ -408,8 +448,10 @@ FrameResult LidarInertialOdometry::add_frame(const LidarFrame& f, double arrival
   const bool imu_out = t_end - imu_clock_.last() > cfg_.imu_stamps.outage;
   if (imu_out && health_ != Health::ImuOutage) {
     ++cnt_.imu_outages;
-    set_health(Health::ImuOutage, fmt("IMU outage: frame at %.3f s, newest IMU %.3f s; tracking LiDAR-only, map frozen",
-                                      t_end, imu_clock_.last()));
+    set_health(
+        Health::ImuOutage,
+        fmt("IMU outage: frame at %.3f s, newest IMU %.3f s; tracking LiDAR-only, map frozen",
+            t_end, imu_clock_.last()));
   }
   traj_.clear();
   if (imu_out) {
@@ -438,7 +480,8 @@ FrameResult LidarInertialOdometry::add_frame(const LidarFrame& f, double arrival
   } else {
     // 5. Iterated update against the map.
     res.inliers = iterated_update(sub_, res);
-    res.status = res.inliers >= cfg_.min_inliers ? FrameResult::Status::Ok : FrameResult::Status::NoMatch;
+    res.status =
+        res.inliers >= cfg_.min_inliers ? FrameResult::Status::Ok : FrameResult::Status::NoMatch;
     if (res.status == FrameResult::Status::NoMatch) ++cnt_.frames_no_match;
   }
   // 6. Divergence: a non-finite or impossible state goes back to the last good pose.
@@ -451,19 +494,23 @@ FrameResult LidarInertialOdometry::add_frame(const LidarFrame& f, double arrival
     state_.v.setZero();
     if (!P_.allFinite()) P_ = Cov::Identity() * 1e-2;
     start_reinit("");
-    set_health(Health::Diverged, fmt("diverged (speed %.1f m/s or non-finite state): reset to the last good pose, "
-                                     "re-initialising", speed));
+    set_health(Health::Diverged,
+               fmt("diverged (speed %.1f m/s or non-finite state): reset to the last good pose, "
+                   "re-initialising",
+                   speed));
     res.status = FrameResult::Status::NoMatch;
   }
-  const bool good = res.status == FrameResult::Status::Ok || res.status == FrameResult::Status::MapInitialised;
+  const bool good =
+      res.status == FrameResult::Status::Ok || res.status == FrameResult::Status::MapInitialised;
   if (good) {
     // 7. Grow the map with the registered points (not while tracking without IMU, nor in the
     //    first half of a re-initialisation), keep it bounded around the robot.
     t0 = Clock::now();
     const Eigen::Matrix3f R = state_.R.cast<float>();
     const Eigen::Vector3f p = state_.p.cast<float>();
-    const bool frozen = imu_out || health_ == Health::ClockJump || health_ == Health::Diverged ||
-                        (health_ == Health::Reinitialising && reinit_left_ > cfg_.reinit_frames / 2);
+    const bool frozen =
+        imu_out || health_ == Health::ClockJump || health_ == Health::Diverged ||
+        (health_ == Health::Reinitialising && reinit_left_ > cfg_.reinit_frames / 2);
     if (!frozen) {
       for (auto& q : sub_) q = R * q + p;
       map_.insert(sub_);
@@ -482,7 +529,9 @@ FrameResult LidarInertialOdometry::add_frame(const LidarFrame& f, double arrival
     // 8. Health after a registered frame.
     if (res.weak_directions > 0) ++cnt_.frames_degenerate;
     if (health_ == Health::ClockJump || health_ == Health::Diverged) {
-      if (!imu_out) set_health(Health::Reinitialising, std::string("re-initialising after ") + to_string(health_) + ": " + reason_);
+      if (!imu_out)
+        set_health(Health::Reinitialising,
+                   std::string("re-initialising after ") + to_string(health_) + ": " + reason_);
     } else if (health_ == Health::Reinitialising) {
       if (--reinit_left_ <= 0) set_health(Health::Ok, "");
     } else if (!imu_out) {

@@ -19,7 +19,8 @@ bool PointToPlane::fit(const VoxelMap::Knn& nn, Plane& out) const {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es;
   es.computeDirect(C);
   // Neighbours along a line (one scan ring on the ground) fit any plane through that line: the
-  // normal is then arbitrary. Require a clearly 2-D spread: smallest eigenvalue well below the middle one.
+  // normal is then arbitrary. Require a clearly 2-D spread: smallest eigenvalue well below the
+  // middle one.
   const Eigen::Vector3f ev = es.eigenvalues();
   if (ev(0) > static_cast<float>(cfg_.max_flatness) * ev(1)) return false;
   const Eigen::Vector3f n = es.eigenvectors().col(0).normalized();  // smallest eigenvalue
@@ -32,8 +33,8 @@ bool PointToPlane::fit(const VoxelMap::Knn& nn, Plane& out) const {
 }
 
 PlaneSystem PointToPlane::build(const VoxelMap& map, const std::vector<Eigen::Vector3f>& pts,
-                                const Eigen::Matrix3d& R, const Eigen::Vector3d& p, std::vector<Plane>* planes,
-                                bool reuse) const {
+                                const Eigen::Matrix3d& R, const Eigen::Vector3d& p,
+                                std::vector<Plane>* planes, bool reuse) const {
   PlaneSystem sys;
   if (planes && !reuse) planes->assign(pts.size(), Plane{});
   const Eigen::Matrix3f Rf = R.cast<float>();

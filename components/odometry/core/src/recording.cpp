@@ -18,14 +18,18 @@ class Writer {
     if (!out_) throw std::runtime_error(path + ": cannot open for writing");
   }
   template <class T>
-  void put(const T& v) { out_.write(reinterpret_cast<const char*>(&v), sizeof(T)); }
+  void put(const T& v) {
+    out_.write(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
   void str(const std::string& s) {
     put(static_cast<std::uint32_t>(s.size()));
     out_.write(s.data(), static_cast<std::streamsize>(s.size()));
   }
   void pose(const Eigen::Isometry3d& T) {
     const Eigen::Quaterniond q(T.rotation());
-    for (double v : {T.translation().x(), T.translation().y(), T.translation().z(), q.w(), q.x(), q.y(), q.z()}) put(v);
+    for (double v : {T.translation().x(), T.translation().y(), T.translation().z(), q.w(), q.x(),
+                     q.y(), q.z()})
+      put(v);
   }
   void vec(const Eigen::Vector3d& v) { put(v.x()), put(v.y()), put(v.z()); }
   void finish() {
@@ -46,12 +50,14 @@ class Reader {
   template <class T>
   T get(const char* what) {
     T v;
-    if (!in_.read(reinterpret_cast<char*>(&v), sizeof(T))) throw std::runtime_error(path_ + ": truncated at " + what);
+    if (!in_.read(reinterpret_cast<char*>(&v), sizeof(T)))
+      throw std::runtime_error(path_ + ": truncated at " + what);
     return v;
   }
   std::uint64_t count(const char* what, std::uint64_t max) {
     const auto n = get<std::uint64_t>(what);
-    if (n > max) throw std::runtime_error(path_ + ": absurd " + what + " count " + std::to_string(n));
+    if (n > max)
+      throw std::runtime_error(path_ + ": absurd " + what + " count " + std::to_string(n));
     return n;
   }
   std::string str(const char* what) {
@@ -96,7 +102,8 @@ void Recording::save(const std::string& path) const {
   for (const auto& f : frames) {
     w.put(f.stamp);
     w.put(static_cast<std::uint32_t>(f.points.size()));
-    for (const auto& p : f.points) w.put(p.p.x()), w.put(p.p.y()), w.put(p.p.z()), w.put(p.intensity), w.put(p.t);
+    for (const auto& p : f.points)
+      w.put(p.p.x()), w.put(p.p.y()), w.put(p.p.z()), w.put(p.intensity), w.put(p.t);
   }
   w.finish();
 }
@@ -105,16 +112,19 @@ Recording Recording::load(const std::string& path) {
   Reader r(path);
   char magic[8];
   for (char& c : magic) c = r.get<char>("magic");
-  if (std::memcmp(magic, kMagic, 8) != 0) throw std::runtime_error(path + ": not a PERAL recording (bad magic)");
+  if (std::memcmp(magic, kMagic, 8) != 0)
+    throw std::runtime_error(path + ": not a PERAL recording (bad magic)");
   const auto version = r.get<std::uint32_t>("version");
-  if (version != kVersion) throw std::runtime_error(path + ": unsupported version " + std::to_string(version));
+  if (version != kVersion)
+    throw std::runtime_error(path + ": unsupported version " + std::to_string(version));
   Recording rec;
   rec.name = r.str("name");
   rec.initial_lidar = r.pose("initial pose");
   rec.imu.resize(r.count("imu", 100'000'000));
   for (auto& s : rec.imu) s.t = r.get<double>("imu"), s.gyro = r.vec("imu"), s.acc = r.vec("imu");
   rec.truth.resize(r.count("truth", 100'000'000));
-  for (auto& s : rec.truth) s.t = r.get<double>("truth"), s.lidar = r.pose("truth"), s.pivot = r.vec("truth");
+  for (auto& s : rec.truth)
+    s.t = r.get<double>("truth"), s.lidar = r.pose("truth"), s.pivot = r.vec("truth");
   rec.frames.resize(r.count("frames", 10'000'000));
   for (auto& f : rec.frames) {
     f.stamp = r.get<double>("frame");
@@ -135,14 +145,17 @@ TruthSample Recording::truth_at(double t) const {
   if (truth.empty()) return {};
   if (t <= truth.front().t) return truth.front();
   if (t >= truth.back().t) return truth.back();
-  auto it = std::lower_bound(truth.begin(), truth.end(), t, [](const TruthSample& s, double v) { return s.t < v; });
+  auto it = std::lower_bound(truth.begin(), truth.end(), t,
+                             [](const TruthSample& s, double v) { return s.t < v; });
   const TruthSample& b = *it;
   const TruthSample& a = *(it - 1);
   const double u = (t - a.t) / std::max(1e-12, b.t - a.t);
   TruthSample s;
   s.t = t;
   s.lidar.translation() = (1 - u) * a.lidar.translation() + u * b.lidar.translation();
-  s.lidar.linear() = Eigen::Quaterniond(a.lidar.rotation()).slerp(u, Eigen::Quaterniond(b.lidar.rotation())).toRotationMatrix();
+  s.lidar.linear() = Eigen::Quaterniond(a.lidar.rotation())
+                         .slerp(u, Eigen::Quaterniond(b.lidar.rotation()))
+                         .toRotationMatrix();
   s.pivot = (1 - u) * a.pivot + u * b.pivot;
   return s;
 }

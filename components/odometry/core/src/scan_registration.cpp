@@ -6,7 +6,8 @@
 
 namespace peral::odom {
 
-RegistrationResult ScanRegistration::align(const VoxelMap& map, const std::vector<Eigen::Vector3f>& source,
+RegistrationResult ScanRegistration::align(const VoxelMap& map,
+                                           const std::vector<Eigen::Vector3f>& source,
                                            const Eigen::Isometry3d& initial) const {
   RegistrationResult res;
   Eigen::Matrix3d R = initial.rotation();

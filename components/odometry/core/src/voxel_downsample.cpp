@@ -4,7 +4,8 @@
 
 namespace peral::odom {
 
-void VoxelDownsample::apply(const std::vector<Eigen::Vector3f>& pts, std::vector<std::uint32_t>& keep) {
+void VoxelDownsample::apply(const std::vector<Eigen::Vector3f>& pts,
+                            std::vector<std::uint32_t>& keep) {
   keep.clear();
   if (res_ <= 0) {
     for (std::uint32_t i = 0; i < pts.size(); ++i) keep.push_back(i);
@@ -25,7 +26,10 @@ void VoxelDownsample::apply(const std::vector<Eigen::Vector3f>& pts, std::vector
   const float inv = static_cast<float>(1.0 / res_);
   for (std::uint32_t i = 0; i < pts.size(); ++i) {
     const auto& p = pts[i];
-    const auto u = [](float v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v)) + (1 << 20)) & 0x1FFFFF; };
+    const auto u = [](float v) {
+      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v)) + (1 << 20)) &
+             0x1FFFFF;
+    };
     const std::uint64_t key = (u(p.x() * inv) << 42) | (u(p.y() * inv) << 21) | u(p.z() * inv);
     std::uint64_t h = key * 0x9E3779B97F4A7C15ULL;
     std::size_t s = static_cast<std::size_t>(h >> 20) & mask;

@@ -17,19 +17,22 @@ std::size_t hash_key(std::uint64_t k) {
 
 }  // namespace
 
-VoxelMap::VoxelMap(VoxelMapConfig cfg) : cfg_(cfg), inv_res_(static_cast<float>(1.0 / cfg.resolution)) {
+VoxelMap::VoxelMap(VoxelMapConfig cfg)
+    : cfg_(cfg), inv_res_(static_cast<float>(1.0 / cfg.resolution)) {
   cfg_.max_points_per_voxel = std::max(1, cfg_.max_points_per_voxel);
   for (int x = -1; x <= 1; ++x)
     for (int y = -1; y <= 1; ++y)
       for (int z = -1; z <= 1; ++z) {
         const int l1 = std::abs(x) + std::abs(y) + std::abs(z);
-        if ((cfg_.neighbourhood <= 7 && l1 > 1) || (cfg_.neighbourhood > 7 && cfg_.neighbourhood < 27 && l1 > 2))
+        if ((cfg_.neighbourhood <= 7 && l1 > 1) ||
+            (cfg_.neighbourhood > 7 && cfg_.neighbourhood < 27 && l1 > 2))
           continue;
         offsets_.push_back({x, y, z});
       }
   // Centre first: most neighbours come from there.
   std::stable_sort(offsets_.begin(), offsets_.end(), [](const auto& a, const auto& b) {
-    return std::abs(a[0]) + std::abs(a[1]) + std::abs(a[2]) < std::abs(b[0]) + std::abs(b[1]) + std::abs(b[2]);
+    return std::abs(a[0]) + std::abs(a[1]) + std::abs(a[2]) <
+           std::abs(b[0]) + std::abs(b[1]) + std::abs(b[2]);
   });
   rehash(1 << 14);
 }
@@ -40,7 +43,8 @@ std::uint64_t VoxelMap::pack(int x, int y, int z) {
 }
 
 std::uint64_t VoxelMap::key_of(const Eigen::Vector3f& p) const {
-  return pack(static_cast<int>(std::floor(p.x() * inv_res_)), static_cast<int>(std::floor(p.y() * inv_res_)),
+  return pack(static_cast<int>(std::floor(p.x() * inv_res_)),
+              static_cast<int>(std::floor(p.y() * inv_res_)),
               static_cast<int>(std::floor(p.z() * inv_res_)));
 }
 
@@ -63,7 +67,8 @@ void VoxelMap::table_insert(std::uint64_t key, int idx) {
 void VoxelMap::rehash(std::size_t buckets) {
   tkeys_.assign(buckets, kEmpty);
   tvals_.assign(buckets, -1);
-  for (std::size_t i = 0; i < voxels_.size(); ++i) table_insert(voxels_[i].key, static_cast<int>(i));
+  for (std::size_t i = 0; i < voxels_.size(); ++i)
+    table_insert(voxels_[i].key, static_cast<int>(i));
 }
 
 void VoxelMap::insert(const std::vector<Eigen::Vector3f>& world_points) {
@@ -146,7 +151,8 @@ void VoxelMap::clear() {
 }
 
 std::size_t VoxelMap::memory_bytes() const {
-  std::size_t b = tkeys_.size() * (sizeof(std::uint64_t) + sizeof(int)) + voxels_.capacity() * sizeof(Voxel);
+  std::size_t b =
+      tkeys_.size() * (sizeof(std::uint64_t) + sizeof(int)) + voxels_.capacity() * sizeof(Voxel);
   for (const auto& v : voxels_) b += v.pts.capacity() * sizeof(Eigen::Vector3f);
   return b;
 }

@@ -11,12 +11,18 @@ namespace peral::planner {
 
 const char* to_string(PlanStatus s) {
   switch (s) {
-    case PlanStatus::Ok: return "ok";
-    case PlanStatus::StartOutside: return "start outside map";
-    case PlanStatus::GoalOutside: return "goal outside map";
-    case PlanStatus::GoalBlocked: return "goal blocked";
-    case PlanStatus::StartBlocked: return "start blocked";
-    case PlanStatus::Unreachable: return "unreachable";
+    case PlanStatus::Ok:
+      return "ok";
+    case PlanStatus::StartOutside:
+      return "start outside map";
+    case PlanStatus::GoalOutside:
+      return "goal outside map";
+    case PlanStatus::GoalBlocked:
+      return "goal blocked";
+    case PlanStatus::StartBlocked:
+      return "start blocked";
+    case PlanStatus::Unreachable:
+      return "unreachable";
   }
   return "?";
 }
@@ -46,7 +52,8 @@ bool line_clear(const Costmap& m, Point2 a, Point2 b) {
   for (int s = 0; s <= n; ++s) {
     const double f = static_cast<double>(s) / n;
     int i, j;
-    if (!m.to_index(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), i, j) || m.lethal(i, j)) return false;
+    if (!m.to_index(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), i, j) || m.lethal(i, j))
+      return false;
     if (m.blocked(i, j) && m.distance(i, j) < floor_dist) return false;
   }
   return true;
@@ -63,9 +70,10 @@ std::string where(Point2 p) {
 
 PlanResult AStarPlanner::plan(const Costmap& m, Point2 start, Point2 goal, const AStarConfig& cfg) {
   PlanResult r;
-  const std::string bounds = m.empty() ? "empty map"
-                                       : "map x " + where({m.origin_x(), m.origin_x() + m.width() * m.resolution()}) +
-                                             " y " + where({m.origin_y(), m.origin_y() + m.height() * m.resolution()});
+  const std::string bounds =
+      m.empty() ? "empty map"
+                : "map x " + where({m.origin_x(), m.origin_x() + m.width() * m.resolution()}) +
+                      " y " + where({m.origin_y(), m.origin_y() + m.height() * m.resolution()});
   int si, sj, gi, gj;
   // 1. Validate start and goal.
   if (!m.to_index(start.x, start.y, si, sj)) {
@@ -121,7 +129,8 @@ PlanResult AStarPlanner::plan(const Costmap& m, Point2 start, Point2 goal, const
     for (int k = 0; k < 8; ++k) {
       const int ni = ci + kDi[k], nj = cj + kDj[k];
       if (!enterable(m, ni, nj, cur_dist, cur_blocked)) continue;
-      if (k >= 4 && (m.lethal(ci + kDi[k], cj) || m.lethal(ci, cj + kDj[k]))) continue;  // no corner cutting
+      if (k >= 4 && (m.lethal(ci + kDi[k], cj) || m.lethal(ci, cj + kDj[k])))
+        continue;  // no corner cutting
       const std::int32_t ni_idx = nj * w + ni;
       if (closed[ni_idx]) continue;
       const double step = (k < 4 ? 1.0 : std::sqrt(2.0)) * res;
@@ -135,8 +144,9 @@ PlanResult AStarPlanner::plan(const Costmap& m, Point2 start, Point2 goal, const
   }
   if (!found) {
     r.status = PlanStatus::Unreachable;
-    r.text = "no path from " + where(start) + " to " + where(goal) + " (" + std::to_string(r.expanded) +
-             " cells searched" + (r.expanded >= cfg.max_expansions ? ", search limit hit)" : ")");
+    r.text = "no path from " + where(start) + " to " + where(goal) + " (" +
+             std::to_string(r.expanded) + " cells searched" +
+             (r.expanded >= cfg.max_expansions ? ", search limit hit)" : ")");
     return r;
   }
   // 3. Cells -> points, exact endpoints.
@@ -171,13 +181,15 @@ PlanResult AStarPlanner::plan(const Costmap& m, Point2 start, Point2 goal, const
     }
   }
   r.status = PlanStatus::Ok;
-  r.text = "path of " + std::to_string(r.length).substr(0, 5) + " m, " + std::to_string(r.expanded) + " cells searched";
+  r.text = "path of " + std::to_string(r.length).substr(0, 5) + " m, " +
+           std::to_string(r.expanded) + " cells searched";
   return r;
 }
 
 bool AStarPlanner::blocked(const Costmap& m, const std::vector<Point2>& path, std::size_t from) {
   // The first robot radius of the path may lie in the band (the robot stands there).
-  const std::size_t grace = from + 2 * static_cast<std::size_t>(std::ceil(m.robot_radius() / (0.5 * m.resolution())));
+  const std::size_t grace =
+      from + 2 * static_cast<std::size_t>(std::ceil(m.robot_radius() / (0.5 * m.resolution())));
   for (std::size_t k = from; k < path.size(); ++k) {
     int i, j;
     if (!m.to_index(path[k].x, path[k].y, i, j)) continue;

@@ -7,7 +7,11 @@
 namespace peral::planner {
 
 Costmap::Costmap(double origin_x, double origin_y, int width, int height, double resolution)
-    : ox_(origin_x), oy_(origin_y), res_(resolution), w_(std::max(0, width)), h_(std::max(0, height)) {
+    : ox_(origin_x),
+      oy_(origin_y),
+      res_(resolution),
+      w_(std::max(0, width)),
+      h_(std::max(0, height)) {
   const std::size_t n = static_cast<std::size_t>(w_) * h_;
   cells_.assign(n, Cell::Unknown);
   hard_.assign(n, 0);
@@ -24,10 +28,12 @@ bool Costmap::to_index(double x, double y, int& i, int& j) const {
   return true;
 }
 
-Point2 Costmap::center(int i, int j) const { return {ox_ + (i + 0.5) * res_, oy_ + (j + 0.5) * res_}; }
+Point2 Costmap::center(int i, int j) const {
+  return {ox_ + (i + 0.5) * res_, oy_ + (j + 0.5) * res_};
+}
 
-void Costmap::inflate(double robot_radius, double cost_radius, double cost_scale, double unknown_cost,
-                      bool unknown_is_obstacle) {
+void Costmap::inflate(double robot_radius, double cost_radius, double cost_scale,
+                      double unknown_cost, bool unknown_is_obstacle) {
   radius_ = robot_radius;
   const float inf = std::numeric_limits<float>::infinity();
   for (std::size_t k = 0; k < cells_.size(); ++k) {
@@ -42,7 +48,8 @@ void Costmap::inflate(double robot_radius, double cost_radius, double cost_scale
   };
   for (int j = 0; j < h_; ++j)
     for (int i = 0; i < w_; ++i) {
-      relax(i, j, -1, 0, d1), relax(i, j, 0, -1, d1), relax(i, j, -1, -1, d2), relax(i, j, 1, -1, d2);
+      relax(i, j, -1, 0, d1), relax(i, j, 0, -1, d1), relax(i, j, -1, -1, d2),
+          relax(i, j, 1, -1, d2);
     }
   for (int j = h_ - 1; j >= 0; --j)
     for (int i = w_ - 1; i >= 0; --i) {

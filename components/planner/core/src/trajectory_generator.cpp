@@ -14,7 +14,9 @@ constexpr double kPi = std::numbers::pi;
 constexpr int kPointsPerLap = 4000;
 using Poly = std::vector<Point2>;
 
-double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
+double wrap(double a) {
+  return std::remainder(a, 2.0 * kPi);
+}
 
 /// One lap of a closed shape in the local frame (start at the origin heading +x), without the
 /// closing point.
@@ -54,7 +56,8 @@ Poly smooth_polyline(const Poly& pts) {
     for (int k = 0; k < n; ++k) {
       const double t = static_cast<double>(k) / n, t2 = t * t, t3 = t2 * t;
       auto cr = [&](double a, double b, double c, double d) {
-        return 0.5 * (2 * b + (-a + c) * t + (2 * a - 5 * b + 4 * c - d) * t2 + (-a + 3 * b - 3 * c + d) * t3);
+        return 0.5 * (2 * b + (-a + c) * t + (2 * a - 5 * b + 4 * c - d) * t2 +
+                      (-a + 3 * b - 3 * c + d) * t3);
       };
       out.push_back({cr(p0.x, p1.x, p2.x, p3.x), cr(p0.y, p1.y, p2.y, p3.y)});
     }
@@ -67,7 +70,9 @@ struct Profile {
   double V, Tr, T, L;
   /// Arc length and speed at time t (raised-cosine ramps).
   void at(double t, double& s, double& v) const {
-    auto ramp_s = [this](double tau) { return 0.5 * V * (tau - Tr / kPi * std::sin(kPi * tau / Tr)); };
+    auto ramp_s = [this](double tau) {
+      return 0.5 * V * (tau - Tr / kPi * std::sin(kPi * tau / Tr));
+    };
     auto ramp_v = [this](double tau) { return 0.5 * V * (1.0 - std::cos(kPi * tau / Tr)); };
     t = std::clamp(t, 0.0, T);
     if (t < Tr) {
@@ -82,7 +87,8 @@ struct Profile {
 
 }  // namespace
 
-bool TrajectoryGenerator::load_csv(const std::string& path, std::vector<Point2>& out, std::string* error) {
+bool TrajectoryGenerator::load_csv(const std::string& path, std::vector<Point2>& out,
+                                   std::string* error) {
   std::ifstream f(path);
   if (!f) {
     if (error) *error = "cannot open path file '" + path + "'";
@@ -100,14 +106,17 @@ bool TrajectoryGenerator::load_csv(const std::string& path, std::vector<Point2>&
     double x, y;
     if (!(is >> x >> y) || !std::isfinite(x) || !std::isfinite(y)) {
       if (out.empty() && lineno == 1) continue;  // header line
-      if (error) *error = path + ":" + std::to_string(lineno) + ": expected 'x,y', got '" + line + "'";
+      if (error)
+        *error = path + ":" + std::to_string(lineno) + ": expected 'x,y', got '" + line + "'";
       return false;
     }
-    if (!out.empty() && std::hypot(x - out.back().x, y - out.back().y) < 1e-6) continue;  // duplicate
+    if (!out.empty() && std::hypot(x - out.back().x, y - out.back().y) < 1e-6)
+      continue;  // duplicate
     out.push_back({x, y});
   }
   if (out.size() < 2) {
-    if (error) *error = path + ": needs at least 2 distinct points, got " + std::to_string(out.size());
+    if (error)
+      *error = path + ": needs at least 2 distinct points, got " + std::to_string(out.size());
     return false;
   }
   return true;
@@ -122,9 +131,12 @@ TrajectoryResult TrajectoryGenerator::generate(const TrajectoryConfig& c) {
   // 1. Validate.
   if (c.shape != "figure8" && c.shape != "circle" && c.shape != "oval" && c.shape != "file")
     return fail("shape: '" + c.shape + "' is not one of figure8, circle, oval, file");
-  if (!(c.speed > 0.0 && c.speed <= 2.0)) return fail("speed: must be in (0, 2] m/s, got " + std::to_string(c.speed));
-  if (!(c.accel > 0.0 && c.accel <= 10.0)) return fail("accel: must be in (0, 10] m/s^2, got " + std::to_string(c.accel));
-  if (c.laps < 1 || c.laps > 1000) return fail("laps: must be in [1, 1000], got " + std::to_string(c.laps));
+  if (!(c.speed > 0.0 && c.speed <= 2.0))
+    return fail("speed: must be in (0, 2] m/s, got " + std::to_string(c.speed));
+  if (!(c.accel > 0.0 && c.accel <= 10.0))
+    return fail("accel: must be in (0, 10] m/s^2, got " + std::to_string(c.accel));
+  if (c.laps < 1 || c.laps > 1000)
+    return fail("laps: must be in [1, 1000], got " + std::to_string(c.laps));
   if (!(c.sample_dt > 0.0 && c.sample_dt <= 1.0)) return fail("sample_dt: must be in (0, 1] s");
   if (!(c.figure8_diameter > 0 && c.circle_radius > 0 && c.oval_length > 0 && c.oval_width > 0))
     return fail("shape sizes must be positive");
@@ -141,14 +153,16 @@ TrajectoryResult TrajectoryGenerator::generate(const TrajectoryConfig& c) {
     const Poly lap = closed_lap(c);
     const double ch = std::cos(c.heading), sh = std::sin(c.heading);
     for (int l = 0; l < c.laps; ++l)
-      for (const auto& p : lap) poly.push_back({c.origin_x + ch * p.x - sh * p.y, c.origin_y + sh * p.x + ch * p.y});
+      for (const auto& p : lap)
+        poly.push_back({c.origin_x + ch * p.x - sh * p.y, c.origin_y + sh * p.x + ch * p.y});
     poly.push_back({c.origin_x, c.origin_y});
   }
 
   // 3. Arc length, tangent heading, curvature.
   const std::size_t n = poly.size();
   std::vector<double> s(n, 0.0), yaw(n, 0.0), kappa(n, 0.0);
-  for (std::size_t k = 1; k < n; ++k) s[k] = s[k - 1] + std::hypot(poly[k].x - poly[k - 1].x, poly[k].y - poly[k - 1].y);
+  for (std::size_t k = 1; k < n; ++k)
+    s[k] = s[k - 1] + std::hypot(poly[k].x - poly[k - 1].x, poly[k].y - poly[k - 1].y);
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t a = k == 0 ? 0 : k - 1, b = std::min(n - 1, k + 1);
     yaw[k] = std::atan2(poly[b].y - poly[a].y, poly[b].x - poly[a].x);
@@ -180,7 +194,8 @@ TrajectoryResult TrajectoryGenerator::generate(const TrajectoryConfig& c) {
     pr.at(t, sk, vk);
     const auto it = std::lower_bound(s.begin(), s.end(), sk);
     const std::size_t j = std::clamp<std::size_t>(it - s.begin(), 1, n - 1);
-    const double f = s[j] > s[j - 1] ? std::clamp((sk - s[j - 1]) / (s[j] - s[j - 1]), 0.0, 1.0) : 0.0;
+    const double f =
+        s[j] > s[j - 1] ? std::clamp((sk - s[j - 1]) / (s[j] - s[j - 1]), 0.0, 1.0) : 0.0;
     TrajSample q;
     q.t = t;
     q.x = poly[j - 1].x + f * (poly[j].x - poly[j - 1].x);

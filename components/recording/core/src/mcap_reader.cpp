@@ -68,8 +68,8 @@ bool McapReader::read_record(std::uint8_t& op, std::vector<std::uint8_t>& conten
   for (int i = 0; i < 8; ++i) len |= static_cast<std::uint64_t>(head[1 + i]) << (8 * i);
   if (len > kMaxRecord || len > file_size_ - pos_ - 9) {
     status_.state = McapReadStatus::State::Truncated;
-    status_.error = "record at offset " + std::to_string(pos_) + " (op " + std::to_string(op) + ", " +
-                    std::to_string(len) + " B) runs past the end of the file";
+    status_.error = "record at offset " + std::to_string(pos_) + " (op " + std::to_string(op) +
+                    ", " + std::to_string(len) + " B) runs past the end of the file";
     return false;
   }
   content.resize(static_cast<std::size_t>(len));
@@ -114,7 +114,8 @@ bool McapReader::handle(std::uint8_t op, const std::uint8_t* p, std::size_t n, b
       m.log_time = d.u64();
       m.publish_time = d.u64();
       if (!d.ok()) return fail("malformed message record"), false;
-      if (!channels_.count(m.channel_id)) return fail("message on unknown channel " + std::to_string(m.channel_id)), false;
+      if (!channels_.count(m.channel_id))
+        return fail("message on unknown channel " + std::to_string(m.channel_id)), false;
       const std::uint8_t* body = d.span(d.remaining());
       m.data.assign(body, body + (n - 22));
       got_message_ = true;
@@ -130,7 +131,8 @@ bool McapReader::handle(std::uint8_t op, const std::uint8_t* p, std::size_t n, b
       std::uint64_t rsize = d.u64();
       const std::uint8_t* records = d.span(rsize);
       if (!d.ok() || !records) return fail("malformed chunk record"), false;
-      if (!compression.empty()) return fail("unsupported chunk compression '" + compression + "'"), false;
+      if (!compression.empty())
+        return fail("unsupported chunk compression '" + compression + "'"), false;
       if (usize != rsize) return fail("chunk sizes disagree"), false;
       if (crc != 0 && crc32(records, rsize) != crc) return fail("chunk CRC mismatch"), false;
       chunk_.assign(records, records + rsize);
@@ -203,7 +205,9 @@ void McapReader::finish_summary() {
   std::vector<std::uint8_t> rest(static_cast<std::size_t>(file_size_ - summary_start));
   if (std::fread(rest.data(), 1, rest.size(), file_) != rest.size()) return;
   const std::size_t footer_at = rest.size() - 8 - 29;
-  if (std::memcmp(rest.data() + rest.size() - 8, mcap::kMagic, 8) != 0 || rest[footer_at] != mcap::kFooter) return;
+  if (std::memcmp(rest.data() + rest.size() - 8, mcap::kMagic, 8) != 0 ||
+      rest[footer_at] != mcap::kFooter)
+    return;
   Decoder f(rest.data() + footer_at + 9, 20);
   std::uint64_t s_start = f.u64();
   f.u64();
@@ -216,7 +220,8 @@ void McapReader::finish_summary() {
     std::uint64_t len = d.u64();
     const std::uint8_t* body = d.span(len);
     if (!body) return;
-    if (op == mcap::kStatistics) status_.summary_messages = Decoder(body, static_cast<std::size_t>(len)).u64();
+    if (op == mcap::kStatistics)
+      status_.summary_messages = Decoder(body, static_cast<std::size_t>(len)).u64();
   }
   status_.footer_ok = d.ok();
 }

@@ -10,7 +10,9 @@ namespace peral::recording {
 
 using mcap::Encoder;
 
-McapWriter::~McapWriter() { close(); }
+McapWriter::~McapWriter() {
+  close();
+}
 
 bool McapWriter::open(const std::string& path, const McapWriterOptions& opt, std::string* error) {
   close();
@@ -41,7 +43,8 @@ bool McapWriter::open(const std::string& path, const McapWriterOptions& opt, std
   return true;
 }
 
-std::uint16_t McapWriter::add_schema(const std::string& name, const std::string& encoding, const std::string& data) {
+std::uint16_t McapWriter::add_schema(const std::string& name, const std::string& encoding,
+                                     const std::string& data) {
   if (!file_ || schema_records_.size() >= 0xFFFE) return 0;
   auto id = static_cast<std::uint16_t>(schema_records_.size() + 1);
   std::vector<std::uint8_t> c;
@@ -55,7 +58,8 @@ std::uint16_t McapWriter::add_schema(const std::string& name, const std::string&
   return id;
 }
 
-std::uint16_t McapWriter::add_channel(std::uint16_t schema_id, const std::string& topic, const std::string& encoding,
+std::uint16_t McapWriter::add_channel(std::uint16_t schema_id, const std::string& topic,
+                                      const std::string& encoding,
                                       const std::map<std::string, std::string>& metadata) {
   if (!file_ || channel_records_.size() >= 0xFFFE) return 0;
   auto id = static_cast<std::uint16_t>(channel_records_.size() + 1);
@@ -103,9 +107,9 @@ void McapWriter::close_chunk() {
   Encoder e(c);
   e.u64(chunk_start_);
   e.u64(chunk_end_);
-  e.u64(chunk_.size());                      // uncompressed_size
+  e.u64(chunk_.size());                        // uncompressed_size
   e.u32(crc32(chunk_.data(), chunk_.size()));  // uncompressed_crc
-  e.str("");                                 // no compression
+  e.str("");                                   // no compression
   e.u64(chunk_.size());
   e.bytes(chunk_.data(), chunk_.size());
   put_record(mcap::kChunk, c);
@@ -237,7 +241,8 @@ void McapWriter::abandon_for_test() {
 
 void McapWriter::put(const std::vector<std::uint8_t>& bytes) {
   if (!file_) return;
-  if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size() && error_.empty())
+  if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size() &&
+      error_.empty())
     error_ = std::string("write failed: ") + std::strerror(errno);
   if (summary_started_) summary_crc_ = crc32_update(summary_crc_, bytes.data(), bytes.size());
   pos_ += bytes.size();

@@ -11,19 +11,32 @@ std::vector<std::string> tokenize(const std::string& s) {
   std::size_t i = 0;
   while (i < s.size()) {
     char c = s[i];
-    if (std::isspace(static_cast<unsigned char>(c))) { ++i; continue; }
-    if (c == '/' && i + 1 < s.size() && s[i + 1] == '/') { while (i < s.size() && s[i] != '\n') ++i; continue; }
+    if (std::isspace(static_cast<unsigned char>(c))) {
+      ++i;
+      continue;
+    }
+    if (c == '/' && i + 1 < s.size() && s[i + 1] == '/') {
+      while (i < s.size() && s[i] != '\n') ++i;
+      continue;
+    }
     if (c == '/' && i + 1 < s.size() && s[i + 1] == '*') {
       auto e = s.find("*/", i + 2);
       i = e == std::string::npos ? s.size() : e + 2;
       continue;
     }
-    if (c == '#') { while (i < s.size() && s[i] != '\n') ++i; continue; }  // #include: files are added separately
-    if (c == ':' && i + 1 < s.size() && s[i + 1] == ':') { t.emplace_back("::"); i += 2; continue; }
+    if (c == '#') {
+      while (i < s.size() && s[i] != '\n') ++i;
+      continue;
+    }  // #include: files are added separately
+    if (c == ':' && i + 1 < s.size() && s[i + 1] == ':') {
+      t.emplace_back("::");
+      i += 2;
+      continue;
+    }
     if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.') {
       std::size_t j = i;
-      while (j < s.size() && (std::isalnum(static_cast<unsigned char>(s[j])) || s[j] == '_' || s[j] == '.' ||
-                              (j == i && s[j] == '-')))
+      while (j < s.size() && (std::isalnum(static_cast<unsigned char>(s[j])) || s[j] == '_' ||
+                              s[j] == '.' || (j == i && s[j] == '-')))
         ++j;
       t.push_back(s.substr(i, j - i));
       i = j;
@@ -37,10 +50,11 @@ std::vector<std::string> tokenize(const std::string& s) {
 
 std::string primitive(const std::string& idl) {
   static const std::map<std::string, std::string> m = {
-      {"boolean", "bool"},   {"octet", "byte"},     {"char", "char"},       {"int8", "int8"},     {"uint8", "uint8"},
-      {"int16", "int16"},    {"uint16", "uint16"},  {"int32", "int32"},     {"uint32", "uint32"}, {"int64", "int64"},
-      {"uint64", "uint64"},  {"float", "float32"},  {"double", "float64"},  {"string", "string"}, {"short", "int16"},
-      {"long", "int32"},     {"wstring", "wstring"}};
+      {"boolean", "bool"},   {"octet", "byte"},    {"char", "char"},     {"int8", "int8"},
+      {"uint8", "uint8"},    {"int16", "int16"},   {"uint16", "uint16"}, {"int32", "int32"},
+      {"uint32", "uint32"},  {"int64", "int64"},   {"uint64", "uint64"}, {"float", "float32"},
+      {"double", "float64"}, {"string", "string"}, {"short", "int16"},   {"long", "int32"},
+      {"wstring", "wstring"}};
   auto it = m.find(idl);
   return it == m.end() ? "" : it->second;
 }
@@ -68,21 +82,29 @@ struct Parser {
   }
   std::string take() { return i < t.size() ? t[i++] : std::string(); }
   bool expect(const std::string& s) {
-    if (peek() == s) { ++i; return true; }
-    if (err.empty()) err = "expected '" + s + "' before '" + peek() + "' (token " + std::to_string(i) + ")";
+    if (peek() == s) {
+      ++i;
+      return true;
+    }
+    if (err.empty())
+      err = "expected '" + s + "' before '" + peek() + "' (token " + std::to_string(i) + ")";
     return false;
   }
   // A scoped name: ident (:: ident)*
   std::vector<std::string> scoped() {
     std::vector<std::string> parts{take()};
-    while (peek() == "::") { ++i; parts.push_back(take()); }
+    while (peek() == "::") {
+      ++i;
+      parts.push_back(take());
+    }
     return parts;
   }
 };
 
 }  // namespace
 
-bool Ros2MsgCatalog::add_idl(const std::string& source, const std::string& idl, std::string* error) {
+bool Ros2MsgCatalog::add_idl(const std::string& source, const std::string& idl,
+                             std::string* error) {
   auto tokens = tokenize(idl);
   Parser p{tokens, 0, {}};
   std::vector<std::string> scope;
@@ -111,7 +133,8 @@ bool Ros2MsgCatalog::add_idl(const std::string& source, const std::string& idl, 
       if (scope.empty() || type.empty()) return bad("unsupported const " + name);
       const std::string& mod = scope.back();
       const std::string suffix = "_Constants";
-      if (mod.size() > suffix.size() && mod.compare(mod.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      if (mod.size() > suffix.size() &&
+          mod.compare(mod.size() - suffix.size(), suffix.size(), suffix) == 0) {
         auto owner = scope;
         owner.back() = mod.substr(0, mod.size() - suffix.size());
         structs_[slash_name(owner)].constants.push_back(type + " " + name + "=" + value);
@@ -129,11 +152,15 @@ bool Ros2MsgCatalog::add_idl(const std::string& source, const std::string& idl, 
           if (!p.expect("<")) return bad("");
           auto inner = p.scoped();
           std::string bound;
-          if (p.peek() == ",") { p.take(); bound = p.take(); }
+          if (p.peek() == ",") {
+            p.take();
+            bound = p.take();
+          }
           if (!p.expect(">")) return bad("");
           std::string prim = inner.size() == 1 ? primitive(inner[0]) : "";
           if (prim.empty()) f.nested = slash_name(inner);
-          f.type = (prim.empty() ? short_name(f.nested) : prim) + (bound.empty() ? "[]" : "[<=" + bound + "]");
+          f.type = (prim.empty() ? short_name(f.nested) : prim) +
+                   (bound.empty() ? "[]" : "[<=" + bound + "]");
         } else {
           auto parts = p.scoped();
           if (parts.size() == 2 && parts[0] == "unsigned") parts = {"u" + parts[1]};
@@ -180,7 +207,8 @@ void Ros2MsgCatalog::collect(const std::string& name, std::vector<std::string>& 
   auto it = structs_.find(name);
   if (it == structs_.end()) return;
   for (auto& f : it->second.fields) {
-    if (f.nested.empty() || std::find(order.begin(), order.end(), f.nested) != order.end()) continue;
+    if (f.nested.empty() || std::find(order.begin(), order.end(), f.nested) != order.end())
+      continue;
     order.push_back(f.nested);
     collect(f.nested, order);
   }
@@ -192,8 +220,9 @@ std::string Ros2MsgCatalog::schema(const std::string& name) const {
   std::vector<std::string> deps;
   collect(name, deps);
   for (auto& d : deps)
-    out += "================================================================================\nMSG: " + short_name(d) + "\n" +
-           definition(d);
+    out +=
+        "================================================================================\nMSG: " +
+        short_name(d) + "\n" + definition(d);
   return out;
 }
 

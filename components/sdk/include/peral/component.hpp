@@ -30,7 +30,7 @@ struct ComponentInfo {
 
 /// Export `Class` as component type `type_name` (a string literal) with a one-line summary.
 #define PERAL_REGISTER_COMPONENT(Class, type_name, summary_text)                                   \
-  extern "C" __attribute__((visibility("default"))) const ::peral::ComponentInfo*                 \
+  extern "C" __attribute__((visibility("default"))) const ::peral::ComponentInfo*                  \
   peral_component_info() {                                                                         \
     static const ::peral::ComponentInfo info{::peral::kSdkAbi, type_name, summary_text,            \
                                              []() -> ::peral::Component* { return new Class(); }}; \

@@ -31,25 +31,56 @@ struct ParamDecl {
   std::string doc;            ///< one line
   std::string default_value;  ///< YAML text of the default
   bool required{false};
-  std::vector<std::string> choices;                ///< non-empty for enumerations
-  std::optional<Range> range;                      ///< numeric params: valid values (each element of a list)
-  std::function<void(const YAML::Node&)> assign;   ///< converts and stores; throws on bad type, ConfigError on NaN
-  std::function<void()> validate;                  ///< with `range`: checks the stored value; throws ConfigError
+  std::vector<std::string> choices;  ///< non-empty for enumerations
+  std::optional<Range> range;        ///< numeric params: valid values (each element of a list)
+  std::function<void(const YAML::Node&)>
+      assign;                      ///< converts and stores; throws on bad type, ConfigError on NaN
+  std::function<void()> validate;  ///< with `range`: checks the stored value; throws ConfigError
 };
 
 enum class DiagLevel : std::uint8_t { Ok = 0, Warn = 1, Error = 2 };
 
 namespace detail {
-template <class T> struct ParamTypeName { static constexpr const char* value = "yaml"; };
-template <> struct ParamTypeName<bool> { static constexpr const char* value = "bool"; };
-template <> struct ParamTypeName<int> { static constexpr const char* value = "int"; };
-template <> struct ParamTypeName<std::int64_t> { static constexpr const char* value = "int"; };
-template <> struct ParamTypeName<std::uint64_t> { static constexpr const char* value = "uint"; };
-template <> struct ParamTypeName<double> { static constexpr const char* value = "double"; };
-template <> struct ParamTypeName<std::string> { static constexpr const char* value = "string"; };
-template <> struct ParamTypeName<std::vector<double>> { static constexpr const char* value = "list<double>"; };
-template <> struct ParamTypeName<std::vector<std::string>> { static constexpr const char* value = "list<string>"; };
-template <> struct ParamTypeName<YAML::Node> { static constexpr const char* value = "map"; };
+template <class T>
+struct ParamTypeName {
+  static constexpr const char* value = "yaml";
+};
+template <>
+struct ParamTypeName<bool> {
+  static constexpr const char* value = "bool";
+};
+template <>
+struct ParamTypeName<int> {
+  static constexpr const char* value = "int";
+};
+template <>
+struct ParamTypeName<std::int64_t> {
+  static constexpr const char* value = "int";
+};
+template <>
+struct ParamTypeName<std::uint64_t> {
+  static constexpr const char* value = "uint";
+};
+template <>
+struct ParamTypeName<double> {
+  static constexpr const char* value = "double";
+};
+template <>
+struct ParamTypeName<std::string> {
+  static constexpr const char* value = "string";
+};
+template <>
+struct ParamTypeName<std::vector<double>> {
+  static constexpr const char* value = "list<double>";
+};
+template <>
+struct ParamTypeName<std::vector<std::string>> {
+  static constexpr const char* value = "list<string>";
+};
+template <>
+struct ParamTypeName<YAML::Node> {
+  static constexpr const char* value = "map";
+};
 
 // A configured NaN is never a valid setting (it passes every `<` check and then poisons the math).
 template <class T>
@@ -58,21 +89,25 @@ void reject_nan(const std::string& key, const T& v) {
     if (std::isnan(v)) throw ConfigError(key, "NaN is not a valid value");
   } else if constexpr (std::is_same_v<T, std::vector<double>>) {
     for (std::size_t i = 0; i < v.size(); ++i)
-      if (std::isnan(v[i])) throw ConfigError(key, "element " + std::to_string(i) + " is NaN, not a valid value");
+      if (std::isnan(v[i]))
+        throw ConfigError(key, "element " + std::to_string(i) + " is NaN, not a valid value");
   }
 }
 
 /// Param types a Range can bound: numbers (not bool) and lists of doubles (each element).
 template <class T>
-inline constexpr bool kRangeable = (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) || std::is_same_v<T, std::vector<double>>;
+inline constexpr bool kRangeable =
+    (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) || std::is_same_v<T, std::vector<double>>;
 
 template <class T>
 void check_range(const std::string& key, const T& v, const Range& r, const std::string& unit) {
   if constexpr (std::is_same_v<T, std::vector<double>>) {
     for (std::size_t i = 0; i < v.size(); ++i)
-      if (!r.contains(v[i])) throw ConfigError(key, "element " + std::to_string(i) + " " + r.violation(v[i], unit));
+      if (!r.contains(v[i]))
+        throw ConfigError(key, "element " + std::to_string(i) + " " + r.violation(v[i], unit));
   } else {
-    if (!r.contains(static_cast<double>(v))) throw ConfigError(key, r.violation(static_cast<double>(v), unit));
+    if (!r.contains(static_cast<double>(v)))
+      throw ConfigError(key, r.violation(static_cast<double>(v), unit));
   }
 }
 
@@ -83,6 +118,8 @@ class PublisherBase {
   virtual void publish(std::shared_ptr<const void> msg) = 0;
   virtual const std::string& topic() const = 0;
   virtual std::size_t remote_subscribers() const = 0;
+  /// In-process subscriptions of the topic whose component has not failed.
+  virtual std::size_t local_subscribers() const = 0;
 };
 using ErasedCallback = std::function<void(const std::shared_ptr<const void>&)>;
 }  // namespace detail
@@ -105,6 +142,12 @@ class Publisher {
   void publish(T msg) const { publish(std::make_shared<const T>(std::move(msg))); }
   bool valid() const { return impl_ != nullptr; }
   const std::string& topic() const { return impl_->topic(); }
+  /// Readers of the topic now: in-process (live components) plus matched DDS readers. Lets a
+  /// publisher skip building an expensive message nobody reads (keep it dirty: a reader that
+  /// joins later gets it on the next period).
+  std::size_t subscribers() const {
+    return impl_ ? impl_->local_subscribers() + impl_->remote_subscribers() : 0;
+  }
 
  private:
   std::shared_ptr<detail::PublisherBase> impl_;
@@ -117,19 +160,23 @@ class Context {
   // ---- parameters: bind YAML `params:` entries to config struct fields ----
   /// Optional parameter: `value` holds the default and receives the configured value.
   template <class T>
-  void param(const std::string& key, T& value, const std::string& doc, const std::string& unit = "") {
+  void param(const std::string& key, T& value, const std::string& doc,
+             const std::string& unit = "") {
     declare_param(make_decl(key, value, doc, unit, false, std::nullopt));
   }
   /// Numeric parameter with its valid values: the host refuses anything outside `range` (the
   /// default included) in `run` and `check` alike, naming file, line, key, bounds and value.
   template <class T>
-  void param(const std::string& key, T& value, const std::string& doc, const std::string& unit, const Range& range) {
-    static_assert(detail::kRangeable<T>, "a Range bounds numeric params (or lists of doubles) only");
+  void param(const std::string& key, T& value, const std::string& doc, const std::string& unit,
+             const Range& range) {
+    static_assert(detail::kRangeable<T>,
+                  "a Range bounds numeric params (or lists of doubles) only");
     declare_param(make_decl(key, value, doc, unit, false, range));
   }
   /// Required parameter: configuring without it is an error naming the key.
   template <class T>
-  void required_param(const std::string& key, T& value, const std::string& doc, const std::string& unit = "") {
+  void required_param(const std::string& key, T& value, const std::string& doc,
+                      const std::string& unit = "") {
     declare_param(make_decl(key, value, doc, unit, true, std::nullopt));
   }
   /// String parameter restricted to `choices`.
@@ -179,15 +226,17 @@ class Context {
 
  protected:
   virtual void declare_param(ParamDecl decl) = 0;
-  virtual std::shared_ptr<detail::PublisherBase> make_publisher(const std::string& topic, const TypeOps& ops,
+  virtual std::shared_ptr<detail::PublisherBase> make_publisher(const std::string& topic,
+                                                                const TypeOps& ops,
                                                                 const Qos& qos) = 0;
   virtual void make_subscription(const std::string& topic, const TypeOps& ops, const Qos& qos,
                                  detail::ErasedCallback cb) = 0;
 
  private:
   template <class T>
-  static ParamDecl make_decl(const std::string& key, T& value, const std::string& doc, const std::string& unit,
-                             bool required, const std::optional<Range>& range) {
+  static ParamDecl make_decl(const std::string& key, T& value, const std::string& doc,
+                             const std::string& unit, bool required,
+                             const std::optional<Range>& range) {
     ParamDecl d;
     d.key = key;
     d.type = detail::ParamTypeName<T>::value;
@@ -204,7 +253,8 @@ class Context {
       value = std::move(v);
     };
     if constexpr (detail::kRangeable<T>)
-      if (range) d.validate = [&value, key, r = *range, unit] { detail::check_range(key, value, r, unit); };
+      if (range)
+        d.validate = [&value, key, r = *range, unit] { detail::check_range(key, value, r, unit); };
     return d;
   }
 };

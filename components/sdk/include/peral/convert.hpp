@@ -42,7 +42,8 @@ inline geometry_msgs::msg::Pose to_msg(const Eigen::Isometry3d& T) {
 inline Eigen::Isometry3d to_eigen(const geometry_msgs::msg::Pose& p) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation() = Eigen::Vector3d(p.position().x(), p.position().y(), p.position().z());
-  Eigen::Quaterniond q(p.orientation().w(), p.orientation().x(), p.orientation().y(), p.orientation().z());
+  Eigen::Quaterniond q(p.orientation().w(), p.orientation().x(), p.orientation().y(),
+                       p.orientation().z());
   if (q.norm() < 1e-9) q = Eigen::Quaterniond::Identity();
   T.linear() = q.normalized().toRotationMatrix();
   return T;
@@ -54,6 +55,8 @@ inline geometry_msgs::msg::Vector3 to_msg_vec(const Eigen::Vector3d& v) {
   m.z(v.z());
   return m;
 }
-inline Eigen::Vector3d to_eigen(const geometry_msgs::msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
+inline Eigen::Vector3d to_eigen(const geometry_msgs::msg::Vector3& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 }  // namespace peral

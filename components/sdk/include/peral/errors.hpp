@@ -7,7 +7,8 @@ namespace peral {
 /// A configuration problem. `key` names the offending param (the host adds file and line).
 class ConfigError : public std::runtime_error {
  public:
-  ConfigError(std::string key, const std::string& what) : std::runtime_error(what), key_(std::move(key)) {}
+  ConfigError(std::string key, const std::string& what)
+      : std::runtime_error(what), key_(std::move(key)) {}
   const std::string& key() const { return key_; }
 
  private:

@@ -41,17 +41,18 @@ struct TotalTypeSupport final : Base {
 
 template <class T>
 const TypeOps& type_ops() {
-  static const TypeOps ops{MessageTraits<T>::name,
-                           [] { return new TotalTypeSupport<typename MessageTraits<T>::PubSubType>(); },
-                           [] { return std::static_pointer_cast<void>(std::make_shared<T>()); }};
+  static const TypeOps ops{
+      MessageTraits<T>::name,
+      [] { return new TotalTypeSupport<typename MessageTraits<T>::PubSubType>(); },
+      [] { return std::static_pointer_cast<void>(std::make_shared<T>()); }};
   return ops;
 }
 
 }  // namespace peral
 
-#define PERAL_MESSAGE(T)                                \
-  template <>                                           \
-  struct peral::MessageTraits<T> {                      \
-    static constexpr const char* name = #T;             \
-    using PubSubType = T##PubSubType;                   \
+#define PERAL_MESSAGE(T)                    \
+  template <>                               \
+  struct peral::MessageTraits<T> {          \
+    static constexpr const char* name = #T; \
+    using PubSubType = T##PubSubType;       \
   };

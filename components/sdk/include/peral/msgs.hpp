@@ -44,10 +44,11 @@ struct MessageList {
 /// Every topic type above, for tools that handle any of them (echo, record, play).
 using AllMessages =
     MessageList<std_msgs::msg::Header, geometry_msgs::msg::PoseStamped, geometry_msgs::msg::Twist,
-                geometry_msgs::msg::TwistStamped, sensor_msgs::msg::PointCloud2, sensor_msgs::msg::Imu,
-                nav_msgs::msg::Odometry, nav_msgs::msg::Path, peral::msg::WheelCommand, peral::msg::Clock,
-                peral::msg::Diagnostics, peral::msg::GroundTruth, peral::msg::MapStats, peral::msg::GroundTargets,
-                peral::msg::Octomap, peral::msg::ExcitationState, peral::msg::Reference, peral::msg::PlannerStatus,
-                peral::msg::Blob>;
+                geometry_msgs::msg::TwistStamped, sensor_msgs::msg::PointCloud2,
+                sensor_msgs::msg::Imu, nav_msgs::msg::Odometry, nav_msgs::msg::Path,
+                peral::msg::WheelCommand, peral::msg::Clock, peral::msg::Diagnostics,
+                peral::msg::GroundTruth, peral::msg::MapStats, peral::msg::GroundTargets,
+                peral::msg::Octomap, peral::msg::ExcitationState, peral::msg::Reference,
+                peral::msg::PlannerStatus, peral::msg::Blob>;
 
 }  // namespace peral

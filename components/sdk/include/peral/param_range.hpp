@@ -16,9 +16,13 @@ struct Range {
   /// [lo, hi]
   static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
   /// (0, hi]: periods, rates, sizes that must not be zero
-  static Range positive(double hi = std::numeric_limits<double>::infinity()) { return {0.0, hi, true, false}; }
+  static Range positive(double hi = std::numeric_limits<double>::infinity()) {
+    return {0.0, hi, true, false};
+  }
   /// [lo, inf)
-  static Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
+  static Range at_least(double lo) {
+    return {lo, std::numeric_limits<double>::infinity(), false, false};
+  }
 
   /// NaN is never inside.
   bool contains(double v) const {

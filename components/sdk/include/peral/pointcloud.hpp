@@ -23,8 +23,10 @@ class CloudView {
  public:
   /// nullopt with `why` filled when fields are missing/mistyped/duplicated, any offset, size, step
   /// or count is inconsistent (all checked in 64-bit arithmetic, so no value can wrap), or data is
-  /// short. Total: every PointCloud2 either yields a view whose accesses stay inside `data` or nullopt.
-  static std::optional<CloudView> make(const sensor_msgs::msg::PointCloud2& msg, std::string* why = nullptr);
+  /// short. Total: every PointCloud2 either yields a view whose accesses stay inside `data` or
+  /// nullopt.
+  static std::optional<CloudView> make(const sensor_msgs::msg::PointCloud2& msg,
+                                       std::string* why = nullptr);
 
   std::size_t size() const { return n_; }
   bool has_time() const { return off_t_ != kAbsent; }
@@ -50,8 +52,9 @@ class CloudView {
 };
 
 /// Build a PERAL-layout PointCloud2 (height 1, dense) from points.
-sensor_msgs::msg::PointCloud2 make_cloud(const std::vector<PointXYZIT>& pts, const std::string& frame_id,
-                                         std::int32_t sec, std::uint32_t nanosec);
+sensor_msgs::msg::PointCloud2 make_cloud(const std::vector<PointXYZIT>& pts,
+                                         const std::string& frame_id, std::int32_t sec,
+                                         std::uint32_t nanosec);
 /// Convenience: copy a view into a vector.
 std::vector<PointXYZIT> to_points(const CloudView& v);
 

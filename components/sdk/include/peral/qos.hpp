@@ -10,9 +10,9 @@ struct Qos {
   Kind kind{Kind::State};
   int depth{10};  ///< keep-last history depth [samples]
 
-  static Qos sensor(int depth = 5) { return {Kind::Sensor, depth}; }   ///< best effort, keep last
-  static Qos state(int depth = 10) { return {Kind::State, depth}; }    ///< reliable, keep last
-  static Qos latched() { return {Kind::Latched, 1}; }                 ///< reliable + transient local
+  static Qos sensor(int depth = 5) { return {Kind::Sensor, depth}; }  ///< best effort, keep last
+  static Qos state(int depth = 10) { return {Kind::State, depth}; }   ///< reliable, keep last
+  static Qos latched() { return {Kind::Latched, 1}; }  ///< reliable + transient local
   const char* name() const;
 };
 

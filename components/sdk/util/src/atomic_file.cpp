@@ -38,7 +38,11 @@ bool write_atomically(const std::string& path, const std::function<bool(std::ost
 
 bool write_file_atomic(const std::string& path, const std::string& content, std::string* why) {
   return write_atomically(
-      path, [&](std::ostream& out) { return static_cast<bool>(out.write(content.data(), static_cast<std::streamsize>(content.size()))); },
+      path,
+      [&](std::ostream& out) {
+        return static_cast<bool>(
+            out.write(content.data(), static_cast<std::streamsize>(content.size())));
+      },
       why);
 }
 

@@ -9,7 +9,8 @@ namespace {
 
 constexpr std::size_t kMaxLiteral = 32, kMaxRef = 264, kWindow = 8192;
 
-void flush_literals(const std::uint8_t* in, std::size_t from, std::size_t to, std::vector<std::uint8_t>& out) {
+void flush_literals(const std::uint8_t* in, std::size_t from, std::size_t to,
+                    std::vector<std::uint8_t>& out) {
   while (from < to) {
     const std::size_t len = std::min(kMaxLiteral, to - from);
     out.push_back(static_cast<std::uint8_t>(len - 1));
@@ -41,7 +42,8 @@ bool decompress(const std::uint8_t* in, std::size_t n, std::vector<std::uint8_t>
     const std::size_t dist = ((static_cast<std::size_t>(ctrl & 31) << 8) | in[ip++]) + 1;
     len += 2;
     if (dist > op || len > cap - op) return false;
-    for (std::size_t k = 0; k < len; ++k, ++op) out[op] = out[op - dist];  // may overlap: byte by byte
+    for (std::size_t k = 0; k < len; ++k, ++op)
+      out[op] = out[op - dist];  // may overlap: byte by byte
   }
   return op == cap;
 }
@@ -52,7 +54,8 @@ std::vector<std::uint8_t> compress(const std::uint8_t* in, std::size_t n) {
   std::array<std::size_t, 1 << 14> last{};  // position + 1 of the last 3-byte prefix with this hash
   std::size_t i = 0, lit = 0;
   while (i + 2 < n) {
-    const std::uint32_t key = static_cast<std::uint32_t>(in[i]) << 16 | static_cast<std::uint32_t>(in[i + 1]) << 8 | in[i + 2];
+    const std::uint32_t key = static_cast<std::uint32_t>(in[i]) << 16 |
+                              static_cast<std::uint32_t>(in[i + 1]) << 8 | in[i + 2];
     const std::size_t h = (key * 2654435761u) >> 18;
     const std::size_t cand = last[h];
     last[h] = i + 1;

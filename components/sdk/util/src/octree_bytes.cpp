@@ -24,13 +24,15 @@ struct Walk {
     pos += 2;
     int n_inner = 0;
     for (int i = 0; i < 8; ++i) {
-      const unsigned code = (bits >> (2 * i)) & 3u;  // bit 2i: free, bit 2i+1: occupied; both: inner
+      const unsigned code =
+          (bits >> (2 * i)) & 3u;  // bit 2i: free, bit 2i+1: occupied; both: inner
       if (code == 0) continue;
       ++nodes;
       n_inner += code == 3;
     }
     if (n_inner > 0 && depth + 1 >= kTreeDepth)
-      return fail("inner node below depth " + std::to_string(kTreeDepth) + " at byte " + std::to_string(pos - 2));
+      return fail("inner node below depth " + std::to_string(kTreeDepth) + " at byte " +
+                  std::to_string(pos - 2));
     for (int k = 0; k < n_inner; ++k)
       if (!binary_node(depth + 1)) return false;
     return true;
@@ -44,7 +46,9 @@ struct Walk {
     if (!std::isfinite(v)) return fail("non-finite node value at byte " + std::to_string(pos));
     const std::uint8_t mask = d[pos + 4];
     pos += 5;
-    if (mask && depth >= kTreeDepth) return fail("node below depth " + std::to_string(kTreeDepth) + " at byte " + std::to_string(pos - 5));
+    if (mask && depth >= kTreeDepth)
+      return fail("node below depth " + std::to_string(kTreeDepth) + " at byte " +
+                  std::to_string(pos - 5));
     for (int i = 0; i < 8; ++i) {
       if (!(mask >> i & 1)) continue;
       ++nodes;
@@ -92,7 +96,9 @@ struct Tokens {
 
 }  // namespace
 
-bool octree_resolution_ok(double r) { return std::isfinite(r) && r >= 1e-4 && r <= 1e3; }
+bool octree_resolution_ok(double r) {
+  return std::isfinite(r) && r >= 1e-4 && r <= 1e3;
+}
 
 OctreeBytesCheck check_octree_binary_data(const std::uint8_t* data, std::size_t n) {
   Walk w(data, data ? n : 0);
@@ -103,9 +109,11 @@ OctreeBytesCheck check_octree_binary_data(const std::uint8_t* data, std::size_t 
 OctreeBytesCheck check_octree_file(const std::uint8_t* data, std::size_t n) {
   if (!data) n = 0;
   const std::string_view text(reinterpret_cast<const char*>(data), n);
-  static constexpr std::string_view kBinary = "# Octomap OcTree binary file", kFull = "# Octomap OcTree file";
+  static constexpr std::string_view kBinary = "# Octomap OcTree binary file",
+                                    kFull = "# Octomap OcTree file";
   const bool binary = text.substr(0, kBinary.size()) == kBinary;
-  if (!binary && text.substr(0, kFull.size()) != kFull) return fail("missing '# Octomap OcTree' first line");
+  if (!binary && text.substr(0, kFull.size()) != kFull)
+    return fail("missing '# Octomap OcTree' first line");
   Tokens t{text.data(), n};
   t.skip_line();
   std::string id;
@@ -136,7 +144,8 @@ OctreeBytesCheck check_octree_file(const std::uint8_t* data, std::size_t n) {
   if (!have_data) return fail("header has no 'data' line");
   if (id != "OcTree") return fail("tree id '" + id + "' is not OcTree");
   if (!have_size || !have_res) return fail("header lacks size or res");
-  if (!octree_resolution_ok(res)) return fail("resolution " + std::to_string(res) + " outside [1e-4, 1e3] m");
+  if (!octree_resolution_ok(res))
+    return fail("resolution " + std::to_string(res) + " outside [1e-4, 1e3] m");
   const std::uint8_t* body = data + t.pos;
   const std::size_t left = n - t.pos;
   OctreeBytesCheck r;
@@ -148,7 +157,8 @@ OctreeBytesCheck check_octree_file(const std::uint8_t* data, std::size_t n) {
     r = finish(w, ok);
     if (r.ok && r.nodes != size) {
       r.ok = false;
-      r.why = "header size " + std::to_string(size) + " but the data holds " + std::to_string(r.nodes) + " nodes";
+      r.why = "header size " + std::to_string(size) + " but the data holds " +
+              std::to_string(r.nodes) + " nodes";
     }
   }
   r.consumed += t.pos;

@@ -5,8 +5,8 @@
 namespace peral::sim {
 namespace {
 
-constexpr std::array<std::string_view, kCategoryCount> kCategories{"floor",     "wall",       "ceiling",
-                                                                   "furniture", "low_object", "target"};
+constexpr std::array<std::string_view, kCategoryCount> kCategories{
+    "floor", "wall", "ceiling", "furniture", "low_object", "target"};
 constexpr std::array<std::string_view, kMaterialCount> kMaterials{
     "floor", "concrete", "wall", "wood", "fabric", "skin_clothing", "metal", "plastic", "rubber"};
 
@@ -20,8 +20,9 @@ constexpr std::array<float, kMaterialCount> kReflectivity{
     0.25f,  // wood: rough clean wood pallet 25 % [T]; desks, doors, crates, plywood ramps
     0.50f,  // fabric: assumption; textiles at 905 nm lie at 0.3-0.7 (most dyes are NIR-transparent,
             // so dark cloth is brighter than it looks)
-    0.40f,  // skin_clothing: human skin ~0.5 (light) to ~0.35 (dark) near 900 nm (Anderson & Parrish,
-            // "The optics of human skin", J. Invest. Dermatol. 77:13, 1981); clothing 0.3-0.7: 0.4
+    0.40f,  // skin_clothing: human skin ~0.5 (light) to ~0.35 (dark) near 900 nm (Anderson &
+            // Parrish, "The optics of human skin", J. Invest. Dermatol. 77:13, 1981); clothing
+            // 0.3-0.7: 0.4
     0.35f,  // metal: assumption; bare/brushed steel and aluminium reflect mostly specularly, the
             // diffuse part a LiDAR sees is ~0.2-0.5 depending on finish; painted metal: use paint
     0.50f,  // plastic: assumption; light grey/beige housings (monitors, bins)
@@ -44,12 +45,26 @@ std::optional<E> parse(const std::array<std::string_view, N>& names, std::string
 
 }  // namespace
 
-std::string_view to_string(Category c) { return kCategories.at(static_cast<std::size_t>(c)); }
-std::string_view to_string(Material m) { return kMaterials.at(static_cast<std::size_t>(m)); }
-std::optional<Category> parse_category(std::string_view s) { return parse<Category>(kCategories, s); }
-std::optional<Material> parse_material(std::string_view s) { return parse<Material>(kMaterials, s); }
-std::string category_names() { return join(kCategories); }
-std::string material_names() { return join(kMaterials); }
-float default_reflectivity(Material m) { return kReflectivity.at(static_cast<std::size_t>(m)); }
+std::string_view to_string(Category c) {
+  return kCategories.at(static_cast<std::size_t>(c));
+}
+std::string_view to_string(Material m) {
+  return kMaterials.at(static_cast<std::size_t>(m));
+}
+std::optional<Category> parse_category(std::string_view s) {
+  return parse<Category>(kCategories, s);
+}
+std::optional<Material> parse_material(std::string_view s) {
+  return parse<Material>(kMaterials, s);
+}
+std::string category_names() {
+  return join(kCategories);
+}
+std::string material_names() {
+  return join(kMaterials);
+}
+float default_reflectivity(Material m) {
+  return kReflectivity.at(static_cast<std::size_t>(m));
+}
 
 }  // namespace peral::sim

@@ -16,15 +16,22 @@ void MecanumBase::set_command(double left, double right) {
 namespace {
 /// The wheels' kinematic (v, omega) as the command convention's left/right speeds.
 double command_wheel(const MecanumConfig& c, double wl, double wr, double side) {
-  const double v = 0.5 * c.wheel_radius * (wl + wr), w = c.wheel_radius * (wr - wl) / (2.0 * (c.half_wheelbase + c.half_track));
+  const double v = 0.5 * c.wheel_radius * (wl + wr),
+               w = c.wheel_radius * (wr - wl) / (2.0 * (c.half_wheelbase + c.half_track));
   return (v + side * 0.5 * w * c.command_track) / c.command_radius;
 }
 }  // namespace
 
-double MecanumBase::wheel_left() const { return command_wheel(cfg_, wl_, wr_, -1.0); }
-double MecanumBase::wheel_right() const { return command_wheel(cfg_, wl_, wr_, 1.0); }
+double MecanumBase::wheel_left() const {
+  return command_wheel(cfg_, wl_, wr_, -1.0);
+}
+double MecanumBase::wheel_right() const {
+  return command_wheel(cfg_, wl_, wr_, 1.0);
+}
 
-double MecanumBase::max_slope() const { return std::atan(cfg_.friction / std::sqrt(2.0)); }
+double MecanumBase::max_slope() const {
+  return std::atan(cfg_.friction / std::sqrt(2.0));
+}
 
 void MecanumBase::step(double dt, double slope) {
   constexpr double g = 9.81;
@@ -32,13 +39,16 @@ void MecanumBase::step(double dt, double slope) {
   // 1. Mecanum inverse kinematics (no strafing): both wheels of a side turn at the same speed;
   //    the board drops set points below the motors' start speed and clamps at the no-load speed.
   const double lim = cfg_.max_wheel_speed;
-  auto shape = [&](double u) { return std::abs(u) < cfg_.deadband ? 0.0 : std::clamp(u, -lim, lim); };
+  auto shape = [&](double u) {
+    return std::abs(u) < cfg_.deadband ? 0.0 : std::clamp(u, -lim, lim);
+  };
   const double tl = shape((cmd_v_ - cmd_w_ * k) / r), tr = shape((cmd_v_ + cmd_w_ * k) / r);
   // 2. Wheel speed loops: exact first-order lag.
   const double a = 1.0 - std::exp(-dt / std::max(cfg_.motor_lag, 1e-4));
   wl_ += a * (tl - wl_);
   wr_ += a * (tr - wr_);
-  // 3. Roller slip: the rollers deliver η of r w, with a slow random variation (Ornstein-Uhlenbeck, 1 s).
+  // 3. Roller slip: the rollers deliver η of r w, with a slow random variation (Ornstein-Uhlenbeck,
+  // 1 s).
   slip_ += -slip_ * dt + cfg_.slip_variation * std::sqrt(2.0 * dt) * rng_.gauss();
   const double eta = cfg_.roller_efficiency * (1.0 + slip_);
   const double v_roll = eta * 0.5 * r * (wl_ + wr_);
@@ -62,7 +72,8 @@ void MecanumBase::step(double dt, double slope) {
   // 5. Body pitch from load transfer on the tyres: theta = m a h / (4 k L_x^2), nose up when
   //    accelerating forward (the rear tyres compress). Quasi-static: the tyre mode is ~20 Hz.
   const double acc = (v_ - v0) / dt;
-  pitch_ = m * acc * cfg_.com_height / (4.0 * cfg_.tyre_stiffness * cfg_.half_wheelbase * cfg_.half_wheelbase);
+  pitch_ = m * acc * cfg_.com_height /
+           (4.0 * cfg_.tyre_stiffness * cfg_.half_wheelbase * cfg_.half_wheelbase);
   // 6. Power: the traction force on four wheels, copper losses, no regeneration.
   const double tw = 0.25 * f * r / std::max(eta, 1e-3);
   auto motor = [&](double t, double u) {

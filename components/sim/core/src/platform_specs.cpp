@@ -7,20 +7,27 @@
 namespace peral::sim {
 namespace {
 
-constexpr double kPcDensity = 1200.0;  ///< [kg/m^3] polycarbonate
-constexpr double kShellRadius = 0.125; ///< [m] 25 cm shell (paper)
+constexpr double kPcDensity = 1200.0;                    ///< [kg/m^3] polycarbonate
+constexpr double kShellRadius = 0.125;                   ///< [m] 25 cm shell (paper)
 const Eigen::Vector3d kMid360Size(0.065, 0.065, 0.060);  ///< [m] datasheet
 
-double shell_mass() { return 4.0 * M_PI * kShellRadius * kShellRadius * kPeralShellThickness * kPcDensity; }
+double shell_mass() {
+  return 4.0 * M_PI * kShellRadius * kShellRadius * kPeralShellThickness * kPcDensity;
+}
 
 }  // namespace
 
-GearmotorSpec peral_gearmotor() { return GearmotorSpec{}; }
+GearmotorSpec peral_gearmotor() {
+  return GearmotorSpec{};
+}
 
 namespace {
-double armature_resistance(const GearmotorSpec& g) { return g.rated_voltage / g.stall_current; }
+double armature_resistance(const GearmotorSpec& g) {
+  return g.rated_voltage / g.stall_current;
+}
 double back_emf_constant(const GearmotorSpec& g) {  // [V per rad/s] at the output shaft
-  return (g.rated_voltage - g.no_load_current * armature_resistance(g)) / (g.no_load_rpm * 2 * M_PI / 60.0);
+  return (g.rated_voltage - g.no_load_current * armature_resistance(g)) /
+         (g.no_load_rpm * 2 * M_PI / 60.0);
 }
 /// The mecanum base's motors: the same 25D HP 12 V motor with the 34.014:1 gearbox (speed and
 /// torque scale with the ratio, counts 48 x 34.014).
@@ -54,16 +61,35 @@ std::vector<Part> peral_drive_unit_parts() {
   std::vector<Part> p{
       {"MID360", 0.265, {0, 0, 0.030}, kMid360Size, PartShape::Box},
       {"battery 3S 2200 mAh LiPo", 0.185, {0, 0, -0.095}, {0.034, 0.105, 0.025}, PartShape::Box},
-      {"motor left (25 mm gearmotor + encoder)", 0.095, {0, 0.035, -0.075}, {0.025, 0.025, 0.060}, PartShape::CylinderY},
+      {"motor left (25 mm gearmotor + encoder)",
+       0.095,
+       {0, 0.035, -0.075},
+       {0.025, 0.025, 0.060},
+       PartShape::CylinderY},
       {"motor right", 0.095, {0, -0.035, -0.075}, {0.025, 0.025, 0.060}, PartShape::CylinderY},
-      {"wheel left (70 mm)", 0.020, {0, 0.060, -0.075}, {0.070, 0.070, 0.010}, PartShape::CylinderY},
+      {"wheel left (70 mm)",
+       0.020,
+       {0, 0.060, -0.075},
+       {0.070, 0.070, 0.010},
+       PartShape::CylinderY},
       {"wheel right", 0.020, {0, -0.060, -0.075}, {0.070, 0.070, 0.010}, PartShape::CylinderY},
-      {"controller + motor driver + DC-DC", 0.060, {0, 0, -0.045}, {0.080, 0.060, 0.015}, PartShape::Box},
-      {"chassis (plates, brackets, fasteners, cables)", 0.200, {0, 0, -0.045}, {0.100, 0.110, 0.090}, PartShape::Box},
+      {"controller + motor driver + DC-DC",
+       0.060,
+       {0, 0, -0.045},
+       {0.080, 0.060, 0.015},
+       PartShape::Box},
+      {"chassis (plates, brackets, fasteners, cables)",
+       0.200,
+       {0, 0, -0.045},
+       {0.100, 0.110, 0.090},
+       PartShape::Box},
   };
   double sum = 0;
   for (const auto& q : p) sum += q.mass;
-  p.push_back({"steel ballast plate", kPeralTotalMass - shell_mass() - sum, {0, 0, -0.105}, {0.060, 0.060, 0.010},
+  p.push_back({"steel ballast plate",
+               kPeralTotalMass - shell_mass() - sum,
+               {0, 0, -0.105},
+               {0.060, 0.060, 0.010},
                PartShape::Box});
   return p;
 }
@@ -128,8 +154,10 @@ double lidar_height_at_rest(const PlatformConfig& c) {
 BlindRadius floor_blind_radius(const PlatformConfig& c, double elev_min_deg, double mount_angle) {
   const double h = lidar_height_at_rest(c), el = elev_min_deg * M_PI / 180.0;
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  if (c.kind == PlatformKind::StaticTilt) R = Eigen::AngleAxisd(c.tilt_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  if (c.kind == PlatformKind::Rotating) R = Eigen::AngleAxisd(mount_angle, c.rotate_axis.normalized()).toRotationMatrix();
+  if (c.kind == PlatformKind::StaticTilt)
+    R = Eigen::AngleAxisd(c.tilt_deg * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  if (c.kind == PlatformKind::Rotating)
+    R = Eigen::AngleAxisd(mount_angle, c.rotate_axis.normalized()).toRotationMatrix();
   BlindRadius b{std::numeric_limits<double>::infinity(), 0.0};
   // Lowest ray at each azimuth: the lower FOV edge (elevation el) of the LiDAR frame. Where the
   // mount tilts the whole band, every elevation in the band is checked for the steepest one.
@@ -138,10 +166,12 @@ BlindRadius floor_blind_radius(const PlatformConfig& c, double elev_min_deg, dou
     double steepest = -1.0;  // most negative world z among the band's rays at this azimuth
     for (int j = 0; j <= 59; ++j) {
       const double e = el + j * M_PI / 180.0;
-      const Eigen::Vector3d d = R * Eigen::Vector3d(std::cos(e) * std::cos(az), std::cos(e) * std::sin(az), std::sin(e));
+      const Eigen::Vector3d d =
+          R * Eigen::Vector3d(std::cos(e) * std::cos(az), std::cos(e) * std::sin(az), std::sin(e));
       steepest = std::max(steepest, -d.z());
     }
-    const double r = steepest > 1e-9 ? h * std::sqrt(1.0 - steepest * steepest) / steepest : std::numeric_limits<double>::infinity();
+    const double r = steepest > 1e-9 ? h * std::sqrt(1.0 - steepest * steepest) / steepest
+                                     : std::numeric_limits<double>::infinity();
     b.min = std::min(b.min, r);
     b.max = std::max(b.max, r);
   }
@@ -155,17 +185,23 @@ std::string validate_platform(const PlatformConfig& c) {
   // and the eight corners of the MID360 body (base kMid360OpticalHeight below the optical centre).
   const double inner = c.sphere.shell_radius - kPeralShellThickness;
   if (c.lidar_offset.norm() >= inner)
-    return "sphere: the LiDAR optical centre (lidar_offset, " + std::to_string(c.lidar_offset.norm()) +
-           " m from the centre) is outside the shell (inner radius " + std::to_string(inner) + " m)";
+    return "sphere: the LiDAR optical centre (lidar_offset, " +
+           std::to_string(c.lidar_offset.norm()) +
+           " m from the centre) is outside the shell (inner radius " + std::to_string(inner) +
+           " m)";
   const Eigen::Vector3d base = c.lidar_offset - Eigen::Vector3d(0, 0, kMid360OpticalHeight);
   for (int sx : {-1, 1})
     for (int sy : {-1, 1})
       for (int sz : {0, 1}) {
-        const Eigen::Vector3d corner = base + Eigen::Vector3d(0.5 * sx * kMid360Size.x(), 0.5 * sy * kMid360Size.y(), sz * kMid360Size.z());
+        const Eigen::Vector3d corner =
+            base + Eigen::Vector3d(0.5 * sx * kMid360Size.x(), 0.5 * sy * kMid360Size.y(),
+                                   sz * kMid360Size.z());
         if (corner.norm() >= inner)
-          return "sphere: the MID360 body (65 x 65 x 60 mm) would stick out of the shell at lidar_offset z = " +
-                 std::to_string(c.lidar_offset.z()) + " m (a corner " + std::to_string(corner.norm()) +
-                 " m from the centre, inner radius " + std::to_string(inner) + " m)";
+          return "sphere: the MID360 body (65 x 65 x 60 mm) would stick out of the shell at "
+                 "lidar_offset z = " +
+                 std::to_string(c.lidar_offset.z()) + " m (a corner " +
+                 std::to_string(corner.norm()) + " m from the centre, inner radius " +
+                 std::to_string(inner) + " m)";
       }
   return "";
 }

@@ -5,12 +5,15 @@
 
 namespace peral::sim {
 
-QuadrupedBase::QuadrupedBase(QuadrupedConfig cfg, Rng rng) : cfg_(cfg) { phase_ = 2.0 * M_PI * rng.uniform(); }
+QuadrupedBase::QuadrupedBase(QuadrupedConfig cfg, Rng rng) : cfg_(cfg) {
+  phase_ = 2.0 * M_PI * rng.uniform();
+}
 
 void QuadrupedBase::set_command(double left, double right) {
   if (!std::isfinite(left) || !std::isfinite(right)) left = right = 0.0;
   cmd_v_ = std::clamp(0.5 * cfg_.command_radius * (left + right), -cfg_.max_speed, cfg_.max_speed);
-  cmd_w_ = std::clamp(cfg_.command_radius * (right - left) / cfg_.command_track, -cfg_.max_yaw_rate, cfg_.max_yaw_rate);
+  cmd_w_ = std::clamp(cfg_.command_radius * (right - left) / cfg_.command_track, -cfg_.max_yaw_rate,
+                      cfg_.max_yaw_rate);
 }
 
 void QuadrupedBase::step(double dt, double slope) {
@@ -28,7 +31,8 @@ void QuadrupedBase::step(double dt, double slope) {
   distance += std::abs(v_) * dt;
   // 2. Trot: the gait runs while the robot moves or turns; amplitudes grow with speed.
   const double activity = std::min(1.0, std::hypot(v_, 0.2 * w_) / cfg_.gait_speed);
-  if (activity > 1e-3) phase_ = std::fmod(phase_ + 2.0 * M_PI * cfg_.gait_frequency * dt, 2.0 * M_PI);
+  if (activity > 1e-3)
+    phase_ = std::fmod(phase_ + 2.0 * M_PI * cfg_.gait_frequency * dt, 2.0 * M_PI);
   dz_ = activity * cfg_.bob_amplitude * std::cos(2.0 * phase_);
   roll_ = activity * cfg_.roll_amplitude * std::sin(phase_);
   pitch_ = activity * cfg_.pitch_amplitude * std::sin(phase_ + 0.5 * M_PI);

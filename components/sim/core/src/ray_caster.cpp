@@ -21,11 +21,13 @@ struct RayCaster::Impl {
 };
 
 std::string RayCaster::default_device_config() {
-  // One build thread: the machine is shared and our scenes are small; also keeps builds deterministic.
+  // One build thread: the machine is shared and our scenes are small; also keeps builds
+  // deterministic.
 #if defined(__x86_64__) && defined(__GNUC__)
   // AVX2 (with FMA) exists on x86-64 CPUs since 2013; older ones get SSE4.2, whose hits differ
   // from AVX2's in the last bits (tests/sim RayCaster.DefaultDevice...).
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return "threads=1,set_affinity=0,isa=avx2";
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+    return "threads=1,set_affinity=0,isa=avx2";
   return "threads=1,set_affinity=0,isa=sse4.2";
 #else
   return "threads=1,set_affinity=0";
@@ -37,8 +39,9 @@ RayCaster::RayCaster(const TriangleMesh& mesh, const std::function<bool(SurfaceK
     : impl_(std::make_unique<Impl>()) {
   const std::string cfg = device_config.empty() ? default_device_config() : device_config;
   impl_->device = rtcNewDevice(cfg.c_str());
-  if (!impl_->device) throw std::runtime_error("Embree: rtcNewDevice(\"" + cfg + "\") failed (error " +
-                                               std::to_string(rtcGetDeviceError(nullptr)) + ")");
+  if (!impl_->device)
+    throw std::runtime_error("Embree: rtcNewDevice(\"" + cfg + "\") failed (error " +
+                             std::to_string(rtcGetDeviceError(nullptr)) + ")");
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
 
@@ -48,12 +51,12 @@ RayCaster::RayCaster(const TriangleMesh& mesh, const std::function<bool(SurfaceK
     if (!include || include(mesh.surfaces[i].kind)) keep.push_back(i);
   if (!keep.empty()) {
     RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                          3 * sizeof(float), mesh.vertices.size()));
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
     for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
       for (int k = 0; k < 3; ++k) v[3 * i + k] = mesh.vertices[i][k];
-    auto* idx = static_cast<unsigned*>(
-        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), keep.size()));
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), keep.size()));
     impl_->surfaces.reserve(keep.size());
     for (std::size_t j = 0; j < keep.size(); ++j) {
       const auto& t = mesh.triangles[keep[j]];
@@ -71,10 +74,14 @@ RayCaster::~RayCaster() = default;
 RayCaster::RayCaster(RayCaster&&) noexcept = default;
 RayCaster& RayCaster::operator=(RayCaster&&) noexcept = default;
 
-std::size_t RayCaster::triangle_count() const { return impl_->surfaces.size(); }
+std::size_t RayCaster::triangle_count() const {
+  return impl_->surfaces.size();
+}
 
-void RayCaster::cast(std::span<const Ray> rays, float t_near, float t_far, std::span<RayHit> hits, bool coherent) {
-  constexpr std::size_t kChunk = 1024;  // stream size: large enough for Embree's stream path, fits L1/L2
+void RayCaster::cast(std::span<const Ray> rays, float t_near, float t_far, std::span<RayHit> hits,
+                     bool coherent) {
+  constexpr std::size_t kChunk =
+      1024;  // stream size: large enough for Embree's stream path, fits L1/L2
   auto& buf = impl_->scratch;
   buf.resize(std::min(kChunk, rays.size()));
   RTCIntersectContext ctx;

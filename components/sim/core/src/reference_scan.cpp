@@ -25,18 +25,24 @@ static_assert(static_cast<int>(Category::Target) == 5, "survey labels follow sim
 
 // The world primitive's category (world schema: ramps are floor, low objects have tops <= 0.3 m);
 // the numbers are mapping::SurveyCategory's.
-std::uint8_t label_of(const RayHit& h) { return static_cast<std::uint8_t>(h.category); }
+std::uint8_t label_of(const RayHit& h) {
+  return static_cast<std::uint8_t>(h.category);
+}
 
-bool is_ground(SurfaceKind k) { return k == SurfaceKind::Floor || k == SurfaceKind::Ramp; }
+bool is_ground(SurfaceKind k) {
+  return k == SurfaceKind::Floor || k == SurfaceKind::Ramp;
+}
 
 // Grid stations over the floor, kept where a tripod fits: the floor (not a ramp or an object)
 // is under the head and nothing is within the clearance around it at leg and head height.
-std::vector<Eigen::Vector3d> grid_stations(const World& w, RayCaster& caster, const ReferenceScanConfig& cfg) {
+std::vector<Eigen::Vector3d> grid_stations(const World& w, RayCaster& caster,
+                                           const ReferenceScanConfig& cfg) {
   std::vector<Eigen::Vector3d> out;
   const auto& f = w.floor_extent;
   if (f.isEmpty()) return out;
   const double inset = 1.0;  // a surveyor keeps off the walls
-  const double x0 = f.min().x() + inset, x1 = f.max().x() - inset, y0 = f.min().y() + inset, y1 = f.max().y() - inset;
+  const double x0 = f.min().x() + inset, x1 = f.max().x() - inset, y0 = f.min().y() + inset,
+               y1 = f.max().y() - inset;
   const int nx = std::max(1, static_cast<int>(std::ceil((x1 - x0) / cfg.station_spacing)) + 1);
   const int ny = std::max(1, static_cast<int>(std::ceil((y1 - y0) / cfg.station_spacing)) + 1);
   for (int i = 0; i < nx; ++i)
@@ -45,12 +51,17 @@ std::vector<Eigen::Vector3d> grid_stations(const World& w, RayCaster& caster, co
       const double y = ny == 1 ? 0.5 * (y0 + y1) : y0 + (y1 - y0) * j / (ny - 1);
       const Eigen::Vector3f head(float(x), float(y), float(cfg.tripod_height));
       const RayHit down = caster.cast_one({head, Eigen::Vector3f(0, 0, -1)});
-      if (!down.hit() || down.kind != SurfaceKind::Floor || std::abs(head.z() - down.range) > 0.05) continue;
+      if (!down.hit() || down.kind != SurfaceKind::Floor || std::abs(head.z() - down.range) > 0.05)
+        continue;
       bool clear = true;
       for (float z : {0.3f, float(cfg.tripod_height)})
         for (int a = 0; a < 8 && clear; ++a) {
-          const Eigen::Vector3f dir(float(std::cos(a * M_PI / 4)), float(std::sin(a * M_PI / 4)), 0.f);
-          clear = !caster.cast_one({Eigen::Vector3f(float(x), float(y), z), dir}, 0.f, float(cfg.station_clearance)).hit();
+          const Eigen::Vector3f dir(float(std::cos(a * M_PI / 4)), float(std::sin(a * M_PI / 4)),
+                                    0.f);
+          clear = !caster
+                       .cast_one({Eigen::Vector3f(float(x), float(y), z), dir}, 0.f,
+                                 float(cfg.station_clearance))
+                       .hit();
         }
       if (clear) out.emplace_back(x, y, cfg.tripod_height);
     }
@@ -65,7 +76,8 @@ struct Acc {
 
 // Share of the world's surface area (area-weighted samples, one per ~(resolution/2)^2) that
 // lies within one evaluation voxel of a survey point.
-double surface_surveyed(const World& w, const std::vector<Eigen::Vector3f>& pts, double res, Rng& rng) {
+double surface_surveyed(const World& w, const std::vector<Eigen::Vector3f>& pts, double res,
+                        Rng& rng) {
   octomap::OcTree keyer(res);
   std::unordered_set<octomap::OcTreeKey, octomap::OcTreeKey::KeyHash> seen;
   for (const auto& p : pts) {
@@ -76,7 +88,8 @@ double surface_surveyed(const World& w, const std::vector<Eigen::Vector3f>& pts,
   std::size_t total = 0, covered = 0;
   for (std::size_t t = 0; t < w.mesh.size(); ++t) {
     const auto& tri = w.mesh.triangles[t];
-    const Eigen::Vector3f a = w.mesh.vertices[tri[0]], b = w.mesh.vertices[tri[1]], c = w.mesh.vertices[tri[2]];
+    const Eigen::Vector3f a = w.mesh.vertices[tri[0]], b = w.mesh.vertices[tri[1]],
+                          c = w.mesh.vertices[tri[2]];
     const double area = 0.5 * (b - a).cross(c - a).norm();
     const double expect = area * per;
     std::size_t n = static_cast<std::size_t>(expect);
@@ -101,7 +114,8 @@ double surface_surveyed(const World& w, const std::vector<Eigen::Vector3f>& pts,
 
 }  // namespace
 
-ReferenceScanResult make_reference_scan(const World& world, const ReferenceScanConfig& cfg, std::uint64_t seed) {
+ReferenceScanResult make_reference_scan(const World& world, const ReferenceScanConfig& cfg,
+                                        std::uint64_t seed) {
   if (!(cfg.resolution > 0)) throw std::runtime_error("reference scan: resolution must be > 0");
   RayCaster caster(world.mesh);
   Rng rng(seed);
@@ -113,12 +127,15 @@ ReferenceScanResult make_reference_scan(const World& world, const ReferenceScanC
   if (cfg.auto_stations)
     for (const auto& s : grid_stations(world, caster, cfg)) res.stations.push_back(s);
   if (res.stations.empty())
-    throw std::runtime_error(world.source + ": no 'stations' listed and no free floor for a tripod (reference scan)");
-  const double step = cfg.angular_step_deg > 0 ? cfg.angular_step_deg * M_PI / 180.0 : res.point_resolution / 8.0;
+    throw std::runtime_error(
+        world.source + ": no 'stations' listed and no free floor for a tripod (reference scan)");
+  const double step =
+      cfg.angular_step_deg > 0 ? cfg.angular_step_deg * M_PI / 180.0 : res.point_resolution / 8.0;
   const int n_az = static_cast<int>(std::ceil(2 * M_PI / step));
   const double el0 = cfg.elev_min_deg * M_PI / 180.0, el1 = cfg.elev_max_deg * M_PI / 180.0;
   const int n_el = static_cast<int>(std::ceil((el1 - el0) / step)) + 1;
-  const double threshold = 0.1 / (cfg.range_at_10pct * cfg.range_at_10pct);  // rho cos / r^2 at the limit
+  const double threshold =
+      0.1 / (cfg.range_at_10pct * cfg.range_at_10pct);  // rho cos / r^2 at the limit
 
   // 2. Scan: every detected return goes into its fine voxel (OctoMap keys, like the maps).
   octomap::OcTree keyer(res.point_resolution);
@@ -130,10 +147,12 @@ ReferenceScanResult make_reference_scan(const World& world, const ReferenceScanC
       const double az = i * step;
       for (int j = 0; j < n_el; ++j) {
         const double el = std::min(el0 + j * step, el1);
-        rays[j] = {st.cast<float>(), Eigen::Vector3f(float(std::cos(el) * std::cos(az)), float(std::cos(el) * std::sin(az)),
-                                                     float(std::sin(el)))};
+        rays[j] = {st.cast<float>(),
+                   Eigen::Vector3f(float(std::cos(el) * std::cos(az)),
+                                   float(std::cos(el) * std::sin(az)), float(std::sin(el)))};
       }
-      caster.cast(rays, static_cast<float>(cfg.min_range), static_cast<float>(cfg.max_range), hits, true);
+      caster.cast(rays, static_cast<float>(cfg.min_range), static_cast<float>(cfg.max_range), hits,
+                  true);
       res.rays += rays.size();
       for (std::size_t j = 0; j < rays.size(); ++j) {
         const RayHit& h = hits[j];
@@ -163,26 +182,31 @@ ReferenceScanResult make_reference_scan(const World& world, const ReferenceScanC
   pts.reserve(vox.size());
   for (const auto& [k, a] : vox)
     pts.push_back({(a.sum / a.n).cast<float>(),
-                   static_cast<std::uint8_t>(std::max_element(a.votes.begin(), a.votes.end()) - a.votes.begin())});
-  std::sort(pts.begin(), pts.end(),
-            [](const Pt& a, const Pt& b) { return std::tie(a.p.x(), a.p.y(), a.p.z()) < std::tie(b.p.x(), b.p.y(), b.p.z()); });
+                   static_cast<std::uint8_t>(std::max_element(a.votes.begin(), a.votes.end()) -
+                                             a.votes.begin())});
+  std::sort(pts.begin(), pts.end(), [](const Pt& a, const Pt& b) {
+    return std::tie(a.p.x(), a.p.y(), a.p.z()) < std::tie(b.p.x(), b.p.y(), b.p.z());
+  });
   // 4. Height above the local floor: straight down onto the floor or a ramp (0 where none is).
   RayCaster ground(world.mesh, is_ground);
   for (const auto& q : pts) {
     res.voxel_points.push_back(q.p);
     res.labels.push_back(q.label);
-    const RayHit g = ground.cast_one({q.p + Eigen::Vector3f(0, 0, 0.02f), Eigen::Vector3f(0, 0, -1)});
+    const RayHit g =
+        ground.cast_one({q.p + Eigen::Vector3f(0, 0, 0.02f), Eigen::Vector3f(0, 0, -1)});
     res.heights.push_back(g.hit() ? g.range - 0.02f : q.p.z());
   }
-  if (cfg.surface_coverage) res.surface_surveyed = surface_surveyed(world, res.voxel_points, cfg.resolution, rng);
+  if (cfg.surface_coverage)
+    res.surface_surveyed = surface_surveyed(world, res.voxel_points, cfg.resolution, rng);
   return res;
 }
 
 bool write_survey_pcd(const std::string& path, const ReferenceScanResult& scan, std::string* why) {
   const auto n = scan.voxel_points.size();
   util::PcdWriteOptions opt;
-  opt.comment = "peral survey reference: label = category (0 floor, 1 wall, 2 ceiling, 3 furniture, "
-                "4 low object, 5 target, 6 unknown), height = m above the local floor";
+  opt.comment =
+      "peral survey reference: label = category (0 floor, 1 wall, 2 ceiling, 3 furniture, "
+      "4 low object, 5 target, 6 unknown), height = m above the local floor";
   util::PcdField label{"label", {}}, height{"height", {}};
   label.values.reserve(n), height.values.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -193,8 +217,8 @@ bool write_survey_pcd(const std::string& path, const ReferenceScanResult& scan, 
   return util::write_pcd(path, scan.voxel_points, opt, why);
 }
 
-bool write_octomap_bt(const std::string& path, const std::vector<Eigen::Vector3f>& pts, double resolution,
-                      std::string* why) {
+bool write_octomap_bt(const std::string& path, const std::vector<Eigen::Vector3f>& pts,
+                      double resolution, std::string* why) {
   octomap::OcTree tree(resolution);
   for (const auto& p : pts) tree.updateNode(octomap::point3d(p.x(), p.y(), p.z()), true, true);
   tree.updateInnerOccupancy();

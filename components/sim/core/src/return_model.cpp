@@ -23,7 +23,8 @@ const std::array<float, 1u << kNoiseBits>& noise_table() {
 }  // namespace
 
 ReturnModel::ReturnModel(ReturnModelConfig cfg)
-    : cfg_(cfg), k_(cfg.reference_range * cfg.reference_range / std::max(1e-6, cfg.reference_reflectivity)) {
+    : cfg_(cfg),
+      k_(cfg.reference_range * cfg.reference_range / std::max(1e-6, cfg.reference_reflectivity)) {
   (void)noise_table();
 }
 
@@ -56,15 +57,18 @@ float ReturnModel::measure(const RayHit& hit, Rng& rng) const {
   const float q = static_cast<float>(k_) * hit.reflectivity * c / (r * r);
   if (cfg_.enabled) {
     // Lost when u >= p = q^n / (1 + q^n), i.e. q^n < u (1 + q^n); sharpness 4 avoids pow per point.
-    const float qn = cfg_.sharpness == 4.0 ? (q * q) * (q * q) : std::pow(q, static_cast<float>(cfg_.sharpness));
+    const float qn =
+        cfg_.sharpness == 4.0 ? (q * q) * (q * q) : std::pow(q, static_cast<float>(cfg_.sharpness));
     const float uf = static_cast<float>(u & 0xFFFFFFFFu) * 0x1.0p-32f;
     if (qn < uf * (1.f + qn)) return -1.f;
   }
   // sigma^2 = sigma0^2 max(1, q_s/q) + (r delta tan(theta))^2 / 12, tan^2 = (1 - c^2) / c^2.
-  const float cc = std::max(c, 1e-3f), fp2 = r * r * static_cast<float>(cfg_.beam_divergence * cfg_.beam_divergence) *
-                                                  (1.f - cc * cc) / (12.f * cc * cc);
+  const float cc = std::max(c, 1e-3f),
+              fp2 = r * r * static_cast<float>(cfg_.beam_divergence * cfg_.beam_divergence) *
+                    (1.f - cc * cc) / (12.f * cc * cc);
   const float s0 = static_cast<float>(cfg_.range_noise);
-  const float snr2 = s0 * s0 * std::max(1.f, static_cast<float>(cfg_.precision_power) / std::max(q, 1e-9f));
+  const float snr2 =
+      s0 * s0 * std::max(1.f, static_cast<float>(cfg_.precision_power) / std::max(q, 1e-9f));
   const float sigma = std::sqrt(snr2 + fp2);
   const float m = r + sigma * noise_table()[u >> (64 - kNoiseBits)];
   if (m < cfg_.min_range || m > cfg_.max_range) return -1.f;

@@ -8,8 +8,9 @@ Eigen::Vector3d own_inertia(const Part& p) {
   const Eigen::Vector3d& s = p.size;
   const double m = p.mass;
   if (p.shape == PartShape::Box)
-    return m / 12.0 * Eigen::Vector3d(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(),
-                                      s.x() * s.x() + s.y() * s.y());
+    return m / 12.0 *
+           Eigen::Vector3d(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(),
+                           s.x() * s.x() + s.y() * s.y());
   // Solid cylinder of radius r = diameter / 2 and length L = size.z (its own axis).
   const double r = 0.5 * s.x(), L = s.z();
   const double axial = 0.5 * m * r * r, transverse = m * (3 * r * r + L * L) / 12.0;

@@ -6,7 +6,9 @@
 namespace peral::sim {
 
 namespace {
-Pose2D start_of(const World& w, const SimConfig& c) { return c.start ? *c.start : w.start; }
+Pose2D start_of(const World& w, const SimConfig& c) {
+  return c.start ? *c.start : w.start;
+}
 }  // namespace
 
 Simulator::Simulator(const World& world, SimConfig cfg, std::uint64_t seed)
@@ -20,7 +22,9 @@ Simulator::Simulator(const World& world, SimConfig cfg, std::uint64_t seed)
       fb_left_(cfg.platform.encoder_cpr),
       fb_right_(cfg.platform.encoder_cpr) {
   h_ns_ = std::llround(1e9 / cfg_.dynamics_rate);
-  fb_ns_ = cfg_.feedback_rate > 0 ? std::max<std::int64_t>(h_ns_, std::llround(1e9 / cfg_.feedback_rate)) : 0;
+  fb_ns_ = cfg_.feedback_rate > 0
+               ? std::max<std::int64_t>(h_ns_, std::llround(1e9 / cfg_.feedback_rate))
+               : 0;
   imu_ns_ = std::llround(1e9 / cfg_.imu.rate);
   imu_place_.linear() = (Eigen::AngleAxisd(cfg_.imu.rpy.z(), Eigen::Vector3d::UnitZ()) *
                          Eigen::AngleAxisd(cfg_.imu.rpy.y(), Eigen::Vector3d::UnitY()) *
@@ -40,19 +44,27 @@ Simulator::Simulator(const World& world, SimConfig cfg, std::uint64_t seed)
 
 Simulator::~Simulator() = default;
 
-void Simulator::set_wheels(double left, double right) { link_.send(time(), left, right); }
+void Simulator::set_wheels(double left, double right) {
+  link_.send(time(), left, right);
+}
 
-double Simulator::time() const { return static_cast<double>(std::max<std::int64_t>(step_ - 1, 0) * h_ns_) * 1e-9; }
+double Simulator::time() const {
+  return static_cast<double>(std::max<std::int64_t>(step_ - 1, 0) * h_ns_) * 1e-9;
+}
 
-const PlatformState& Simulator::truth() const { return ring_[1]; }
+const PlatformState& Simulator::truth() const {
+  return ring_[1];
+}
 
 GroundSample Simulator::ground(double x, double y, double yaw, double z_hint) {
   // Three downward rays (behind, centre, ahead) from just above the robot: height and incline.
   constexpr float kHalf = 0.1f;
   const float top = static_cast<float>(z_hint + 0.3);
-  const float cx = static_cast<float>(std::cos(yaw)) * kHalf, cy = static_cast<float>(std::sin(yaw)) * kHalf;
+  const float cx = static_cast<float>(std::cos(yaw)) * kHalf,
+              cy = static_cast<float>(std::sin(yaw)) * kHalf;
   const Eigen::Vector3f down(0, 0, -1);
-  const std::array<Ray, 3> rays{Ray{{float(x) - cx, float(y) - cy, top}, down}, Ray{{float(x), float(y), top}, down},
+  const std::array<Ray, 3> rays{Ray{{float(x) - cx, float(y) - cy, top}, down},
+                                Ray{{float(x), float(y), top}, down},
                                 Ray{{float(x) + cx, float(y) + cy, top}, down}};
   std::array<RayHit, 3> h;
   caster_->cast(rays, 0.f, 10.f, h);
@@ -69,10 +81,12 @@ void Simulator::step_once(SimOutput& out) {
   // 1. Dynamics one step ahead: the outputs for tp = (step-1)h need the state at tp + h. The
   //    step runs from step*h; commands that reached the board by then apply to it.
   const double z_hint = ring_[2].robot.translation().z();
-  if (WheelSetPoint sp; link_.receive(static_cast<double>(step_ * h_ns_) * 1e-9, sp)) platform_.set_wheels(sp.left, sp.right);
+  if (WheelSetPoint sp; link_.receive(static_cast<double>(step_ * h_ns_) * 1e-9, sp))
+    platform_.set_wheels(sp.left, sp.right);
   const double t1 = static_cast<double>((step_ + 1) * h_ns_) * 1e-9;
   platform_.step(
-      t1, static_cast<double>(h_ns_) * 1e-9, [&](double x, double y, double yaw) { return ground(x, y, yaw, z_hint); },
+      t1, static_cast<double>(h_ns_) * 1e-9,
+      [&](double x, double y, double yaw) { return ground(x, y, yaw, z_hint); },
       [&](const Eigen::Vector3d& from, double yaw) {
         // Three horizontal rays (ahead, +-25 deg) so thin obstacles (chair legs) are not missed;
         // clearance = smallest distance along the direction of travel.
@@ -86,7 +100,8 @@ void Simulator::step_once(SimOutput& out) {
         caster_->cast(rays, 0.f, 2.f, hits);
         double c = std::numeric_limits<double>::infinity();
         for (int i = 0; i < 3; ++i)
-          if (hits[i].hit()) c = std::min(c, double(hits[i].range) * std::cos(double(i - 1) * kSide));
+          if (hits[i].hit())
+            c = std::min(c, double(hits[i].range) * std::cos(double(i - 1) * kSide));
         return c;
       });
   ring_[0] = ring_[1];
@@ -110,7 +125,8 @@ void Simulator::step_once(SimOutput& out) {
   }
   // 3. IMU: central differences of the true IMU trajectory around tp (= the LiDAR's, except on
   //    the rotating platform, whose IMU is on the base).
-  const auto rate_of = [h](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) -> Eigen::Vector3d {
+  const auto rate_of = [h](const Eigen::Isometry3d& a,
+                           const Eigen::Isometry3d& b) -> Eigen::Vector3d {
     const Eigen::AngleAxisd d(b.linear() * a.linear().transpose());
     return d.axis() * d.angle() / (2 * h);
   };
@@ -119,11 +135,14 @@ void Simulator::step_once(SimOutput& out) {
   const Eigen::Vector3d w_world = rate_of(ring_[0].lidar, ring_[2].lidar);
   const Eigen::Vector3d w_imu_world = rate_of(ring_[0].imu, ring_[2].imu);
   if (tp > 0 && tp % imu_ns_ == 0) {
-    const Eigen::Isometry3d c0 = ring_[0].imu * imu_place_, c1 = ring_[1].imu * imu_place_, c2 = ring_[2].imu * imu_place_;
+    const Eigen::Isometry3d c0 = ring_[0].imu * imu_place_, c1 = ring_[1].imu * imu_place_,
+                            c2 = ring_[2].imu * imu_place_;
     const Eigen::Matrix3d R1 = c1.linear();
-    const Eigen::Vector3d a_world = (c2.translation() - 2 * c1.translation() + c0.translation()) / (h * h);
+    const Eigen::Vector3d a_world =
+        (c2.translation() - 2 * c1.translation() + c0.translation()) / (h * h);
     const Eigen::Vector3d f = R1.transpose() * (a_world + Eigen::Vector3d(0, 0, cfg_.imu.gravity));
-    out.imu.push_back(imu_.measure(tps + cfg_.imu.time_offset, R1.transpose() * rate_of(c0, c2), f));
+    out.imu.push_back(
+        imu_.measure(tps + cfg_.imu.time_offset, R1.transpose() * rate_of(c0, c2), f));
   }
   // 4. Ground truth.
   if (tp % gt_ns_ == 0) {
@@ -137,21 +156,27 @@ void Simulator::step_once(SimOutput& out) {
   }
 }
 
-void Simulator::emit_rays(const PlatformState& a, const PlatformState& b, std::int64_t t0_ns, std::int64_t t1_ns) {
+void Simulator::emit_rays(const PlatformState& a, const PlatformState& b, std::int64_t t0_ns,
+                          std::int64_t t1_ns) {
   const double pps = cfg_.lidar.points_per_second;
-  const auto k_end = static_cast<std::uint64_t>(std::ceil(static_cast<double>(t1_ns) * 1e-9 * pps - 1e-6));
+  const auto k_end =
+      static_cast<std::uint64_t>(std::ceil(static_cast<double>(t1_ns) * 1e-9 * pps - 1e-6));
   if (k_end <= next_emission_) return;
   const std::size_t n = k_end - next_emission_, base = rays_.size();
   dirs_.resize(base + n);
   lidar_.directions(next_emission_, n, dirs_.data() + base);
   // Pose lerp factor and frame time advance linearly with the emission index.
-  const double t0 = static_cast<double>(t0_ns) * 1e-9, inv_span = 1e9 / static_cast<double>(t1_ns - t0_ns);
+  const double t0 = static_cast<double>(t0_ns) * 1e-9,
+               inv_span = 1e9 / static_cast<double>(t1_ns - t0_ns);
   const double frame_t0 = static_cast<double>(frame_index_) / cfg_.lidar.frame_rate;
   const double tk0 = lidar_.emission_time(next_emission_), dtk = 1.0 / cfg_.lidar.points_per_second;
-  const float s0 = static_cast<float>((tk0 - t0) * inv_span), ds = static_cast<float>(dtk * inv_span);
+  const float s0 = static_cast<float>((tk0 - t0) * inv_span),
+              ds = static_cast<float>(dtk * inv_span);
   const float ft0 = static_cast<float>(tk0 - frame_t0), dft = static_cast<float>(dtk);
-  const Eigen::Vector3f pa = a.lidar.translation().cast<float>(), dp = b.lidar.translation().cast<float>() - pa;
-  const Eigen::Matrix3f Ra = a.lidar.linear().cast<float>(), dR = b.lidar.linear().cast<float>() - Ra;
+  const Eigen::Vector3f pa = a.lidar.translation().cast<float>(),
+                        dp = b.lidar.translation().cast<float>() - pa;
+  const Eigen::Matrix3f Ra = a.lidar.linear().cast<float>(),
+                        dR = b.lidar.linear().cast<float>() - Ra;
   rays_.resize(base + n);
   times_.resize(base + n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -170,7 +195,8 @@ void Simulator::finish_frame(SimOutput& out) {
   f.stamp = static_cast<double>(frame_index_ * frame_ns_) * 1e-9;
   f.emitted = static_cast<std::uint32_t>(rays_.size());
   // Cast beam by beam (scan-line order): neighbouring rays are coherent, ~2x faster in Embree.
-  const std::size_t n = rays_.size(), nc = static_cast<std::size_t>(std::max(1, cfg_.lidar.channels));
+  const std::size_t n = rays_.size(),
+                    nc = static_cast<std::size_t>(std::max(1, cfg_.lidar.channels));
   order_.clear();
   for (std::size_t c = 0; c < nc; ++c)
     for (std::size_t i = c; i < n; i += nc) order_.push_back(i);

@@ -17,7 +17,8 @@ SphereConfig ideal_drive(SphereConfig c) {
 
 SphereDynamics::SphereDynamics(SphereConfig cfg)
     : cfg_(cfg), enc_left_(cfg.encoder_cpr), enc_right_(cfg.encoder_cpr) {
-  const double R = cfg_.shell_radius, M = cfg_.shell_mass, m = cfg_.unit_mass, l = cfg_.unit_com_offset;
+  const double R = cfg_.shell_radius, M = cfg_.shell_mass, m = cfg_.unit_mass,
+               l = cfg_.unit_com_offset;
   const double Is = cfg_.shell_inertia > 0 ? cfg_.shell_inertia : 2.0 / 3.0 * M * R * R;
   A_ = Is + (M + m) * R * R;
   B_ = m * R * l;
@@ -47,8 +48,10 @@ double SphereDynamics::yaw_rate() const {
 }
 
 double SphereDynamics::normal_force(const SphereState& s) const {
-  // Radial load of the unit on its wheels: weight along the unit axis plus the swing's centripetal part.
-  return std::max(0.0, cfg_.unit_mass * (cfg_.gravity * std::cos(s.theta) + cfg_.unit_com_offset * s.theta_dot * s.theta_dot));
+  // Radial load of the unit on its wheels: weight along the unit axis plus the swing's centripetal
+  // part.
+  return std::max(0.0, cfg_.unit_mass * (cfg_.gravity * std::cos(s.theta) +
+                                         cfg_.unit_com_offset * s.theta_dot * s.theta_dot));
 }
 
 double SphereDynamics::slip_velocity(double force, double normal, double v) const {
@@ -66,7 +69,8 @@ void SphereDynamics::firmware_tick() {
 }
 
 SphereDynamics::Deriv SphereDynamics::derivative(const SphereState& s, double slope) const {
-  const double R = cfg_.shell_radius, m = cfg_.unit_mass, M = cfg_.shell_mass, l = cfg_.unit_com_offset;
+  const double R = cfg_.shell_radius, m = cfg_.unit_mass, M = cfg_.shell_mass,
+               l = cfg_.unit_com_offset;
   const double g = cfg_.gravity, r = cfg_.wheel_radius;
   const double c = std::cos(s.theta - slope), sn = std::sin(s.theta - slope);
   const double rel = s.phi_dot + s.theta_dot;  // shell rate relative to the unit
@@ -91,14 +95,17 @@ SphereDynamics::Deriv SphereDynamics::derivative(const SphereState& s, double sl
       } else {
         // Continuous loop on the true wheel speed (R rel + v_slip(tau))/r: with linear creep
         // v_slip = tau/R * g, solved for tau.
-        const double g = cfg_.traction_mu > 0 && normal > 0
-                             ? std::max(std::abs(R * rel), cfg_.slip_min_speed) / (cfg_.slip_stiffness * normal)
-                             : 0.0;
-        tau = std::clamp(K * (u_ref - R * rel / r) / (1.0 + K * g / (R * r)), -cfg_.max_torque, cfg_.max_torque);
+        const double g =
+            cfg_.traction_mu > 0 && normal > 0
+                ? std::max(std::abs(R * rel), cfg_.slip_min_speed) / (cfg_.slip_stiffness * normal)
+                : 0.0;
+        tau = std::clamp(K * (u_ref - R * rel / r) / (1.0 + K * g / (R * r)), -cfg_.max_torque,
+                         cfg_.max_torque);
       }
       // Speed-torque line of the two motors when driving (torque along the wheel speed).
       if (cfg_.motor_stall_torque > 0 && tau * rel >= 0) {
-        const double lim = 2 * cfg_.motor_stall_torque * R / r * std::max(0.0, 1.0 - std::abs(R * rel / r) / cfg_.max_wheel_speed);
+        const double lim = 2 * cfg_.motor_stall_torque * R / r *
+                           std::max(0.0, 1.0 - std::abs(R * rel / r) / cfg_.max_wheel_speed);
         tau = std::clamp(tau, -lim, lim);
       }
       // Friction between wheels and shell transmits at most mu N (torque mu N R).
@@ -127,7 +134,8 @@ SphereDynamics::Deriv SphereDynamics::derivative(const SphereState& s, double sl
   const double cp = std::cos(s.psi), sp = std::sin(s.psi);
   const double J = A_ - 2 * B_ * cp + Croll_;
   d.ddpsi = ((A_ - B_ * cp) * v * wz / R - m * g * l * sp - B_ * sp * s.psi_dot * s.psi_dot -
-             cfg_.roll_damping * s.psi_dot) / J;
+             cfg_.roll_damping * s.psi_dot) /
+            J;
   d.dyaw = wz;
   d.dx = v * std::cos(slope) * std::cos(s.yaw);
   d.dy = v * std::cos(slope) * std::sin(s.yaw);
@@ -141,8 +149,9 @@ SphereDynamics::Deriv SphereDynamics::derivative(const SphereState& s, double sl
 }
 
 namespace {
-SphereState add(const SphereState& s, double h, double dphi, double ddphi, double dth, double ddth, double dpsi,
-                double ddpsi, double dyaw, double dx, double dy, double dul, double dur, double dwheel) {
+SphereState add(const SphereState& s, double h, double dphi, double ddphi, double dth, double ddth,
+                double dpsi, double ddpsi, double dyaw, double dx, double dy, double dul,
+                double dur, double dwheel) {
   SphereState o = s;
   o.phi += h * dphi;
   o.phi_dot += h * ddphi;
@@ -169,7 +178,8 @@ void SphereDynamics::step(double dt, double slope) {
     }
   }
   auto stage = [&](const SphereState& base, const Deriv& k, double h) {
-    return add(base, h, k.dphi, k.ddphi, k.dtheta, k.ddtheta, k.dpsi, k.ddpsi, k.dyaw, k.dx, k.dy, k.dul, k.dur, k.dwheel);
+    return add(base, h, k.dphi, k.ddphi, k.dtheta, k.ddtheta, k.dpsi, k.ddpsi, k.dyaw, k.dx, k.dy,
+               k.dul, k.dur, k.dwheel);
   };
   const Deriv k1 = derivative(s_, slope);
   const Deriv k2 = derivative(stage(s_, k1, 0.5 * dt), slope);
@@ -179,9 +189,10 @@ void SphereDynamics::step(double dt, double slope) {
   const double half = cfg_.wheel_track / (2 * cfg_.wheel_radius);
   const double left0 = s_.wheel_angle - s_.yaw * half, right0 = s_.wheel_angle + s_.yaw * half;
   s_ = add(s_, dt, w(k1.dphi, k2.dphi, k3.dphi, k4.dphi), w(k1.ddphi, k2.ddphi, k3.ddphi, k4.ddphi),
-           w(k1.dtheta, k2.dtheta, k3.dtheta, k4.dtheta), w(k1.ddtheta, k2.ddtheta, k3.ddtheta, k4.ddtheta),
-           w(k1.dpsi, k2.dpsi, k3.dpsi, k4.dpsi), w(k1.ddpsi, k2.ddpsi, k3.ddpsi, k4.ddpsi),
-           w(k1.dyaw, k2.dyaw, k3.dyaw, k4.dyaw), w(k1.dx, k2.dx, k3.dx, k4.dx), w(k1.dy, k2.dy, k3.dy, k4.dy),
+           w(k1.dtheta, k2.dtheta, k3.dtheta, k4.dtheta),
+           w(k1.ddtheta, k2.ddtheta, k3.ddtheta, k4.ddtheta), w(k1.dpsi, k2.dpsi, k3.dpsi, k4.dpsi),
+           w(k1.ddpsi, k2.ddpsi, k3.ddpsi, k4.ddpsi), w(k1.dyaw, k2.dyaw, k3.dyaw, k4.dyaw),
+           w(k1.dx, k2.dx, k3.dx, k4.dx), w(k1.dy, k2.dy, k3.dy, k4.dy),
            w(k1.dul, k2.dul, k3.dul, k4.dul), w(k1.dur, k2.dur, k3.dur, k4.dur),
            w(k1.dwheel, k2.dwheel, k3.dwheel, k4.dwheel));
   tau_ = w(k1.tau, k2.tau, k3.tau, k4.tau);
@@ -195,18 +206,22 @@ void SphereDynamics::step(double dt, double slope) {
   const double r = cfg_.wheel_radius, R = cfg_.shell_radius;
   const double wz = yaw_rate(), yaw_acc = (wz - prev_yaw_rate_) / dt;
   prev_yaw_rate_ = wz;
-  const double t_common = tau_ * r / (2 * R), t_diff = cfg_.unit_yaw_inertia * yaw_acc * r / cfg_.wheel_track;
+  const double t_common = tau_ * r / (2 * R),
+               t_diff = cfg_.unit_yaw_inertia * yaw_acc * r / cfg_.wheel_track;
   auto motor = [&](double t, double u) {
     const double i = t / cfg_.motor_kt;
     return std::max(0.0, t * u + i * i * cfg_.motor_resistance);
   };
-  power_ = cfg_.idle_power + motor(t_common - t_diff, wheel_left()) + motor(t_common + t_diff, wheel_right());
+  power_ = cfg_.idle_power + motor(t_common - t_diff, wheel_left()) +
+           motor(t_common + t_diff, wheel_right());
 }
 
 double SphereDynamics::energy(double slope) const {
-  const double R = cfg_.shell_radius, m = cfg_.unit_mass, M = cfg_.shell_mass, l = cfg_.unit_com_offset;
+  const double R = cfg_.shell_radius, m = cfg_.unit_mass, M = cfg_.shell_mass,
+               l = cfg_.unit_com_offset;
   const double g = cfg_.gravity;
-  const double T = 0.5 * A_ * s_.phi_dot * s_.phi_dot + B_ * std::cos(s_.theta - slope) * s_.phi_dot * s_.theta_dot +
+  const double T = 0.5 * A_ * s_.phi_dot * s_.phi_dot +
+                   B_ * std::cos(s_.theta - slope) * s_.phi_dot * s_.theta_dot +
                    0.5 * C_ * s_.theta_dot * s_.theta_dot +
                    0.5 * (A_ - 2 * B_ * std::cos(s_.psi) + Croll_) * s_.psi_dot * s_.psi_dot;
   const double V = (M + m) * g * R * s_.phi * std::sin(slope) - m * g * l * std::cos(s_.theta) -
@@ -226,7 +241,9 @@ double SphereDynamics::roll_frequency() const {
   return std::sqrt(cfg_.unit_mass * cfg_.gravity * cfg_.unit_com_offset / (A_ - 2 * B_ + Croll_));
 }
 
-double SphereDynamics::quasi_static_roll(double a) const { return quasi_static_theta(a); }
+double SphereDynamics::quasi_static_roll(double a) const {
+  return quasi_static_theta(a);
+}
 
 double SphereDynamics::quasi_static_theta(double a) const {
   // Fixed point of sin(theta) = (A - B cos(theta)) a / (m g l R).
@@ -243,14 +260,18 @@ double SphereDynamics::pendulum_slope_limit() const {
 }
 
 double SphereDynamics::traction_slope_limit() const {
-  if (cfg_.traction_mu <= 0 || cfg_.joint != JointMode::Motor) return std::numeric_limits<double>::infinity();
+  if (cfg_.traction_mu <= 0 || cfg_.joint != JointMode::Motor)
+    return std::numeric_limits<double>::infinity();
   // Steady climb: F = (M+m) g sin a must stay <= mu m g cos theta with sin theta = kappa sin a,
   // kappa = (M+m) R / (m l)  =>  sin^2 a <= mu^2 / (((M+m)/m)^2 + mu^2 kappa^2).
   const double m = cfg_.unit_mass, Mt = cfg_.shell_mass + m, mu = cfg_.traction_mu;
   const double kappa = Mt * cfg_.shell_radius / (m * cfg_.unit_com_offset);
-  return std::asin(std::clamp(mu / std::sqrt((Mt / m) * (Mt / m) + mu * mu * kappa * kappa), 0.0, 1.0));
+  return std::asin(
+      std::clamp(mu / std::sqrt((Mt / m) * (Mt / m) + mu * mu * kappa * kappa), 0.0, 1.0));
 }
 
-double SphereDynamics::max_slope() const { return std::min(pendulum_slope_limit(), traction_slope_limit()); }
+double SphereDynamics::max_slope() const {
+  return std::min(pendulum_slope_limit(), traction_slope_limit());
+}
 
 }  // namespace peral::sim

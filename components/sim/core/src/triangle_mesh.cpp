@@ -6,8 +6,8 @@
 
 namespace peral::sim {
 
-void TriangleMesh::add_triangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
-                                Surface s) {
+void TriangleMesh::add_triangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                                const Eigen::Vector3f& c, Surface s) {
   const int i = static_cast<int>(vertices.size());
   vertices.push_back(a);
   vertices.push_back(b);
@@ -16,8 +16,8 @@ void TriangleMesh::add_triangle(const Eigen::Vector3f& a, const Eigen::Vector3f&
   surfaces.push_back(s);
 }
 
-void TriangleMesh::add_quad(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
-                            const Eigen::Vector3f& d, Surface s) {
+void TriangleMesh::add_quad(const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                            const Eigen::Vector3f& c, const Eigen::Vector3f& d, Surface s) {
   const int i = static_cast<int>(vertices.size());
   vertices.insert(vertices.end(), {a, b, c, d});
   triangles.emplace_back(i, i + 1, i + 2);
@@ -39,44 +39,57 @@ void TriangleMesh::add_box(const Eigen::Isometry3f& pose, const Eigen::Vector3f&
   add_quad(p(1, -1, -1), p(1, 1, -1), p(1, 1, 1), p(1, -1, 1), s);      // +x
 }
 
-void TriangleMesh::add_cylinder(const Eigen::Isometry3f& pose, float radius, float height, int segments,
-                                Surface s) {
+void TriangleMesh::add_cylinder(const Eigen::Isometry3f& pose, float radius, float height,
+                                int segments, Surface s) {
   const float step = 2.f * static_cast<float>(M_PI) / static_cast<float>(segments);
   const Eigen::Vector3f top_c = pose * Eigen::Vector3f(0, 0, height);
   const Eigen::Vector3f bot_c = pose * Eigen::Vector3f(0, 0, 0);
   for (int i = 0; i < segments; ++i) {
     const float a0 = step * static_cast<float>(i), a1 = step * static_cast<float>(i + 1);
-    const Eigen::Vector3f b0 = pose * Eigen::Vector3f(radius * std::cos(a0), radius * std::sin(a0), 0);
-    const Eigen::Vector3f b1 = pose * Eigen::Vector3f(radius * std::cos(a1), radius * std::sin(a1), 0);
-    const Eigen::Vector3f t0 = pose * Eigen::Vector3f(radius * std::cos(a0), radius * std::sin(a0), height);
-    const Eigen::Vector3f t1 = pose * Eigen::Vector3f(radius * std::cos(a1), radius * std::sin(a1), height);
+    const Eigen::Vector3f b0 =
+        pose * Eigen::Vector3f(radius * std::cos(a0), radius * std::sin(a0), 0);
+    const Eigen::Vector3f b1 =
+        pose * Eigen::Vector3f(radius * std::cos(a1), radius * std::sin(a1), 0);
+    const Eigen::Vector3f t0 =
+        pose * Eigen::Vector3f(radius * std::cos(a0), radius * std::sin(a0), height);
+    const Eigen::Vector3f t1 =
+        pose * Eigen::Vector3f(radius * std::cos(a1), radius * std::sin(a1), height);
     add_quad(b0, b1, t1, t0, s);
     add_triangle(top_c, t0, t1, s);
     add_triangle(bot_c, b1, b0, s);
   }
 }
 
-void TriangleMesh::add_sphere(const Eigen::Vector3f& centre, float radius, int segments, int rings, Surface s) {
+void TriangleMesh::add_sphere(const Eigen::Vector3f& centre, float radius, int segments, int rings,
+                              Surface s) {
   auto pt = [&](int i, int j) -> Eigen::Vector3f {
-    const float az = 2.f * static_cast<float>(M_PI) * static_cast<float>(i) / static_cast<float>(segments);
-    const float el = static_cast<float>(M_PI) * (static_cast<float>(j) / static_cast<float>(rings) - 0.5f);
-    return centre + radius * Eigen::Vector3f(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+    const float az =
+        2.f * static_cast<float>(M_PI) * static_cast<float>(i) / static_cast<float>(segments);
+    const float el =
+        static_cast<float>(M_PI) * (static_cast<float>(j) / static_cast<float>(rings) - 0.5f);
+    return centre + radius * Eigen::Vector3f(std::cos(el) * std::cos(az),
+                                             std::cos(el) * std::sin(az), std::sin(el));
   };
   for (int j = 0; j < rings; ++j)
-    for (int i = 0; i < segments; ++i) add_quad(pt(i, j), pt(i + 1, j), pt(i + 1, j + 1), pt(i, j + 1), s);
+    for (int i = 0; i < segments; ++i)
+      add_quad(pt(i, j), pt(i + 1, j), pt(i + 1, j + 1), pt(i, j + 1), s);
 }
 
-void TriangleMesh::add_ramp(const Eigen::Isometry3f& pose, float length, float width, float angle_rad, Surface s) {
+void TriangleMesh::add_ramp(const Eigen::Isometry3f& pose, float length, float width,
+                            float angle_rad, Surface s) {
   const float h = length * std::tan(angle_rad), w = 0.5f * width;
-  auto p = [&](float x, float y, float z) -> Eigen::Vector3f { return pose * Eigen::Vector3f(x, y, z); };
-  add_quad(p(0, -w, 0), p(length, -w, h), p(length, w, h), p(0, w, 0), s);  // slope
-  add_quad(p(0, -w, 0), p(0, w, 0), p(length, w, 0), p(length, -w, 0), s);  // bottom
+  auto p = [&](float x, float y, float z) -> Eigen::Vector3f {
+    return pose * Eigen::Vector3f(x, y, z);
+  };
+  add_quad(p(0, -w, 0), p(length, -w, h), p(length, w, h), p(0, w, 0), s);            // slope
+  add_quad(p(0, -w, 0), p(0, w, 0), p(length, w, 0), p(length, -w, 0), s);            // bottom
   add_quad(p(length, -w, 0), p(length, w, 0), p(length, w, h), p(length, -w, h), s);  // back
   add_triangle(p(0, -w, 0), p(length, -w, 0), p(length, -w, h), s);
   add_triangle(p(0, w, 0), p(length, w, h), p(length, w, 0), s);
 }
 
-void TriangleMesh::append(const TriangleMesh& other, const Eigen::Isometry3f& pose, float scale, Surface s) {
+void TriangleMesh::append(const TriangleMesh& other, const Eigen::Isometry3f& pose, float scale,
+                          Surface s) {
   const int base = static_cast<int>(vertices.size());
   for (const auto& v : other.vertices) vertices.push_back(pose * (scale * v));
   for (const auto& t : other.triangles) {
@@ -109,7 +122,8 @@ bool finish(TriangleMesh& m, std::size_t nv, std::string* why, const std::string
 }
 
 void fan(TriangleMesh& m, const std::vector<int>& poly) {
-  for (std::size_t k = 1; k + 1 < poly.size(); ++k) m.triangles.emplace_back(poly[0], poly[k], poly[k + 1]);
+  for (std::size_t k = 1; k + 1 < poly.size(); ++k)
+    m.triangles.emplace_back(poly[0], poly[k], poly[k + 1]);
 }
 
 bool load_obj(std::ifstream& in, TriangleMesh& m, std::string* why, const std::string& path) {

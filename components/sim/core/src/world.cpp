@@ -18,9 +18,11 @@ constexpr double kDeg = M_PI / 180.0;
 /// Parses one world document; every error carries source:line and the key.
 class Parser {
  public:
-  Parser(std::string source, std::string base_dir) : src_(std::move(source)), base_(std::move(base_dir)) {}
+  Parser(std::string source, std::string base_dir)
+      : src_(std::move(source)), base_(std::move(base_dir)) {}
 
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& why) const {
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& key,
+                         const std::string& why) const {
     std::ostringstream os;
     os << src_;
     if (n.IsDefined() && n.Mark().line >= 0) os << ":" << n.Mark().line + 1;
@@ -28,7 +30,8 @@ class Parser {
     throw WorldError(os.str());
   }
 
-  void only_keys(const YAML::Node& n, const std::string& what, const std::set<std::string>& allowed) const {
+  void only_keys(const YAML::Node& n, const std::string& what,
+                 const std::set<std::string>& allowed) const {
     if (!n.IsMap()) fail(n, what, "expected a map");
     for (const auto& kv : n) {
       const auto k = kv.first.as<std::string>();
@@ -40,8 +43,8 @@ class Parser {
     }
   }
 
-  double num(const YAML::Node& parent, const std::string& key, std::optional<double> def, bool positive = false,
-             bool nonneg = false) const {
+  double num(const YAML::Node& parent, const std::string& key, std::optional<double> def,
+             bool positive = false, bool nonneg = false) const {
     const YAML::Node n = parent[key];
     if (!n) {
       if (!def) fail(parent, key, "missing required key");
@@ -59,7 +62,8 @@ class Parser {
     return v;
   }
 
-  std::vector<double> vec(const YAML::Node& parent, const std::string& key, std::size_t n_min, std::size_t n_max,
+  std::vector<double> vec(const YAML::Node& parent, const std::string& key, std::size_t n_min,
+                          std::size_t n_max,
                           std::optional<std::vector<double>> def = std::nullopt) const {
     const YAML::Node n = parent[key];
     if (!n) {
@@ -67,8 +71,9 @@ class Parser {
       return *def;
     }
     if (!n.IsSequence() || n.size() < n_min || n.size() > n_max)
-      fail(n, key, "expected a list of " + std::to_string(n_min) + (n_min == n_max ? "" : ".." + std::to_string(n_max)) +
-                       " numbers");
+      fail(n, key,
+           "expected a list of " + std::to_string(n_min) +
+               (n_min == n_max ? "" : ".." + std::to_string(n_max)) + " numbers");
     std::vector<double> out;
     for (const auto& e : n) {
       try {
@@ -83,11 +88,13 @@ class Parser {
   /// Start a primitive: material (default `mat`), reflectivity override, category (default `cat`;
   /// nullopt = by height: low_object when its top is <= kLowObjectHeight, else furniture).
   /// Returns the surface its triangles carry; finish() closes it.
-  Surface begin(World& w, const YAML::Node& n, const std::string& type, SurfaceKind kind, Material mat,
-                std::optional<Category> cat) {
+  Surface begin(World& w, const YAML::Node& n, const std::string& type, SurfaceKind kind,
+                Material mat, std::optional<Category> cat) {
     if (const YAML::Node m = n["material"]) {
       const auto parsed = parse_material(m.as<std::string>(""));
-      if (!parsed) fail(m, "material", "unknown material '" + m.as<std::string>("?") + "' (valid: " + material_names() + ")");
+      if (!parsed)
+        fail(m, "material",
+             "unknown material '" + m.as<std::string>("?") + "' (valid: " + material_names() + ")");
       mat = *parsed;
     }
     const double r = num(n, "reflectivity", double(default_reflectivity(mat)));
@@ -95,7 +102,9 @@ class Parser {
     auto_category_ = !cat.has_value();
     if (const YAML::Node c = n["category"]) {
       const auto parsed = parse_category(c.as<std::string>(""));
-      if (!parsed) fail(c, "category", "unknown category '" + c.as<std::string>("?") + "' (valid: " + category_names() + ")");
+      if (!parsed)
+        fail(c, "category",
+             "unknown category '" + c.as<std::string>("?") + "' (valid: " + category_names() + ")");
       cat = *parsed;
       auto_category_ = false;
     }
@@ -116,10 +125,13 @@ class Parser {
     WorldPrimitive& p = w.primitives.back();
     p.triangle_count = w.mesh.size() - p.first_triangle;
     for (std::size_t t = p.first_triangle; t < w.mesh.size(); ++t)
-      for (int k = 0; k < 3; ++k) p.bounds.extend(w.mesh.vertices[w.mesh.triangles[t][k]].cast<double>());
+      for (int k = 0; k < 3; ++k)
+        p.bounds.extend(w.mesh.vertices[w.mesh.triangles[t][k]].cast<double>());
     if (auto_category_) {
-      p.category = p.bounds.max().z() <= kLowObjectHeight + 1e-6 ? Category::LowObject : Category::Furniture;
-      for (std::size_t t = p.first_triangle; t < w.mesh.size(); ++t) w.mesh.surfaces[t].category = p.category;
+      p.category =
+          p.bounds.max().z() <= kLowObjectHeight + 1e-6 ? Category::LowObject : Category::Furniture;
+      for (std::size_t t = p.first_triangle; t < w.mesh.size(); ++t)
+        w.mesh.surfaces[t].category = p.category;
     }
   }
 
@@ -138,40 +150,47 @@ class Parser {
   }
 
   void box(const YAML::Node& n, World& w) {
-    only_keys(n, "box", {"center", "size", "yaw_deg", "material", "reflectivity", "category", "name"});
+    only_keys(n, "box",
+              {"center", "size", "yaw_deg", "material", "reflectivity", "category", "name"});
     const Surface sf = begin(w, n, "box", SurfaceKind::Object, Material::Wood, std::nullopt);
     const auto c = vec(n, "center", 3, 3);
-    w.mesh.add_box(pose(c[0], c[1], c[2], num(n, "yaw_deg", 0.0) * kDeg), size3(n, "size"),
-                   sf);
+    w.mesh.add_box(pose(c[0], c[1], c[2], num(n, "yaw_deg", 0.0) * kDeg), size3(n, "size"), sf);
     finish(w);
   }
 
   void cylinder(const YAML::Node& n, World& w) {
-    only_keys(n, "cylinder", {"center", "radius", "height", "segments", "material", "reflectivity", "category", "name"});
+    only_keys(
+        n, "cylinder",
+        {"center", "radius", "height", "segments", "material", "reflectivity", "category", "name"});
     const Surface sf = begin(w, n, "cylinder", SurfaceKind::Object, Material::Metal, std::nullopt);
     const auto c = vec(n, "center", 2, 3);
     const int seg = static_cast<int>(num(n, "segments", 16.0, true));
     if (seg < 3) fail(n["segments"], "segments", "need at least 3");
-    w.mesh.add_cylinder(pose(c[0], c[1], c.size() > 2 ? c[2] : 0.0, 0), float(num(n, "radius", {}, true)),
-                        float(num(n, "height", {}, true)), seg, sf);
+    w.mesh.add_cylinder(pose(c[0], c[1], c.size() > 2 ? c[2] : 0.0, 0),
+                        float(num(n, "radius", {}, true)), float(num(n, "height", {}, true)), seg,
+                        sf);
     finish(w);
   }
 
   void wall(const YAML::Node& n, World& w) {
-    only_keys(n, "wall", {"from", "to", "height", "thickness", "material", "reflectivity", "category", "name"});
+    only_keys(
+        n, "wall",
+        {"from", "to", "height", "thickness", "material", "reflectivity", "category", "name"});
     const auto a = vec(n, "from", 2, 2), b = vec(n, "to", 2, 2);
     const double h = num(n, "height", 2.5, true), t = num(n, "thickness", 0.1, true);
     const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
     if (len <= 0) fail(n["to"], "to", "wall has zero length");
     const Surface sf = begin(w, n, "wall", SurfaceKind::Wall, Material::Wall, Category::Wall);
-    w.mesh.add_box(pose(0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * h, std::atan2(b[1] - a[1], b[0] - a[0])),
+    w.mesh.add_box(pose(0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * h,
+                        std::atan2(b[1] - a[1], b[0] - a[0])),
                    Eigen::Vector3f(float(len + t), float(t), float(h)), sf);
     finish(w);
   }
 
   void ramp(const YAML::Node& n, World& w) {
-    only_keys(n, "ramp", {"foot", "yaw_deg", "length", "width", "angle_deg", "platform", "material", "reflectivity",
-                          "category", "name"});
+    only_keys(n, "ramp",
+              {"foot", "yaw_deg", "length", "width", "angle_deg", "platform", "material",
+               "reflectivity", "category", "name"});
     const auto f = vec(n, "foot", 2, 2);
     const double yaw = num(n, "yaw_deg", 0.0) * kDeg, len = num(n, "length", {}, true),
                  width = num(n, "width", {}, true), ang = num(n, "angle_deg", {}, true) * kDeg;
@@ -192,12 +211,15 @@ class Parser {
   }
 
   void table(const YAML::Node& n, World& w) {
-    only_keys(n, "table", {"center", "size", "height", "yaw_deg", "leg_radius", "material", "reflectivity", "category",
-                           "name"});
+    only_keys(n, "table",
+              {"center", "size", "height", "yaw_deg", "leg_radius", "material", "reflectivity",
+               "category", "name"});
     const auto c = vec(n, "center", 2, 2), s = vec(n, "size", 2, 2);
-    if (s[0] <= 0 || s[1] <= 0) fail(n["size"], "size", "sizes must be > 0 (negative or zero size)");
+    if (s[0] <= 0 || s[1] <= 0)
+      fail(n["size"], "size", "sizes must be > 0 (negative or zero size)");
     const double h = num(n, "height", 0.75, true), lr = num(n, "leg_radius", 0.025, true);
-    const Surface sf = begin(w, n, "table", SurfaceKind::Object, Material::Wood, Category::Furniture);
+    const Surface sf =
+        begin(w, n, "table", SurfaceKind::Object, Material::Wood, Category::Furniture);
     const auto T = pose(c[0], c[1], 0, num(n, "yaw_deg", 0.0) * kDeg);
     Eigen::Isometry3f top = T;
     top.translate(Eigen::Vector3f(0, 0, float(h - 0.015)));
@@ -205,17 +227,20 @@ class Parser {
     for (int sx : {-1, 1})
       for (int sy : {-1, 1}) {
         Eigen::Isometry3f L = T;
-        L.translate(Eigen::Vector3f(float(sx * (0.5 * s[0] - 2 * lr)), float(sy * (0.5 * s[1] - 2 * lr)), 0));
+        L.translate(Eigen::Vector3f(float(sx * (0.5 * s[0] - 2 * lr)),
+                                    float(sy * (0.5 * s[1] - 2 * lr)), 0));
         w.mesh.add_cylinder(L, float(lr), float(h - 0.03), 8, sf);
       }
     finish(w);
   }
 
   void chair(const YAML::Node& n, World& w) {
-    only_keys(n, "chair", {"center", "yaw_deg", "seat_height", "material", "reflectivity", "category", "name"});
+    only_keys(n, "chair",
+              {"center", "yaw_deg", "seat_height", "material", "reflectivity", "category", "name"});
     const auto c = vec(n, "center", 2, 2);
     const double sh = num(n, "seat_height", 0.45, true);
-    const Surface sf = begin(w, n, "chair", SurfaceKind::Object, Material::Fabric, Category::Furniture);
+    const Surface sf =
+        begin(w, n, "chair", SurfaceKind::Object, Material::Fabric, Category::Furniture);
     const auto T = pose(c[0], c[1], 0, num(n, "yaw_deg", 0.0) * kDeg);
     const float a = 0.42f, legr = 0.012f;
     Eigen::Isometry3f seat = T;
@@ -234,7 +259,9 @@ class Parser {
   }
 
   void mesh(const YAML::Node& n, World& w) {
-    only_keys(n, "mesh", {"file", "position", "yaw_deg", "scale", "material", "reflectivity", "category", "name"});
+    only_keys(
+        n, "mesh",
+        {"file", "position", "yaw_deg", "scale", "material", "reflectivity", "category", "name"});
     if (!n["file"]) fail(n, "file", "missing required key");
     const std::string rel = n["file"].as<std::string>();
     const fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(base_) / rel;
@@ -253,7 +280,8 @@ class Parser {
     if (w.dummy) fail(n, "dummy", "only one dummy per world");
     const auto p = vec(n, "pose", 3, 3);
     const double L = num(n, "length", 1.75, true), s = L / 1.75;
-    const Surface sf = begin(w, n, "dummy", SurfaceKind::Dummy, Material::SkinClothing, Category::Target);
+    const Surface sf =
+        begin(w, n, "dummy", SurfaceKind::Dummy, Material::SkinClothing, Category::Target);
     const auto T = pose(p[0], p[1], 0, p[2] * kDeg);
     // Lying on its back along +x (head at +x): legs, torso, arms, head. Sizes scale with length.
     auto part = [&](double x, double y, double sx, double sy, double sz) {
@@ -266,7 +294,8 @@ class Parser {
     part(0.27, 0, 0.58, 0.38, 0.22);       // torso
     part(0.22, 0.25, 0.56, 0.09, 0.09);    // left arm
     part(0.22, -0.25, 0.56, 0.09, 0.09);   // right arm
-    w.mesh.add_sphere(T * Eigen::Vector3f(float(0.70 * s), 0, float(0.11 * s)), float(0.11 * s), 12, 8, sf);
+    w.mesh.add_sphere(T * Eigen::Vector3f(float(0.70 * s), 0, float(0.11 * s)), float(0.11 * s), 12,
+                      8, sf);
     finish(w);
     DummyInfo d;
     d.pose = {p[0], p[1], p[2] * kDeg};
@@ -280,20 +309,27 @@ class Parser {
     World w;
     w.source = src_;
     only_keys(root, "world",
-              {"name", "description", "floor", "ceiling", "boundary_walls", "start", "stations", "objects"});
+              {"name", "description", "floor", "ceiling", "boundary_walls", "start", "stations",
+               "objects"});
     w.name = root["name"] ? root["name"].as<std::string>() : fs::path(src_).stem().string();
     // Floor: a rectangle at z = 0 (always present; robots and the reference need it).
     const YAML::Node fl = root["floor"];
     if (!fl) fail(root, "floor", "missing required key");
     only_keys(fl, "floor", {"x", "y", "material", "reflectivity", "category", "name"});
     const auto fx = vec(fl, "x", 2, 2), fy = vec(fl, "y", 2, 2);
-    if (fx[1] <= fx[0] || fy[1] <= fy[0]) fail(fl, "floor", "x/y must be [min, max] with max > min");
-    w.floor_extent = Eigen::AlignedBox2d(Eigen::Vector2d(fx[0], fy[0]), Eigen::Vector2d(fx[1], fy[1]));
+    if (fx[1] <= fx[0] || fy[1] <= fy[0])
+      fail(fl, "floor", "x/y must be [min, max] with max > min");
+    w.floor_extent =
+        Eigen::AlignedBox2d(Eigen::Vector2d(fx[0], fy[0]), Eigen::Vector2d(fx[1], fy[1]));
     const Surface fs_ = begin(w, fl, "floor", SurfaceKind::Floor, Material::Floor, Category::Floor);
-    auto P = [](double x, double y, double z) { return Eigen::Vector3f(float(x), float(y), float(z)); };
-    w.mesh.add_quad(P(fx[0], fy[0], 0), P(fx[1], fy[0], 0), P(fx[1], fy[1], 0), P(fx[0], fy[1], 0), fs_);
+    auto P = [](double x, double y, double z) {
+      return Eigen::Vector3f(float(x), float(y), float(z));
+    };
+    w.mesh.add_quad(P(fx[0], fy[0], 0), P(fx[1], fy[0], 0), P(fx[1], fy[1], 0), P(fx[0], fy[1], 0),
+                    fs_);
     finish(w);
-    if (const YAML::Node ce = root["ceiling"]) {  // a height, or {height, material, reflectivity, ...}
+    if (const YAML::Node ce =
+            root["ceiling"]) {  // a height, or {height, material, reflectivity, ...}
       YAML::Node params(YAML::NodeType::Map);
       if (ce.IsMap()) {
         only_keys(ce, "ceiling", {"height", "material", "reflectivity", "category", "name"});
@@ -304,15 +340,19 @@ class Parser {
       }
       const double h = w.ceiling_height;
       // Painted plaster or white acoustic tiles: the wall material.
-      const Surface cs = begin(w, params, "ceiling", SurfaceKind::Ceiling, Material::Wall, Category::Ceiling);
-      w.mesh.add_quad(P(fx[0], fy[0], h), P(fx[0], fy[1], h), P(fx[1], fy[1], h), P(fx[1], fy[0], h), cs);
+      const Surface cs =
+          begin(w, params, "ceiling", SurfaceKind::Ceiling, Material::Wall, Category::Ceiling);
+      w.mesh.add_quad(P(fx[0], fy[0], h), P(fx[0], fy[1], h), P(fx[1], fy[1], h),
+                      P(fx[1], fy[0], h), cs);
       finish(w);
     }
     if (const YAML::Node bw = root["boundary_walls"]) {
-      only_keys(bw, "boundary_walls", {"height", "thickness", "material", "reflectivity", "category", "name"});
+      only_keys(bw, "boundary_walls",
+                {"height", "thickness", "material", "reflectivity", "category", "name"});
       const double h = num(bw, "height", w.ceiling_height > 0 ? w.ceiling_height : 2.5, true),
                    t = num(bw, "thickness", 0.1, true);
-      const Surface s = begin(w, bw, "boundary_walls", SurfaceKind::Wall, Material::Wall, Category::Wall);
+      const Surface s =
+          begin(w, bw, "boundary_walls", SurfaceKind::Wall, Material::Wall, Category::Wall);
       const float cx = float(0.5 * (fx[0] + fx[1])), cy = float(0.5 * (fy[0] + fy[1]));
       const float lx = float(fx[1] - fx[0]), ly = float(fy[1] - fy[0]);
       auto B = [&](float x, float y, float sx, float sy) {
@@ -329,32 +369,46 @@ class Parser {
     if (const YAML::Node ss = root["stations"]) {
       if (!ss.IsSequence()) fail(ss, "stations", "expected a list of [x, y, z]");
       for (std::size_t i = 0; i < ss.size(); ++i) {
-        if (!ss[i].IsSequence() || ss[i].size() != 3) fail(ss[i], "stations", "each station is [x, y, z]");
-        w.stations.emplace_back(ss[i][0].as<double>(), ss[i][1].as<double>(), ss[i][2].as<double>());
+        if (!ss[i].IsSequence() || ss[i].size() != 3)
+          fail(ss[i], "stations", "each station is [x, y, z]");
+        w.stations.emplace_back(ss[i][0].as<double>(), ss[i][1].as<double>(),
+                                ss[i][2].as<double>());
       }
     }
     if (const YAML::Node objs = root["objects"]) {
-      if (!objs.IsSequence()) fail(objs, "objects", "expected a list of one-key maps like '- box: {...}'");
+      if (!objs.IsSequence())
+        fail(objs, "objects", "expected a list of one-key maps like '- box: {...}'");
       for (const auto& o : objs) object(o, w);
     }
     return w;
   }
 
   void object(const YAML::Node& o, World& w) {
-    if (!o.IsMap() || o.size() != 1) fail(o, "objects", "each entry is a one-key map like '- box: {...}'");
+    if (!o.IsMap() || o.size() != 1)
+      fail(o, "objects", "each entry is a one-key map like '- box: {...}'");
     const auto kv = *o.begin();
     const std::string type = kv.first.as<std::string>();
     const YAML::Node n = kv.second;
     if (!n.IsMap()) fail(kv.first, type, "expected a map of parameters");
-    if (type == "box") box(n, w);
-    else if (type == "cylinder") cylinder(n, w);
-    else if (type == "wall") wall(n, w);
-    else if (type == "ramp") ramp(n, w);
-    else if (type == "table") table(n, w);
-    else if (type == "chair") chair(n, w);
-    else if (type == "mesh") mesh(n, w);
-    else if (type == "dummy") dummy(n, w);
-    else fail(kv.first, type, "unknown primitive (valid: box, chair, cylinder, dummy, mesh, ramp, table, wall)");
+    if (type == "box")
+      box(n, w);
+    else if (type == "cylinder")
+      cylinder(n, w);
+    else if (type == "wall")
+      wall(n, w);
+    else if (type == "ramp")
+      ramp(n, w);
+    else if (type == "table")
+      table(n, w);
+    else if (type == "chair")
+      chair(n, w);
+    else if (type == "mesh")
+      mesh(n, w);
+    else if (type == "dummy")
+      dummy(n, w);
+    else
+      fail(kv.first, type,
+           "unknown primitive (valid: box, chair, cylinder, dummy, mesh, ramp, table, wall)");
   }
 
  private:
@@ -364,15 +418,18 @@ class Parser {
 
 }  // namespace
 
-World World::parse(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir) {
+World World::parse(const std::string& yaml_text, const std::string& source_name,
+                   const std::string& base_dir) {
   Parser p(source_name, base_dir);
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::ParserException& e) {
-    throw WorldError(source_name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    throw WorldError(source_name + ":" + std::to_string(e.mark.line + 1) +
+                     ": YAML syntax error: " + e.msg);
   }
-  if (!root.IsMap()) throw WorldError(source_name + ": a world file is a YAML map (name, floor, objects, ...)");
+  if (!root.IsMap())
+    throw WorldError(source_name + ": a world file is a YAML map (name, floor, objects, ...)");
   try {
     return p.parse(root);
   } catch (const YAML::Exception& e) {  // conversion errors not caught above

@@ -9,7 +9,8 @@ namespace peral::station {
 namespace {
 
 bool is_tchar(char c) {
-  return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("!#$%&'*+-.^_`|~").find(c) != std::string_view::npos;
+  return std::isalnum(static_cast<unsigned char>(c)) ||
+         std::string_view("!#$%&'*+-.^_`|~").find(c) != std::string_view::npos;
 }
 std::string lower(std::string_view s) {
   std::string o(s);
@@ -68,7 +69,8 @@ bool parse_bounded_double(const std::string& s, double lo, double hi, double& ou
   if (s.empty() || s.size() > 32) return false;
   double v = 0;
   auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v) || v < lo || v > hi) return false;
+  if (ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v) || v < lo || v > hi)
+    return false;
   out = v;
   return true;
 }
@@ -95,7 +97,8 @@ bool HttpRequestParser::parse_request_line(std::string_view line) {
   auto sp2 = sp1 == std::string_view::npos ? sp1 : line.find(' ', sp1 + 1);
   if (sp2 == std::string_view::npos || line.find(' ', sp2 + 1) != std::string_view::npos)
     return fail(400, "malformed request line"), false;
-  auto method = line.substr(0, sp1), target = line.substr(sp1 + 1, sp2 - sp1 - 1), version = line.substr(sp2 + 1);
+  auto method = line.substr(0, sp1), target = line.substr(sp1 + 1, sp2 - sp1 - 1),
+       version = line.substr(sp2 + 1);
   if (method.empty() || method.size() > 16) return fail(400, "bad method"), false;
   for (char c : method)
     if (!is_tchar(c)) return fail(400, "bad method"), false;
@@ -103,11 +106,14 @@ bool HttpRequestParser::parse_request_line(std::string_view line) {
     if (version.rfind("HTTP/", 0) == 0) return fail(505, "HTTP version not supported"), false;
     return fail(400, "bad HTTP version"), false;
   }
-  if (target.empty() || target[0] != '/') return fail(400, "request target must be an absolute path"), false;
+  if (target.empty() || target[0] != '/')
+    return fail(400, "request target must be an absolute path"), false;
   for (char c : target)
-    if (static_cast<unsigned char>(c) <= 0x20 || static_cast<unsigned char>(c) >= 0x7F) return fail(400, "bad byte in target"), false;
+    if (static_cast<unsigned char>(c) <= 0x20 || static_cast<unsigned char>(c) >= 0x7F)
+      return fail(400, "bad byte in target"), false;
   auto qm = target.find('?');
-  if (!percent_decode(target.substr(0, qm), req_.path, false)) return fail(400, "bad percent-escape in path"), false;
+  if (!percent_decode(target.substr(0, qm), req_.path, false))
+    return fail(400, "bad percent-escape in path"), false;
   if (qm != std::string_view::npos && !parse_query(target.substr(qm + 1), req_.query))
     return fail(400, "bad query string"), false;
   if (req_.path.find("/../") != std::string::npos ||
@@ -121,15 +127,18 @@ bool HttpRequestParser::parse_request_line(std::string_view line) {
 bool HttpRequestParser::parse_header(std::string_view line) {
   if (req_.headers.size() >= limits_.max_headers) return fail(431, "too many headers"), false;
   auto colon = line.find(':');
-  if (colon == std::string_view::npos || colon == 0) return fail(400, "malformed header line"), false;
+  if (colon == std::string_view::npos || colon == 0)
+    return fail(400, "malformed header line"), false;
   auto name = line.substr(0, colon);
   for (char c : name)
     if (!is_tchar(c)) return fail(400, "bad header name"), false;
   auto value = trim(line.substr(colon + 1));
   for (char c : value)
-    if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7F) return fail(400, "control byte in header value"), false;
+    if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7F)
+      return fail(400, "control byte in header value"), false;
   auto key = lower(name);
-  if (req_.headers.count(key) && (key == "content-length" || key == "host")) return fail(400, "duplicate " + key), false;
+  if (req_.headers.count(key) && (key == "content-length" || key == "host"))
+    return fail(400, "duplicate " + key), false;
   req_.headers[key] = std::string(value);
   return true;
 }
@@ -173,7 +182,8 @@ HttpRequestParser::State HttpRequestParser::feed(std::string_view bytes) {
     }
     if (c != '\n') {
       line_.push_back(c);
-      if (phase_ == Phase::RequestLine && line_.size() > limits_.max_request_line) return fail(414, "request line too long");
+      if (phase_ == Phase::RequestLine && line_.size() > limits_.max_request_line)
+        return fail(414, "request line too long");
       if (phase_ == Phase::Headers && header_bytes_ + line_.size() > limits_.max_header_bytes)
         return fail(431, "headers too large");
       continue;
@@ -183,7 +193,8 @@ HttpRequestParser::State HttpRequestParser::feed(std::string_view bytes) {
     if (line.find('\r') != std::string_view::npos || line.find('\0') != std::string_view::npos)
       return fail(400, "stray CR or NUL");
     if (phase_ == Phase::RequestLine) {
-      if (line.empty() && req_.method.empty() && consumed_ <= 4) {  // tolerate leading CRLFs (RFC 9112 2.2)
+      if (line.empty() && req_.method.empty() &&
+          consumed_ <= 4) {  // tolerate leading CRLFs (RFC 9112 2.2)
         line_.clear();
         continue;
       }
@@ -219,8 +230,9 @@ bool request_has_token(const HttpRequest& r, const std::string& token, bool* via
     if (via_query) *via_query = true;
     return true;
   }
-  if (auto h = r.headers.find("authorization"); h != r.headers.end() && h->second.rfind("Bearer ", 0) == 0 &&
-                                                  same(h->second.substr(7), token))
+  if (auto h = r.headers.find("authorization"); h != r.headers.end() &&
+                                                h->second.rfind("Bearer ", 0) == 0 &&
+                                                same(h->second.substr(7), token))
     return true;
   if (auto c = r.headers.find("cookie"); c != r.headers.end()) {
     std::string_view v = c->second;

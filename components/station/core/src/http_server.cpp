@@ -19,43 +19,61 @@ using Clock = std::chrono::steady_clock;
 
 const char* reason_phrase(int s) {
   switch (s) {
-    case 200: return "OK";
-    case 204: return "No Content";
-    case 400: return "Bad Request";
-    case 403: return "Forbidden";
-    case 404: return "Not Found";
-    case 405: return "Method Not Allowed";
-    case 413: return "Content Too Large";
-    case 414: return "URI Too Long";
-    case 431: return "Request Header Fields Too Large";
-    case 501: return "Not Implemented";
-    case 503: return "Service Unavailable";
-    case 505: return "HTTP Version Not Supported";
-    default: return "Error";
+    case 200:
+      return "OK";
+    case 204:
+      return "No Content";
+    case 400:
+      return "Bad Request";
+    case 403:
+      return "Forbidden";
+    case 404:
+      return "Not Found";
+    case 405:
+      return "Method Not Allowed";
+    case 413:
+      return "Content Too Large";
+    case 414:
+      return "URI Too Long";
+    case 431:
+      return "Request Header Fields Too Large";
+    case 501:
+      return "Not Implemented";
+    case 503:
+      return "Service Unavailable";
+    case 505:
+      return "HTTP Version Not Supported";
+    default:
+      return "Error";
   }
 }
-void set_nonblocking(int fd) { ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK); }
+void set_nonblocking(int fd) {
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
+}
 }  // namespace
 
 struct HttpServer::Client {
   int fd{-1};
   HttpRequestParser parser;
-  std::string out;       // unsent bytes
-  bool stream{false};    // an event-stream client
+  std::string out;     // unsent bytes
+  bool stream{false};  // an event-stream client
   bool close_after{false};
   Clock::time_point last_activity{Clock::now()};
   explicit Client(int f, const HttpLimits& l) : fd(f), parser(l) {}
 };
 
 HttpServer::HttpServer() = default;
-HttpServer::~HttpServer() { stop(); }
+HttpServer::~HttpServer() {
+  stop();
+}
 
 std::string HttpServer::sse_frame(const std::string& event, const std::string& data) {
   std::string f = "event: " + event + "\n";
   std::size_t start = 0;
   while (start <= data.size()) {
     auto nl = data.find('\n', start);
-    f += "data: " + data.substr(start, nl == std::string::npos ? std::string::npos : nl - start) + "\n";
+    f += "data: " + data.substr(start, nl == std::string::npos ? std::string::npos : nl - start) +
+         "\n";
     if (nl == std::string::npos) break;
     start = nl + 1;
   }
@@ -64,7 +82,8 @@ std::string HttpServer::sse_frame(const std::string& event, const std::string& d
 
 std::string HttpServer::format_response(const HttpResponse& r, bool keep_alive) {
   std::string s = "HTTP/1.1 " + std::to_string(r.status) + " " + reason_phrase(r.status) + "\r\n";
-  s += "Content-Type: " + r.content_type + "\r\nContent-Length: " + std::to_string(r.body.size()) + "\r\n";
+  s += "Content-Type: " + r.content_type + "\r\nContent-Length: " + std::to_string(r.body.size()) +
+       "\r\n";
   s += "Cache-Control: no-store\r\nX-Content-Type-Options: nosniff\r\n";
   for (auto& [k, v] : r.headers) s += k + ": " + v + "\r\n";
   s += keep_alive ? "Connection: keep-alive\r\n\r\n" : "Connection: close\r\n\r\n";
@@ -86,8 +105,11 @@ bool HttpServer::start(const HttpServerOptions& opt, Handler handler, std::strin
     listen_fd_ = -1;
     return false;
   }
-  if (::bind(listen_fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(listen_fd_, 16) != 0) {
-    if (error) *error = "cannot listen on " + opt.bind + ":" + std::to_string(opt.port) + ": " + std::strerror(errno);
+  if (::bind(listen_fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      ::listen(listen_fd_, 16) != 0) {
+    if (error)
+      *error = "cannot listen on " + opt.bind + ":" + std::to_string(opt.port) + ": " +
+               std::strerror(errno);
     ::close(listen_fd_);
     listen_fd_ = -1;
     return false;
@@ -176,7 +198,10 @@ void HttpServer::on_readable(Client& c) {
       auto st = c.parser.feed(in);
       if (st == HttpRequestParser::State::NeedMore) break;
       if (st == HttpRequestParser::State::Error) {
-        HttpResponse r{c.parser.error_status(), "text/plain; charset=utf-8", c.parser.error_reason() + "\n", {}};
+        HttpResponse r{c.parser.error_status(),
+                       "text/plain; charset=utf-8",
+                       c.parser.error_reason() + "\n",
+                       {}};
         std::lock_guard lk(mu_);
         ++stats_.bad_requests;
         c.out += format_response(r, false);
@@ -189,15 +214,19 @@ void HttpServer::on_readable(Client& c) {
       ++stats_.requests;
       bool token_in_query = false;
       if (!request_has_token(req, opt_.token, &token_in_query)) {
-        HttpResponse r{401, "text/plain; charset=utf-8", "this station needs its access link (printed when it started)\n", {}};
+        HttpResponse r{401,
+                       "text/plain; charset=utf-8",
+                       "this station needs its access link (printed when it started)\n",
+                       {}};
         c.out += format_response(r, false);
         c.close_after = true;
         return;
       }
       if (req.path == opt_.events_path && req.method == "GET") {
         c.stream = true;
-        c.out += "HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-store\r\n"
-                 "Connection: keep-alive\r\n\r\nretry: 1000\n\n";
+        c.out +=
+            "HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-store\r\n"
+            "Connection: keep-alive\r\n\r\nretry: 1000\n\n";
         for (auto& [ev, frame] : retained_) c.out += frame;
         return;
       }
@@ -210,7 +239,9 @@ void HttpServer::on_readable(Client& c) {
         mu_.lock();
         r = {500, "text/plain; charset=utf-8", "internal error\n", {}};
       }
-      if (token_in_query) r.headers.emplace_back("Set-Cookie", "peral_token=" + opt_.token + "; Path=/; HttpOnly; SameSite=Strict");
+      if (token_in_query)
+        r.headers.emplace_back("Set-Cookie",
+                               "peral_token=" + opt_.token + "; Path=/; HttpOnly; SameSite=Strict");
       c.out += format_response(r, req.keep_alive);
       if (!req.keep_alive) c.close_after = true;
       c.parser.reset();
@@ -233,8 +264,7 @@ void HttpServer::loop() {
     if (n < 0 && errno != EINTR) break;
     if (fds[1].revents & POLLIN) {
       char b[64];
-      while (::read(wake_rd_, b, sizeof b) > 0) {
-      }
+      while (::read(wake_rd_, b, sizeof b) > 0) {}
     }
     if (fds[0].revents & POLLIN) {
       for (;;) {
@@ -242,7 +272,8 @@ void HttpServer::loop() {
         if (fd < 0) break;
         std::lock_guard lk(mu_);
         if (clients_.size() >= opt_.max_clients) {
-          static const std::string busy = format_response({503, "text/plain; charset=utf-8", "too many clients\n", {}}, false);
+          static const std::string busy =
+              format_response({503, "text/plain; charset=utf-8", "too many clients\n", {}}, false);
           [[maybe_unused]] auto w = ::send(fd, busy.data(), busy.size(), MSG_NOSIGNAL);
           ::close(fd);
           continue;
@@ -271,10 +302,13 @@ void HttpServer::loop() {
       std::lock_guard lk(mu_);
       if (!c->out.empty() && (fds[i].revents & POLLOUT || c->close_after)) {
         ssize_t w = ::send(c->fd, c->out.data(), c->out.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
-        if (w > 0) c->out.erase(0, static_cast<std::size_t>(w));
-        else if (w < 0 && errno != EAGAIN && errno != EWOULDBLOCK) c->out.clear(), c->close_after = true;
+        if (w > 0)
+          c->out.erase(0, static_cast<std::size_t>(w));
+        else if (w < 0 && errno != EAGAIN && errno != EWOULDBLOCK)
+          c->out.clear(), c->close_after = true;
       }
-      bool idle = !c->stream && std::chrono::duration<double>(now - c->last_activity).count() > opt_.idle_timeout;
+      bool idle = !c->stream &&
+                  std::chrono::duration<double>(now - c->last_activity).count() > opt_.idle_timeout;
       if ((c->close_after && c->out.empty()) || idle) {
         ::close(c->fd);
         clients_.erase(c->fd);

@@ -32,9 +32,11 @@ void StationState::on_odom(const Pose2D& p, double robot_time, double t) {
     history_.clear();
     ++restarts_;
   }
-  if (trail_.empty() || std::hypot(p.x - trail_.back().first, p.y - trail_.back().second) >= opt_.trail_step) {
+  if (trail_.empty() ||
+      std::hypot(p.x - trail_.back().first, p.y - trail_.back().second) >= opt_.trail_step) {
     trail_.emplace_back(p.x, p.y);
-    if (trail_.size() > opt_.max_trail) trail_.erase(trail_.begin(), trail_.begin() + static_cast<long>(trail_.size() / 4));
+    if (trail_.size() > opt_.max_trail)
+      trail_.erase(trail_.begin(), trail_.begin() + static_cast<long>(trail_.size() / 4));
   }
   pose_ = p;
   pose_time_ = robot_time;
@@ -42,11 +44,14 @@ void StationState::on_odom(const Pose2D& p, double robot_time, double t) {
   (void)t;
 }
 
-void StationState::on_reference(const std::vector<std::pair<double, double>>& xy, const std::string& name) {
+void StationState::on_reference(const std::vector<std::pair<double, double>>& xy,
+                                const std::string& name) {
   reference_ = xy;
   reference_name_ = name;
 }
-void StationState::on_plan(const std::vector<std::pair<double, double>>& xy) { plan_ = xy; }
+void StationState::on_plan(const std::vector<std::pair<double, double>>& xy) {
+  plan_ = xy;
+}
 void StationState::on_excitation(const ExcitationView& e) {
   excitation_ = e;
   have_excitation_ = true;
@@ -63,7 +68,8 @@ void StationState::on_targets(const std::vector<TargetView>& targets, double t) 
 void StationState::on_stats(double completeness, double near_ground, std::uint32_t occupied,
                             std::uint32_t reference_voxels, double robot_time) {
   reference_voxels_ = reference_voxels;
-  if (history_.size() >= opt_.max_history) {  // keep every second sample: bounded, whole run visible
+  if (history_.size() >=
+      opt_.max_history) {  // keep every second sample: bounded, whole run visible
     std::vector<Sample> k;
     for (std::size_t i = 0; i < history_.size(); i += 2) k.push_back(history_[i]);
     history_.swap(k);
@@ -71,7 +77,8 @@ void StationState::on_stats(double completeness, double near_ground, std::uint32
   history_.push_back({robot_time, completeness, near_ground, occupied});
 }
 
-void StationState::on_diagnostics(const std::string& component, int level, const std::string& text, double t) {
+void StationState::on_diagnostics(const std::string& component, int level, const std::string& text,
+                                  double t) {
   auto& h = health_[component];
   h.level = level;
   h.text = text;
@@ -86,7 +93,9 @@ void StationState::on_map(TopDownGrid grid) {
 bool StationState::stale(const TopicStat& s, double t) const {
   if (s.latched || s.last < 0) return false;
   double age = t - s.last;
-  double period = s.times.size() >= 2 ? (s.times.back() - s.times.front()) / static_cast<double>(s.times.size() - 1) : 0;
+  double period = s.times.size() >= 2
+                      ? (s.times.back() - s.times.front()) / static_cast<double>(s.times.size() - 1)
+                      : 0;
   return age > std::max(opt_.stale_after, 3 * period);
 }
 
@@ -103,26 +112,43 @@ std::string StationState::state_json(double t) const {
     return it == topics_.end() || stale(it->second, t);
   };
   if (have_pose_)
-    j["pose"] = {{"x", pose_.x}, {"y", pose_.y}, {"z", pose_.z}, {"yaw", pose_.yaw}, {"robot_time", pose_time_},
-                 {"age", age_of("odom")}, {"stale", stale_of("odom")}};
+    j["pose"] = {{"x", pose_.x},
+                 {"y", pose_.y},
+                 {"z", pose_.z},
+                 {"yaw", pose_.yaw},
+                 {"robot_time", pose_time_},
+                 {"age", age_of("odom")},
+                 {"stale", stale_of("odom")}};
   else
     j["pose"] = nullptr;
   j["trail"] = polyline(trail_);
   j["reference"] = {{"name", reference_name_}, {"points", polyline(reference_)}};
   j["plan"] = polyline(plan_);
   if (have_excitation_)
-    j["excitation"] = {{"mode", excitation_.mode}, {"amplitude", excitation_.amplitude},
-                       {"added_v", excitation_.added_v}, {"added_w", excitation_.added_w},
-                       {"predicted_pitch", excitation_.predicted_pitch}, {"stale", stale_of("controller/excitation")}};
+    j["excitation"] = {{"mode", excitation_.mode},
+                       {"amplitude", excitation_.amplitude},
+                       {"added_v", excitation_.added_v},
+                       {"added_w", excitation_.added_w},
+                       {"predicted_pitch", excitation_.predicted_pitch},
+                       {"stale", stale_of("controller/excitation")}};
   else
     j["excitation"] = nullptr;
   json targets = json::array();
   for (auto& [id, x] : targets_) {
     double last = target_seen_.at(id);
     bool dropped = topics_.count("targets") && topics_.at("targets").last > last;
-    targets.push_back({{"id", id}, {"x", x.x}, {"y", x.y}, {"z", x.z}, {"length", x.length}, {"width", x.width},
-                       {"height", x.height}, {"yaw", x.yaw}, {"confidence", x.confidence},
-                       {"first_seen", x.first_seen}, {"confirmed", x.confirmed}, {"retracted", x.retracted},
+    targets.push_back({{"id", id},
+                       {"x", x.x},
+                       {"y", x.y},
+                       {"z", x.z},
+                       {"length", x.length},
+                       {"width", x.width},
+                       {"height", x.height},
+                       {"yaw", x.yaw},
+                       {"confidence", x.confidence},
+                       {"first_seen", x.first_seen},
+                       {"confirmed", x.confirmed},
+                       {"retracted", x.retracted},
                        {"dropped", dropped}});
   }
   j["targets"] = targets;
@@ -131,17 +157,25 @@ std::string StationState::state_json(double t) const {
   j["completeness"] = {{"reference_voxels", reference_voxels_}, {"history", hist}};
   json health = json::array();
   for (auto& [name, h] : health_)
-    health.push_back({{"component", name}, {"level", h.level}, {"text", h.text}, {"age", t - h.last},
+    health.push_back({{"component", name},
+                      {"level", h.level},
+                      {"text", h.text},
+                      {"age", t - h.last},
                       {"stale", t - h.last > std::max(10.0, 3 * opt_.stale_after)}});
   j["health"] = health;
   json topics = json::array();
   for (auto& [name, s] : topics_) {
     // Samples in the window over their span; 0 once the topic has been silent a whole window.
     double rate = 0;
-    if (s.times.size() >= 2 && t - s.times.back() < opt_.rate_window && s.times.back() > s.times.front())
+    if (s.times.size() >= 2 && t - s.times.back() < opt_.rate_window &&
+        s.times.back() > s.times.front())
       rate = static_cast<double>(s.times.size() - 1) / (s.times.back() - s.times.front());
-    topics.push_back({{"topic", name}, {"rate", std::round(rate * 10) / 10}, {"count", s.count},
-                      {"age", s.last < 0 ? -1 : t - s.last}, {"latched", s.latched}, {"stale", stale(s, t)}});
+    topics.push_back({{"topic", name},
+                      {"rate", std::round(rate * 10) / 10},
+                      {"count", s.count},
+                      {"age", s.last < 0 ? -1 : t - s.last},
+                      {"latched", s.latched},
+                      {"stale", stale(s, t)}});
   }
   j["topics"] = topics;
   j["map_version"] = map_version_;
@@ -150,9 +184,16 @@ std::string StationState::state_json(double t) const {
 }
 
 std::string StationState::map_json() const {
-  json j = {{"version", map_version_}, {"resolution", map_.resolution}, {"x0", map_.x0}, {"y0", map_.y0},
-            {"width", map_.width}, {"height", map_.height}, {"z_min", map_.z_min}, {"z_max", map_.z_max},
-            {"occupied", map_.occupied}, {"cells", base64(map_.cells)}};
+  json j = {{"version", map_version_},
+            {"resolution", map_.resolution},
+            {"x0", map_.x0},
+            {"y0", map_.y0},
+            {"width", map_.width},
+            {"height", map_.height},
+            {"z_min", map_.z_min},
+            {"z_max", map_.z_max},
+            {"occupied", map_.occupied},
+            {"cells", base64(map_.cells)}};
   return j.dump();
 }
 

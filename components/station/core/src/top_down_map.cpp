@@ -11,7 +11,9 @@ namespace peral::station {
 TopDownGrid top_down(const octomap::OcTree& tree, const TopDownOptions& opt) {
   TopDownGrid g;
   double mnx = 1e300, mny = 1e300, mxx = -1e300, mxy = -1e300;
-  struct P { double x, y, z; };
+  struct P {
+    double x, y, z;
+  };
   std::vector<P> pts;
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     if (!tree.isNodeOccupied(*it)) continue;

@@ -26,13 +26,18 @@ bool ends_with(const std::string& s, const char* tail) {
 
 }  // namespace
 
-double Figure::title_height() { return kFigureTitleSize + 16; }
+double Figure::title_height() {
+  return kFigureTitleSize + 16;
+}
 
 bool Figure::save(const std::string& path, std::string* why) const {
   enum class Kind { Png, Svg, Pdf } kind;
-  if (ends_with(path, ".png")) kind = Kind::Png;
-  else if (ends_with(path, ".svg")) kind = Kind::Svg;
-  else if (ends_with(path, ".pdf")) kind = Kind::Pdf;
+  if (ends_with(path, ".png"))
+    kind = Kind::Png;
+  else if (ends_with(path, ".svg"))
+    kind = Kind::Svg;
+  else if (ends_with(path, ".pdf"))
+    kind = Kind::Pdf;
   else {
     if (why) *why = path + ": unknown plot format (use .png, .svg or .pdf)";
     return false;
@@ -40,16 +45,20 @@ bool Figure::save(const std::string& path, std::string* why) const {
   // Everything is rendered into memory first, then written with one atomic rename.
   std::string bytes;
   cairo_surface_t* surface = nullptr;
-  if (kind == Kind::Png) surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, int(width_), int(height_));
-  else if (kind == Kind::Svg) surface = cairo_svg_surface_create_for_stream(append, &bytes, width_, height_);
-  else surface = cairo_pdf_surface_create_for_stream(append, &bytes, width_, height_);
-  const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> own(surface, cairo_surface_destroy);
+  if (kind == Kind::Png)
+    surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, int(width_), int(height_));
+  else if (kind == Kind::Svg)
+    surface = cairo_svg_surface_create_for_stream(append, &bytes, width_, height_);
+  else
+    surface = cairo_pdf_surface_create_for_stream(append, &bytes, width_, height_);
+  const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> own(
+      surface, cairo_surface_destroy);
   cairo_t* cr = cairo_create(surface);
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   if (!title_.empty())
-    draw_text(cr, title_, fitting_size(cr, title_, kFigureTitleSize, width_ - 20, true), width_ / 2, 8,
-              Anchor::TopCenter, kBlack, true);
+    draw_text(cr, title_, fitting_size(cr, title_, kFigureTitleSize, width_ - 20, true), width_ / 2,
+              8, Anchor::TopCenter, kBlack, true);
   for (const auto& p : panels_) p.plot.render(cr, p.where);
   cairo_status_t st = cairo_status(cr);
   cairo_destroy(cr);

@@ -26,7 +26,9 @@ std::pair<double, double> data_range(const std::vector<Series>& ss, bool use_x) 
   return {lo, hi};
 }
 
-void set_color(cairo_t* cr, Color c) { cairo_set_source_rgb(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0); }
+void set_color(cairo_t* cr, Color c) {
+  cairo_set_source_rgb(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0);
+}
 
 }  // namespace
 
@@ -49,7 +51,8 @@ void LinePlot::render(cairo_t* cr, const Rect& a) const {
   // Step 2: layout from measured text: title on top, y tick labels + rotated y label on the left,
   // x tick labels + x label below. The title shrinks to fit the panel width rather than clip.
   double ytick_w = 0;
-  for (double v : ty.values) ytick_w = std::max(ytick_w, text_width(cr, tick_label(v, ty.step), kTickSize));
+  for (double v : ty.values)
+    ytick_w = std::max(ytick_w, text_width(cr, tick_label(v, ty.step), kTickSize));
   const double title_size = fitting_size(cr, title_, kTitleSize, a.w - 16, true);
   const double left = 10 + kLabelSize + 10 + ytick_w + 6, right = 14;
   const double top = 10 + title_size + 12, bottom = 6 + kTickSize + 10 + kLabelSize + 10;
@@ -58,32 +61,41 @@ void LinePlot::render(cairo_t* cr, const Rect& a) const {
   std::vector<const Series*> legend;
   double legend_w = 0;
   for (const auto& s : series_)
-    if (!s.label.empty()) legend.push_back(&s), legend_w = std::max(legend_w, text_width(cr, s.label, kLegendSize));
-  const double row_h = kLegendSize + 6, box_w = legend_w + 44, box_h = static_cast<double>(legend.size()) * row_h + 10;
+    if (!s.label.empty())
+      legend.push_back(&s), legend_w = std::max(legend_w, text_width(cr, s.label, kLegendSize));
+  const double row_h = kLegendSize + 6, box_w = legend_w + 44,
+               box_h = static_cast<double>(legend.size()) * row_h + 10;
 
   auto frame_for = [&](double reserve_right) {
     return Rect{a.x + left, a.y + top, std::max(10.0, a.w - left - right - reserve_right),
                 std::max(10.0, a.h - top - bottom)};
   };
   Rect f = frame_for(0);
-  double px0 = x0, px1 = x1, py0 = y0, py1 = y1;  // data range mapped onto the frame (equal aspect may widen)
+  double px0 = x0, px1 = x1, py0 = y0,
+         py1 = y1;  // data range mapped onto the frame (equal aspect may widen)
   auto fit = [&](const Rect& fr) {
     px0 = x0, px1 = x1, py0 = y0, py1 = y1;
     if (!equal_) return;
     const double iw = fr.w - 2 * kInnerPad, ih = fr.h - 2 * kInnerPad;
-    const double s = std::max((x1 - x0) / iw, (y1 - y0) / ih), cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
-    px0 = cx - 0.5 * s * iw, px1 = cx + 0.5 * s * iw, py0 = cy - 0.5 * s * ih, py1 = cy + 0.5 * s * ih;
+    const double s = std::max((x1 - x0) / iw, (y1 - y0) / ih), cx = 0.5 * (x0 + x1),
+                 cy = 0.5 * (y0 + y1);
+    px0 = cx - 0.5 * s * iw, px1 = cx + 0.5 * s * iw, py0 = cy - 0.5 * s * ih,
+    py1 = cy + 0.5 * s * ih;
   };
-  auto X = [&](double x) { return f.x + kInnerPad + (x - px0) / (px1 - px0) * (f.w - 2 * kInnerPad); };
-  auto Y = [&](double y) { return f.y + f.h - kInnerPad - (y - py0) / (py1 - py0) * (f.h - 2 * kInnerPad); };
+  auto X = [&](double x) {
+    return f.x + kInnerPad + (x - px0) / (px1 - px0) * (f.w - 2 * kInnerPad);
+  };
+  auto Y = [&](double y) {
+    return f.y + f.h - kInnerPad - (y - py0) / (py1 - py0) * (f.h - 2 * kInnerPad);
+  };
   fit(f);
   Rect box{};
   bool outside = false;
   if (!legend.empty()) {
-    const std::array<Rect, 4> corners{Rect{f.x + f.w - box_w - 8, f.y + 8, box_w, box_h},
-                                      Rect{f.x + 8, f.y + 8, box_w, box_h},
-                                      Rect{f.x + f.w - box_w - 8, f.y + f.h - box_h - 8, box_w, box_h},
-                                      Rect{f.x + 8, f.y + f.h - box_h - 8, box_w, box_h}};
+    const std::array<Rect, 4> corners{
+        Rect{f.x + f.w - box_w - 8, f.y + 8, box_w, box_h}, Rect{f.x + 8, f.y + 8, box_w, box_h},
+        Rect{f.x + f.w - box_w - 8, f.y + f.h - box_h - 8, box_w, box_h},
+        Rect{f.x + 8, f.y + f.h - box_h - 8, box_w, box_h}};
     std::size_t best_n = std::numeric_limits<std::size_t>::max();
     for (const auto& c : corners) {
       std::size_t n = 0;
@@ -94,7 +106,8 @@ void LinePlot::render(cairo_t* cr, const Rect& a) const {
         }
       if (n < best_n) best_n = n, box = c;
     }
-    if (best_n > 0 && a.w > 2.5 * box_w) {  // every corner covers data: legend outside, frame narrower
+    if (best_n > 0 &&
+        a.w > 2.5 * box_w) {  // every corner covers data: legend outside, frame narrower
       outside = true;
       f = frame_for(box_w + 10);
       fit(f);
@@ -119,7 +132,8 @@ void LinePlot::render(cairo_t* cr, const Rect& a) const {
     draw_text(cr, tick_label(v, ty.step), kTickSize, f.x - 6, y, Anchor::MiddleRight, kBlack);
   }
   set_color(cr, Color{60, 60, 60});
-  cairo_rectangle(cr, std::round(f.x) + 0.5, std::round(f.y) + 0.5, std::round(f.w), std::round(f.h));
+  cairo_rectangle(cr, std::round(f.x) + 0.5, std::round(f.y) + 0.5, std::round(f.w),
+                  std::round(f.h));
   cairo_stroke(cr);
 
   // Step 4: the series, clipped to the frame.
@@ -135,8 +149,11 @@ void LinePlot::render(cairo_t* cr, const Rect& a) const {
       const double r = 0.5 * s.width;
       for (std::size_t i = 0; i < n; ++i) {
         if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
-        if (s.width <= 3) cairo_rectangle(cr, X(s.x[i]) - r, Y(s.y[i]) - r, s.width, s.width);  // dense maps: cheap squares
-        else cairo_new_sub_path(cr), cairo_arc(cr, X(s.x[i]), Y(s.y[i]), r, 0, 2 * M_PI);
+        if (s.width <= 3)
+          cairo_rectangle(cr, X(s.x[i]) - r, Y(s.y[i]) - r, s.width,
+                          s.width);  // dense maps: cheap squares
+        else
+          cairo_new_sub_path(cr), cairo_arc(cr, X(s.x[i]), Y(s.y[i]), r, 0, 2 * M_PI);
       }
       cairo_fill(cr);
       continue;
@@ -146,12 +163,15 @@ void LinePlot::render(cairo_t* cr, const Rect& a) const {
     cairo_set_dash(cr, dash, s.style == Series::Style::Dashed ? 2 : 0, 0);
     bool pen = false;
     for (std::size_t i = 0; i < n; ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || std::abs(X(s.x[i])) > 1e6 || std::abs(Y(s.y[i])) > 1e6) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || std::abs(X(s.x[i])) > 1e6 ||
+          std::abs(Y(s.y[i])) > 1e6) {
         pen = false;  // NaN = gap; absurd coordinates are skipped, not drawn
         continue;
       }
-      if (pen) cairo_line_to(cr, X(s.x[i]), Y(s.y[i]));
-      else cairo_move_to(cr, X(s.x[i]), Y(s.y[i]));
+      if (pen)
+        cairo_line_to(cr, X(s.x[i]), Y(s.y[i]));
+      else
+        cairo_move_to(cr, X(s.x[i]), Y(s.y[i]));
       pen = true;
     }
     cairo_stroke(cr);
@@ -162,7 +182,8 @@ void LinePlot::render(cairo_t* cr, const Rect& a) const {
   // Step 5: title, axis labels, legend.
   draw_text(cr, title_, title_size, a.x + a.w / 2, a.y + 10, Anchor::TopCenter, kBlack, true);
   draw_text(cr, xlabel_, kLabelSize, f.x + f.w / 2, a.y + a.h - 8, Anchor::BottomCenter, kBlack);
-  draw_text(cr, ylabel_, kLabelSize, a.x + 10, f.y + f.h / 2, Anchor::TopCenter, kBlack, false, true);
+  draw_text(cr, ylabel_, kLabelSize, a.x + 10, f.y + f.h / 2, Anchor::TopCenter, kBlack, false,
+            true);
   if (legend.empty()) return cairo_restore(cr);
   set_color(cr, kWhite);
   cairo_rectangle(cr, box.x, box.y, box.w, box.h);

@@ -9,7 +9,8 @@ namespace peral::plot {
 namespace {
 
 void select(cairo_t* cr, double size, bool bold) {
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, size);
 }
 
@@ -27,8 +28,8 @@ double fitting_size(cairo_t* cr, const std::string& s, double size, double max_w
   return size;
 }
 
-void draw_text(cairo_t* cr, const std::string& s, double size, double x, double y, Anchor anchor, Color c, bool bold,
-               bool vertical) {
+void draw_text(cairo_t* cr, const std::string& s, double size, double x, double y, Anchor anchor,
+               Color c, bool bold, bool vertical) {
   if (s.empty()) return;
   cairo_save(cr);
   select(cr, size, bold);
@@ -38,11 +39,21 @@ void draw_text(cairo_t* cr, const std::string& s, double size, double x, double 
   // Offsets of the text origin (left end of the baseline) from the anchor, in text coordinates.
   double dx = 0, dy = 0;
   switch (anchor) {
-    case Anchor::TopCenter: dx = -w / 2, dy = fe.ascent; break;
-    case Anchor::BottomCenter: dx = -w / 2, dy = -fe.descent; break;
-    case Anchor::MiddleLeft: dx = 0, dy = 0.5 * (fe.ascent - fe.descent); break;
-    case Anchor::MiddleRight: dx = -w, dy = 0.5 * (fe.ascent - fe.descent); break;
-    case Anchor::TopLeft: dx = 0, dy = fe.ascent; break;
+    case Anchor::TopCenter:
+      dx = -w / 2, dy = fe.ascent;
+      break;
+    case Anchor::BottomCenter:
+      dx = -w / 2, dy = -fe.descent;
+      break;
+    case Anchor::MiddleLeft:
+      dx = 0, dy = 0.5 * (fe.ascent - fe.descent);
+      break;
+    case Anchor::MiddleRight:
+      dx = -w, dy = 0.5 * (fe.ascent - fe.descent);
+      break;
+    case Anchor::TopLeft:
+      dx = 0, dy = fe.ascent;
+      break;
   }
   cairo_translate(cr, x, y);
   if (vertical) cairo_rotate(cr, -M_PI / 2);

@@ -14,9 +14,10 @@ enum class Anchor { TopCenter, BottomCenter, MiddleLeft, MiddleRight, TopLeft };
 /// [px] advance width of `s` at font `size`.
 double text_width(cairo_t* cr, const std::string& s, double size, bool bold = false);
 /// Largest size <= `size` (down to 8 px) at which `s` fits in `max_width`.
-double fitting_size(cairo_t* cr, const std::string& s, double size, double max_width, bool bold = false);
+double fitting_size(cairo_t* cr, const std::string& s, double size, double max_width,
+                    bool bold = false);
 /// Draw `s` anchored at (x, y); `vertical` rotates 90 degrees counter-clockwise about the anchor.
-void draw_text(cairo_t* cr, const std::string& s, double size, double x, double y, Anchor anchor, Color c,
-               bool bold = false, bool vertical = false);
+void draw_text(cairo_t* cr, const std::string& s, double size, double x, double y, Anchor anchor,
+               Color c, bool bold = false, bool vertical = false);
 
 }  // namespace peral::plot

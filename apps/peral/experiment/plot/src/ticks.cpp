@@ -27,7 +27,8 @@ Ticks nice_ticks(double lo, double hi, int target) {
   t.step = step;
   t.lo = std::floor(lo / step + 1e-9) * step;
   t.hi = std::ceil(hi / step - 1e-9) * step;
-  for (double v = t.lo; v <= t.hi + step * 1e-6; v += step) t.values.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
+  for (double v = t.lo; v <= t.hi + step * 1e-6; v += step)
+    t.values.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
   return t;
 }
 

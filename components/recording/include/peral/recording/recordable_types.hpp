@@ -22,7 +22,9 @@ struct RecordableType {
   /// nullptr when the bytes do not decode as this type.
   std::function<std::shared_ptr<const void>(const std::uint8_t* cdr, std::size_t size)> from_cdr;
   std::function<ErasedPublish(Context& ctx, const std::string& topic, const Qos& qos)> advertise;
-  std::function<void(Context& ctx, const std::string& topic, const Qos& qos, detail::ErasedCallback cb)> subscribe;
+  std::function<void(Context& ctx, const std::string& topic, const Qos& qos,
+                     detail::ErasedCallback cb)>
+      subscribe;
 };
 
 const std::vector<RecordableType>& recordable_types();

@@ -10,7 +10,9 @@ namespace peral::experiment {
 
 /// Write PNGs into out_dir/plots/; returns their paths relative to out_dir. Missing inputs
 /// skip a plot (reported in `notes`), never throw.
-std::vector<std::string> make_plots(const ExperimentSpec& spec, const std::vector<RunResult>& results,
-                                    const std::string& out_dir, std::vector<std::string>* notes = nullptr);
+std::vector<std::string> make_plots(const ExperimentSpec& spec,
+                                    const std::vector<RunResult>& results,
+                                    const std::string& out_dir,
+                                    std::vector<std::string>* notes = nullptr);
 
 }  // namespace peral::experiment

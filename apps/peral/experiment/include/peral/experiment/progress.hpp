@@ -10,7 +10,8 @@ class Progress {
  public:
   /// `total_work`: sum of the runs' simulated seconds (the ETA weights runs by duration).
   Progress(std::size_t runs, double total_work, bool bar, std::FILE* out = stderr);
-  void finished(const std::string& id, const std::string& status, double wall_s, double work, double rtf);
+  void finished(const std::string& id, const std::string& status, double wall_s, double work,
+                double rtf);
   void tick(std::size_t running);  ///< redraw the bar (no-op without a bar)
   void done();
   static std::string format_duration(double s);

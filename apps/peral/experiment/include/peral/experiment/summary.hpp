@@ -9,7 +9,8 @@ namespace peral::experiment {
 
 /// Markdown summary; `plots` are file names relative to the output directory.
 std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunResult>& results,
-                             std::size_t planned, const std::vector<std::string>& plots, bool interrupted);
+                             std::size_t planned, const std::vector<std::string>& plots,
+                             bool interrupted);
 /// Plain-text table for the terminal (the same numbers).
 std::string summary_table(const ExperimentSpec& spec, const std::vector<RunResult>& results);
 

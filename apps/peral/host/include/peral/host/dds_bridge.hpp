@@ -17,8 +17,8 @@
 namespace peral::host {
 
 struct DiscoveredTopic {
-  std::string name;       ///< PERAL name (without the ROS 2 "rt/" prefix)
-  std::string dds_type;   ///< registered DDS type name
+  std::string name;      ///< PERAL name (without the ROS 2 "rt/" prefix)
+  std::string dds_type;  ///< registered DDS type name
   int writers{0};
   int readers{0};
 };
@@ -51,6 +51,8 @@ class DdsBridge {
 DdsConfig effective_dds_config(const DdsConfig& cfg);
 
 /// DDS wire name of a PERAL topic (ROS 2 convention).
-inline std::string dds_topic_name(const std::string& topic) { return "rt/" + topic; }
+inline std::string dds_topic_name(const std::string& topic) {
+  return "rt/" + topic;
+}
 
 }  // namespace peral::host

@@ -73,8 +73,10 @@ class Host {
 
   /// Endpoints outside any component (harness, CLI echo, experiment runner). Callbacks run
   /// serialized on the host's external executor.
-  void publish_external(const std::string& topic, const TypeOps& ops, const Qos& qos, std::shared_ptr<const void> msg);
-  void subscribe_external(const std::string& topic, const TypeOps& ops, const Qos& qos, detail::ErasedCallback cb);
+  void publish_external(const std::string& topic, const TypeOps& ops, const Qos& qos,
+                        std::shared_ptr<const void> msg);
+  void subscribe_external(const std::string& topic, const TypeOps& ops, const Qos& qos,
+                          detail::ErasedCallback cb);
   class DdsBridge* dds();
 
   /// SIGINT/SIGTERM set a flag every running host watches; a second signal exits at once.

@@ -26,14 +26,16 @@ struct SecurityConfig {
 
 struct DdsConfig {
   bool enabled{true};
-  std::vector<std::string> peers;       ///< unicast discovery peers, besides multicast discovery (ROS 2's default)
+  std::vector<std::string>
+      peers;  ///< unicast discovery peers, besides multicast discovery (ROS 2's default)
   std::vector<std::string> interfaces;  ///< UDP interface whitelist (empty: all)
-  bool localhost_only{false};           ///< this machine only (127.0.0.1); also $PERAL_LOCALHOST_ONLY=1 / $ROS_LOCALHOST_ONLY=1
-  bool shared_memory{true};                          ///< SHM transport between processes on one host
+  bool localhost_only{false};  ///< this machine only (127.0.0.1); also $PERAL_LOCALHOST_ONLY=1 /
+                               ///< $ROS_LOCALHOST_ONLY=1
+  bool shared_memory{true};    ///< SHM transport between processes on one host
   bool udp{true};  ///< UDP transport; false = shared memory only (one host, no 64 kB fragmentation)
-  std::string profile;                               ///< Fast DDS XML profile file (overrides the above)
-  std::string participant_profile;                   ///< profile name inside `profile`
-  SecurityConfig security;                           ///< from host.security (not host.dds)
+  std::string profile;              ///< Fast DDS XML profile file (overrides the above)
+  std::string participant_profile;  ///< profile name inside `profile`
+  SecurityConfig security;          ///< from host.security (not host.dds)
 };
 
 /// `--profile` / `host.profile`: per-callback CPU and latency, per-topic counts.
@@ -56,8 +58,8 @@ struct HostConfig {
   std::string name{"peral"};
   int domain_id{0};
   bool sim_clock{false};
-  double pace{0.0};           ///< sim clock only: 0 = as fast as possible, 1 = real time, 2 = twice...
-  double clock_period{0.1};   ///< [s] sim time between Clock samples
+  double pace{0.0};  ///< sim clock only: 0 = as fast as possible, 1 = real time, 2 = twice...
+  double clock_period{0.1};  ///< [s] sim time between Clock samples
   std::uint64_t seed{1};
   std::vector<std::string> plugin_path;
   std::string on_failure{"continue"};  ///< continue | stop
@@ -67,7 +69,8 @@ struct HostConfig {
 };
 
 HostConfig load_host_config(const std::string& file);
-HostConfig parse_host_config(const YAML::Node& root, const std::string& source, const std::string& base_dir = ".");
+HostConfig parse_host_config(const YAML::Node& root, const std::string& source,
+                             const std::string& base_dir = ".");
 /// Apply `--set COMPONENT.PARAM=VALUE` (VALUE parsed as YAML). Throws ConfigProblem.
 void apply_override(HostConfig& cfg, const std::string& assignment);
 /// Closest candidate by edit distance, or "" when nothing is close.

@@ -14,12 +14,12 @@ struct Percentiles {
 
 struct CallbackProfile {
   std::string component;
-  std::string callback;     ///< "timer 10ms", "sub lidar/points", "start", "stop"
+  std::string callback;  ///< "timer 10ms", "sub lidar/points", "start", "stop"
   std::uint64_t calls{0};
-  double cpu_s{0};          ///< [s] thread CPU time inside the callback
-  double wall_s{0};         ///< [s] wall time inside the callback
-  Percentiles run;          ///< callback duration
-  Percentiles delay;        ///< time waiting in the component's mailbox
+  double cpu_s{0};    ///< [s] thread CPU time inside the callback
+  double wall_s{0};   ///< [s] wall time inside the callback
+  Percentiles run;    ///< callback duration
+  Percentiles delay;  ///< time waiting in the component's mailbox
 };
 
 struct ComponentProfile {
@@ -36,9 +36,9 @@ struct TopicProfile {
 };
 
 struct ProfileReport {
-  double wall_s{0};          ///< [s] from start() to the report
-  double process_cpu_s{0};   ///< [s] user + system CPU of the whole process over the same span
-  double callbacks_cpu_s{0}; ///< [s] sum over every callback
+  double wall_s{0};           ///< [s] from start() to the report
+  double process_cpu_s{0};    ///< [s] user + system CPU of the whole process over the same span
+  double callbacks_cpu_s{0};  ///< [s] sum over every callback
   std::vector<ComponentProfile> components;  ///< by CPU time, largest first
   std::vector<CallbackProfile> callbacks;    ///< by CPU time, largest first
   std::vector<TopicProfile> topics;          ///< by name

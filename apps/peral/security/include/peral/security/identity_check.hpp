@@ -23,8 +23,8 @@ struct IdentityFiles {
 IdentityFiles identity_files(const std::string& dir, const std::string& identity);
 
 struct IdentitySummary {
-  std::string subject;        ///< e.g. CN=robot
-  std::time_t not_after{0};   ///< the earlier of the certificate's and the grant's end
+  std::string subject;       ///< e.g. CN=robot
+  std::time_t not_after{0};  ///< the earlier of the certificate's and the grant's end
 };
 
 /// Throws SecurityError for the first problem found.

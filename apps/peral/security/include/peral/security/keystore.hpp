@@ -77,7 +77,8 @@ std::uint64_t revoke_identity(const std::string& dir, const std::string& name);
 
 /// The DDS Security documents, unsigned (the signed files wrap exactly this text).
 std::string governance_xml(const DomainRange& domains);
-std::string permissions_xml(const std::string& subject, Role role, const Validity& v, const DomainRange& domains);
+std::string permissions_xml(const std::string& subject, Role role, const Validity& v,
+                            const DomainRange& domains);
 
 /// "YYYY-MM-DDTHH:MM:SS" (UTC), the permissions grant's date format; parse returns -1 on error.
 std::string iso_utc(std::time_t t);

@@ -6,10 +6,10 @@
 namespace peral::controller {
 
 struct DiffDriveConfig {
-  double wheel_radius{0.035};     ///< [m]
-  double wheel_track{0.12};       ///< distance between the wheels d [m]
-  double max_wheel_speed{20.0};   ///< [rad/s]
-  double max_wheel_accel{60.0};   ///< [rad/s^2]
+  double wheel_radius{0.035};    ///< [m]
+  double wheel_track{0.12};      ///< distance between the wheels d [m]
+  double max_wheel_speed{20.0};  ///< [rad/s]
+  double max_wheel_accel{60.0};  ///< [rad/s^2]
 };
 
 class DiffDrive {

@@ -15,7 +15,12 @@
 
 namespace peral::controller {
 
-enum class DriveMode : std::uint8_t { Stop = 0, Trajectory = 1, Goal = 2, Manual = 3 };  // = WheelCommand MODE_*
+enum class DriveMode : std::uint8_t {
+  Stop = 0,
+  Trajectory = 1,
+  Goal = 2,
+  Manual = 3
+};  // = WheelCommand MODE_*
 
 struct DriveConfig {
   DriveMode mode{DriveMode::Trajectory};  ///< trajectory or goal (manual overrides either)
@@ -23,7 +28,8 @@ struct DriveConfig {
   double max_w{3.0};                      ///< [rad/s]
   double manual_timeout{0.5};             ///< cmd/manual older than this is ignored [s]
   bool manual_ignores_odometry{false};    ///< allow manual driving with stale odometry
-  bool extrapolate_pose{true};            ///< predict the pose from the odom stamp to now with the last command
+  bool extrapolate_pose{
+      true};  ///< predict the pose from the odom stamp to now with the last command
   DiffDriveConfig drive;
   TrackingConfig tracking;
   PurePursuitConfig pursuit;
@@ -35,13 +41,13 @@ struct DriveOutput {
   WheelSpeeds wheels;
   DriveMode mode{DriveMode::Stop};
   StopReason stop{StopReason::None};
-  Twist2 nominal;              ///< before excitation
-  Twist2 command;              ///< after excitation, before wheel limits
-  TrackingResult tracking;     ///< trajectory mode errors
-  RefSample ref;               ///< reference in effect
+  Twist2 nominal;           ///< before excitation
+  Twist2 command;           ///< after excitation, before wheel limits
+  TrackingResult tracking;  ///< trajectory mode errors
+  RefSample ref;            ///< reference in effect
   ExcitationOutput excitation;
-  bool finished{false};        ///< trajectory done / goal reached
-  bool active{false};          ///< following a reference or a plan right now
+  bool finished{false};  ///< trajectory done / goal reached
+  bool active{false};    ///< following a reference or a plan right now
 };
 
 struct DriveCounters {
@@ -53,7 +59,8 @@ class DriveController {
  public:
   DriveController(DriveConfig cfg, std::uint64_t seed);
 
-  /// Reference samples with the host time [s] of t = 0. Returns false (and keeps the old one) if invalid.
+  /// Reference samples with the host time [s] of t = 0. Returns false (and keeps the old one) if
+  /// invalid.
   bool set_reference(std::vector<RefSample> samples, double start_time, std::string* why = nullptr);
   void set_plan(const std::vector<Pose2>& path);
   /// Odometry received at host time `t_rx` with stamp `t_stamp`. Rejects non-finite / huge values.
@@ -61,7 +68,9 @@ class DriveController {
   bool manual(double t_rx, const Twist2& cmd);
   void set_coverage(double c) { coverage_ = c; }
   /// Measured LiDAR pitch (> 0 nose down) [rad] and pitch rate [rad/s], `age` [s] old.
-  void attitude(double pitch, double pitch_rate, double age) { shaper_.observe_pitch(pitch, pitch_rate, age); }
+  void attitude(double pitch, double pitch_rate, double age) {
+    shaper_.observe_pitch(pitch, pitch_rate, age);
+  }
   SafetyMonitor& safety() { return safety_; }
 
   DriveOutput step(double now);

@@ -19,7 +19,8 @@ struct GroundCoverageConfig {
 class GroundCoverage {
  public:
   /// Coverage in [0, 1]; 0 for an empty tree.
-  static double compute(const octomap::OcTree& tree, double x, double y, const GroundCoverageConfig& cfg = {});
+  static double compute(const octomap::OcTree& tree, double x, double y,
+                        const GroundCoverageConfig& cfg = {});
 };
 
 }  // namespace peral::controller

@@ -5,8 +5,8 @@
 // Signal: s(t) = sum_i w_i sin(phi_i(t)), sum_i w_i = 1, so |s| <= 1. Frequencies f_i are spread
 // over [band_low, band_high] (default: the half-power band of the pitch model's resonance, so the
 // band follows the robot's own parameters) with seeded jitter, phases start at seeded
-// random values, and each phase also diffuses (phi_i += 2 pi f_i dt + sqrt(2 pi linewidth dt) N(0,1)):
-// every line gets a Lorentzian width `linewidth`, so the autocorrelation decays like
+// random values, and each phase also diffuses (phi_i += 2 pi f_i dt + sqrt(2 pi linewidth dt)
+// N(0,1)): every line gets a Lorentzian width `linewidth`, so the autocorrelation decays like
 // exp(-pi linewidth |tau|) and no spectral line dominates; the signal never repeats.
 //
 // Bounds, in this order:
@@ -14,13 +14,14 @@
 //     - |predicted nominal pitch| (steady-state budget, H = speed -> pitch of PitchPredictor);
 //  2. per step, the added speed is projected onto {|dv| <= max_added_speed}, onto the set of dv for
 //     which the one-step predicted total pitch stays within max_pitch (hard clamp), and inside that
-//     onto the set keeping the predictor's free-oscillation envelope within envelope_share * max_pitch (so the
-//     unit's momentum cannot carry it past the bound on a later step). When the nominal command
-//     alone breaks the bound, excitation may only reduce |pitch| and `pitch_infeasible` counts it.
-//     The predictor's state is reset to the measured pitch whenever one arrives (observe_pitch),
-//     so model error cannot accumulate between measurements.
+//     onto the set keeping the predictor's free-oscillation envelope within envelope_share *
+//     max_pitch (so the unit's momentum cannot carry it past the bound on a later step). When the
+//     nominal command alone breaks the bound, excitation may only reduce |pitch| and
+//     `pitch_infeasible` counts it. The predictor's state is reset to the measured pitch whenever
+//     one arrives (observe_pitch), so model error cannot accumulate between measurements.
 // Adaptive mode: amplitude = min + (max - min) * need * f_err * f_curv with need from near-ground
-// coverage (1 when unknown), f_err = 1 - err/error_limit, f_curv = 1 - |kappa|/curvature_limit (clamped).
+// coverage (1 when unknown), f_err = 1 - err/error_limit, f_curv = 1 - |kappa|/curvature_limit
+// (clamped).
 #include <cstdint>
 #include <deque>
 #include <random>
@@ -39,16 +40,17 @@ struct ExcitationConfig {
   double yaw_amplitude{0.0};       ///< added yaw-rate amplitude per unit amplitude [rad/s per m/s]
   double max_added_yaw_rate{0.5};  ///< hard bound on |added w| [rad/s]
   double max_pitch{0.26};          ///< hard bound on predicted unit pitch [rad]
-  double pitch_margin{1.0};        ///< fraction of max_pitch the worst-case steady-state budget may use
-  double envelope_share{0.70};     ///< fraction of max_pitch the predictor's free-oscillation envelope may reach
-  double band_low{0.0};            ///< [Hz]; <= 0 (with band_high <= 0): half_power_band(pitch)
-  double band_high{0.0};           ///< [Hz]
-  int components{5};               ///< number of sinusoids
-  double linewidth{0.2};           ///< phase-diffusion line width [Hz]
-  double amplitude_rise{0.05};     ///< max amplitude increase rate [m/s per s] (decrease is instant)
-  double adaptive_min{0.0};        ///< [m/s]
-  double adaptive_max{0.06};       ///< [m/s]
-  double coverage_target{0.95};    ///< need = 0 at or above this near-ground coverage [0..1]
+  double pitch_margin{1.0};  ///< fraction of max_pitch the worst-case steady-state budget may use
+  double envelope_share{
+      0.70};  ///< fraction of max_pitch the predictor's free-oscillation envelope may reach
+  double band_low{0.0};          ///< [Hz]; <= 0 (with band_high <= 0): half_power_band(pitch)
+  double band_high{0.0};         ///< [Hz]
+  int components{5};             ///< number of sinusoids
+  double linewidth{0.2};         ///< phase-diffusion line width [Hz]
+  double amplitude_rise{0.05};   ///< max amplitude increase rate [m/s per s] (decrease is instant)
+  double adaptive_min{0.0};      ///< [m/s]
+  double adaptive_max{0.06};     ///< [m/s]
+  double coverage_target{0.95};  ///< need = 0 at or above this near-ground coverage [0..1]
   double coverage_full_need{0.5};  ///< need = 1 at or below this coverage [0..1]
   double error_limit{0.08};        ///< tracking error at which adaptive excitation is 0 [m]
   double curvature_limit{4.0};     ///< path curvature at which adaptive excitation is 0 [1/m]
@@ -56,12 +58,12 @@ struct ExcitationConfig {
 };
 
 struct ExcitationInput {
-  double dt{0.01};              ///< [s]
-  double nominal_v{0.0};        ///< nominal forward speed command [m/s]
-  double coverage{-1.0};        ///< near-ground coverage around the robot [0..1]; < 0 unknown
-  double tracking_error{0.0};   ///< [m]
-  double curvature{0.0};        ///< [1/m]
-  bool enabled{true};           ///< false: stopped / manual -> no excitation, state decays
+  double dt{0.01};             ///< [s]
+  double nominal_v{0.0};       ///< nominal forward speed command [m/s]
+  double coverage{-1.0};       ///< near-ground coverage around the robot [0..1]; < 0 unknown
+  double tracking_error{0.0};  ///< [m]
+  double curvature{0.0};       ///< [1/m]
+  bool enabled{true};          ///< false: stopped / manual -> no excitation, state decays
 };
 
 struct ExcitationOutput {
@@ -96,7 +98,7 @@ class OscillationShaper {
   std::mt19937_64 rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};
   std::vector<double> freq_, weight_, phase_, phase_w_;
-  double band_gain_{0.0};       ///< sum_i w_i |H(f_i)| [rad per m/s]
+  double band_gain_{0.0};  ///< sum_i w_i |H(f_i)| [rad per m/s]
   Band band_;
   double amplitude_{0.0};
   double prev_total_v_{0.0};

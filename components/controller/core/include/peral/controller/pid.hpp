@@ -7,9 +7,9 @@ struct PidGains {
   double kp{0.0};
   double ki{0.0};
   double kd{0.0};
-  double i_limit{1.0};   ///< bound on |ki * integral| (output units)
-  double d_tau{0.03};    ///< derivative low-pass time constant [s]
-  double i_band{1e9};    ///< integrate only while |e| <= i_band (integral separation)
+  double i_limit{1.0};  ///< bound on |ki * integral| (output units)
+  double d_tau{0.03};   ///< derivative low-pass time constant [s]
+  double i_band{1e9};   ///< integrate only while |e| <= i_band (integral separation)
 };
 
 class Pid {

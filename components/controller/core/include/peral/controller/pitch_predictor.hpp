@@ -6,7 +6,8 @@
 // k = (A - B)/(m g l R) from the planar shell/pendulum model (components/sim/DYNAMICS.md,
 // linearised at 0), wn the pitch mode the closed wheel-speed loop excites: the locked-wheel mode
 // sqrt(m g l / (A - 2B + C)). pitch_model() computes both from the robot's own model parameters
-// (the controller's config; it never reads the simulator's). Semi-implicit Euler at the control rate.
+// (the controller's config; it never reads the simulator's). Semi-implicit Euler at the control
+// rate.
 #include <complex>
 
 namespace peral::controller {
@@ -21,12 +22,12 @@ struct PitchModel {
 
 /// The robot's own model (its CAD / mass budget), as the controller's config states it.
 struct SphereModel {
-  double shell_radius{0.125};     ///< R [m]
-  double shell_mass{0.589};       ///< M [kg]
-  double unit_mass{1.211};        ///< m [kg]
-  double unit_com_offset{0.0553}; ///< l [m] below the shell centre
-  double unit_inertia{0.00366};   ///< I_p [kg m^2] about the unit's COM, pitch axis
-  double gravity{9.81};           ///< [m/s^2]
+  double shell_radius{0.125};      ///< R [m]
+  double shell_mass{0.589};        ///< M [kg]
+  double unit_mass{1.211};         ///< m [kg]
+  double unit_com_offset{0.0553};  ///< l [m] below the shell centre
+  double unit_inertia{0.00366};    ///< I_p [kg m^2] about the unit's COM, pitch axis
+  double gravity{9.81};            ///< [m/s^2]
 };
 
 /// k = (A - B)/(m g l R), natural_freq = locked-wheel mode sqrt(m g l/(A - 2B + C)) / 2 pi, with

@@ -9,26 +9,34 @@
 
 namespace peral::controller {
 
-enum class StopReason : int { None = 0, NoOdometry, OdometryStale, OdometryDegraded, UpstreamFailed, OdometryImplausible };
+enum class StopReason : int {
+  None = 0,
+  NoOdometry,
+  OdometryStale,
+  OdometryDegraded,
+  UpstreamFailed,
+  OdometryImplausible
+};
 const char* to_string(StopReason r);
 
 struct SafetyConfig {
-  double odom_timeout{0.3};        ///< odometry older than this stops the drive [s]
-  double max_position_var{0.25};   ///< odometry position variance above this = degraded [m^2]
-  // Plausibility (sphere: max_v 0.6 m/s, pendulum swing ~2 Hz x +-15 deg -> ~2 rad/s; margins 2-3x).
-  double max_speed{1.5};           ///< [m/s] faster position change or reported speed = implausible
-  double max_rate{6.0};            ///< [rad/s] faster attitude change = implausible
-  double position_slack{0.05};     ///< [m] allowed on top of max_speed * dt (noise, stamp jitter)
-  double attitude_slack{0.05};     ///< [rad] allowed on top of max_rate * dt
-  double healthy_for{1.0};         ///< [s] of plausible, valid odometry before the wheels resume
+  double odom_timeout{0.3};       ///< odometry older than this stops the drive [s]
+  double max_position_var{0.25};  ///< odometry position variance above this = degraded [m^2]
+  // Plausibility (sphere: max_v 0.6 m/s, pendulum swing ~2 Hz x +-15 deg -> ~2 rad/s; margins
+  // 2-3x).
+  double max_speed{1.5};        ///< [m/s] faster position change or reported speed = implausible
+  double max_rate{6.0};         ///< [rad/s] faster attitude change = implausible
+  double position_slack{0.05};  ///< [m] allowed on top of max_speed * dt (noise, stamp jitter)
+  double attitude_slack{0.05};  ///< [rad] allowed on top of max_rate * dt
+  double healthy_for{1.0};      ///< [s] of plausible, valid odometry before the wheels resume
 };
 
 /// One odometry sample as the watchdog sees it.
 struct OdomSample {
-  double stamp{0};                   ///< [s] message stamp
-  double x{0}, y{0}, z{0};           ///< [m]
+  double stamp{0};                    ///< [s] message stamp
+  double x{0}, y{0}, z{0};            ///< [m]
   double qw{1}, qx{0}, qy{0}, qz{0};  ///< attitude
-  double speed{0};                   ///< [m/s] reported linear speed (norm of the twist)
+  double speed{0};                    ///< [m/s] reported linear speed (norm of the twist)
 };
 
 class SafetyMonitor {
@@ -60,7 +68,7 @@ class SafetyMonitor {
   bool has_sample_{false};
   OdomSample last_{};
   double last_rx_{0};
-  bool implausible_{false};       ///< latched until healthy_for of good samples
+  bool implausible_{false};  ///< latched until healthy_for of good samples
   double healthy_since_{0};
   std::string implausible_why_;
   long implausible_events_{0};

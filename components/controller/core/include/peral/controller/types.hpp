@@ -31,9 +31,13 @@ struct RefSample {
   double w{0.0};    ///< [rad/s]
 };
 
-inline double wrap_angle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+inline double wrap_angle(double a) {
+  return std::remainder(a, 2.0 * std::numbers::pi);
+}
 
-inline bool all_finite(double a) { return std::isfinite(a); }
+inline bool all_finite(double a) {
+  return std::isfinite(a);
+}
 template <class... T>
 bool all_finite(double a, T... rest) {
   return std::isfinite(a) && all_finite(rest...);
@@ -47,6 +51,8 @@ inline double yaw_from_quaternion(double qx, double qy, double qz, double qw) {
   return std::atan2(r10, r00);
 }
 
-inline double clampd(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
+inline double clampd(double v, double lo, double hi) {
+  return v < lo ? lo : (v > hi ? hi : v);
+}
 
 }  // namespace peral::controller

@@ -22,20 +22,23 @@
 namespace peral::ingest {
 
 struct AssemblerConfig {
-  double period{0.1};              ///< [s] frame window, sensor time
-  std::size_t max_points{500000};  ///< per frame (25x a 10 Hz Mid-360 frame); beyond: dropped, counted
-  double max_open{1.0};            ///< [s] host time an open frame may outlive its window before it is emitted
-  double max_jump{1.0};            ///< [s] sensor-time step between packets that makes the clock suspect
+  double period{0.1};  ///< [s] frame window, sensor time
+  std::size_t max_points{
+      500000};  ///< per frame (25x a 10 Hz Mid-360 frame); beyond: dropped, counted
+  double max_open{
+      1.0};  ///< [s] host time an open frame may outlive its window before it is emitted
+  double max_jump{1.0};  ///< [s] sensor-time step between packets that makes the clock suspect
 };
 
 struct AssembledFrame {
-  std::uint64_t stamp_ns{0};      ///< [ns] sensor time of the window start (t = 0)
-  std::uint64_t epoch{0};         ///< sensor timeline the stamp belongs to
-  std::vector<RawPoint> points;   ///< t relative to stamp_ns [s]
+  std::uint64_t stamp_ns{0};     ///< [ns] sensor time of the window start (t = 0)
+  std::uint64_t epoch{0};        ///< sensor timeline the stamp belongs to
+  std::vector<RawPoint> points;  ///< t relative to stamp_ns [s]
 };
 
 struct AssemblerStats {
-  std::uint64_t packets{0}, points{0}, late_points{0}, overflow_points{0}, frames{0}, stale_frames{0};
+  std::uint64_t packets{0}, points{0}, late_points{0}, overflow_points{0}, frames{0},
+      stale_frames{0};
   std::uint64_t clock_jumps{0}, outlier_packets{0}, time_type_changes{0};
   SequenceStats sequence;  ///< lost / reordered / duplicate / restarted udp_cnt
 };
@@ -50,21 +53,27 @@ class LivoxFrameAssembler {
   std::optional<AssembledFrame> tick(std::int64_t host_ns);
   /// Emit the partial frame (on shutdown).
   std::optional<AssembledFrame> flush();
-  const AssemblerStats& stats() const { st_.sequence = seq_.stats(); return st_; }
+  const AssemblerStats& stats() const {
+    st_.sequence = seq_.stats();
+    return st_;
+  }
   /// Current timeline; starts at 0, +1 at every clock jump or time_type change.
   std::uint64_t epoch() const { return epoch_; }
 
  private:
   void restart(std::vector<AssembledFrame>& done);
-  void insert(const std::vector<LivoxPoint>& pts, std::int64_t host_ns, std::vector<AssembledFrame>& done);
+  void insert(const std::vector<LivoxPoint>& pts, std::int64_t host_ns,
+              std::vector<AssembledFrame>& done);
   void close(std::vector<AssembledFrame>& done);
-  bool far(std::uint64_t a, std::uint64_t b) const { return (a > b ? a - b : b - a) > max_jump_ns_; }
+  bool far(std::uint64_t a, std::uint64_t b) const {
+    return (a > b ? a - b : b - a) > max_jump_ns_;
+  }
 
   AssemblerConfig cfg_;
   std::uint64_t period_ns_, max_jump_ns_, max_open_ns_;
   bool started_{false};
-  std::uint64_t window_{0};      ///< start of the current window [ns]
-  std::uint64_t last_t_{0};      ///< first-point time of the last accepted packet [ns]
+  std::uint64_t window_{0};  ///< start of the current window [ns]
+  std::uint64_t last_t_{0};  ///< first-point time of the last accepted packet [ns]
   std::uint8_t time_type_{0};
   std::uint64_t epoch_{0};
   std::int64_t opened_host_{0};  ///< [ns] host time the current window got its first point
@@ -73,7 +82,7 @@ class LivoxFrameAssembler {
     std::int64_t host_ns;
     std::vector<LivoxPoint> points;
   };
-  std::optional<Held> held_;     ///< packet far off the timeline, awaiting confirmation
+  std::optional<Held> held_;  ///< packet far off the timeline, awaiting confirmation
   PacketSequence seq_;
   AssembledFrame cur_;
   mutable AssemblerStats st_;

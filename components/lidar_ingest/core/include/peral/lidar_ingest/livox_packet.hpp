@@ -16,16 +16,17 @@ struct LivoxHeader {
   std::uint16_t dot_num{0};
   std::uint16_t udp_cnt{0};
   std::uint8_t frame_cnt{0};
-  std::uint8_t data_type{0};       ///< 0 IMU, 1 cartesian 32-bit [mm], 2 cartesian 16-bit [10 mm], 3 spherical
-  std::uint8_t time_type{0};       ///< 0 since power-on, 1 PTP, 2 GPS
-  std::uint32_t crc32{0};          ///< CRC-32 of timestamp + data
-  std::uint64_t timestamp{0};      ///< [ns] time of the first sample
+  std::uint8_t data_type{
+      0};  ///< 0 IMU, 1 cartesian 32-bit [mm], 2 cartesian 16-bit [10 mm], 3 spherical
+  std::uint8_t time_type{0};   ///< 0 since power-on, 1 PTP, 2 GPS
+  std::uint32_t crc32{0};      ///< CRC-32 of timestamp + data
+  std::uint64_t timestamp{0};  ///< [ns] time of the first sample
 };
 
 struct LivoxPoint {
-  float x, y, z;        ///< [m]
+  float x, y, z;  ///< [m]
   std::uint8_t reflectivity, tag;
-  std::uint64_t t_ns;   ///< [ns] sample time (header timestamp + its share of time_interval)
+  std::uint64_t t_ns;  ///< [ns] sample time (header timestamp + its share of time_interval)
 };
 
 struct LivoxImu {
@@ -36,7 +37,8 @@ struct LivoxImu {
 
 struct LivoxPacket {
   bool ok{false};
-  std::string why;  ///< reason when !ok: short, truncated, length, version, data_type, crc, imu_nonfinite
+  std::string
+      why;  ///< reason when !ok: short, truncated, length, version, data_type, crc, imu_nonfinite
   LivoxHeader header;
   std::vector<LivoxPoint> points;
   std::vector<LivoxImu> imu;

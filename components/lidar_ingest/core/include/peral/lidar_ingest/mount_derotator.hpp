@@ -13,8 +13,9 @@
 namespace peral::ingest {
 
 struct MountConfig {
-  std::array<double, 3> axis{0.0, 0.0, 0.0};  ///< spin axis in the mount frame; zero = no rotating mount
-  double rate{0.0};                           ///< [rad/s] spin rate (angle = rate * time)
+  std::array<double, 3> axis{0.0, 0.0,
+                             0.0};  ///< spin axis in the mount frame; zero = no rotating mount
+  double rate{0.0};                 ///< [rad/s] spin rate (angle = rate * time)
 };
 
 class MountDerotator {

@@ -23,7 +23,7 @@ class PacketSequence {
 
  private:
   std::optional<std::uint16_t> last_;  ///< highest number seen (modulo 2^16)
-  std::bitset<kWindow> seen_;          ///< received flags of the last kWindow numbers, by seq % kWindow
+  std::bitset<kWindow> seen_;  ///< received flags of the last kWindow numbers, by seq % kWindow
   SequenceStats st_;
 };
 

@@ -17,19 +17,20 @@ namespace peral::livox_replay {
 struct PacketizerConfig {
   double points_per_second{200000.0};  ///< [1/s] shot rate (Mid-360 datasheet: 200,000 points/s)
   int points_per_packet{96};           ///< dot_num of a cartesian packet (Mid-360 protocol: 96)
-  double loss{0.0};                    ///< probability a packet is dropped (its udp_cnt is still used)
-  double reorder{0.0};                 ///< probability a packet is swapped with the next one
+  double loss{0.0};     ///< probability a packet is dropped (its udp_cnt is still used)
+  double reorder{0.0};  ///< probability a packet is swapped with the next one
   std::uint64_t seed{1};
 };
 
 struct OutPacket {
-  std::uint64_t sensor_ns{0};       ///< [ns] sensor time the packet leaves (its last sample)
+  std::uint64_t sensor_ns{0};  ///< [ns] sensor time the packet leaves (its last sample)
   bool imu{false};
   std::vector<std::uint8_t> bytes;  ///< the UDP payload
 };
 
 struct PacketizerStats {
-  std::uint64_t packets{0}, imu_packets{0}, shots{0}, returns{0}, lost{0}, reordered{0}, off_grid{0};
+  std::uint64_t packets{0}, imu_packets{0}, shots{0}, returns{0}, lost{0}, reordered{0},
+      off_grid{0};
 };
 
 class LivoxPacketizer {
@@ -53,7 +54,7 @@ class LivoxPacketizer {
 
   PacketizerConfig cfg_;
   double shot_ns_;
-  std::int64_t next_block_{-1};             ///< first block not sent yet (-1: none seen)
+  std::int64_t next_block_{-1};  ///< first block not sent yet (-1: none seen)
   std::vector<std::pair<std::int64_t, ingest::RawPoint>> pending_;  ///< (shot index, point), unsent
   std::int64_t clock_offset_{0};
   std::uint64_t origin_ns_{0};  ///< [ns] sensor time of shot 0 (the first frame's stamp)

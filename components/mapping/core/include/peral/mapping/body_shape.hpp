@@ -23,15 +23,16 @@ struct Column {
 };
 
 struct BodyShapeConfig {
-  double voxel{0.05};               ///< [m] map resolution
-  double slice{0.1};                ///< [m] slice length along the axis for the profiles
-  double end_length{0.1};           ///< [m] end segment compared with the widest slice (half a head length)
+  double voxel{0.05};      ///< [m] map resolution
+  double slice{0.1};       ///< [m] slice length along the axis for the profiles
+  double end_length{0.1};  ///< [m] end segment compared with the widest slice (half a head length)
   double contrast_min{0.15};        ///< A profile: (p90 - p10) / p90 of slice heights at least this
   double end_width_ratio_max{0.7};  ///< B narrow end: end width / widest slice at most this
   double flat_top_max{0.6};         ///< C at most this share of columns at the top level
   int min_cues{2};                  ///< of A, B, C
-  double raised_min{0.1};           ///< [m] veto: a column whose lowest voxel is this high is raised...
-  double under_free_max{0.3};       ///< ...and with free space under it; more than this share of columns = furniture
+  double raised_min{0.1};  ///< [m] veto: a column whose lowest voxel is this high is raised...
+  double under_free_max{
+      0.3};  ///< ...and with free space under it; more than this share of columns = furniture
 };
 
 struct BodyShape {

@@ -20,7 +20,15 @@
 namespace peral::mapping {
 
 /// Survey point labels, as `peral world reference` writes them (PCD field `label`).
-enum class SurveyCategory : std::uint8_t { Floor = 0, Wall, Ceiling, Furniture, LowObject, Target, Unknown };
+enum class SurveyCategory : std::uint8_t {
+  Floor = 0,
+  Wall,
+  Ceiling,
+  Furniture,
+  LowObject,
+  Target,
+  Unknown
+};
 inline constexpr int kSurveyCategories = 7;
 const char* to_string(SurveyCategory c);
 
@@ -41,9 +49,9 @@ struct CompletenessConfig {
 
 struct CompletenessResult {
   bool ok{false};
-  std::string error;                  ///< why not ok (e.g. resolution mismatch)
-  double resolution{0.0};             ///< [m] evaluation resolution
-  double tolerance{0.0};              ///< [m] score() only
+  std::string error;       ///< why not ok (e.g. resolution mismatch)
+  double resolution{0.0};  ///< [m] evaluation resolution
+  double tolerance{0.0};   ///< [m] score() only
   std::size_t reference_voxels{0};
   std::size_t estimate_voxels{0};
   std::size_t matched_voxels{0};
@@ -52,9 +60,9 @@ struct CompletenessResult {
   double completeness{-1.0};              ///< [0..1], -1 when no reference voxels
   double completeness_near_ground{-1.0};  ///< [0..1], -1 when the band is empty
   // score() only:
-  double completeness_exact{-1.0};        ///< exact key intersection (the paper's style)
-  std::size_t precise_voxels{0};          ///< estimated voxels within tolerance of the survey
-  double precision{-1.0};                 ///< [0..1], -1 for an empty estimate
+  double completeness_exact{-1.0};  ///< exact key intersection (the paper's style)
+  std::size_t precise_voxels{0};    ///< estimated voxels within tolerance of the survey
+  double precision{-1.0};           ///< [0..1], -1 for an empty estimate
   std::array<std::size_t, kSurveyCategories> reference_by_category{}, matched_by_category{};
   /// Per reference voxel (order of reference().keys()): seen within tolerance.
   std::vector<bool> matched;

@@ -22,9 +22,10 @@
 namespace peral::mapping {
 
 struct DetectorConfig {
-  double voxel{0.05};              ///< [m] voxel size of the input centres
-  double cell{0.2};                ///< [m] ground grid cell
-  double floor_height{0.0};        ///< [m] seeds: cells whose lowest voxel is within seed_tolerance of this
+  double voxel{0.05};  ///< [m] voxel size of the input centres
+  double cell{0.2};    ///< [m] ground grid cell
+  double floor_height{
+      0.0};  ///< [m] seeds: cells whose lowest voxel is within seed_tolerance of this
   double seed_tolerance{0.15};     ///< [m]
   double max_slope_deg{25.0};      ///< [deg] steepest ground grown into (the ramp is 14 deg)
   double step_tolerance{0.04};     ///< [m] added to the slope step between neighbouring cells
@@ -38,14 +39,15 @@ struct DetectorConfig {
   /// [m] long axis: stature of the 5th-percentile woman (~1.52 m) to the 95th-percentile man
   /// (~1.87 m, ANSUR II), widened for children and feet; see DETECTOR.md.
   double length_min{1.2}, length_max{2.0};
-  double width_min{0.3}, width_max{0.8};    ///< [m] short axis (bideltoid breadth to elbow span)
+  double width_min{0.3}, width_max{0.8};  ///< [m] short axis (bideltoid breadth to elbow span)
   /// [m] top above local ground. 0.4, not 0.5: two adjacent 0.4 m crates in the lab world
   /// form a 1.3 x 0.7 m cluster; a lying person (the sim dummy: 0.22 m) is far lower.
   double height_min{0.1}, height_max{0.4};
-  double min_fill{0.2};            ///< occupied XY voxel columns / (length*width) footprint
-  double peel_min{0.3};            ///< [m] lowest level columns are peeled at when splitting (chest depth ~0.25 m)
-  bool shape_test{true};           ///< false: the box test alone (steps 1-4, for comparison)
-  BodyShapeConfig shape;           ///< body evidence (voxel is copied from `voxel`)
+  double min_fill{0.2};  ///< occupied XY voxel columns / (length*width) footprint
+  double peel_min{
+      0.3};  ///< [m] lowest level columns are peeled at when splitting (chest depth ~0.25 m)
+  bool shape_test{true};  ///< false: the box test alone (steps 1-4, for comparison)
+  BodyShapeConfig shape;  ///< body evidence (voxel is copied from `voxel`)
 };
 
 struct Detection {
@@ -54,8 +56,8 @@ struct Detection {
   double yaw{0.0};           ///< long-axis heading [rad]
   std::size_t voxels{0};
   double fill{0.0};
-  bool split{false};         ///< found after peeling a touching object off
-  BodyShape shape;           ///< the body evidence it passed with
+  bool split{false};                   ///< found after peeling a touching object off
+  BodyShape shape;                     ///< the body evidence it passed with
   std::vector<Eigen::Vector3f> cells;  ///< its voxel centres [m] (what the tracker checks later)
 };
 
@@ -67,7 +69,8 @@ struct DetectorResult {
   std::size_t clusters{0};
   std::size_t split_clusters{0};  ///< clusters that were split (step 4)
   // Rejection counts per reason (why candidates were not targets).
-  std::size_t rejected_size{0}, rejected_extent{0}, rejected_height{0}, rejected_fill{0}, rejected_tall{0};
+  std::size_t rejected_size{0}, rejected_extent{0}, rejected_height{0}, rejected_fill{0},
+      rejected_tall{0};
   std::size_t rejected_shape{0}, rejected_under{0};  ///< too few body cues / free space under it
 };
 
@@ -75,7 +78,8 @@ class GroundTargetDetector {
  public:
   explicit GroundTargetDetector(const DetectorConfig& cfg = {});
   /// `query` (optional) answers free space for the "nothing under it" veto.
-  DetectorResult detect(const std::vector<Eigen::Vector3f>& occupied, const VoxelQuery& query = {}) const;
+  DetectorResult detect(const std::vector<Eigen::Vector3f>& occupied,
+                        const VoxelQuery& query = {}) const;
   const DetectorConfig& config() const { return cfg_; }
 
  private:

@@ -1,6 +1,6 @@
 #pragma once
-// Map and reference files: PCD (peral::util) and OctoMap .bt/.ot (checked before OctoMap reads them).
-// Every failure returns a message naming the file and what is wrong; nothing throws.
+// Map and reference files: PCD (peral::util) and OctoMap .bt/.ot (checked before OctoMap reads
+// them). Every failure returns a message naming the file and what is wrong; nothing throws.
 #include <octomap/OcTree.h>
 
 #include <Eigen/Core>
@@ -38,7 +38,8 @@ struct VoxelSetLoad {
 };
 
 /// Occupied voxels of a map file at `resolution` [m]. `resolution` <= 0 means "the file's own"
-/// (an error for PCD, which has none). Coarser re-keying is allowed; finer than an octree's is refused.
+/// (an error for PCD, which has none). Coarser re-keying is allowed; finer than an octree's is
+/// refused.
 VoxelSetLoad load_voxel_set(const std::string& path, double resolution);
 
 }  // namespace peral::mapping

@@ -27,9 +27,12 @@ inline std::uint64_t compact(std::uint64_t x) {
 inline std::uint64_t encode(std::uint64_t x, std::uint64_t y, std::uint64_t z) {
   return spread(x) | spread(y) << 1 | spread(z) << 2;
 }
-inline std::uint64_t encode(const octomap::OcTreeKey& k) { return encode(k[0], k[1], k[2]); }
+inline std::uint64_t encode(const octomap::OcTreeKey& k) {
+  return encode(k[0], k[1], k[2]);
+}
 inline octomap::OcTreeKey decode(std::uint64_t m) {
-  return octomap::OcTreeKey(static_cast<octomap::key_type>(compact(m)), static_cast<octomap::key_type>(compact(m >> 1)),
+  return octomap::OcTreeKey(static_cast<octomap::key_type>(compact(m)),
+                            static_cast<octomap::key_type>(compact(m >> 1)),
                             static_cast<octomap::key_type>(compact(m >> 2)));
 }
 

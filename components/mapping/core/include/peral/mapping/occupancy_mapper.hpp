@@ -17,13 +17,14 @@
 namespace peral::mapping {
 
 struct MapperConfig {
-  double resolution{0.05};       ///< [m] leaf size
-  double max_range{12.0};        ///< [m] farther returns are not occupied; their rays are carved to here
-  double min_range{0.15};        ///< [m] closer returns (robot shell) are dropped
-  int carve_rays{200};           ///< free-space rays per frame (0 = one per point)
-  double carve_range{4.0};       ///< [m] free space is carved this far at most (<= max_range)
-  double carve_end_margin{0.1};  ///< [m] stop carving this short of the endpoint (keeps grazing floors)
-  bool carve{true};              ///< free-space carving on/off
+  double resolution{0.05};  ///< [m] leaf size
+  double max_range{12.0};   ///< [m] farther returns are not occupied; their rays are carved to here
+  double min_range{0.15};   ///< [m] closer returns (robot shell) are dropped
+  int carve_rays{200};      ///< free-space rays per frame (0 = one per point)
+  double carve_range{4.0};  ///< [m] free space is carved this far at most (<= max_range)
+  double carve_end_margin{
+      0.1};          ///< [m] stop carving this short of the endpoint (keeps grazing floors)
+  bool carve{true};  ///< free-space carving on/off
   /// Seen-through clearing on every ray (see_through_walker.hpp): an occupied voxel a ray
   /// crosses with free space between it and the ray's surface is set to one miss (free).
   bool see_through{false};
@@ -38,15 +39,15 @@ struct MapperConfig {
 
 struct InsertResult {
   bool inserted{false};
-  std::size_t points{0};       ///< points in the frame
-  std::size_t non_finite{0};   ///< NaN / inf points skipped
-  std::size_t too_close{0};    ///< < min_range
-  std::size_t out_of_range{0}; ///< > max_range (carved only)
+  std::size_t points{0};        ///< points in the frame
+  std::size_t non_finite{0};    ///< NaN / inf points skipped
+  std::size_t too_close{0};     ///< < min_range
+  std::size_t out_of_range{0};  ///< > max_range (carved only)
   std::size_t occupied_updates{0};
   std::size_t free_updates{0};
   std::size_t rays{0};
-  std::size_t clamped_skips{0};  ///< voxel updates skipped: leaf already clamped that way
-  std::size_t seen_through{0};   ///< occupied voxels cleared by the seen-through walk
+  std::size_t clamped_skips{0};      ///< voxel updates skipped: leaf already clamped that way
+  std::size_t seen_through{0};       ///< occupied voxels cleared by the seen-through walk
   std::size_t see_through_steps{0};  ///< single-voxel steps of that walk (its cost)
 };
 
@@ -85,10 +86,12 @@ class OccupancyMapper {
   /// Occupied voxel centres (pruned leaves expanded). The box version holds the voxels whose key
   /// lies in the box's key range, in Morton order (plain mode: octree leaves overlapping the box).
   std::vector<Eigen::Vector3f> occupied_centres() const;
-  std::vector<Eigen::Vector3f> occupied_centres(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) const;
+  std::vector<Eigen::Vector3f> occupied_centres(const Eigen::Vector3f& lo,
+                                                const Eigen::Vector3f& hi) const;
 
  private:
-  InsertResult insert_plain(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& origin);
+  InsertResult insert_plain(const std::vector<Eigen::Vector3f>& points,
+                            const Eigen::Vector3f& origin);
   enum class Update { Hit, Miss, SeenThrough };
   void update_sorted(const std::vector<std::uint64_t>& morton_keys, Update op, InsertResult& r);
   void note(const octomap::OcTreeKey& k, VoxelState from, VoxelState to, std::size_t voxels);
@@ -108,7 +111,7 @@ class OccupancyMapper {
   std::vector<std::uint64_t> touched_;  ///< Morton codes of voxels updated since the last finish()
   static constexpr std::size_t kMaxTouched = std::size_t{1} << 22;  ///< 32 MB
   bool finish_all_{false};  ///< touched_ overflowed: the next finish() walks the whole tree
-  OccupiedIndex index_;  ///< occupied voxels (seen-through walk, detector box queries)
+  OccupiedIndex index_;     ///< occupied voxels (seen-through walk, detector box queries)
   /// Voxels whose log-odds sit at the upper / lower clamp: a hit / miss would change nothing.
   OccupiedIndex clamped_hit_, clamped_miss_;
   std::vector<std::uint32_t> valid_;

@@ -33,7 +33,8 @@ class OccupiedIndex {
   std::size_t blocks() const { return masks_.size(); }
   /// Occupied voxel keys with lo <= key <= hi on every axis, appended to `out` in Morton order
   /// (morton.hpp: the octree's depth-first leaf order). Cost ~ the blocks the box spans.
-  void keys_in(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi, std::vector<octomap::OcTreeKey>& out) const;
+  void keys_in(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi,
+               std::vector<octomap::OcTreeKey>& out) const;
   void clear();
 
  private:
@@ -44,8 +45,11 @@ class OccupiedIndex {
     std::uint64_t key{~std::uint64_t{0}};
     std::uint32_t block{kNone};
   };
-  static constexpr std::size_t kCache = 1u << 14;  ///< direct-mapped: rays from one origin revisit blocks
-  static std::size_t slot_of(std::uint64_t key) { return (key * 0x9E3779B97F4A7C15ull) >> (64 - 14); }
+  static constexpr std::size_t kCache =
+      1u << 14;  ///< direct-mapped: rays from one origin revisit blocks
+  static std::size_t slot_of(std::uint64_t key) {
+    return (key * 0x9E3779B97F4A7C15ull) >> (64 - 14);
+  }
 
   std::unordered_map<std::uint64_t, std::uint32_t> index_;
   std::vector<Mask> masks_;

@@ -19,7 +19,8 @@ namespace peral::mapping {
 
 class SeeThroughWalker {
  public:
-  SeeThroughWalker(const OccupiedIndex& index, double resolution) : index_(index), inv_res_(1.0 / resolution) {}
+  SeeThroughWalker(const OccupiedIndex& index, double resolution)
+      : index_(index), inv_res_(1.0 / resolution) {}
   /// Append the packed keys (OcTreeKey x << 32 | y << 16 | z) of the seen-through voxels of the
   /// ray origin -> end (world coordinates) to `out`. `margin` [m] before `end` is never reported.
   /// Returns the number of single-voxel steps taken (cost).

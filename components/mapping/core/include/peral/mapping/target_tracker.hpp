@@ -16,27 +16,28 @@
 namespace peral::mapping {
 
 struct TrackerConfig {
-  double gate{0.6};              ///< [m] XY association distance
-  int confirm_hits{3};           ///< observations to confirm
-  double confidence_hits{2.0};   ///< confidence time constant [observations]
-  int max_misses{4};             ///< unconfirmed tracks drop after this many missed runs
-  double smoothing{0.3};         ///< weight of a new observation in the position average
-  double support_min{0.5};       ///< confirmed: share of its voxels still occupied (of those the map knows)
-  int retract_passes{2};         ///< passes in a row below support_min before retracting
-  std::size_t max_retracted{32}; ///< retracted tracks kept listed (oldest forgotten first)
+  double gate{0.6};             ///< [m] XY association distance
+  int confirm_hits{3};          ///< observations to confirm
+  double confidence_hits{2.0};  ///< confidence time constant [observations]
+  int max_misses{4};            ///< unconfirmed tracks drop after this many missed runs
+  double smoothing{0.3};        ///< weight of a new observation in the position average
+  double support_min{
+      0.5};  ///< confirmed: share of its voxels still occupied (of those the map knows)
+  int retract_passes{2};          ///< passes in a row below support_min before retracting
+  std::size_t max_retracted{32};  ///< retracted tracks kept listed (oldest forgotten first)
 };
 
 enum class TrackState : std::uint8_t { Tentative, Confirmed, Retracted };
 
 struct Track {
   std::uint32_t id{0};
-  Detection det;           ///< smoothed; det.cells = voxels of the last matching detection
+  Detection det;  ///< smoothed; det.cells = voxels of the last matching detection
   TrackState state{TrackState::Tentative};
   int hits{0};
   int misses{0};
-  int low_support{0};      ///< passes in a row below support_min
+  int low_support{0};  ///< passes in a row below support_min
   double confidence{0.0};
-  double support{1.0};     ///< share of det.cells still occupied at the last check
+  double support{1.0};  ///< share of det.cells still occupied at the last check
   std::int64_t first_seen_ns{0};
   std::int64_t last_seen_ns{0};
   std::int64_t confirmed_ns{-1};  ///< -1: never
@@ -54,7 +55,8 @@ class TargetTracker {
   explicit TargetTracker(const TrackerConfig& cfg = {}) : cfg_(cfg) {}
   /// One detection run at time `t_ns`; `map` (optional) answers whether an unmatched confirmed
   /// track's voxels are still occupied (without it confirmed tracks never end).
-  TrackerEvents update(const std::vector<Detection>& dets, std::int64_t t_ns, const VoxelQuery& map = {});
+  TrackerEvents update(const std::vector<Detection>& dets, std::int64_t t_ns,
+                       const VoxelQuery& map = {});
   const std::vector<Track>& tracks() const { return tracks_; }
   const Track* find(std::uint32_t id) const;
 

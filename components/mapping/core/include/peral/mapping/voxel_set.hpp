@@ -21,7 +21,8 @@ class VoxelSet {
                               std::size_t* dropped = nullptr);
   /// Occupied leaves of `tree`, re-keyed at `resolution` (>= tree resolution; pruned leaves are
   /// expanded). Returns false with `why` when `resolution` is finer than the tree's.
-  static bool from_octree(const octomap::OcTree& tree, double resolution, VoxelSet& out, std::string* why);
+  static bool from_octree(const octomap::OcTree& tree, double resolution, VoxelSet& out,
+                          std::string* why);
   /// Same set at a coarser resolution (voxel centres re-keyed).
   VoxelSet rekeyed(double resolution) const;
 
@@ -41,7 +42,8 @@ class VoxelSet {
     return (std::uint64_t{k[0]} << 32) | (std::uint64_t{k[1]} << 16) | std::uint64_t{k[2]};
   }
   static octomap::OcTreeKey unpack(std::uint64_t p) {
-    return octomap::OcTreeKey(static_cast<octomap::key_type>(p >> 32), static_cast<octomap::key_type>(p >> 16),
+    return octomap::OcTreeKey(static_cast<octomap::key_type>(p >> 32),
+                              static_cast<octomap::key_type>(p >> 16),
                               static_cast<octomap::key_type>(p));
   }
   /// OcTreeKey of coordinate c at resolution res; false when out of range or not finite.

@@ -22,6 +22,7 @@ struct AteResult {
 };
 
 /// Match each estimate to the truth interpolated at its time, then compare positions.
-AteResult compute_ate(const Trajectory& estimate, const Trajectory& truth, AteAlign align = AteAlign::None);
+AteResult compute_ate(const Trajectory& estimate, const Trajectory& truth,
+                      AteAlign align = AteAlign::None);
 
 }  // namespace peral::metrics

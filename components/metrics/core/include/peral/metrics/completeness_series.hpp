@@ -5,9 +5,9 @@
 namespace peral::metrics {
 
 struct CompletenessSample {
-  double t{0.0};            ///< [s] since run start
-  double total{-1.0};       ///< [0..1], -1 without reference
-  double near_ground{-1.0}; ///< [0..1], -1 without reference
+  double t{0.0};             ///< [s] since run start
+  double total{-1.0};        ///< [0..1], -1 without reference
+  double near_ground{-1.0};  ///< [0..1], -1 without reference
   unsigned occupied{0};
 };
 

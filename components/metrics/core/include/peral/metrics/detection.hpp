@@ -15,14 +15,14 @@ struct DetectionConfig {
 struct TargetObservation {
   Eigen::Vector3d position{Eigen::Vector3d::Zero()};  ///< [m]
   bool confirmed{false};
-  std::uint32_t id{0};                                ///< detector's track id
+  std::uint32_t id{0};  ///< detector's track id
 };
 
 struct DetectionResult {
   bool detected{false};
-  double time_to_detect_s{-1.0};  ///< [s] since run start, -1 if never
-  double error_m{-1.0};           ///< [m] planar error of the last matched detection, -1 if never
-  std::size_t false_positives{0}; ///< confirmed targets farther than radius (last message)
+  double time_to_detect_s{-1.0};   ///< [s] since run start, -1 if never
+  double error_m{-1.0};            ///< [m] planar error of the last matched detection, -1 if never
+  std::size_t false_positives{0};  ///< confirmed targets farther than radius (last message)
 };
 
 class DetectionTracker {

@@ -14,7 +14,8 @@ namespace peral::metrics {
 class FalseTargetCounter {
  public:
   /// `truths` may be empty (a world without targets: every confirmed track is false).
-  FalseTargetCounter(std::vector<Eigen::Vector3d> truths, double radius) : truths_(std::move(truths)), radius_(radius) {}
+  FalseTargetCounter(std::vector<Eigen::Vector3d> truths, double radius)
+      : truths_(std::move(truths)), radius_(radius) {}
   /// One targets message (the detector's current tracks).
   void add(const std::vector<TargetObservation>& targets);
   std::size_t count() const { return false_ids_.size(); }

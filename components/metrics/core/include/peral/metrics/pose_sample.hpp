@@ -6,9 +6,9 @@
 namespace peral::metrics {
 
 struct PoseSample {
-  double t{0.0};                                          ///< [s] host (sim) time
-  Eigen::Vector3d p{Eigen::Vector3d::Zero()};             ///< [m] position in world
-  Eigen::Quaterniond q{Eigen::Quaterniond::Identity()};   ///< orientation in world
+  double t{0.0};                                         ///< [s] host (sim) time
+  Eigen::Vector3d p{Eigen::Vector3d::Zero()};            ///< [m] position in world
+  Eigen::Quaterniond q{Eigen::Quaterniond::Identity()};  ///< orientation in world
 };
 using Trajectory = std::vector<PoseSample>;  ///< sorted by t
 

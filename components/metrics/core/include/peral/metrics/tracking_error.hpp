@@ -9,9 +9,9 @@
 namespace peral::metrics {
 
 struct TrackingErrorResult {
-  double mean{0.0};      ///< [m]
-  double max{0.0};       ///< [m]
-  double rms{0.0};       ///< [m]
+  double mean{0.0};  ///< [m]
+  double max{0.0};   ///< [m]
+  double rms{0.0};   ///< [m]
   std::size_t samples{0};
   bool valid() const { return samples > 0; }
 };

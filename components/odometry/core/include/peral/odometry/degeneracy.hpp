@@ -20,9 +20,10 @@ struct DegeneracyConfig {
 };
 
 struct DegeneracyResult {
-  int weak{0};                  ///< number of weak directions
-  Vec6 eigenvalues{Vec6::Zero()};   ///< normalised, ascending
-  Mat6 directions{Mat6::Identity()};  ///< columns: eigenvectors in scaled [dp, L*dtheta] coordinates
+  int weak{0};                     ///< number of weak directions
+  Vec6 eigenvalues{Vec6::Zero()};  ///< normalised, ascending
+  Mat6 directions{
+      Mat6::Identity()};        ///< columns: eigenvectors in scaled [dp, L*dtheta] coordinates
   Mat6 keep{Mat6::Identity()};  ///< projection onto the well-constrained subspace, in [dp, dtheta]
   double scale{1};              ///< [m] L
   /// e.g. "translation along (1.00, 0.02, 0.00) [eig 0.0004]; yaw [eig 0.0010]"

@@ -9,8 +9,9 @@
 namespace peral::odom {
 
 /// `traj` sorted by t, `end` the state at the frame end. Points are LiDAR-frame, `lidar_in_body`
-/// the LiDAR pose (axes and origin) in the body (IMU) frame. Writes body-frame (end-of-frame) points to `out`.
-/// Points before traj.front().t or after `end.t` are extrapolated with the nearest inputs.
+/// the LiDAR pose (axes and origin) in the body (IMU) frame. Writes body-frame (end-of-frame)
+/// points to `out`. Points before traj.front().t or after `end.t` are extrapolated with the nearest
+/// inputs.
 void deskew(const LidarFrame& frame, const std::vector<TrajSample>& traj, const NavState& end,
             const Eigen::Isometry3d& lidar_in_body, std::vector<Eigen::Vector3f>& out);
 

@@ -7,15 +7,18 @@ namespace peral::odom {
 enum class Health : int {
   Initialising = 0,  ///< waiting for a stationary IMU interval
   Ok,
-  Degenerate,        ///< geometry constrains some pose directions weakly; the IMU carries them
-  Coasting,          ///< no LiDAR update for more than max_coast (IMU only)
-  Reinitialising,    ///< after an outage, clock jump or divergence: re-registering against the kept map
-  ImuOutage,         ///< no IMU for more than imu_outage: frames tracked LiDAR-only, map frozen
-  ClockJump,         ///< sensor stamps jumped against the receive clock: waiting for the new timeline
-  Diverged,          ///< non-finite or physically impossible state: reset to the last good pose
+  Degenerate,      ///< geometry constrains some pose directions weakly; the IMU carries them
+  Coasting,        ///< no LiDAR update for more than max_coast (IMU only)
+  Reinitialising,  ///< after an outage, clock jump or divergence: re-registering against the kept
+                   ///< map
+  ImuOutage,       ///< no IMU for more than imu_outage: frames tracked LiDAR-only, map frozen
+  ClockJump,       ///< sensor stamps jumped against the receive clock: waiting for the new timeline
+  Diverged,        ///< non-finite or physically impossible state: reset to the last good pose
 };
 const char* to_string(Health h);
 /// The published pose may be used (Ok, Degenerate).
-inline bool pose_valid(Health h) { return h == Health::Ok || h == Health::Degenerate; }
+inline bool pose_valid(Health h) {
+  return h == Health::Ok || h == Health::Degenerate;
+}
 
 }  // namespace peral::odom

@@ -8,10 +8,10 @@
 namespace peral::odom {
 
 struct ImuInitConfig {
-  double duration{0.5};        ///< [s] stationary interval to average
-  double max_gyro_std{0.02};   ///< [rad/s] above this the interval is not stationary
-  double max_acc_std{0.15};    ///< [m/s^2] above this the interval is not stationary
-  double gravity{9.81};        ///< [m/s^2] local gravity magnitude
+  double duration{0.5};       ///< [s] stationary interval to average
+  double max_gyro_std{0.02};  ///< [rad/s] above this the interval is not stationary
+  double max_acc_std{0.15};   ///< [m/s^2] above this the interval is not stationary
+  double gravity{9.81};       ///< [m/s^2] local gravity magnitude
 };
 
 struct ImuInitResult {

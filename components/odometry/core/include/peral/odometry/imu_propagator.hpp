@@ -30,8 +30,8 @@ class ImuPropagator {
   /// Integrate x (and P if given) from x.t to `t_to` with the inputs held constant.
   /// Rotation uses the exact exponential; the world acceleration is evaluated at the
   /// interval's mid-rotation, which keeps constant-rate turns second-order accurate.
-  void step(NavState& x, Cov* P, const Eigen::Vector3d& gyro, const Eigen::Vector3d& acc, double t_to,
-            std::vector<TrajSample>* traj = nullptr) const;
+  void step(NavState& x, Cov* P, const Eigen::Vector3d& gyro, const Eigen::Vector3d& acc,
+            double t_to, std::vector<TrajSample>* traj = nullptr) const;
 
   const ImuNoise& noise() const { return noise_; }
 

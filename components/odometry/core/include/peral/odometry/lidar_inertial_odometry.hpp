@@ -29,18 +29,20 @@ struct LioConfig {
   VoxelMapConfig map{};
   PointToPlaneConfig plane{};
   DegeneracyConfig degeneracy{};
-  double degenerate_acc_std{0.02};   ///< [m/s^2/sqrt(Hz)] unmodelled acceleration error along a weak translation
-  double degenerate_rate_std{1e-3};  ///< [rad/s/sqrt(Hz)] unmodelled rate error about a weak rotation
-  StampMonitorConfig imu_stamps{};   ///< gap / outage / jump bounds of the IMU stream
-  double downsample{0.4};            ///< [m] voxel size of the points used in the update (0 = all)
-  int max_iterations{4};             ///< iterated-update iterations
-  int plane_searches{2};             ///< most iterations that search neighbours (then planes are kept)
-  double research_step{0.005};       ///< [m] re-search only if the pose moved more (rotation: x 10 m)
-  double converged_step{1e-3};       ///< [m or rad] stop iterating below this update
-  double point_noise{0.02};          ///< [m] std of one point-to-plane residual
-  int min_points{50};                ///< fewer downsampled points: coast on IMU
-  int min_inliers{30};               ///< fewer plane matches: coast on IMU, do not grow the map
-  double max_coast{1.0};             ///< [s] without a LiDAR update before the output is degraded
+  double degenerate_acc_std{
+      0.02};  ///< [m/s^2/sqrt(Hz)] unmodelled acceleration error along a weak translation
+  double degenerate_rate_std{
+      1e-3};  ///< [rad/s/sqrt(Hz)] unmodelled rate error about a weak rotation
+  StampMonitorConfig imu_stamps{};  ///< gap / outage / jump bounds of the IMU stream
+  double downsample{0.4};           ///< [m] voxel size of the points used in the update (0 = all)
+  int max_iterations{4};            ///< iterated-update iterations
+  int plane_searches{2};        ///< most iterations that search neighbours (then planes are kept)
+  double research_step{0.005};  ///< [m] re-search only if the pose moved more (rotation: x 10 m)
+  double converged_step{1e-3};  ///< [m or rad] stop iterating below this update
+  double point_noise{0.02};     ///< [m] std of one point-to-plane residual
+  int min_points{50};           ///< fewer downsampled points: coast on IMU
+  int min_inliers{30};          ///< fewer plane matches: coast on IMU, do not grow the map
+  double max_coast{1.0};        ///< [s] without a LiDAR update before the output is degraded
   // Recovery (what the platform can do bounds what a frame without IMU may have moved).
   double max_speed{3.0};             ///< [m/s] faster estimates are divergence (sphere: <= 1 m/s)
   double outage_acc_std{2.0};        ///< [m/s^2] unknown acceleration while the IMU is out
@@ -49,24 +51,36 @@ struct LioConfig {
   double reinit_attitude_std{0.03};  ///< [rad] attitude prior added on re-initialisation
   double reinit_position_std{0.05};  ///< [m] position prior added on re-initialisation
   int reinit_frames{10};             ///< consecutive registered frames that end re-initialisation
-  double frame_clock_tolerance{0.5}; ///< [s] frame stamp vs IMU clock (both against arrival) mismatch
+  double frame_clock_tolerance{
+      0.5};  ///< [s] frame stamp vs IMU clock (both against arrival) mismatch
   /// LiDAR pose in the IMU (body) frame: axes R_bl and origin t_bl, p_imu = R_bl p_lidar + t_bl.
   Eigen::Isometry3d lidar_in_body{Eigen::Isometry3d::Identity()};
-  double imu_time_offset{0};         ///< [s] added to IMU stamps: t_lidar_clock = t_imu + offset
-  Eigen::Isometry3d initial_lidar_pose{Eigen::Isometry3d::Identity()};  ///< LiDAR pose in world at start
+  double imu_time_offset{0};  ///< [s] added to IMU stamps: t_lidar_clock = t_imu + offset
+  Eigen::Isometry3d initial_lidar_pose{
+      Eigen::Isometry3d::Identity()};  ///< LiDAR pose in world at start
 };
 
 struct FrameResult {
-  enum class Status { Ok, MapInitialised, NotInitialised, TimeBackwards, TooFewPoints, NoMatch, ClockMismatch };
+  enum class Status {
+    Ok,
+    MapInitialised,
+    NotInitialised,
+    TimeBackwards,
+    TooFewPoints,
+    NoMatch,
+    ClockMismatch
+  };
   Status status{Status::NotInitialised};
   Health health{Health::Initialising};
   NavState state{};
   Cov P{Cov::Zero()};
   int points_in{0}, points_used{0}, inliers{0}, iterations{0};
-  int weak_directions{0};            ///< degenerate directions projected out of the update
+  int weak_directions{0};               ///< degenerate directions projected out of the update
   Vec6 info_eigenvalues{Vec6::Zero()};  ///< normalised information eigenvalues (ascending)
-  double ms_deskew{0}, ms_downsample{0}, ms_search{0}, ms_update{0}, ms_total{0};  ///< [ms] thread CPU time
-  std::vector<Eigen::Vector3f> registered;  ///< deskewed frame in world (empty unless Ok / MapInitialised)
+  double ms_deskew{0}, ms_downsample{0}, ms_search{0}, ms_update{0},
+      ms_total{0};  ///< [ms] thread CPU time
+  std::vector<Eigen::Vector3f>
+      registered;  ///< deskewed frame in world (empty unless Ok / MapInitialised)
 };
 
 struct LioCounters {
@@ -137,8 +151,8 @@ class LidarInertialOdometry {
   std::deque<ImuSample> imu_buf_;  ///< samples newer than state_.t
   ImuSample last_meas_;            ///< newest sample at or before state_.t
   double last_update_t_{0};
-  NavState good_;                  ///< state after the last registered frame (divergence fallback)
-  NavState prev_good_;             ///< the one before (body rate while the IMU is out)
+  NavState good_;       ///< state after the last registered frame (divergence fallback)
+  NavState prev_good_;  ///< the one before (body rate while the IMU is out)
   bool has_good_{false}, has_prev_good_{false};
   NavState fast_;
   ImuSample fast_last_;

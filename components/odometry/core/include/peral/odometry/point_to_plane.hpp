@@ -9,12 +9,12 @@
 namespace peral::odom {
 
 struct PointToPlaneConfig {
-  int knn{5};                   ///< neighbours per plane
-  double max_nn_dist{1.0};      ///< [m] farthest neighbour accepted
-  double max_plane_dev{0.1};    ///< [m] reject the plane if any neighbour is farther from it
-  double max_flatness{0.1};     ///< reject unless smallest/middle covariance eigenvalue is below this
-  double gate{0.1};             ///< [m/sqrt(m)] accept |r| < gate*sqrt(range) (farther points err more)
-  double max_residual{0.5};     ///< [m] hard cap on |r|
+  int knn{5};                 ///< neighbours per plane
+  double max_nn_dist{1.0};    ///< [m] farthest neighbour accepted
+  double max_plane_dev{0.1};  ///< [m] reject the plane if any neighbour is farther from it
+  double max_flatness{0.1};   ///< reject unless smallest/middle covariance eigenvalue is below this
+  double gate{0.1};  ///< [m/sqrt(m)] accept |r| < gate*sqrt(range) (farther points err more)
+  double max_residual{0.5};  ///< [m] hard cap on |r|
 };
 
 /// Gauss-Newton normal equations of the 6-dof pose part [dp, dtheta] (right perturbation).
@@ -24,8 +24,8 @@ struct PlaneSystem {
   double sum_r2{0};
   double sum_range2{0};  ///< [m^2] sum of squared ranges of the inliers (degeneracy scale)
   int inliers{0};
-  int no_plane{0};   ///< too few neighbours or not flat
-  int gated{0};      ///< plane found, residual too large
+  int no_plane{0};  ///< too few neighbours or not flat
+  int gated{0};     ///< plane found, residual too large
 };
 
 class PointToPlane {
@@ -38,8 +38,9 @@ class PointToPlane {
     float d{0};
     bool valid{false};
   };
-  PlaneSystem build(const VoxelMap& map, const std::vector<Eigen::Vector3f>& pts, const Eigen::Matrix3d& R,
-                    const Eigen::Vector3d& p, std::vector<Plane>* planes = nullptr, bool reuse = false) const;
+  PlaneSystem build(const VoxelMap& map, const std::vector<Eigen::Vector3f>& pts,
+                    const Eigen::Matrix3d& R, const Eigen::Vector3d& p,
+                    std::vector<Plane>* planes = nullptr, bool reuse = false) const;
   const PointToPlaneConfig& config() const { return cfg_; }
 
  private:

@@ -27,11 +27,14 @@ inline Eigen::Vector3d so3_log(const Eigen::Matrix3d& R) {
 
 /// Rotation from roll, pitch, yaw (ZYX: R = Rz(yaw) Ry(pitch) Rx(roll)).
 inline Eigen::Matrix3d rpy_to_rot(double roll, double pitch, double yaw) {
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
 
-inline double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+inline double yaw_of(const Eigen::Matrix3d& R) {
+  return std::atan2(R(1, 0), R(0, 0));
+}
 
 }  // namespace peral::odom

@@ -9,31 +9,31 @@
 namespace peral::odom {
 
 struct StampMonitorConfig {
-  double gap{0.05};        ///< [s] interval counted as a gap
-  double outage{0.2};      ///< [s] gap beyond which the stream counts as interrupted
-  double jump{0.25};       ///< [s] |d stamp - d arrival| beyond this is a clock jump
-  int confirm{3};          ///< samples on a new timeline before a jump is accepted
+  double gap{0.05};    ///< [s] interval counted as a gap
+  double outage{0.2};  ///< [s] gap beyond which the stream counts as interrupted
+  double jump{0.25};   ///< [s] |d stamp - d arrival| beyond this is a clock jump
+  int confirm{3};      ///< samples on a new timeline before a jump is accepted
 };
 
 class StampMonitor {
  public:
   enum class Verdict {
-    Accept,   ///< on the current timeline
-    Gap,      ///< accepted, after an interval > outage (interval in gap())
-    Held,     ///< dropped: off the current timeline, not (yet) confirmed as a jump
-    Jump,     ///< accepted as the first sample of a new timeline (size in jump())
+    Accept,  ///< on the current timeline
+    Gap,     ///< accepted, after an interval > outage (interval in gap())
+    Held,    ///< dropped: off the current timeline, not (yet) confirmed as a jump
+    Jump,    ///< accepted as the first sample of a new timeline (size in jump())
   };
   explicit StampMonitor(StampMonitorConfig cfg = {}) : cfg_(cfg) {}
   /// `arrival` [s] on the receive clock, NaN when unknown (then only the stamps are judged:
   /// forward discontinuities count as gaps, backward ones as jumps).
   Verdict check(double stamp, double arrival = NAN);
-  double last() const { return last_; }            ///< newest accepted stamp
+  double last() const { return last_; }  ///< newest accepted stamp
   double last_arrival() const { return last_arr_; }
-  double gap() const { return gap_; }              ///< [s] interval of the last Gap
-  double jump() const { return jump_; }            ///< [s] stamp jump of the last Jump
-  double period() const { return period_; }        ///< [s] smoothed sample interval
-  long outliers() const { return outliers_; }      ///< held samples never confirmed
-  long backwards() const { return backwards_; }    ///< held samples stamped before last()
+  double gap() const { return gap_; }            ///< [s] interval of the last Gap
+  double jump() const { return jump_; }          ///< [s] stamp jump of the last Jump
+  double period() const { return period_; }      ///< [s] smoothed sample interval
+  long outliers() const { return outliers_; }    ///< held samples never confirmed
+  long backwards() const { return backwards_; }  ///< held samples stamped before last()
   bool started() const { return started_; }
   void reset() { *this = StampMonitor(cfg_); }
 

@@ -47,7 +47,7 @@ class VoxelMap {
   };
   std::uint64_t key_of(const Eigen::Vector3f& p) const;
   static std::uint64_t pack(int x, int y, int z);
-  int find(std::uint64_t key) const;           ///< voxel index or -1
+  int find(std::uint64_t key) const;  ///< voxel index or -1
   void table_insert(std::uint64_t key, int idx);
   void rehash(std::size_t buckets);
 

@@ -14,8 +14,8 @@ enum class PlanStatus { Ok, StartOutside, GoalOutside, GoalBlocked, StartBlocked
 const char* to_string(PlanStatus s);
 
 struct AStarConfig {
-  bool shortcut{true};                 ///< line-of-sight smoothing
-  double spacing{0.05};                ///< output waypoint spacing [m]
+  bool shortcut{true};   ///< line-of-sight smoothing
+  double spacing{0.05};  ///< output waypoint spacing [m]
   std::size_t max_expansions{4000000};
 };
 
@@ -24,12 +24,13 @@ struct PlanResult {
   std::vector<Point2> path;  ///< start .. goal
   double length{0.0};        ///< [m]
   std::size_t expanded{0};
-  std::string text;          ///< human-readable status
+  std::string text;  ///< human-readable status
 };
 
 class AStarPlanner {
  public:
-  static PlanResult plan(const Costmap& map, Point2 start, Point2 goal, const AStarConfig& cfg = {});
+  static PlanResult plan(const Costmap& map, Point2 start, Point2 goal,
+                         const AStarConfig& cfg = {});
   /// True if any waypoint of `path` from index `from` on is blocked in `map` (replanning trigger).
   static bool blocked(const Costmap& map, const std::vector<Point2>& path, std::size_t from = 0);
 };

@@ -32,11 +32,12 @@ class Costmap {
   void set(int i, int j, Cell c) { cells_[idx(i, j)] = c; }
 
   /// Distance field and costs. Call after all cells are set.
-  /// cost = unknown_cost for Unknown cells + cost_scale * (1 - (d - r) / cost_radius) inside the band.
+  /// cost = unknown_cost for Unknown cells + cost_scale * (1 - (d - r) / cost_radius) inside the
+  /// band.
   void inflate(double robot_radius, double cost_radius, double cost_scale, double unknown_cost,
                bool unknown_is_obstacle);
-  double distance(int i, int j) const { return dist_[idx(i, j)]; }   ///< to nearest lethal cell [m]
-  double cost(int i, int j) const { return cost_[idx(i, j)]; }       ///< extra cost per metre [-]
+  double distance(int i, int j) const { return dist_[idx(i, j)]; }  ///< to nearest lethal cell [m]
+  double cost(int i, int j) const { return cost_[idx(i, j)]; }      ///< extra cost per metre [-]
   bool lethal(int i, int j) const { return cells_[idx(i, j)] == Cell::Lethal || hard_[idx(i, j)]; }
   /// Lethal or closer than the robot radius to a lethal cell.
   bool blocked(int i, int j) const { return lethal(i, j) || dist_[idx(i, j)] < radius_; }

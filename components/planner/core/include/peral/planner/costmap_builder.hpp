@@ -28,8 +28,8 @@ struct CostmapConfig {
   double cost_scale{3.0};        ///< soft cost at the robot radius [-]
   double unknown_cost{0.5};      ///< extra cost of unobserved cells [-]
   bool unknown_is_obstacle{false};
-  double padding{0.5};           ///< grid margin around the map bounds [m]
-  double floor_z{0.0};           ///< floor height used where no ground was seen [m]
+  double padding{0.5};  ///< grid margin around the map bounds [m]
+  double floor_z{0.0};  ///< floor height used where no ground was seen [m]
   /// Bounds on what a map may cost (the tree comes from outside: a valid OctoMap can span 2^16
   /// voxels per axis, i.e. 4e9 cells, or hold one pruned leaf of 2^45 voxels).
   double max_cells{4e6};         ///< grid cells: 100 m x 100 m at 5 cm, ~60 MB [cells]
@@ -43,10 +43,12 @@ struct CostmapStats {
 
 class CostmapBuilder {
  public:
-  static Costmap build(const octomap::OcTree& tree, const CostmapConfig& cfg, CostmapStats* stats = nullptr);
+  static Costmap build(const octomap::OcTree& tree, const CostmapConfig& cfg,
+                       CostmapStats* stats = nullptr);
   /// Parse peral::msg::Octomap data (OcTree::writeBinaryData stream, or a full .bt stream with
   /// header). nullptr + `error` on failure. Callers include <octomap/OcTree.h>.
-  static std::unique_ptr<octomap::OcTree> parse(const std::vector<unsigned char>& data, double resolution, std::string* error);
+  static std::unique_ptr<octomap::OcTree> parse(const std::vector<unsigned char>& data,
+                                                double resolution, std::string* error);
 };
 
 }  // namespace peral::planner

@@ -2,7 +2,8 @@
 // Time-parametrised reference trajectories x*(t) for the tracking experiments.
 // Shapes are laid out in a local frame whose origin is the start point and whose +x is the start
 // heading, then placed at `origin` / `heading`:
-//   figure8: two tangent circles of diameter `figure8_diameter` (1 m -> 1 x 2 m footprint); start at the tangent
+//   figure8: two tangent circles of diameter `figure8_diameter` (1 m -> 1 x 2 m footprint); start
+//   at the tangent
 //            point, first circle to the left (counter-clockwise), second clockwise;
 //   circle:  radius `circle_radius`, counter-clockwise, centre to the left of the start;
 //   oval:    ellipse `oval_length` x `oval_width` (4 x 2 m), start at the middle of a long side;
@@ -34,10 +35,10 @@ struct TrajectoryConfig {
 
 struct TrajectoryResult {
   bool ok{false};
-  std::string error;              ///< why not ok (names the field / file / line)
+  std::string error;  ///< why not ok (names the field / file / line)
   std::vector<TrajSample> samples;
-  double length{0.0};             ///< path length [m]
-  double duration{0.0};           ///< [s]
+  double length{0.0};    ///< path length [m]
+  double duration{0.0};  ///< [s]
 };
 
 class TrajectoryGenerator {

@@ -7,6 +7,8 @@ namespace peral::recording {
 
 /// Continue a CRC over `n` more bytes; start with crc = 0.
 std::uint32_t crc32_update(std::uint32_t crc, const void* data, std::size_t n);
-inline std::uint32_t crc32(const void* data, std::size_t n) { return crc32_update(0, data, n); }
+inline std::uint32_t crc32(const void* data, std::size_t n) {
+  return crc32_update(0, data, n);
+}
 
 }  // namespace peral::recording

@@ -30,10 +30,10 @@ struct McapMessage {
 struct McapReadStatus {
   enum class State { Reading, Complete, Truncated, Error };
   State state{State::Reading};
-  std::string error;           ///< set for Error (and what was cut for Truncated)
-  std::uint64_t messages{0};   ///< returned so far
+  std::string error;          ///< set for Error (and what was cut for Truncated)
+  std::uint64_t messages{0};  ///< returned so far
   std::uint64_t chunks{0};
-  bool footer_ok{false};       ///< summary + footer present and its CRC matched
+  bool footer_ok{false};              ///< summary + footer present and its CRC matched
   std::uint64_t summary_messages{0};  ///< message count from the Statistics record (footer_ok)
 };
 

@@ -38,14 +38,16 @@ class McapWriter {
   bool open(const std::string& path, const McapWriterOptions& opt, std::string* error);
   bool is_open() const { return file_ != nullptr; }
   /// Returns the new schema id (1..65535), 0 on overflow.
-  std::uint16_t add_schema(const std::string& name, const std::string& encoding, const std::string& data);
+  std::uint16_t add_schema(const std::string& name, const std::string& encoding,
+                           const std::string& data);
   /// Returns the new channel id (ids start at 1), 0 on overflow.
-  std::uint16_t add_channel(std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
+  std::uint16_t add_channel(std::uint16_t schema_id, const std::string& topic,
+                            const std::string& message_encoding,
                             const std::map<std::string, std::string>& metadata = {});
   /// Append a message (log_time, publish_time in ns). Messages must come in log_time order
   /// per channel for a well-ordered index; the writer does not reorder.
-  void write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time, std::uint64_t publish_time,
-             const std::uint8_t* data, std::size_t size);
+  void write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time,
+             std::uint64_t publish_time, const std::uint8_t* data, std::size_t size);
   /// Close the open chunk (if any) and hand everything to the OS.
   void flush();
   /// Finish the file: last chunk, data end, summary, footer. Idempotent. False on I/O error.
@@ -71,8 +73,9 @@ class McapWriter {
   McapWriterOptions opt_;
   std::string error_;
   std::uint64_t pos_{0};
-  std::vector<std::vector<std::uint8_t>> schema_records_, channel_records_;  // contents, for the summary
-  std::vector<std::uint8_t> chunk_;                                           // open chunk's records
+  std::vector<std::vector<std::uint8_t>> schema_records_,
+      channel_records_;              // contents, for the summary
+  std::vector<std::uint8_t> chunk_;  // open chunk's records
   std::uint64_t chunk_start_{0}, chunk_end_{0};
   std::map<std::uint16_t, std::vector<IndexEntry>> chunk_index_;
   std::vector<ChunkIndex> chunks_;

@@ -14,6 +14,7 @@ bool write_atomically(const std::string& path, const std::function<bool(std::ost
                       std::string* why = nullptr);
 
 /// Convenience for content already in memory.
-bool write_file_atomic(const std::string& path, const std::string& content, std::string* why = nullptr);
+bool write_file_atomic(const std::string& path, const std::string& content,
+                       std::string* why = nullptr);
 
 }  // namespace peral::util

@@ -1,8 +1,9 @@
 #pragma once
 // LZF (liblzf's byte format, as used by PCD `DATA binary_compressed`), written from the format:
 //   ctrl < 32      : a literal run of ctrl + 1 bytes follows
-//   ctrl >> 5 in 1..6 : back-reference of (ctrl >> 5) + 2 bytes, distance ((ctrl & 31) << 8 | next) + 1
-//   ctrl >> 5 == 7 : as above with length 7 + next byte + 2 (up to 264 bytes from 3 input bytes)
+//   ctrl >> 5 in 1..6 : back-reference of (ctrl >> 5) + 2 bytes, distance ((ctrl & 31) << 8 | next)
+//   + 1 ctrl >> 5 == 7 : as above with length 7 + next byte + 2 (up to 264 bytes from 3 input
+//   bytes)
 // The decoder is total: a reference before the start, past either end, or output of any other
 // size than expected is a failure, never a read or write outside the buffers.
 #include <cstddef>

@@ -23,12 +23,13 @@ namespace peral::util {
 enum class PcdEncoding { Ascii, Binary, BinaryCompressed };
 
 struct PcdReadOptions {
-  std::size_t max_points{0};  ///< 0: every point; else keep every k-th so at most this many are read
+  std::size_t max_points{
+      0};  ///< 0: every point; else keep every k-th so at most this many are read
 };
 
 struct PcdCloud {
   bool ok{false};
-  std::string error;                    ///< "<file>:<line>: what is wrong" (line of the header key or data row)
+  std::string error;  ///< "<file>:<line>: what is wrong" (line of the header key or data row)
   std::vector<Eigen::Vector3f> points;  ///< finite x y z, in file order
   std::size_t non_finite{0};            ///< points skipped because x, y or z is NaN / inf
   std::size_t declared{0};              ///< POINTS of the header
@@ -52,7 +53,8 @@ struct PcdWriteOptions {
 /// Read a PCD file. Never throws; !ok with `error` on any problem.
 PcdCloud read_pcd(const std::string& path, const PcdReadOptions& opt = {});
 /// Same from bytes in memory; `name` stands for the file in messages.
-PcdCloud parse_pcd(const std::uint8_t* data, std::size_t n, const std::string& name, const PcdReadOptions& opt = {});
+PcdCloud parse_pcd(const std::uint8_t* data, std::size_t n, const std::string& name,
+                   const PcdReadOptions& opt = {});
 
 /// "" when `opt` can describe `pts` (every extra field named by one token that is not x, y, z
 /// or another field's name, with one value per point; comment on one line), else what is wrong.
@@ -60,11 +62,13 @@ std::string check_pcd_write(const std::vector<Eigen::Vector3f>& pts, const PcdWr
 /// PCD bytes with FIELDS x y z (float32) and `opt.extra`, in `opt.encoding`. `opt` must pass
 /// check_pcd_write (write_pcd checks it).
 std::string encode_pcd(const std::vector<Eigen::Vector3f>& pts, const PcdWriteOptions& opt);
-std::string encode_pcd(const std::vector<Eigen::Vector3f>& pts, PcdEncoding enc = PcdEncoding::Binary);
-/// Write `encode_pcd` atomically (temp file + rename). False with `why` on bad options or I/O errors.
-bool write_pcd(const std::string& path, const std::vector<Eigen::Vector3f>& pts, const PcdWriteOptions& opt,
-               std::string* why = nullptr);
-bool write_pcd(const std::string& path, const std::vector<Eigen::Vector3f>& pts, std::string* why = nullptr,
-               PcdEncoding enc = PcdEncoding::Binary);
+std::string encode_pcd(const std::vector<Eigen::Vector3f>& pts,
+                       PcdEncoding enc = PcdEncoding::Binary);
+/// Write `encode_pcd` atomically (temp file + rename). False with `why` on bad options or I/O
+/// errors.
+bool write_pcd(const std::string& path, const std::vector<Eigen::Vector3f>& pts,
+               const PcdWriteOptions& opt, std::string* why = nullptr);
+bool write_pcd(const std::string& path, const std::vector<Eigen::Vector3f>& pts,
+               std::string* why = nullptr, PcdEncoding enc = PcdEncoding::Binary);
 
 }  // namespace peral::util

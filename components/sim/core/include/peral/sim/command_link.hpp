@@ -8,8 +8,9 @@
 namespace peral::sim {
 
 struct CommandLinkConfig {
-  double latency{0.0025};  ///< [s] send -> firmware: 17-byte frame at 115200 baud (1.5 ms) + USB poll (1 ms)
-  bool float32{true};      ///< set points travel as IEEE-754 binary32
+  double latency{
+      0.0025};  ///< [s] send -> firmware: 17-byte frame at 115200 baud (1.5 ms) + USB poll (1 ms)
+  bool float32{true};  ///< set points travel as IEEE-754 binary32
 };
 
 struct WheelSetPoint {

@@ -22,12 +22,13 @@ struct ImuConfig {
   // -44.12) mm in its point-cloud frame, Livox Mid-360 User Manual v1.0 p. 12; set it to test
   // the odometry's extrinsics). The measured rate and specific force are the chip's own.
   Eigen::Vector3d lever_arm{Eigen::Vector3d::Zero()};  ///< [m] IMU origin in the mount frame
-  Eigen::Vector3d rpy{Eigen::Vector3d::Zero()};        ///< [rad] IMU axes in the mount frame (roll, pitch, yaw; ZYX)
-  double time_offset{0.0};  ///< [s] IMU stamp minus true (LiDAR-clock) time of the sample
+  Eigen::Vector3d rpy{
+      Eigen::Vector3d::Zero()};  ///< [rad] IMU axes in the mount frame (roll, pitch, yaw; ZYX)
+  double time_offset{0.0};       ///< [s] IMU stamp minus true (LiDAR-clock) time of the sample
 };
 
 struct ImuSample {
-  double t{0};                                    ///< [s]
+  double t{0};                                     ///< [s]
   Eigen::Vector3d gyro{Eigen::Vector3d::Zero()};   ///< [rad/s] sensor frame
   Eigen::Vector3d accel{Eigen::Vector3d::Zero()};  ///< [m/s^2] specific force, sensor frame
 };

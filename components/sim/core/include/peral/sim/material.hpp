@@ -15,7 +15,17 @@ enum class Category : std::uint8_t { Floor, Wall, Ceiling, Furniture, LowObject,
 constexpr int kCategoryCount = 6;
 
 /// Material of a primitive: sets its default reflectivity (a primitive may override the number).
-enum class Material : std::uint8_t { Floor, Concrete, Wall, Wood, Fabric, SkinClothing, Metal, Plastic, Rubber };
+enum class Material : std::uint8_t {
+  Floor,
+  Concrete,
+  Wall,
+  Wood,
+  Fabric,
+  SkinClothing,
+  Metal,
+  Plastic,
+  Rubber
+};
 constexpr int kMaterialCount = 9;
 
 /// "floor", "wall", "ceiling", "furniture", "low_object", "target".

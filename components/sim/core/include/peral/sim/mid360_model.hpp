@@ -23,13 +23,13 @@
 namespace peral::sim {
 
 struct Mid360Config {
-  double points_per_second{200000.0};  ///< [1/s] emission rate
-  double frame_rate{10.0};             ///< [Hz]
-  double elev_min_deg{-7.0};           ///< [deg]
-  double elev_max_deg{52.0};           ///< [deg]
-  ReturnModelConfig returns;           ///< detection probability, range limits, range noise
-  int channels{4};                     ///< beams firing in turn
-  double azimuth_rate{10.0};           ///< [rev/s] spin rate of each beam
+  double points_per_second{200000.0};          ///< [1/s] emission rate
+  double frame_rate{10.0};                     ///< [Hz]
+  double elev_min_deg{-7.0};                   ///< [deg]
+  double elev_max_deg{52.0};                   ///< [deg]
+  ReturnModelConfig returns;                   ///< detection probability, range limits, range noise
+  int channels{4};                             ///< beams firing in turn
+  double azimuth_rate{10.0};                   ///< [rev/s] spin rate of each beam
   double elevation_ratio{14.142135623730951};  ///< elevation sweeps per revolution (irrational)
 };
 
@@ -60,8 +60,8 @@ class Mid360Model {
   struct CosSin {
     float c, s;
   };
-  std::vector<CosSin> elev_;   ///< cos/sin of the elevation at sweep phase i / N, N + 1 entries
-  std::vector<CosSin> azim_;   ///< cos/sin of the azimuth 2 pi i / N
+  std::vector<CosSin> elev_;  ///< cos/sin of the elevation at sweep phase i / N, N + 1 entries
+  std::vector<CosSin> azim_;  ///< cos/sin of the azimuth 2 pi i / N
 };
 
 }  // namespace peral::sim

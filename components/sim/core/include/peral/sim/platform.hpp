@@ -27,16 +27,18 @@ struct PlatformConfig {
   SphereConfig sphere;
   MecanumConfig mecanum;
   QuadrupedConfig quadruped;
-  /// [m] LiDAR optical centre relative to the pivot (shell centre / base reference point), unit/base frame.
+  /// [m] LiDAR optical centre relative to the pivot (shell centre / base reference point),
+  /// unit/base frame.
   Eigen::Vector3d lidar_offset{0.0, 0.0, 0.047};
-  double base_height{0.125};      ///< [m] mecanum: pivot (reference point) above the floor (sphere: R_s; quadruped: body_height)
-  double tilt_deg{10.0};          ///< static_tilt: LiDAR pitch, > 0 = nose down [deg]
+  double base_height{0.125};  ///< [m] mecanum: pivot (reference point) above the floor (sphere:
+                              ///< R_s; quadruped: body_height)
+  double tilt_deg{10.0};      ///< static_tilt: LiDAR pitch, > 0 = nose down [deg]
   /// rotating: spin axis in the base frame, through the LiDAR origin. Mount angle at sim time t
   /// [s] (0 at start) is exactly rotate_rate * t, so an encoder model (lidar_ingest mount_axis /
   /// mount_rate) reproduces it from the frame stamps.
   Eigen::Vector3d rotate_axis{1.0, 0.0, 0.0};
-  double rotate_rate{1.0};        ///< rotating: [rad/s]
-  double vibration{0.003};        ///< mecanum: chassis vibration (roller passes) at 0.5 m/s [rad]
+  double rotate_rate{1.0};  ///< rotating: [rad/s]
+  double vibration{0.003};  ///< mecanum: chassis vibration (roller passes) at 0.5 m/s [rad]
   /// Encoder counts per revolution of a drive/wheels-convention wheel, for the board's reports
   /// (sphere: its wheels' counts; mecanum: its wheels' scaled by r_c / r_m); 0 = exact speeds.
   double encoder_cpr{2248.86};
@@ -64,15 +66,16 @@ struct PlatformState {
   double unit_pitch{0};   ///< [rad] LiDAR/unit pitch about the robot y axis, > 0 = nose down
   double unit_roll{0};    ///< [rad] about the robot x axis (right-handed)
   double wheel_left{0}, wheel_right{0};  ///< [rad/s]
-  double motor_power{0};  ///< [W]
-  double distance{0};     ///< [m] shell rolling distance R_s*phi (sphere) / odometer (bases)
+  double motor_power{0};                 ///< [W]
+  double distance{0};  ///< [m] shell rolling distance R_s*phi (sphere) / odometer (bases)
 };
 
 class Platform {
  public:
   Platform(PlatformConfig cfg, const Pose2D& start, Rng rng);
   void set_wheels(double left, double right);
-  /// Advance by dt [s] at time t [s] (end of the step), querying the world for ground and obstacles.
+  /// Advance by dt [s] at time t [s] (end of the step), querying the world for ground and
+  /// obstacles.
   void step(double t, double dt, const GroundQuery& ground, const ClearanceQuery& clearance);
   /// Put the robot on the ground at its current x/y (call once before stepping).
   void place(const GroundQuery& ground);

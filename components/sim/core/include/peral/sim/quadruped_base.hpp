@@ -10,22 +10,23 @@
 namespace peral::sim {
 
 struct QuadrupedConfig {
-  double command_radius{0.035};  ///< r_c [m] drive/wheels convention
-  double command_track{0.12};    ///< d_c [m]
-  double mass{15.0};             ///< [kg] paper Table I
-  double body_height{0.30};      ///< [m] trunk reference point above the floor, standing
-  double velocity_lag{0.25};     ///< [s] body-velocity tracking time constant
-  double max_speed{1.0};         ///< [m/s]
-  double max_yaw_rate{1.5};      ///< [rad/s]
-  double max_accel{1.0};         ///< [m/s^2] gait controller acceleration limit
-  double gait_frequency{2.0};    ///< [Hz] trot cycle (one stance per diagonal pair)
-  double bob_amplitude{0.005};   ///< [m] height bob at 2 f_g, at full gait
-  double roll_amplitude{0.026};  ///< [rad] (1.5 deg) at f_g
-  double pitch_amplitude{0.017}; ///< [rad] (1.0 deg) at f_g
-  double gait_speed{0.3};        ///< [m/s] body motion amplitudes reach full scale at this speed
-  double max_slope{0.52};        ///< [rad] 30 deg: legged robots of this class climb such stairs/ramps
-  double cost_of_transport{1.0}; ///< [-] P = CoT m g v (legged robots: ~1; Seok et al. 2013, 0.5 for Cheetah)
-  double standing_power{30.0};   ///< [W] holding posture
+  double command_radius{0.035};   ///< r_c [m] drive/wheels convention
+  double command_track{0.12};     ///< d_c [m]
+  double mass{15.0};              ///< [kg] paper Table I
+  double body_height{0.30};       ///< [m] trunk reference point above the floor, standing
+  double velocity_lag{0.25};      ///< [s] body-velocity tracking time constant
+  double max_speed{1.0};          ///< [m/s]
+  double max_yaw_rate{1.5};       ///< [rad/s]
+  double max_accel{1.0};          ///< [m/s^2] gait controller acceleration limit
+  double gait_frequency{2.0};     ///< [Hz] trot cycle (one stance per diagonal pair)
+  double bob_amplitude{0.005};    ///< [m] height bob at 2 f_g, at full gait
+  double roll_amplitude{0.026};   ///< [rad] (1.5 deg) at f_g
+  double pitch_amplitude{0.017};  ///< [rad] (1.0 deg) at f_g
+  double gait_speed{0.3};         ///< [m/s] body motion amplitudes reach full scale at this speed
+  double max_slope{0.52};  ///< [rad] 30 deg: legged robots of this class climb such stairs/ramps
+  double cost_of_transport{
+      1.0};  ///< [-] P = CoT m g v (legged robots: ~1; Seok et al. 2013, 0.5 for Cheetah)
+  double standing_power{30.0};  ///< [W] holding posture
 };
 
 class QuadrupedBase {

@@ -19,11 +19,11 @@ struct Ray {
 
 struct RayHit {
   float range{std::numeric_limits<float>::infinity()};  ///< [m] +inf when nothing was hit
-  float cos_incidence{0};                                ///< |cos| between ray and surface normal
-  float reflectivity{0};                                 ///< [0..1] of the surface hit
-  std::uint32_t primitive{kNoPrimitive};                 ///< World::primitives index (label, material, name)
+  float cos_incidence{0};                               ///< |cos| between ray and surface normal
+  float reflectivity{0};                                ///< [0..1] of the surface hit
+  std::uint32_t primitive{kNoPrimitive};  ///< World::primitives index (label, material, name)
   SurfaceKind kind{SurfaceKind::Object};
-  Category category{Category::Furniture};                ///< the primitive's label
+  Category category{Category::Furniture};  ///< the primitive's label
   bool hit() const { return range < std::numeric_limits<float>::infinity(); }
 };
 
@@ -47,8 +47,10 @@ class RayCaster {
 
   /// First hits of `rays` within (t_near, t_far]; `hits.size()` must equal `rays.size()`.
   /// `coherent`: neighbouring rays have similar origins and directions (Embree's coherent path).
-  void cast(std::span<const Ray> rays, float t_near, float t_far, std::span<RayHit> hits, bool coherent = false);
-  RayHit cast_one(const Ray& ray, float t_near = 0.f, float t_far = std::numeric_limits<float>::infinity());
+  void cast(std::span<const Ray> rays, float t_near, float t_far, std::span<RayHit> hits,
+            bool coherent = false);
+  RayHit cast_one(const Ray& ray, float t_near = 0.f,
+                  float t_far = std::numeric_limits<float>::infinity());
   std::size_t triangle_count() const;
 
  private:

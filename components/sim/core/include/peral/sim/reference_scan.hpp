@@ -19,14 +19,15 @@
 namespace peral::sim {
 
 struct ReferenceScanConfig {
-  double resolution{0.05};        ///< [m] evaluation voxel size
-  double point_resolution{0.0};   ///< [m] survey points: one centroid per voxel of this size; <= 0: resolution / 4
-  double angular_step_deg{0.0};   ///< [deg] scanner step; <= 0: point_resolution spacing at 8 m
-  double elev_min_deg{-60.0};     ///< [deg] RTC360: 300 deg vertical FOV (the tripod hides the rest)
-  double elev_max_deg{90.0};      ///< [deg]
-  double min_range{0.5};          ///< [m] RTC360: 0.5 m
-  double max_range{130.0};        ///< [m] RTC360: 130 m
-  double range_noise{0.002};      ///< [m] 1-sigma; RTC360 1.9 mm at 10 m
+  double resolution{0.05};  ///< [m] evaluation voxel size
+  double point_resolution{
+      0.0};  ///< [m] survey points: one centroid per voxel of this size; <= 0: resolution / 4
+  double angular_step_deg{0.0};  ///< [deg] scanner step; <= 0: point_resolution spacing at 8 m
+  double elev_min_deg{-60.0};    ///< [deg] RTC360: 300 deg vertical FOV (the tripod hides the rest)
+  double elev_max_deg{90.0};     ///< [deg]
+  double min_range{0.5};         ///< [m] RTC360: 0.5 m
+  double max_range{130.0};       ///< [m] RTC360: 130 m
+  double range_noise{0.002};     ///< [m] 1-sigma; RTC360 1.9 mm at 10 m
   /// [m] range of a normal-incidence return at 10 % reflectivity. Detection: received power
   /// rho * cos(incidence) / r^2 against the threshold this sets, the MID360's model (40 m at
   /// 10 %) with 9x the sensitivity (120 m; RTC360: 130 m, reflectivity unstated).
@@ -39,27 +40,31 @@ struct ReferenceScanConfig {
 };
 
 struct ReferenceScanResult {
-  std::vector<Eigen::Vector3f> voxel_points;  ///< survey points: centroid of the hits in each fine voxel
-  std::vector<std::uint8_t> labels;           ///< per point: mapping::SurveyCategory value
-  std::vector<float> heights;                 ///< [m] per point: height above the local floor (ramps are floor)
-  std::vector<Eigen::Vector3d> stations;      ///< scanner heads used
+  std::vector<Eigen::Vector3f>
+      voxel_points;                  ///< survey points: centroid of the hits in each fine voxel
+  std::vector<std::uint8_t> labels;  ///< per point: mapping::SurveyCategory value
+  std::vector<float> heights;  ///< [m] per point: height above the local floor (ramps are floor)
+  std::vector<Eigen::Vector3d> stations;  ///< scanner heads used
   std::size_t rays{0};
   std::size_t hits{0};
-  std::size_t too_weak{0};         ///< surfaces hit but below the detection threshold (grazing, dark, far)
+  std::size_t too_weak{0};  ///< surfaces hit but below the detection threshold (grazing, dark, far)
   double resolution{0};
   double point_resolution{0};
-  double surface_surveyed{-1.0};  ///< share of the world's surface area within one voxel of a survey point
+  double surface_surveyed{
+      -1.0};  ///< share of the world's surface area within one voxel of a survey point
 };
 
 /// Throws std::runtime_error when there is no station (none listed and none placeable).
-ReferenceScanResult make_reference_scan(const World& world, const ReferenceScanConfig& cfg, std::uint64_t seed);
-/// Binary PCD (FIELDS x y z, float32), peral::util's one writer (atomic). False with `why` on I/O errors.
+ReferenceScanResult make_reference_scan(const World& world, const ReferenceScanConfig& cfg,
+                                        std::uint64_t seed);
+/// Binary PCD (FIELDS x y z, float32), peral::util's one writer (atomic). False with `why` on I/O
+/// errors.
 using util::write_pcd;
 /// Binary PCD with FIELDS x y z label height (float32 each), by the same writer: what the
 /// experiments score against (peral::util::read_pcd gives label and height back in `extra`).
 bool write_survey_pcd(const std::string& path, const ReferenceScanResult& scan, std::string* why);
 /// OctoMap binary tree with every point's voxel marked occupied.
-bool write_octomap_bt(const std::string& path, const std::vector<Eigen::Vector3f>& pts, double resolution,
-                      std::string* why);
+bool write_octomap_bt(const std::string& path, const std::vector<Eigen::Vector3f>& pts,
+                      double resolution, std::string* why);
 
 }  // namespace peral::sim

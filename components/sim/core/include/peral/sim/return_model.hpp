@@ -26,15 +26,17 @@
 namespace peral::sim {
 
 struct ReturnModelConfig {
-  double reference_range{40.0};         ///< [m] r_ref: p = ½ for ρ_ref at normal incidence (MID360 datasheet)
+  double reference_range{
+      40.0};  ///< [m] r_ref: p = ½ for ρ_ref at normal incidence (MID360 datasheet)
   double reference_reflectivity{0.10};  ///< ρ_ref [0..1] (MID360 datasheet: 40 m @ 10 %)
   double sharpness{4.0};                ///< n of the soft threshold [-] (assumption; see above)
   double max_range{70.0};               ///< [m] range ceiling (MID360 datasheet: 70 m @ 80 %)
   double min_range{0.1};                ///< [m] MID360 datasheet close-range blind zone 0.1 m
   double range_noise{0.02};             ///< σ₀ [m] MID360 datasheet: ≤ 2 cm (1σ @ 10 m)
-  double beam_divergence{0.0049};       ///< δ [rad] 0.28°: Livox Avia / Mid-70 datasheets (assumed for the MID360)
-  double precision_power{16.0};         ///< q_s [-]: σ₀ holds for q >= q_s (10 % at 10 m; assumption)
-  bool enabled{true};                   ///< false: every hit within [min, max] range returns (ideal sensor)
+  double beam_divergence{
+      0.0049};  ///< δ [rad] 0.28°: Livox Avia / Mid-70 datasheets (assumed for the MID360)
+  double precision_power{16.0};  ///< q_s [-]: σ₀ holds for q >= q_s (10 % at 10 m; assumption)
+  bool enabled{true};  ///< false: every hit within [min, max] range returns (ideal sensor)
 };
 
 class ReturnModel {

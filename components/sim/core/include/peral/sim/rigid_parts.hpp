@@ -8,20 +8,26 @@
 
 namespace peral::sim {
 
-enum class PartShape { Box, CylinderX, CylinderY, CylinderZ };  ///< cylinder axis along the body axis
+enum class PartShape {
+  Box,
+  CylinderX,
+  CylinderY,
+  CylinderZ
+};  ///< cylinder axis along the body axis
 
 struct Part {
   std::string name;
-  double mass{0};                                         ///< [kg]
-  Eigen::Vector3d centre{Eigen::Vector3d::Zero()};        ///< [m] body frame (x forward, z up)
-  Eigen::Vector3d size{Eigen::Vector3d::Zero()};          ///< [m] box extents; cylinder: diameter, diameter, length
+  double mass{0};                                   ///< [kg]
+  Eigen::Vector3d centre{Eigen::Vector3d::Zero()};  ///< [m] body frame (x forward, z up)
+  Eigen::Vector3d size{
+      Eigen::Vector3d::Zero()};  ///< [m] box extents; cylinder: diameter, diameter, length
   PartShape shape{PartShape::Box};
 };
 
 struct MassProperties {
-  double mass{0};                                            ///< [kg]
-  Eigen::Vector3d com{Eigen::Vector3d::Zero()};              ///< [m]
-  Eigen::Matrix3d inertia{Eigen::Matrix3d::Zero()};          ///< [kg m^2] about the COM, body axes
+  double mass{0};                                    ///< [kg]
+  Eigen::Vector3d com{Eigen::Vector3d::Zero()};      ///< [m]
+  Eigen::Matrix3d inertia{Eigen::Matrix3d::Zero()};  ///< [kg m^2] about the COM, body axes
 };
 
 /// Solid homogeneous parts (parallel-axis theorem). Empty list or zero mass: all zeros.

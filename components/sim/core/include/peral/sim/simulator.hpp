@@ -14,11 +14,12 @@
 // Time starts at 0 at the start pose. Dynamics run at `dynamics_rate` (RK4); each LiDAR point
 // is cast from the LiDAR pose interpolated at its emission time (so frames carry real motion
 // distortion). Wheel commands reach the platform through the CommandLink (latency), and the
-// board's encoder reports come out as `feedback`. Every output for time t is produced once the dynamics have reached t + 1 step
-// (the IMU is a central difference of the true IMU trajectory, state.imu). Same seed = same
-// output. Platform `rotating`: the LiDAR spins on its mount by rotate_rate * t (t = sim time,
-// 0 at start) while the IMU stays on the base, axes = the non-rotated LiDAR frame; points are
-// in the spinning LiDAR frame (de-rotate them with lidar_ingest's mount_axis / mount_rate).
+// board's encoder reports come out as `feedback`. Every output for time t is produced once the
+// dynamics have reached t + 1 step (the IMU is a central difference of the true IMU trajectory,
+// state.imu). Same seed = same output. Platform `rotating`: the LiDAR spins on its mount by
+// rotate_rate * t (t = sim time, 0 at start) while the IMU stays on the base, axes = the
+// non-rotated LiDAR frame; points are in the spinning LiDAR frame (de-rotate them with
+// lidar_ingest's mount_axis / mount_rate).
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
@@ -42,9 +43,10 @@ struct SimConfig {
   double dynamics_rate{1000.0};     ///< [Hz] internal RK4 rate
   double ground_truth_rate{100.0};  ///< [Hz]
   bool lidar_enabled{true};
-  std::optional<Pose2D> start;      ///< overrides the world's start pose
-  CommandLinkConfig link;           ///< host -> board latency of set_wheels
-  double feedback_rate{100.0};      ///< [Hz] board -> host wheel-speed reports (WHEEL_FB; SERIAL_PROTOCOL.md: >= 50 Hz)
+  std::optional<Pose2D> start;  ///< overrides the world's start pose
+  CommandLinkConfig link;       ///< host -> board latency of set_wheels
+  double feedback_rate{
+      100.0};  ///< [Hz] board -> host wheel-speed reports (WHEEL_FB; SERIAL_PROTOCOL.md: >= 50 Hz)
 };
 
 struct LidarPoint {  ///< same memory layout as peral::PointXYZIT
@@ -54,15 +56,15 @@ struct LidarPoint {  ///< same memory layout as peral::PointXYZIT
 };
 
 struct LidarFrame {
-  double stamp{0};                ///< [s] frame start
+  double stamp{0};                 ///< [s] frame start
   std::vector<LidarPoint> points;  ///< LiDAR frame at each point's emission time, time-ordered
-  std::uint32_t emitted{0};       ///< rays fired (points + misses + out of range)
+  std::uint32_t emitted{0};        ///< rays fired (points + misses + out of range)
 };
 
 struct GroundTruthSample {
   double t{0};
   PlatformState state;
-  Eigen::Vector3d lidar_velocity{Eigen::Vector3d::Zero()};  ///< [m/s] world
+  Eigen::Vector3d lidar_velocity{Eigen::Vector3d::Zero()};          ///< [m/s] world
   Eigen::Vector3d lidar_angular_velocity{Eigen::Vector3d::Zero()};  ///< [rad/s] world
   Eigen::Vector3d imu_angular_velocity{Eigen::Vector3d::Zero()};    ///< [rad/s] world (state.imu)
 };
@@ -96,8 +98,8 @@ class Simulator {
   void set_wheels(double left, double right);
   /// Run until time t [s]; appends everything stamped in (previous t, t] to `out`.
   void advance_to(double t, SimOutput& out);
-  double time() const;                          ///< [s] last output time
-  const PlatformState& truth() const;           ///< state at time()
+  double time() const;                 ///< [s] last output time
+  const PlatformState& truth() const;  ///< state at time()
   Platform& platform() { return platform_; }
   RayCaster& caster() { return *caster_; }
   const Mid360Model& lidar() const { return lidar_; }
@@ -105,7 +107,8 @@ class Simulator {
 
  private:
   void step_once(SimOutput& out);
-  void emit_rays(const PlatformState& a, const PlatformState& b, std::int64_t t0_ns, std::int64_t t1_ns);
+  void emit_rays(const PlatformState& a, const PlatformState& b, std::int64_t t0_ns,
+                 std::int64_t t1_ns);
   void finish_frame(SimOutput& out);
   GroundSample ground(double x, double y, double yaw, double z_hint);
 
@@ -119,14 +122,14 @@ class Simulator {
   WheelEncoder fb_left_, fb_right_;
   std::int64_t h_ns_, imu_ns_, gt_ns_, frame_ns_, fb_ns_;
   Eigen::Isometry3d imu_place_{Eigen::Isometry3d::Identity()};  ///< IMU chip in its mount frame
-  std::int64_t step_{0};                  ///< dynamics steps done; ring_[2] is at step_ * h
-  std::array<PlatformState, 3> ring_;     ///< states at (step-2, step-1, step) * h
+  std::int64_t step_{0};               ///< dynamics steps done; ring_[2] is at step_ * h
+  std::array<PlatformState, 3> ring_;  ///< states at (step-2, step-1, step) * h
   std::uint64_t next_emission_{0};
   std::vector<Ray> rays_;
-  std::vector<Eigen::Vector3f> dirs_;     ///< LiDAR-frame directions of rays_
-  std::vector<float> times_;              ///< [s] absolute emission times of rays_
+  std::vector<Eigen::Vector3f> dirs_;  ///< LiDAR-frame directions of rays_
+  std::vector<float> times_;           ///< [s] absolute emission times of rays_
   std::vector<RayHit> hits_;
-  std::vector<std::size_t> order_;        ///< beam-major cast order
+  std::vector<std::size_t> order_;  ///< beam-major cast order
   std::vector<Ray> sorted_;
   std::vector<RayHit> sorted_hits_;
   std::int64_t frame_index_{0};

@@ -27,21 +27,25 @@ struct Surface {
 class TriangleMesh {
  public:
   std::vector<Eigen::Vector3f> vertices;
-  std::vector<Eigen::Vector3i> triangles;  ///< indices into vertices, counter-clockwise seen from outside
-  std::vector<Surface> surfaces;           ///< one per triangle
+  std::vector<Eigen::Vector3i>
+      triangles;                  ///< indices into vertices, counter-clockwise seen from outside
+  std::vector<Surface> surfaces;  ///< one per triangle
 
   std::size_t size() const { return triangles.size(); }
-  void add_triangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c, Surface s);
+  void add_triangle(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
+                    Surface s);
   void add_quad(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
                 const Eigen::Vector3f& d, Surface s);
   /// Axis-aligned in `pose` (box centre at pose.translation()), size = full extents [m].
   void add_box(const Eigen::Isometry3f& pose, const Eigen::Vector3f& size, Surface s);
   /// Vertical cylinder: axis along pose z, from z=0 to z=height in the pose frame.
-  void add_cylinder(const Eigen::Isometry3f& pose, float radius, float height, int segments, Surface s);
+  void add_cylinder(const Eigen::Isometry3f& pose, float radius, float height, int segments,
+                    Surface s);
   /// UV sphere (for the dummy's head), `rings` >= 2.
   void add_sphere(const Eigen::Vector3f& centre, float radius, int segments, int rings, Surface s);
   /// Wedge rising along pose +x from z=0 at x=0 to z=length*tan(angle) at x=length; width along y.
-  void add_ramp(const Eigen::Isometry3f& pose, float length, float width, float angle_rad, Surface s);
+  void add_ramp(const Eigen::Isometry3f& pose, float length, float width, float angle_rad,
+                Surface s);
   /// Append another mesh transformed by `pose`, with surface `s` for all its triangles.
   void append(const TriangleMesh& other, const Eigen::Isometry3f& pose, float scale, Surface s);
   /// Axis-aligned bounds of all vertices (empty mesh: min > max).

@@ -16,8 +16,8 @@ class WheelEncoder {
 
  private:
   double cpr_;
-  double angle_{0};      ///< [rad]
-  double exact_{0};      ///< [rad] turned since the last sample (for cpr <= 0)
+  double angle_{0};  ///< [rad]
+  double exact_{0};  ///< [rad] turned since the last sample (for cpr <= 0)
   std::int64_t last_{0};
   bool started_{false};
 };

@@ -26,28 +26,29 @@ struct Pose2D {
 
 /// Ground-truth of the lying human dummy (for detection metrics).
 struct DummyInfo {
-  Pose2D pose;                                       ///< body axis along yaw, centre of the body
+  Pose2D pose;                                        ///< body axis along yaw, centre of the body
   Eigen::Vector3d centroid{Eigen::Vector3d::Zero()};  ///< [m] world, centre of its bounding box
   Eigen::Vector3d extent{Eigen::Vector3d::Zero()};    ///< [m] length, width, height
 };
 
 struct RampInfo {
-  Pose2D foot;          ///< foot of the ramp (centre of the low edge), rising along yaw
-  double length{0};     ///< [m] horizontal
-  double width{0};      ///< [m]
-  double angle{0};      ///< [rad]
+  Pose2D foot;       ///< foot of the ramp (centre of the low edge), rising along yaw
+  double length{0};  ///< [m] horizontal
+  double width{0};   ///< [m]
+  double angle{0};   ///< [rad]
 };
 
 /// One entry of the world file (the floor, the ceiling, the boundary walls, each object): what a
 /// ray hit on it is (RayHit::primitive indexes World::primitives).
 struct WorldPrimitive {
-  std::uint32_t id{0};          ///< index in World::primitives (= Surface::primitive of its triangles)
-  std::string type;             ///< floor, ceiling, boundary_walls, box, cylinder, wall, table, chair, ramp, mesh, dummy
-  std::string name;             ///< the YAML `name`, else "<type>_<id>"
+  std::uint32_t id{0};  ///< index in World::primitives (= Surface::primitive of its triangles)
+  std::string type;  ///< floor, ceiling, boundary_walls, box, cylinder, wall, table, chair, ramp,
+                     ///< mesh, dummy
+  std::string name;  ///< the YAML `name`, else "<type>_<id>"
   Category category{Category::Furniture};
   Material material{Material::Wood};
-  float reflectivity{0};        ///< [0..1] material default or the YAML override
-  Eigen::AlignedBox3d bounds;   ///< [m] world frame, of its triangles
+  float reflectivity{0};       ///< [0..1] material default or the YAML override
+  Eigen::AlignedBox3d bounds;  ///< [m] world frame, of its triangles
   std::size_t first_triangle{0}, triangle_count{0};  ///< its triangles in World::mesh
 };
 
@@ -59,7 +60,8 @@ class World {
   /// Parse a world file; throws WorldError naming file and line.
   static World load(const std::string& path);
   /// Parse YAML text; `source_name` is used in error messages, `base_dir` resolves mesh paths.
-  static World parse(const std::string& yaml_text, const std::string& source_name, const std::string& base_dir);
+  static World parse(const std::string& yaml_text, const std::string& source_name,
+                     const std::string& base_dir);
   /// Resolve "lab" / "lab.yaml" / a path: absolute, relative to `config_dir`, relative to cwd,
   /// then PERAL_SOURCE_DIR/config/worlds. Returns "" when nothing exists.
   static std::string resolve(const std::string& name_or_path, const std::string& config_dir = "");
@@ -71,13 +73,14 @@ class World {
   std::vector<Eigen::Vector3d> stations;  ///< [m] scanner head positions
   std::optional<DummyInfo> dummy;
   std::vector<RampInfo> ramps;
-  std::vector<WorldPrimitive> primitives;  ///< in file order: floor, ceiling, boundary walls, objects
+  std::vector<WorldPrimitive>
+      primitives;  ///< in file order: floor, ceiling, boundary walls, objects
   /// The primitive a ray hit belongs to; nullptr for kNoPrimitive or an out-of-range id.
   const WorldPrimitive* primitive(std::uint32_t id) const {
     return id < primitives.size() ? &primitives[id] : nullptr;
   }
-  Eigen::AlignedBox2d floor_extent;       ///< [m] x/y bounds of the floor
-  double ceiling_height{0};               ///< [m] 0 = open
+  Eigen::AlignedBox2d floor_extent;  ///< [m] x/y bounds of the floor
+  double ceiling_height{0};          ///< [m] 0 = open
 };
 
 }  // namespace peral::sim

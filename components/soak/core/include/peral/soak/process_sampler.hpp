@@ -8,8 +8,8 @@
 namespace peral::soak {
 
 struct ProcessSample {
-  double cpu_s{0};      ///< [s] user + system CPU time so far
-  double rss_mb{0};     ///< [MB] resident set size now
+  double cpu_s{0};        ///< [s] user + system CPU time so far
+  double rss_mb{0};       ///< [MB] resident set size now
   double peak_rss_mb{0};  ///< [MB] high-water mark (VmHWM)
   int threads{0};
 };

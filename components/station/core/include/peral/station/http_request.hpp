@@ -18,8 +18,8 @@ struct HttpLimits {
 };
 
 struct HttpRequest {
-  std::string method;   ///< GET, POST, ...
-  std::string path;     ///< percent-decoded, starts with '/'
+  std::string method;                          ///< GET, POST, ...
+  std::string path;                            ///< percent-decoded, starts with '/'
   std::map<std::string, std::string> query;    ///< percent-decoded
   std::map<std::string, std::string> headers;  ///< names lower-cased
   std::string body;
@@ -36,7 +36,7 @@ class HttpRequestParser {
   State feed(std::string_view bytes);
   State state() const { return state_; }
   const HttpRequest& request() const { return req_; }
-  int error_status() const { return status_; }        ///< for Error
+  int error_status() const { return status_; }  ///< for Error
   const std::string& error_reason() const { return reason_; }
   std::size_t consumed() const { return consumed_; }
   void reset();

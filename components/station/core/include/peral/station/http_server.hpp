@@ -25,14 +25,15 @@ struct HttpResponse {
 };
 
 struct HttpServerOptions {
-  std::string bind{"127.0.0.1"};     ///< IPv4 address to listen on (0.0.0.0: every interface)
-  int port{8080};                    ///< 0: any free port (see HttpServer::port())
+  std::string bind{"127.0.0.1"};  ///< IPv4 address to listen on (0.0.0.0: every interface)
+  int port{8080};                 ///< 0: any free port (see HttpServer::port())
   std::size_t max_clients{32};
   std::size_t max_output{4u << 20};  ///< [B] per-client unsent bytes before it is dropped
   double idle_timeout{60.0};         ///< [s] a connection without a complete request is closed
   std::string events_path{"/api/events"};
   /// When set (DDS Security on), every request must carry it: `?token=` (the link the station
-  /// prints; answered with a cookie), the cookie `peral_token`, or `Authorization: Bearer`. Else 401.
+  /// prints; answered with a cookie), the cookie `peral_token`, or `Authorization: Bearer`. Else
+  /// 401.
   std::string token;
   HttpLimits limits;
 };

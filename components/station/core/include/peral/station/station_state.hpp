@@ -13,11 +13,11 @@
 namespace peral::station {
 
 struct StationStateOptions {
-  double stale_after{3.0};         ///< [s] a topic silent this long (and 3 periods) is stale
-  double rate_window{5.0};         ///< [s] receive-rate window
-  double trail_step{0.02};         ///< [m] trail points at least this far apart
-  std::size_t max_trail{20000};    ///< points kept (oldest dropped)
-  std::size_t max_history{2000};   ///< completeness samples kept (decimated by 2 when full)
+  double stale_after{3.0};        ///< [s] a topic silent this long (and 3 periods) is stale
+  double rate_window{5.0};        ///< [s] receive-rate window
+  double trail_step{0.02};        ///< [m] trail points at least this far apart
+  std::size_t max_trail{20000};   ///< points kept (oldest dropped)
+  std::size_t max_history{2000};  ///< completeness samples kept (decimated by 2 when full)
 };
 
 struct Pose2D {
@@ -50,8 +50,8 @@ class StationState {
   void on_plan(const std::vector<std::pair<double, double>>& xy);
   void on_excitation(const ExcitationView& e);
   void on_targets(const std::vector<TargetView>& targets, double t);
-  void on_stats(double completeness, double near_ground, std::uint32_t occupied, std::uint32_t reference_voxels,
-                double robot_time);
+  void on_stats(double completeness, double near_ground, std::uint32_t occupied,
+                std::uint32_t reference_voxels, double robot_time);
   void on_diagnostics(const std::string& component, int level, const std::string& text, double t);
   void on_map(TopDownGrid grid);
   void set_info(const std::string& key, const std::string& value) { info_[key] = value; }

@@ -12,12 +12,12 @@ class OcTree;
 namespace peral::station {
 
 struct TopDownGrid {
-  double resolution{0};          ///< [m] cell size (the octree's leaf size)
-  double x0{0}, y0{0};           ///< [m] world position of cell (0, 0)'s corner
-  int width{0}, height{0};       ///< cells
-  double z_min{0}, z_max{0};     ///< [m] heights that map to 1 and 255
+  double resolution{0};             ///< [m] cell size (the octree's leaf size)
+  double x0{0}, y0{0};              ///< [m] world position of cell (0, 0)'s corner
+  int width{0}, height{0};          ///< cells
+  double z_min{0}, z_max{0};        ///< [m] heights that map to 1 and 255
   std::vector<std::uint8_t> cells;  ///< row-major, y rows; 0 = no occupied voxel
-  std::size_t occupied{0};       ///< occupied leaves counted
+  std::size_t occupied{0};          ///< occupied leaves counted
 };
 
 struct TopDownOptions {

@@ -16,6 +16,7 @@ struct VoxelPreviewResult {
   std::size_t input{0};   ///< finite input points
 };
 
-VoxelPreviewResult voxel_preview(const std::vector<PreviewPoint>& in, double voxel, std::size_t max_points);
+VoxelPreviewResult voxel_preview(const std::vector<PreviewPoint>& in, double voxel,
+                                 std::size_t max_points);
 
 }  // namespace peral::station

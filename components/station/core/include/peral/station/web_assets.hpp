@@ -6,7 +6,7 @@
 namespace peral::station {
 
 struct WebAsset {
-  std::string_view path;          ///< "/index.html"
+  std::string_view path;  ///< "/index.html"
   std::string_view content_type;
   std::string_view body;
 };

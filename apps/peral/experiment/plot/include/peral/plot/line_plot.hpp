@@ -16,11 +16,11 @@ struct Rect;
 
 struct Series {
   enum class Style { Line, Points, Dashed };
-  std::string label;        ///< legend entry; empty = not in the legend
+  std::string label;  ///< legend entry; empty = not in the legend
   std::vector<double> x, y;
   Color color{kBlack};
   Style style{Style::Line};
-  double width{2};          ///< [px] line width or point diameter
+  double width{2};  ///< [px] line width or point diameter
 };
 
 class LinePlot {
@@ -38,7 +38,8 @@ class LinePlot {
   /// Draw into `area` of a cairo context (Figure calls this for each panel).
   void render(cairo_t* cr, const Rect& area) const;
   /// One-panel figure: .png, .svg or .pdf by extension.
-  bool save(const std::string& path, double width = 900, double height = 600, std::string* why = nullptr) const;
+  bool save(const std::string& path, double width = 900, double height = 600,
+            std::string* why = nullptr) const;
 
  private:
   std::string title_, xlabel_, ylabel_;
