@@ -6,7 +6,7 @@ host:
   clock: system
   on_failure: continue
   dds:
-    peers: [127.0.0.1]     # add the ground station's address for a remote station
+    peers: [127.0.0.1]     # multicast discovery finds a station on the LAN; add its address where multicast does not pass
     interfaces: []         # all interfaces
     shared_memory: false   # containers often lack a shared /dev/shm
 components:
@@ -36,3 +36,5 @@ components:
   - name: drive
     type: serial_drive
     params: {device: /dev/ttyUSB0}
+  - name: preview          # cloud/preview for the ground station: <= 100 kB at <= 2 Hz over the radio
+    type: cloud_preview

@@ -1,6 +1,7 @@
 # The whole stack on the simulator, in one lockstep process: the lab world, PERAL excitation,
-# figure-8. Also on DDS (domain 7) so a station can watch: peral run config/station.yaml --set ...
-#   peral run config/sim_lab.yaml --for 60
+# figure-8. Also on DDS (domain 7, config/station.yaml's), so a station can watch it at real time:
+#   peral run config/sim_lab.yaml --set host.pace=1    and    peral station --domain 7
+#   peral run config/sim_lab.yaml --for 60             (as fast as the CPU allows)
 host:
   name: sim_lab
   domain_id: 7
@@ -25,3 +26,5 @@ components:
   - name: controller
     type: controller
     params: {mode: trajectory, excitation: fixed, watch_components: [odometry, ingest]}
+  - name: preview          # cloud/preview for a station: <= 100 kB at <= 2 Hz (not the 10 Hz clouds)
+    type: cloud_preview

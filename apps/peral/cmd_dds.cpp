@@ -23,13 +23,14 @@ struct DdsArgs {
   int count{0};
   bool latched{false};
   double timeout{0};
+  std::vector<std::string> sets;  ///< --set host.KEY=VALUE
   SecureArgs secure;
 };
 
 host::HostConfig station_config(const DdsArgs& a) {
-  auto cfg = dds_client_config("peral_cli", a.domain);
-  cfg.dds.peers = a.peers;
-  cfg.dds.localhost_only = a.localhost;
+  auto cfg = dds_client_config("peral_cli", a.domain, a.sets);
+  if (!a.peers.empty()) cfg.dds.peers = a.peers;
+  if (a.localhost) cfg.dds.localhost_only = true;
   apply_secure(cfg, a.secure, "station");
   return cfg;
 }
@@ -136,6 +137,9 @@ void add_dds_commands(CLI::App& app, Exit& exit) {
                 "Unicast discovery peer besides multicast, e.g. the robot's address (repeatable)");
   t->add_flag("--localhost", ta.localhost,
               "This machine only (127.0.0.1), like ROS_LOCALHOST_ONLY=1");
+  t->add_option("--set", ta.sets,
+                "Override a host setting: host.KEY=VALUE, e.g. host.dds.shared_memory=false "
+                "(repeatable)");
   add_secure_options(t, ta.secure, "station");
   t->callback([&exit] { exit.code = topics(ta); });
   auto* e = app.add_subcommand("echo", "Print samples of a topic received over DDS");
@@ -149,6 +153,9 @@ void add_dds_commands(CLI::App& app, Exit& exit) {
                 "Unicast discovery peer besides multicast, e.g. the robot's address (repeatable)");
   e->add_flag("--localhost", ea.localhost,
               "This machine only (127.0.0.1), like ROS_LOCALHOST_ONLY=1");
+  e->add_option("--set", ea.sets,
+                "Override a host setting: host.KEY=VALUE, e.g. host.dds.shared_memory=false "
+                "(repeatable)");
   add_secure_options(e, ea.secure, "station");
   e->callback([&exit] { exit.code = echo(ea); });
 }

@@ -22,13 +22,8 @@ struct RunArgs {
 };
 
 host::HostConfig load(const RunArgs& a) {
-  auto cfg = host::load_host_config(a.file);
-  for (auto& s : a.sets) host::apply_override(cfg, s);
-  if (a.domain >= 0) {
-    if (a.domain > 232)
-      throw host::ConfigProblem("--domain " + std::to_string(a.domain) + ": must be in 0..232");
-    cfg.domain_id = a.domain;
-  }
+  auto cfg = host::load_host_config(a.file, a.sets);
+  apply_domain(cfg, a.domain);
   apply_secure(cfg, a.secure, "robot");
   if (a.profile) {
     cfg.profile.enabled = true;
@@ -147,7 +142,7 @@ void add_host_commands(CLI::App& app, Exit& exit) {
   run_cmd->add_option("file", ra.file, "Host YAML")->required();
   run_cmd->add_option("--for", ra.seconds,
                       "Run for SECONDS (sim or wall time); default: until Ctrl-C");
-  run_cmd->add_option("--set", ra.sets, "Override a param: COMPONENT.PARAM=VALUE (repeatable)");
+  run_cmd->add_option("--set", ra.sets, kSetHelp);
   run_cmd->add_option("--domain", ra.domain, "DDS domain id (0..232), overrides host.domain_id");
   add_secure_options(run_cmd, ra.secure, "robot, or host.security.identity");
   auto* prof =
@@ -164,7 +159,7 @@ void add_host_commands(CLI::App& app, Exit& exit) {
 
   auto* check_cmd = app.add_subcommand("check", "Validate a host config without running it");
   check_cmd->add_option("file", ca.file, "Host YAML")->required();
-  check_cmd->add_option("--set", ca.sets, "Override a param: COMPONENT.PARAM=VALUE (repeatable)");
+  check_cmd->add_option("--set", ca.sets, kSetHelp);
   check_cmd->add_option("--domain", ca.domain, "DDS domain id (0..232), overrides host.domain_id");
   add_secure_options(check_cmd, ca.secure, "robot, or host.security.identity");
   check_cmd->callback([&exit] { exit.code = check(ca); });

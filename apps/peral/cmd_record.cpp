@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -10,6 +12,7 @@
 #include "dds_client.hpp"
 #include "peral/host/dds_bridge.hpp"
 #include "peral/host/host.hpp"
+#include "peral/recording/mcap_reader.hpp"
 #include "peral/recording/recordable_types.hpp"
 
 namespace peral::cli {
@@ -22,6 +25,7 @@ struct RecordArgs {
   double wait{2.0};
   double seconds{0};
   std::uint64_t chunk_size{1 << 20};
+  std::vector<std::string> sets;  ///< --set host.KEY=VALUE / recorder.PARAM=VALUE
   SecureArgs secure;
 };
 
@@ -33,8 +37,67 @@ struct PlayArgs {
   int domain{-1};
   double rate{1.0};
   double seconds{0};
+  bool info{false};  ///< --info: print what the file holds, don't play
   SecureArgs secure;
 };
+
+// `peral play FILE --info`: per topic the messages, megabytes and rate over the recording's span
+// (log_time), and the file's size per minute; read front to back like a stream reader, so a
+// killed recorder's file is summarised up to its last whole chunk.
+int info(const std::string& file) {
+  recording::McapReader r;
+  std::string err;
+  if (!r.open(file, &err)) {
+    std::cerr << "error: " << err << "\n";
+    return 1;
+  }
+  struct Topic {
+    std::uint64_t messages{0}, bytes{0};
+    std::uint64_t first{std::numeric_limits<std::uint64_t>::max()}, last{0};  ///< [ns]
+  };
+  std::map<std::uint16_t, Topic> per;
+  std::uint64_t t0 = std::numeric_limits<std::uint64_t>::max(), t1 = 0, total = 0;
+  recording::McapMessage m;
+  while (r.next(m)) {
+    auto& t = per[m.channel_id];
+    ++t.messages;
+    t.bytes += m.data.size();
+    t.first = std::min(t.first, m.log_time);
+    t.last = std::max(t.last, m.log_time);
+    t0 = std::min(t0, m.log_time);
+    t1 = std::max(t1, m.log_time);
+    ++total;
+  }
+  const double span = total > 1 ? 1e-9 * double(t1 - t0) : 0.0;
+  const double mb = 1e-6 * double(std::filesystem::file_size(file));
+  const auto& st = r.status();
+  std::cout << file << ": " << std::fixed << std::setprecision(2) << mb << " MB, " << total
+            << " messages over " << span << " s";
+  if (span > 0) std::cout << " (" << mb / span * 60.0 << " MB per minute)";
+  std::cout << "; "
+            << (st.state == recording::McapReadStatus::State::Complete    ? "complete"
+                : st.state == recording::McapReadStatus::State::Truncated ? "truncated: " + st.error
+                                                                          : "error: " + st.error)
+            << "\n";
+  std::cout << std::left << std::setw(24) << "topic" << std::setw(34) << "type" << std::right
+            << std::setw(10) << "messages" << std::setw(10) << "MB" << std::setw(10) << "kB/msg"
+            << std::setw(10) << "rate [Hz]\n";
+  for (const auto& [id, t] : per) {
+    auto ch = r.channels().find(id);
+    std::string topic = ch != r.channels().end() ? ch->second.topic : "?";
+    std::string type = "?";
+    if (ch != r.channels().end())
+      if (auto s = r.schemas().find(ch->second.schema_id); s != r.schemas().end())
+        type = s->second.name;
+    const double tspan = 1e-9 * double(t.last - t.first);
+    std::cout << std::left << std::setw(24) << topic << std::setw(34) << type << std::right
+              << std::setw(10) << t.messages << std::setw(10) << std::setprecision(2)
+              << 1e-6 * double(t.bytes) << std::setw(10) << std::setprecision(1)
+              << 1e-3 * double(t.bytes) / double(t.messages) << std::setw(10)
+              << std::setprecision(2) << (tspan > 0 ? double(t.messages - 1) / tspan : 0.0) << "\n";
+  }
+  return st.state == recording::McapReadStatus::State::Error ? 1 : 0;
+}
 
 // Topics to record: explicit ones (type from the standard table, else from discovery), or every
 // discovered topic of a known type when none are given.
@@ -45,7 +108,10 @@ std::vector<std::string> resolve_topics(const RecordArgs& a) {
   for (auto& t : a.topics)
     if (t.find(':') == std::string::npos && !recording::find_known_topic(t)) need_discovery = true;
   if (need_discovery) {
-    auto cfg = dds_client_config("peral_record_discovery", a.domain);
+    std::vector<std::string> host_sets;  // the recorder does not exist yet
+    for (auto& s : a.sets)
+      if (s.rfind("host.", 0) == 0) host_sets.push_back(s);
+    auto cfg = dds_client_config("peral_record_discovery", a.domain, host_sets);
     apply_secure(cfg, a.secure, "station");
     host::Host h(cfg);
     h.configure();
@@ -92,16 +158,16 @@ int record(const RecordArgs& a) {
                 << " s; name them (peral record odom imu ...)\n";
       return 1;
     }
-    auto cfg = dds_client_config("peral_record", a.domain);
+    YAML::Node c;
+    c["name"] = "recorder";
+    c["type"] = "recorder";
+    c["params"]["out"] = a.out;
+    c["params"]["chunk_size"] = a.chunk_size;
+    for (auto& s : specs) c["params"]["topics"].push_back(s);
+    YAML::Node list(YAML::NodeType::Sequence);
+    list.push_back(c);
+    auto cfg = dds_client_config("peral_record", a.domain, a.sets, list);
     apply_secure(cfg, a.secure, "station");
-    host::ComponentConfig c;
-    c.name = "recorder";
-    c.type = "recorder";
-    c.params = YAML::Node(YAML::NodeType::Map);
-    c.params["out"] = a.out;
-    c.params["chunk_size"] = a.chunk_size;
-    for (auto& s : specs) c.params["topics"].push_back(s);
-    cfg.components.push_back(c);
     host::Host h(cfg);
     std::cerr << "peral record: " << specs.size() << " topics -> " << a.out
               << " (Ctrl-C to stop)\n";
@@ -110,11 +176,15 @@ int record(const RecordArgs& a) {
 }
 
 int play(const PlayArgs& a) {
+  if (a.info) return info(a.file);
   return guarded([&] {
     host::Host::install_signal_handlers();
-    host::HostConfig cfg = a.config.empty() ? dds_client_config("peral_play", a.domain)
-                                            : host::load_host_config(a.config);
-    if (!a.config.empty() && a.domain >= 0) cfg.domain_id = a.domain;
+    // host.* goes into the parse; COMPONENT.PARAM (the player's too) once the player is added.
+    std::vector<std::string> host_sets, component_sets;
+    for (auto& s : a.sets) (s.rfind("host.", 0) == 0 ? host_sets : component_sets).push_back(s);
+    host::HostConfig cfg = a.config.empty() ? dds_client_config("peral_play", -1, host_sets)
+                                            : host::load_host_config(a.config, host_sets);
+    apply_domain(cfg, a.domain);
     apply_secure(cfg, a.secure, "robot");  // play publishes recorded telemetry, as the robot did
     host::ComponentConfig c;
     c.name = "player";
@@ -124,7 +194,7 @@ int play(const PlayArgs& a) {
     c.params["rate"] = a.rate;
     for (auto& t : a.topics) c.params["topics"].push_back(t);
     cfg.components.push_back(c);
-    for (auto& s : a.sets) host::apply_override(cfg, s);
+    for (auto& s : component_sets) host::apply_override(cfg, s);
     host::Host h(cfg);
     return run_host(h, a.seconds, "peral play");
   });
@@ -142,6 +212,7 @@ void add_record_commands(CLI::App& app, Exit& exit) {
   r->add_option("--wait", ra.wait, "Seconds of discovery when topics must be discovered");
   r->add_option("--for", ra.seconds, "Stop after SECONDS (default: Ctrl-C)");
   r->add_option("--chunk-size", ra.chunk_size, "Chunk size in bytes");
+  r->add_option("--set", ra.sets, kSetHelp);
   add_secure_options(r, ra.secure, "station");
   r->callback([&exit] { exit.code = record(ra); });
   auto* p = app.add_subcommand(
@@ -151,10 +222,13 @@ void add_record_commands(CLI::App& app, Exit& exit) {
       "--config", pa.config,
       "Host YAML to play into (sim clock: recorded instants, as fast as lockstep allows)");
   p->add_option("--topics", pa.topics, "Play only these topics");
-  p->add_option("--set", pa.sets, "Override a param of the --config host: COMPONENT.PARAM=VALUE");
+  p->add_option("--set", pa.sets, kSetHelp);
   p->add_option("--domain", pa.domain, "DDS domain id");
   p->add_option("--rate", pa.rate, "System clock: playback speed factor");
   p->add_option("--for", pa.seconds, "Stop after SECONDS (default: end of the recording)");
+  p->add_flag("--info", pa.info,
+              "Print what the file holds (per topic: messages, MB, rate; MB per minute), don't "
+              "play");
   add_secure_options(p, pa.secure, "robot");
   p->callback([&exit] { exit.code = play(pa); });
 }

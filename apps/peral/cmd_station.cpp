@@ -37,21 +37,20 @@ std::string random_token() {
 int station(const StationArgs& a) {
   return guarded([&] {
     host::Host::install_signal_handlers();
-    auto cfg = dds_client_config("peral_station", a.domain);
-    host::ComponentConfig c;
-    c.name = "station";
-    c.type = "station";
-    c.params = YAML::Node(YAML::NodeType::Map);
-    c.params["http_port"] = a.port;
-    c.params["http_bind"] = a.bind;
-    c.params["teleop"] = a.teleop;
-    c.params["map_out"] = a.map_out;
+    YAML::Node c;
+    c["name"] = "station";
+    c["type"] = "station";
+    c["params"]["http_port"] = a.port;
+    c["params"]["http_bind"] = a.bind;
+    c["params"]["teleop"] = a.teleop;
+    c["params"]["map_out"] = a.map_out;
+    YAML::Node list(YAML::NodeType::Sequence);
+    list.push_back(c);
+    auto cfg = dds_client_config("peral_station", a.domain, a.sets, list);
     // Secure: runs as `station` (telemetry only), or `teleop` with --teleop (may send cmd/manual);
     // the page then needs the link with the token printed below.
     apply_secure(cfg, a.secure, a.teleop ? "teleop" : "station");
-    if (cfg.dds.security.enabled()) c.params["http_token"] = random_token();
-    cfg.components.push_back(c);
-    for (auto& s : a.sets) host::apply_override(cfg, s);
+    if (cfg.dds.security.enabled()) cfg.components[0].params["http_token"] = random_token();
     host::Host h(cfg);
     std::cerr << "peral station: domain " << cfg.domain_id << ", view on http://" << a.bind << ":"
               << a.port << "/"
@@ -76,7 +75,9 @@ void add_station_command(CLI::App& app, Exit& exit) {
   s->add_flag("--teleop", sa.teleop, "Accept drive commands from the page (publishes cmd/manual)");
   s->add_option("--map-out", sa.map_out, "Keep the latest map here (.bt; empty: don't)");
   s->add_option("--for", sa.seconds, "Stop after SECONDS (default: Ctrl-C)");
-  s->add_option("--set", sa.sets, "Override a station param: station.PARAM=VALUE");
+  s->add_option("--set", sa.sets,
+                "Override a setting: host.KEY=VALUE (e.g. host.dds.localhost_only=true) or "
+                "station.PARAM=VALUE (repeatable)");
   add_secure_options(s, sa.secure, "station, or teleop with --teleop");
   s->callback([&exit] { exit.code = station(sa); });
 }

@@ -3,6 +3,7 @@
 // clock, default DDS settings (the same discovery as a robot host), domain from --domain, else
 // $ROS_DOMAIN_ID, else 0.
 #include <cstdlib>
+#include <filesystem>
 #include <exception>
 #include <iomanip>
 #include <iostream>
@@ -25,13 +26,33 @@ inline int default_domain() {
   return 0;
 }
 
-inline host::HostConfig dds_client_config(const std::string& name, int domain) {
-  host::HostConfig cfg;
-  cfg.name = name;
-  cfg.plugin_path = host::default_plugin_path();
-  cfg.domain_id = domain >= 0 ? domain : default_domain();
+/// `--domain N` over the config's domain (N < 0: not given).
+inline void apply_domain(host::HostConfig& cfg, int domain) {
+  if (domain < 0) return;
+  if (domain > 232)
+    throw host::ConfigProblem("--domain " + std::to_string(domain) + ": must be in 0..232");
+  cfg.domain_id = domain;
+}
+
+/// A client's config is a YAML tree parsed like a host file, so `--set host.KEY=VALUE` (e.g.
+/// host.dds.shared_memory=false) gets exactly the file's checks. `components` is its
+/// `components:` list; `sets` may also set their params (COMPONENT.PARAM=VALUE).
+inline host::HostConfig dds_client_config(
+    const std::string& name, int domain, const std::vector<std::string>& sets = {},
+    YAML::Node components = YAML::Node(YAML::NodeType::Sequence)) {
+  YAML::Node root;
+  root["host"]["name"] = name;
+  root["host"]["clock"] = "system";
+  root["host"]["domain_id"] = default_domain();
+  root["components"] = components;
+  auto cfg = host::parse_host_config(root, name, std::filesystem::current_path().string(), sets);
+  apply_domain(cfg, domain);
   return cfg;
 }
+
+inline const char* kSetHelp =
+    "Override a setting: host.KEY=VALUE (the host section, e.g. host.dds.shared_memory=false; "
+    "same checks as the file) or COMPONENT.PARAM=VALUE (repeatable)";
 
 /// `--secure DIR [--identity NAME]`: DDS Security for this participant with an identity of the
 /// keystore DIR (`peral security init`); the identity defaults per command.

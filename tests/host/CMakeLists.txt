@@ -3,7 +3,7 @@ peral_component(TYPE test_required SOURCES required_component.cpp)
 set_target_properties(peral_component_test_required PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/peral-test)
 peral_test(host_tests SOURCES test_config.cpp test_harness.cpp test_faults.cpp test_cloud_view.cpp
            test_timer_queue.cpp test_topic_registry.cpp test_param_binder.cpp test_config_locator.cpp test_profiler.cpp
-           test_bounded_delivery.cpp
+           test_bounded_delivery.cpp test_config_set.cpp
            LIBS peral::test_support peral::host)
 target_include_directories(host_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/peral/host/src)  # the host's parts
 target_compile_definitions(host_tests PRIVATE PERAL_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/lib/peral-test")

@@ -3,3 +3,4 @@
 peral_test(recording_core_test SOURCES test_mcap.cpp test_ros2msg.cpp LIBS peral::recording_core)
 peral_test(recording_test SERIAL SOURCES test_record_play.cpp LIBS peral::recording_core)
 add_dependencies(recording_test peral)
+peral_benchmark(bench_mcap SOURCES bench_mcap.cpp LIBS peral::recording_core)

@@ -1,7 +1,8 @@
 // Recording for real: a lockstep simulated run records the sensor topics in-process; `peral play`
 // feeds them into odometry + mapping and must produce the same map, byte for byte. The file is
 // checked by an independent reader (@mcap/core under node, skipped without it). `peral record`
-// over DDS closes cleanly on SIGINT and leaves a readable file when killed.
+// over DDS closes cleanly on SIGINT and leaves a readable file when killed; `peral play --info`
+// summarises both.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -176,6 +177,19 @@ TEST_F(Recording, RecordOverDdsClosesOnSigintAndSurvivesAKill) {
   EXPECT_FALSE(killed.status.footer_ok);
   EXPECT_EQ(killed.status.state, McapReadStatus::State::Truncated) << killed.status.error;
   EXPECT_GT(killed.per_topic["/imu"], 100u) << "chunks flushed before the kill are readable";
+  // `peral play --info` summarises both: the reader's message counts, the killed one truncated.
+  EXPECT_EQ(run({kPeral, "play", (kDir / "clean.mcap").string(), "--info"}, "info.log"), 0);
+  auto info = slurp(kDir / "info.log");
+  EXPECT_NE(info.find(" " + std::to_string(clean.messages) + " messages over "), std::string::npos)
+      << info;
+  EXPECT_NE(info.find("; complete"), std::string::npos) << info;
+  EXPECT_NE(info.find("/imu"), std::string::npos) << info;
+  EXPECT_NE(info.find("sensor_msgs/msg/Imu"), std::string::npos) << info;
+  EXPECT_EQ(run({kPeral, "play", (kDir / "killed.mcap").string(), "--info"}, "info.log"), 0);
+  info = slurp(kDir / "info.log");
+  EXPECT_NE(info.find(" " + std::to_string(killed.messages) + " messages over "), std::string::npos)
+      << info;
+  EXPECT_NE(info.find("; truncated"), std::string::npos) << info;
 
   std::string why;
   auto js = node_check(kDir / "killed.mcap", true, &why);

@@ -9,5 +9,5 @@ target_compile_definitions(station_core_test PRIVATE PERAL_CTEST="${CMAKE_CTEST_
 peral_test(station_browser_test SERIAL SOURCES test_station_browser.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(station_browser_test peral)
 target_compile_definitions(station_browser_test PRIVATE PERAL_ARTIFACT_DIR="${CMAKE_BINARY_DIR}/test-artifacts")
-peral_test(station_transport_test SERIAL SOURCES test_transport.cpp test_teleop.cpp)
+peral_test(station_transport_test SERIAL SOURCES test_transport.cpp test_teleop.cpp test_cli_set.cpp)
 add_dependencies(station_transport_test peral)

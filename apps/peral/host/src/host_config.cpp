@@ -15,13 +15,40 @@
 namespace peral::host {
 namespace {
 
-std::string where(const std::string& src, const YAML::Node& n) {
-  return src + ":" + std::to_string(n.Mark().line + 1);
-}
+// Where a value came from: the file, or a `--set host.KEY=VALUE` that replaced the file's value
+// (or subtree) at that key before parsing.
+struct Source {
+  std::string file;
+  std::vector<std::pair<std::string, std::string>> sets;  ///< key path ("host.dds.udp") -> --set
 
-[[noreturn]] void problem(const std::string& src, const YAML::Node& n, const std::string& key,
+  // The --set that gave `key` (the key itself or a subtree of a set path), or null.
+  const std::string* set_of(const std::string& key) const {
+    for (auto it = sets.rbegin(); it != sets.rend(); ++it)  // the last one given wins
+      if (key == it->first || key.rfind(it->first + ".", 0) == 0) return &it->second;
+    return nullptr;
+  }
+  // "--set ..." when a set gave `key`; else FILE:LINE, naming the sets below `key` that took part
+  // (e.g. "udp and shared_memory cannot both be false" after --set host.dds.udp=false).
+  std::string where(const YAML::Node& n, const std::string& key) const {
+    if (const auto* s = set_of(key)) return "--set " + *s;
+    std::string below;
+    for (const auto& [path, text] : sets)
+      if (path.rfind(key + ".", 0) == 0) below += (below.empty() ? "--set " : ", --set ") + text;
+    if (n.Mark().is_null()) return below.empty() ? file : below;
+    const std::string at = file + ":" + std::to_string(n.Mark().line + 1);
+    return below.empty() ? at : at + " (with " + below + ")";
+  }
+  // Relative paths of the file are relative to it; those of a --set to the current directory.
+  std::filesystem::path resolve(const std::string& key, const std::filesystem::path& p,
+                                const std::string& base_dir) const {
+    if (p.is_absolute()) return p;
+    return set_of(key) ? std::filesystem::absolute(p) : std::filesystem::path(base_dir) / p;
+  }
+};
+
+[[noreturn]] void problem(const Source& src, const YAML::Node& n, const std::string& key,
                           const std::string& msg) {
-  throw ConfigProblem(where(src, n) + ": " + key + ": " + msg);
+  throw ConfigProblem(src.where(n, key) + ": " + key + ": " + msg);
 }
 
 std::string join(const std::vector<std::string>& v) {
@@ -31,7 +58,7 @@ std::string join(const std::vector<std::string>& v) {
 }
 
 // Reject keys of `map` that are not in `allowed`, suggesting the closest.
-void check_keys(const std::string& src, const YAML::Node& map, const std::string& ctx,
+void check_keys(const Source& src, const YAML::Node& map, const std::string& ctx,
                 const std::vector<std::string>& allowed) {
   for (auto it = map.begin(); it != map.end(); ++it) {
     const auto key = it->first.as<std::string>();
@@ -44,7 +71,7 @@ void check_keys(const std::string& src, const YAML::Node& map, const std::string
 }
 
 template <class T>
-T get(const std::string& src, const YAML::Node& n, const std::string& key, const char* type) {
+T get(const Source& src, const YAML::Node& n, const std::string& key, const char* type) {
   try {
     return n.as<T>();
   } catch (const YAML::Exception&) {
@@ -53,8 +80,8 @@ T get(const std::string& src, const YAML::Node& n, const std::string& key, const
 }
 
 // A number of the host section within `range` (NaN never is).
-double number(const std::string& src, const YAML::Node& n, const std::string& key,
-              const Range& range, const std::string& unit) {
+double number(const Source& src, const YAML::Node& n, const std::string& key, const Range& range,
+              const std::string& unit) {
   const double v = get<double>(src, n, key, "double");
   if (std::isnan(v)) problem(src, n, key, "NaN is not a valid value");
   if (!range.contains(v)) problem(src, n, key, range.violation(v, unit));
@@ -63,7 +90,7 @@ double number(const std::string& src, const YAML::Node& n, const std::string& ke
 
 // yaml-cpp keeps both entries of a repeated key and answers lookups with the first, so a
 // repeated key would silently lose one of the two values: refuse it, anywhere in the file.
-void reject_duplicate_keys(const std::string& src, const YAML::Node& n, const std::string& path) {
+void reject_duplicate_keys(const Source& src, const YAML::Node& n, const std::string& path) {
   if (n.IsMap()) {
     std::map<std::string, int> first_line;
     for (auto it = n.begin(); it != n.end(); ++it) {
@@ -81,14 +108,13 @@ void reject_duplicate_keys(const std::string& src, const YAML::Node& n, const st
   }
 }
 
-std::vector<std::string> string_list(const std::string& src, const YAML::Node& n,
+std::vector<std::string> string_list(const Source& src, const YAML::Node& n,
                                      const std::string& key) {
   if (n.IsScalar()) return {n.as<std::string>()};
   return get<std::vector<std::string>>(src, n, key, "a string or a list of strings");
 }
 
-void parse_dds(HostConfig& cfg, const YAML::Node& n) {
-  const auto& src = cfg.source;
+void parse_dds(HostConfig& cfg, const Source& src, const YAML::Node& n) {
   if (n.IsScalar()) {
     cfg.dds.enabled = get<bool>(src, n, "host.dds", "bool or map");
     return;
@@ -109,8 +135,9 @@ void parse_dds(HostConfig& cfg, const YAML::Node& n) {
   if (!cfg.dds.udp && !cfg.dds.shared_memory)
     problem(src, n, "host.dds", "udp and shared_memory cannot both be false");
   if (n["profile"]) {
-    std::filesystem::path p = get<std::string>(src, n["profile"], "host.dds.profile", "string");
-    if (p.is_relative()) p = std::filesystem::path(cfg.base_dir) / p;
+    const auto p = src.resolve("host.dds.profile",
+                               get<std::string>(src, n["profile"], "host.dds.profile", "string"),
+                               cfg.base_dir);
     if (!std::filesystem::exists(p))
       problem(src, n["profile"], "host.dds.profile", "file not found: " + p.string());
     cfg.dds.profile = p.string();
@@ -121,9 +148,8 @@ void parse_dds(HostConfig& cfg, const YAML::Node& n) {
 }
 
 // host.security: DIR (identity "robot") or {dir: DIR, identity: NAME}; DIR relative to the file.
-void parse_security(HostConfig& cfg, const YAML::Node& n) {
-  const auto& src = cfg.source;
-  std::string dir, identity = "robot";
+void parse_security(HostConfig& cfg, const Source& src, const YAML::Node& n) {
+  std::string dir, identity = "robot", dir_key = "host.security";
   if (n.IsScalar()) {
     dir = get<std::string>(src, n, "host.security", "keystore directory or {dir, identity}");
   } else if (n.IsMap()) {
@@ -132,19 +158,17 @@ void parse_security(HostConfig& cfg, const YAML::Node& n) {
       problem(src, n, "host.security.dir",
               "missing required value (the keystore of peral security init)");
     dir = get<std::string>(src, n["dir"], "host.security.dir", "string");
+    dir_key = "host.security.dir";
     if (n["identity"])
       identity = get<std::string>(src, n["identity"], "host.security.identity", "string");
   } else {
     problem(src, n, "host.security", "expected a keystore directory or {dir, identity}");
   }
   if (dir.empty()) problem(src, n, "host.security", "empty keystore directory");
-  std::filesystem::path p = dir;
-  if (p.is_relative()) p = std::filesystem::path(cfg.base_dir) / p;
-  cfg.dds.security = {p.string(), identity};
+  cfg.dds.security = {src.resolve(dir_key, dir, cfg.base_dir).string(), identity};
 }
 
-void parse_host(HostConfig& cfg, const YAML::Node& h) {
-  const auto& src = cfg.source;
+void parse_host(HostConfig& cfg, const Source& src, const YAML::Node& h) {
   if (!h.IsMap()) problem(src, h, "host", "expected a map");
   check_keys(src, h, "host.",
              {"name", "domain_id", "clock", "pace", "clock_period", "seed", "plugin_path",
@@ -173,9 +197,7 @@ void parse_host(HostConfig& cfg, const YAML::Node& h) {
   if (h["plugin_path"]) {
     cfg.plugin_path.clear();
     for (auto p : string_list(src, h["plugin_path"], "host.plugin_path")) {
-      std::filesystem::path fp = p;
-      if (fp.is_relative()) fp = std::filesystem::path(cfg.base_dir) / fp;
-      cfg.plugin_path.push_back(fp.string());
+      cfg.plugin_path.push_back(src.resolve("host.plugin_path", p, cfg.base_dir).string());
     }
   }
   if (h["on_failure"]) {
@@ -184,8 +206,8 @@ void parse_host(HostConfig& cfg, const YAML::Node& h) {
       problem(src, h["on_failure"], "host.on_failure",
               "'" + cfg.on_failure + "' is not valid; valid: continue, stop");
   }
-  if (h["dds"]) parse_dds(cfg, h["dds"]);
-  if (h["security"]) parse_security(cfg, h["security"]);
+  if (h["dds"]) parse_dds(cfg, src, h["dds"]);
+  if (h["security"]) parse_security(cfg, src, h["security"]);
   if (h["profile"]) {
     // A path (relative to the config file) or true (table only) / false.
     const YAML::Node p = h["profile"];
@@ -195,14 +217,12 @@ void parse_host(HostConfig& cfg, const YAML::Node& h) {
     } else {
       std::filesystem::path fp = get<std::string>(src, p, "host.profile", "a file path or a bool");
       if (fp.empty()) problem(src, p, "host.profile", "expected a file path or a bool");
-      if (fp.is_relative()) fp = std::filesystem::path(cfg.base_dir) / fp;
-      cfg.profile = {true, fp.string()};
+      cfg.profile = {true, src.resolve("host.profile", fp, cfg.base_dir).string()};
     }
   }
 }
 
-void parse_components(HostConfig& cfg, const YAML::Node& list) {
-  const auto& src = cfg.source;
+void parse_components(HostConfig& cfg, const Source& src, const YAML::Node& list) {
   if (!list.IsSequence())
     problem(src, list, "components", "expected a list of {name, type, params, remaps}");
   std::set<std::string> names;
@@ -239,25 +259,71 @@ void parse_components(HostConfig& cfg, const YAML::Node& list) {
   }
 }
 
+bool is_host_set(const std::string& assignment) {
+  return assignment.rfind("host.", 0) == 0;
+}
+
+// `--set host.A.B=VALUE`: VALUE (YAML) replaces host.A.B of the tree, maps made on the way, so the
+// host section is then parsed (and checked) as if the file said it.
+void apply_host_set(YAML::Node root, const std::string& text, Source& src) {
+  const auto eq = text.find('=');
+  std::vector<std::string> parts;
+  if (eq != std::string::npos) {
+    std::stringstream ss(text.substr(0, eq));
+    for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+  }
+  if (parts.size() < 2 || std::find(parts.begin(), parts.end(), "") != parts.end() ||
+      text.substr(0, eq).back() == '.')
+    throw ConfigProblem("--set " + text + ": expected host.KEY=VALUE (e.g. host.pace=1)");
+  YAML::Node value;
+  try {
+    value = YAML::Load(text.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw ConfigProblem("--set " + text + ": value is not valid YAML: " + e.msg);
+  }
+  YAML::Node node = root;
+  std::string at;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    at += (at.empty() ? "" : ".") + parts[i];
+    YAML::Node next = node[parts[i]];
+    if (!next.IsDefined() || next.IsNull()) {
+      node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next.reset(node[parts[i]]);
+    } else if (!next.IsMap()) {
+      throw ConfigProblem("--set " + text + ": " + at + " is '" + YAML::Dump(next) + "' in " +
+                          src.where(next, at) + ", not a map");
+    }
+    node.reset(next);  // rebind (operator= would overwrite the node's content)
+  }
+  node[parts.back()] = value;
+  src.sets.emplace_back(text.substr(0, eq), text);
+  reject_duplicate_keys(src, value, text.substr(0, eq));
+}
+
 }  // namespace
 
 HostConfig parse_host_config(const YAML::Node& root, const std::string& source,
-                             const std::string& base_dir) {
+                             const std::string& base_dir, const std::vector<std::string>& sets) {
   HostConfig cfg;
   cfg.source = source;
   cfg.base_dir = base_dir;
   cfg.plugin_path = default_plugin_path();
+  Source src{source, {}};
   if (!root.IsMap())
     throw ConfigProblem(source + ":1: expected a map with 'host' and 'components'");
-  reject_duplicate_keys(source, root, "");
-  check_keys(source, root, "", {"host", "components"});
-  if (root["host"]) parse_host(cfg, root["host"]);
+  reject_duplicate_keys(src, root, "");
+  for (const auto& s : sets)
+    if (is_host_set(s)) apply_host_set(root, s, src);
+  check_keys(src, root, "", {"host", "components"});
+  if (root["host"]) parse_host(cfg, src, root["host"]);
   if (!root["components"]) throw ConfigProblem(source + ":1: components: missing required list");
-  parse_components(cfg, root["components"]);
+  parse_components(cfg, src, root["components"]);
+  for (const auto& s : sets)
+    if (!is_host_set(s)) apply_override(cfg, s);
   return cfg;
 }
 
-HostConfig load_host_config(const std::string& file) {
+HostConfig load_host_config(const std::string& file, const std::vector<std::string>& sets) {
   if (!std::filesystem::exists(file)) throw ConfigProblem(file + ": file not found");
   YAML::Node root;
   try {
@@ -267,14 +333,16 @@ HostConfig load_host_config(const std::string& file) {
                         ": YAML syntax error: " + e.msg);
   }
   auto dir = std::filesystem::absolute(file).parent_path().string();
-  return parse_host_config(root, file, dir);
+  return parse_host_config(root, file, dir, sets);
 }
 
 void apply_override(HostConfig& cfg, const std::string& a) {
   auto eq = a.find('=');
   auto dot = a.find('.');
   if (eq == std::string::npos || dot == std::string::npos || dot > eq)
-    throw ConfigProblem("--set " + a + ": expected COMPONENT.PARAM=VALUE");
+    throw ConfigProblem("--set " + a + ": expected COMPONENT.PARAM=VALUE or host.KEY=VALUE");
+  if (is_host_set(a))  // a caller bug, not the user's: host.* must go through the parser
+    throw ConfigProblem("--set " + a + ": host.* is applied while the config is parsed");
   std::string comp = a.substr(0, dot), key = a.substr(dot + 1, eq - dot - 1),
               value = a.substr(eq + 1);
   std::vector<std::string> names;

@@ -68,10 +68,18 @@ struct HostConfig {
   std::vector<ComponentConfig> components;
 };
 
-HostConfig load_host_config(const std::string& file);
+/// Load and parse FILE with `--set` assignments (see parse_host_config).
+HostConfig load_host_config(const std::string& file, const std::vector<std::string>& sets = {});
+/// Parse a host YAML tree. `sets` are `--set` assignments, VALUE parsed as YAML:
+/// `host.KEY[.SUB...]=VALUE` replaces that value of the tree's host section (maps made on the way)
+/// before it is parsed, so it gets the file's checks; errors name the --set, and relative paths it
+/// gives are relative to the current directory. The tree is edited in place.
+/// `COMPONENT.PARAM=VALUE` is then applied to the parsed component (apply_override).
 HostConfig parse_host_config(const YAML::Node& root, const std::string& source,
-                             const std::string& base_dir = ".");
-/// Apply `--set COMPONENT.PARAM=VALUE` (VALUE parsed as YAML). Throws ConfigProblem.
+                             const std::string& base_dir = ".",
+                             const std::vector<std::string>& sets = {});
+/// Apply `--set COMPONENT.PARAM=VALUE` (VALUE parsed as YAML) to a parsed config. Throws
+/// ConfigProblem; host.* is refused here (it must be given to load/parse_host_config).
 void apply_override(HostConfig& cfg, const std::string& assignment);
 /// Closest candidate by edit distance, or "" when nothing is close.
 std::string did_you_mean(const std::string& key, const std::vector<std::string>& candidates);
