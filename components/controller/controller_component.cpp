@@ -65,22 +65,21 @@ class ControllerComponent : public Component {
     ctx.choice_param("mode", mode, {"trajectory", "goal"},
                      "Follow the reference trajectory or the planned path");
     cfg_.mode = mode == "goal" ? DriveMode::Goal : DriveMode::Trajectory;
-    ctx.param("rate", rate_, "Control rate", "Hz");
-    if (!(rate_ >= 10.0 && rate_ <= 1000.0)) ctx.fail_param("rate", "must be in [10, 1000] Hz");
+    ctx.param("rate", rate_, "Control rate", "Hz", Range::closed(10.0, 1000.0));
     ctx.choice_param("pose_source", pose_source_, {"odom", "fast"},
                      "odom: LiDAR-rate estimate held between frames; fast: IMU-rate odom/fast");
     ctx.param("extrapolate_pose", cfg_.extrapolate_pose,
               "Predict the pose from its stamp to now with the last command");
-    ctx.param("wheel_radius", cfg_.drive.wheel_radius, "Drive wheel radius r", "m");
-    ctx.param("wheel_track", cfg_.drive.wheel_track, "Distance between the drive wheels d", "m");
-    ctx.param("max_wheel_speed", cfg_.drive.max_wheel_speed, "Wheel speed limit", "rad/s");
-    ctx.param("max_wheel_accel", cfg_.drive.max_wheel_accel, "Wheel acceleration limit", "rad/s^2");
-    if (!(cfg_.drive.wheel_radius > 0.0)) ctx.fail_param("wheel_radius", "must be > 0");
-    if (!(cfg_.drive.wheel_track > 0.0)) ctx.fail_param("wheel_track", "must be > 0");
-    if (!(cfg_.drive.max_wheel_speed > 0.0)) ctx.fail_param("max_wheel_speed", "must be > 0");
-    if (!(cfg_.drive.max_wheel_accel > 0.0)) ctx.fail_param("max_wheel_accel", "must be > 0");
-    ctx.param("max_v", cfg_.max_v, "Forward speed limit", "m/s");
-    ctx.param("max_w", cfg_.max_w, "Yaw rate limit", "rad/s");
+    ctx.param("wheel_radius", cfg_.drive.wheel_radius, "Drive wheel radius r", "m",
+              Range::positive(1.0));
+    ctx.param("wheel_track", cfg_.drive.wheel_track, "Distance between the drive wheels d", "m",
+              Range::positive(5.0));
+    ctx.param("max_wheel_speed", cfg_.drive.max_wheel_speed, "Wheel speed limit", "rad/s",
+              Range::positive(1e3));
+    ctx.param("max_wheel_accel", cfg_.drive.max_wheel_accel, "Wheel acceleration limit", "rad/s^2",
+              Range::positive(1e5));
+    ctx.param("max_v", cfg_.max_v, "Forward speed limit", "m/s", Range::positive(10.0));
+    ctx.param("max_w", cfg_.max_w, "Yaw rate limit", "rad/s", Range::positive(100.0));
     cfg_.tracking.max_v = cfg_.max_v;
     cfg_.tracking.max_w = cfg_.max_w;
     auto gains = [&ctx](const std::string& p, PidGains& g) {
@@ -92,10 +91,12 @@ class ControllerComponent : public Component {
     gains("along", cfg_.tracking.along);
     gains("cross", cfg_.tracking.cross);
     gains("heading", cfg_.tracking.heading);
-    ctx.param("lookahead", cfg_.pursuit.lookahead, "Goal mode: pure-pursuit lookahead", "m");
-    ctx.param("goal_speed", cfg_.pursuit.speed, "Goal mode: cruise speed", "m/s");
+    ctx.param("lookahead", cfg_.pursuit.lookahead, "Goal mode: pure-pursuit lookahead", "m",
+              Range::positive(100.0));
+    ctx.param("goal_speed", cfg_.pursuit.speed, "Goal mode: cruise speed", "m/s",
+              Range::positive(10.0));
     ctx.param("goal_tolerance", cfg_.pursuit.goal_tolerance,
-              "Goal mode: stop this close to the goal", "m");
+              "Goal mode: stop this close to the goal", "m", Range::positive(100.0));
     // Oscillation shaping.
     auto& e = cfg_.excitation;
     ctx.choice_param("excitation", exc, {"off", "fixed", "adaptive"}, "Oscillation shaping mode");
@@ -103,82 +104,95 @@ class ControllerComponent : public Component {
              : exc == "adaptive" ? ExcitationMode::Adaptive
                                  : ExcitationMode::Off;
     ctx.param("excitation_amplitude", e.amplitude,
-              "Fixed mode: excitation amplitude (peak added speed)", "m/s");
-    ctx.param("max_added_speed", e.max_added_speed, "Hard bound on the added speed", "m/s");
+              "Fixed mode: excitation amplitude (peak added speed)", "m/s", Range::closed(0, 10.0));
+    ctx.param("max_added_speed", e.max_added_speed, "Hard bound on the added speed", "m/s",
+              Range::closed(0, 10.0));
     ctx.param("yaw_amplitude", e.yaw_amplitude, "Added yaw-rate amplitude per unit speed amplitude",
-              "rad/m");
+              "rad/m", Range::closed(0, 100.0));
     ctx.param("max_added_yaw_rate", e.max_added_yaw_rate, "Hard bound on the added yaw rate",
-              "rad/s");
-    ctx.param("max_pitch", e.max_pitch, "Hard bound on the predicted drive-unit pitch", "rad");
+              "rad/s", Range::closed(0, 100.0));
+    ctx.param("max_pitch", e.max_pitch, "Hard bound on the predicted drive-unit pitch", "rad",
+              Range::positive(1.5));
     ctx.param("pitch_margin", e.pitch_margin,
-              "Share of max_pitch the worst-case steady-state excitation pitch may use");
+              "Share of max_pitch the worst-case steady-state excitation pitch may use", "",
+              Range::positive(1.0));
     ctx.param("envelope_share", e.envelope_share,
               "Share of max_pitch the predicted free-oscillation envelope may reach (margin for "
-              "the unmodelled drive lag)");
-    if (!(e.envelope_share > 0.0 && e.envelope_share <= 1.0))
-      ctx.fail_param("envelope_share", "must be in (0, 1]");
+              "the unmodelled drive lag)",
+              "", Range::positive(1.0));
     ctx.param("band_low", e.band_low,
-              "Excitation band, low edge (0: the pitch model's half-power band)", "Hz");
+              "Excitation band, low edge (0: the pitch model's half-power band)", "Hz",
+              Range::closed(0, 1e3));
     ctx.param("band_high", e.band_high,
-              "Excitation band, high edge (0: the pitch model's half-power band)", "Hz");
-    ctx.param("components", e.components, "Number of sinusoids");
-    ctx.param("linewidth", e.linewidth, "Phase-diffusion line width (non-periodicity)", "Hz");
-    ctx.param("adaptive_min", e.adaptive_min, "Adaptive mode: amplitude at no need", "m/s");
-    ctx.param("adaptive_max", e.adaptive_max, "Adaptive mode: amplitude at full need", "m/s");
+              "Excitation band, high edge (0: the pitch model's half-power band)", "Hz",
+              Range::closed(0, 1e3));
+    ctx.param("components", e.components, "Number of sinusoids", "", Range::closed(1, 64));
+    ctx.param("linewidth", e.linewidth, "Phase-diffusion line width (non-periodicity)", "Hz",
+              Range::closed(0, 1e3));
+    ctx.param("adaptive_min", e.adaptive_min, "Adaptive mode: amplitude at no need", "m/s",
+              Range::closed(0, 10.0));
+    ctx.param("adaptive_max", e.adaptive_max, "Adaptive mode: amplitude at full need", "m/s",
+              Range::closed(0, 10.0));
     ctx.param("coverage_target", e.coverage_target,
-              "Adaptive: no excitation at or above this near-ground coverage");
+              "Adaptive: no excitation at or above this near-ground coverage", "",
+              Range::closed(0, 1.0));
     ctx.param("coverage_full_need", e.coverage_full_need,
-              "Adaptive: full excitation at or below this coverage");
+              "Adaptive: full excitation at or below this coverage", "", Range::closed(0, 1.0));
     ctx.param("error_limit", e.error_limit,
-              "Adaptive: excitation fades to 0 at this tracking error", "m");
+              "Adaptive: excitation fades to 0 at this tracking error", "m",
+              Range::positive(100.0));
     ctx.param("curvature_limit", e.curvature_limit,
-              "Adaptive: excitation fades to 0 at this curvature", "1/m");
+              "Adaptive: excitation fades to 0 at this curvature", "1/m", Range::positive(1e3));
     ctx.choice_param(
         "coverage_source", coverage_source_, {"auto", "octomap"},
         "Adaptive: near-ground coverage of the robot's own map/octomap around it (auto = octomap)");
     ctx.param("coverage_radius", coverage_cfg_.radius,
-              "Adaptive/octomap: radius of the coverage annulus", "m");
+              "Adaptive/octomap: radius of the coverage annulus", "m", Range::positive(100.0));
     // The robot's own model (PLATFORMS.md build): the pitch predictor and the excitation band
     // follow from it unless pitch_gain / pitch_freq / band_* are given explicitly.
     SphereModel robot;
-    ctx.param("robot_shell_radius", robot.shell_radius, "Robot model: shell radius R", "m");
-    ctx.param("robot_shell_mass", robot.shell_mass, "Robot model: shell mass M", "kg");
-    ctx.param("robot_unit_mass", robot.unit_mass, "Robot model: drive-unit mass m", "kg");
+    ctx.param("robot_shell_radius", robot.shell_radius, "Robot model: shell radius R", "m",
+              Range::positive(5.0));
+    ctx.param("robot_shell_mass", robot.shell_mass, "Robot model: shell mass M", "kg",
+              Range::closed(0, 1e3));
+    ctx.param("robot_unit_mass", robot.unit_mass, "Robot model: drive-unit mass m", "kg",
+              Range::positive(1e3));
     ctx.param("robot_unit_com_offset", robot.unit_com_offset,
-              "Robot model: unit COM below the shell centre l", "m");
+              "Robot model: unit COM below the shell centre l", "m", Range::positive(5.0));
     ctx.param("robot_unit_inertia", robot.unit_inertia,
-              "Robot model: unit pitch inertia about its COM", "kg m^2");
+              "Robot model: unit pitch inertia about its COM", "kg m^2", Range::closed(0, 1e3));
     double pitch_gain = 0.0, pitch_freq = 0.0;
-    ctx.param("pitch_damping", e.pitch.damping, "Pitch predictor: damping ratio");
+    ctx.param("pitch_damping", e.pitch.damping, "Pitch predictor: damping ratio", "",
+              Range::closed(0, 10.0));
     ctx.param("pitch_gain", pitch_gain,
               "Pitch predictor: quasi-static pitch per acceleration k (0: from the robot model)",
-              "rad/(m/s^2)");
+              "rad/(m/s^2)", Range::closed(0, 100.0));
     ctx.param("pitch_freq", pitch_freq,
-              "Pitch predictor: resonance (0: locked-wheel mode of the robot model)", "Hz");
-    if (!(robot.shell_radius > 0 && robot.unit_mass > 0 && robot.unit_com_offset > 0 &&
-          robot.shell_mass >= 0 && robot.unit_inertia >= 0))
-      ctx.fail_param("robot_unit_com_offset", "robot model needs R, m, l > 0 and M, I_p >= 0");
+              "Pitch predictor: resonance (0: locked-wheel mode of the robot model)", "Hz",
+              Range::closed(0, 1e3));
     e.pitch = pitch_model(robot, e.pitch.damping);
     if (pitch_gain > 0.0) e.pitch.gain = pitch_gain;
     if (pitch_freq > 0.0) e.pitch.natural_freq = pitch_freq;
-    if (!(e.max_added_speed >= 0.0)) ctx.fail_param("max_added_speed", "must be >= 0");
     const bool auto_band = e.band_low <= 0.0 && e.band_high <= 0.0;
     if (!auto_band && !(e.band_low > 0.0 && e.band_high >= e.band_low))
       ctx.fail_param("band_high",
                      "need 0 < band_low <= band_high (or both 0: derived from the pitch model)");
-    if (e.components < 1 || e.components > 64) ctx.fail_param("components", "must be in [1, 64]");
     // Safety.
     ctx.param("odom_timeout", cfg_.safety.odom_timeout, "Odometry older than this stops the wheels",
-              "s");
+              "s", Range::positive(60.0));
     ctx.param("max_position_var", cfg_.safety.max_position_var,
-              "Odometry x/y variance above this = degraded", "m^2");
+              "Odometry x/y variance above this = degraded", "m^2", Range::positive());
     ctx.param("watchdog_max_speed", cfg_.safety.max_speed,
-              "Odometry moving or reporting faster than this is implausible: stop", "m/s");
+              "Odometry moving or reporting faster than this is implausible: stop", "m/s",
+              Range::positive(1e3));
     ctx.param("watchdog_max_rate", cfg_.safety.max_rate,
-              "Odometry attitude changing faster than this is implausible: stop", "rad/s");
+              "Odometry attitude changing faster than this is implausible: stop", "rad/s",
+              Range::positive(1e3));
     ctx.param("watchdog_healthy_for", cfg_.safety.healthy_for,
-              "Plausible, valid odometry needed before resuming after an implausible jump", "s");
-    ctx.param("manual_timeout", cfg_.manual_timeout, "cmd/manual holds this long", "s");
+              "Plausible, valid odometry needed before resuming after an implausible jump", "s",
+              Range::closed(0, 60.0));
+    ctx.param("manual_timeout", cfg_.manual_timeout, "cmd/manual holds this long", "s",
+              Range::positive(60.0));
     ctx.param("manual_ignores_odometry", cfg_.manual_ignores_odometry,
               "Allow manual driving with stale/degraded odometry");
     ctx.param("odometry_component", odometry_component_,

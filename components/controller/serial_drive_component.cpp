@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 
 #include "peral/component.hpp"
 #include "peral/controller/reconnect_backoff.hpp"
@@ -23,33 +24,34 @@ class SerialDriveComponent : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     ctx.required_param("device", device_, "Serial device of the motor board, e.g. /dev/ttyUSB0");
-    ctx.param("baud", baud_, "Baud rate (9600 .. 921600)", "baud");
+    ctx.param("baud", baud_, "Baud rate (9600 .. 921600)", "baud", Range::closed(9600, 921600));
     ctx.param("command_timeout", timeout_, "Send zero wheels when drive/wheels is older than this",
-              "s");
-    ctx.param("max_wheel_speed", max_speed_, "Clamp on the wheel speeds sent", "rad/s");
-    ctx.param("poll_rate", poll_rate_, "Feedback read rate", "Hz");
+              "s", Range::positive(60.0));
+    ctx.param("max_wheel_speed", max_speed_, "Clamp on the wheel speeds sent", "rad/s",
+              Range::positive(1e3));
+    ctx.param("poll_rate", poll_rate_, "Feedback read rate", "Hz", Range::positive(2000.0));
     ctx.param("feedback_topic", feedback_topic_, "Topic of the measured wheel speeds");
     ctx.param("heartbeat_rate", heartbeat_rate_,
               "HEARTBEAT frames per second (the board's liveness check of the host)", "Hz");
     ctx.param("feedback_timeout", feedback_timeout_,
-              "Report the board silent (WARN) when no WHEEL_FB came for this long", "s");
+              "Report the board silent (WARN) when no WHEEL_FB came for this long", "s",
+              Range::positive(3600.0));
     ctx.param("reconnect_hold", reconnect_hold_,
-              "After reopening a lost port: zero wheels for this long before commands pass", "s");
+              "After reopening a lost port: zero wheels for this long before commands pass", "s",
+              Range::closed(0, 10.0));
     ctx.param("reconnect_max_interval", backoff_max_,
-              "Longest wait between attempts to reopen a lost port", "s");
+              "Longest wait between attempts to reopen a lost port", "s", Range::closed(0.1, 60.0));
     ctx.param("wait_for_device", wait_for_device_,
               "Start even when the device is absent and keep retrying (default: a missing device "
               "is a start error)");
-    if (!(poll_rate_ > 0.0 && poll_rate_ <= 2000.0))
-      ctx.fail_param("poll_rate", "must be in (0, 2000] Hz");
-    if (!(timeout_ > 0.0)) ctx.fail_param("command_timeout", "must be > 0 s");
+    // The termios rates SerialPort::open accepts: refused here so `peral check` refuses them too.
+    static constexpr int kBauds[] = {9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600};
+    if (std::find(std::begin(kBauds), std::end(kBauds), baud_) == std::end(kBauds))
+      ctx.fail_param("baud", "unsupported baud rate " + std::to_string(baud_) +
+                                 "; valid: 9600, 19200, 38400, 57600, 115200, 230400, 460800, "
+                                 "921600");
     if (!(heartbeat_rate_ >= 1.0 && heartbeat_rate_ <= poll_rate_))
       ctx.fail_param("heartbeat_rate", "must be in [1, poll_rate] Hz (the board expects >= 10 Hz)");
-    if (!(feedback_timeout_ > 0.0)) ctx.fail_param("feedback_timeout", "must be > 0 s");
-    if (!(reconnect_hold_ >= 0.0 && reconnect_hold_ <= 10.0))
-      ctx.fail_param("reconnect_hold", "must be in [0, 10] s");
-    if (!(backoff_max_ >= 0.1 && backoff_max_ <= 60.0))
-      ctx.fail_param("reconnect_max_interval", "must be in [0.1, 60] s");
     backoff_ = ReconnectBackoff({0.1, backoff_max_, 2.0});
     fb_pub_ = ctx.publish<peral::msg::WheelCommand>(feedback_topic_, Qos::sensor(20));
     ctx.subscribe<peral::msg::WheelCommand>(

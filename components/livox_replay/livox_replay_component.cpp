@@ -4,6 +4,8 @@
 // over the frame period after it (a cloud is only complete at its end), IMU packets with the same
 // delay, so their relative timing is the sensor's. Faults can be injected: loss, reordering, a
 // sensor clock reset.
+#include <arpa/inet.h>
+
 #include <deque>
 #include <random>
 
@@ -35,31 +37,30 @@ class LivoxReplayComponent : public Component {
     ctx.param("in_imu", cfg_.in_imu, "Input IMU samples");
     ctx.param("dest_ip", cfg_.dest_ip,
               "Destination IPv4 address of the packets (the driver's host)");
-    ctx.param("point_port", cfg_.point_port, "Destination port of point packets", "UDP port");
-    ctx.param("imu_port", cfg_.imu_port, "Destination port of IMU packets (0: none)", "UDP port");
+    ctx.param("point_port", cfg_.point_port, "Destination port of point packets", "UDP port",
+              Range::closed(1, 65535));
+    ctx.param("imu_port", cfg_.imu_port, "Destination port of IMU packets (0: none)", "UDP port",
+              Range::closed(0, 65535));
     ctx.param("points_per_second", pk_.points_per_second, "Sensor shot rate (Mid-360: 200000)",
-              "1/s");
-    ctx.param("points_per_packet", pk_.points_per_packet, "Shots per point packet (Mid-360: 96)");
-    ctx.param("loss", pk_.loss, "Injected packet loss probability", "0..1");
-    ctx.param("reorder", pk_.reorder, "Injected probability of swapping a packet with the next",
-              "0..1");
+              "1/s", Range::closed(1e3, 2e6));
+    // 1..100: a 1500-byte MTU holds 104 cartesian points.
+    ctx.param("points_per_packet", pk_.points_per_packet, "Shots per point packet (Mid-360: 96)",
+              "", Range::closed(1, 100));
+    ctx.param("loss", pk_.loss, "Injected packet loss probability", "",
+              Range{0.0, 1.0, false, true});
+    ctx.param("reorder", pk_.reorder, "Injected probability of swapping a packet with the next", "",
+              Range::closed(0, 1.0));
     ctx.param("send_delay", cfg_.send_delay,
-              "A packet leaves at its sensor time plus this (one frame: clouds arrive whole)", "s");
+              "A packet leaves at its sensor time plus this (one frame: clouds arrive whole)", "s",
+              Range::closed(0, 1.0));
     ctx.param("clock_reset_at", cfg_.clock_reset_at,
-              "Inject a sensor clock jump this long after start (< 0: never)", "s");
-    ctx.param("clock_reset", cfg_.clock_reset, "Size of the injected clock jump", "s");
-    if (!(pk_.points_per_second >= 1000.0 && pk_.points_per_second <= 2e6))
-      ctx.fail_param("points_per_second", "must be in [1e3, 2e6]");
-    if (pk_.points_per_packet < 1 || pk_.points_per_packet > 100)
-      ctx.fail_param("points_per_packet",
-                     "must be 1..100 (a 1500-byte MTU holds 104 cartesian points)");
-    if (!(pk_.loss >= 0.0 && pk_.loss < 1.0)) ctx.fail_param("loss", "must be in [0, 1)");
-    if (!(pk_.reorder >= 0.0 && pk_.reorder <= 1.0)) ctx.fail_param("reorder", "must be in [0, 1]");
-    if (!(cfg_.send_delay >= 0.0 && cfg_.send_delay <= 1.0))
-      ctx.fail_param("send_delay", "must be in [0, 1] s");
-    if (cfg_.point_port < 1 || cfg_.point_port > 65535)
-      ctx.fail_param("point_port", "must be 1..65535");
-    if (cfg_.imu_port < 0 || cfg_.imu_port > 65535) ctx.fail_param("imu_port", "must be 0..65535");
+              "Inject a sensor clock jump this long after start (< 0: never)", "s",
+              Range::closed(-1e6, 1e6));
+    ctx.param("clock_reset", cfg_.clock_reset, "Size of the injected clock jump", "s",
+              Range::closed(-3600.0, 3600.0));
+    in_addr addr{};  // every packet would fail to send, silently, to a bad address
+    if (inet_pton(AF_INET, cfg_.dest_ip.c_str(), &addr) != 1)
+      ctx.fail_param("dest_ip", "'" + cfg_.dest_ip + "' is not an IPv4 address (e.g. 127.0.0.1)");
     pk_.seed = ctx.seed();
     packetizer_ = LivoxPacketizer(pk_);
     ctx.subscribe<sensor_msgs::msg::PointCloud2>(

@@ -32,57 +32,73 @@ class MappingComponent : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     auto& m = cfg_.mapper;
-    ctx.param("resolution", m.resolution, "Octree leaf size", "m");
+    ctx.param("resolution", m.resolution, "Octree leaf size", "m", Range::positive(1.0));
     ctx.param("max_range", m.max_range, "Returns farther are not occupied (their rays still carve)",
-              "m");
-    ctx.param("min_range", m.min_range, "Closer returns (the robot itself) are dropped", "m");
+              "m", Range::positive(1e3));
+    ctx.param("min_range", m.min_range, "Closer returns (the robot itself) are dropped", "m",
+              Range::closed(0, 1e3));
     ctx.param("carve", m.carve, "Free-space ray carving");
     ctx.param("carve_rays", m.carve_rays,
-              "Free-space rays per frame, rotating subset (0 = every point)");
-    ctx.param("carve_range", m.carve_range, "Free space is carved this far at most", "m");
+              "Free-space rays per frame, rotating subset (0 = every point)", "",
+              Range::closed(0, 1e7));
+    ctx.param("carve_range", m.carve_range, "Free space is carved this far at most", "m",
+              Range::closed(0, 1e3));
     ctx.param("carve_end_margin", m.carve_end_margin, "Stop carving this short of the endpoint",
-              "m");
+              "m", Range::closed(0, 10.0));
     ctx.param("see_through", m.see_through,
               "Clear occupied voxels every ray sees through (moving objects)");
     ctx.param("see_through_range", m.see_through_range,
-              "Rays are walked this far at most for see_through", "m");
+              "Rays are walked this far at most for see_through", "m", Range::closed(0, 1e3));
     ctx.choice_param("sensor_origin_from", cfg_.origin_from, {"odom", "fixed"},
                      "Where the ray origin comes from");
     ctx.param("lidar_offset", cfg_.lidar_offset,
-              "LiDAR origin relative to the odom position, odom-attitude frame", "m");
+              "LiDAR origin relative to the odom position, odom-attitude frame", "m",
+              Range::closed(-10.0, 10.0));
     ctx.param("fixed_origin", cfg_.fixed_origin,
-              "Ray origin in world when sensor_origin_from = fixed", "m");
+              "Ray origin in world when sensor_origin_from = fixed", "m", Range::closed(-1e5, 1e5));
     ctx.param("odom_max_age", cfg_.odom_max_age,
-              "Drop clouds without an odom sample this close in time", "s");
+              "Drop clouds without an odom sample this close in time", "s", Range::positive(60.0));
     ctx.param("reference", cfg_.reference,
               "Reference map (.bt/.ot/.pcd) for completeness; empty = none");
     ctx.param("eval_resolution", cfg_.eval_resolution,
-              "Completeness resolution (0 = map resolution)", "m");
-    ctx.param("floor_height", cfg_.completeness.floor_height, "World z of the floor", "m");
+              "Completeness resolution (0 = map resolution)", "m", Range::closed(0, 100.0));
+    ctx.param("floor_height", cfg_.completeness.floor_height, "World z of the floor", "m",
+              Range::closed(-1e4, 1e4));
     ctx.param("near_ground_max", cfg_.completeness.near_ground_max,
-              "Top of the near-ground band above the floor", "m");
-    ctx.param("stats_period", cfg_.stats_period, "map/stats period", "s");
-    ctx.param("octomap_period", cfg_.octomap_period, "map/octomap period (only when changed)", "s");
+              "Top of the near-ground band above the floor", "m", Range::positive(100.0));
+    ctx.param("stats_period", cfg_.stats_period, "map/stats period", "s", Range::positive(3600.0));
+    ctx.param("octomap_period", cfg_.octomap_period, "map/octomap period (only when changed)", "s",
+              Range::positive(3600.0));
     ctx.param("output", cfg_.output,
               "Output base path: writes <output>.bt and <output>.pcd (empty = no save)");
-    ctx.param("save_period", cfg_.save_period, "Periodic save (0 = only on stop / on demand)", "s");
+    ctx.param("save_period", cfg_.save_period, "Periodic save (0 = only on stop / on demand)", "s",
+              Range::closed(0, 86400.0));
     ctx.param("completeness_csv", cfg_.completeness_csv,
               "Write C over time (t, C, C_near) here on stop");
     ctx.param("detector", cfg_.detector, "Run the ground-target detector");
-    ctx.param("detect_period", cfg_.detect_period, "Detector period", "s");
-    ctx.param("detect_radius", cfg_.detect_radius, "Detector looks this far around the robot", "m");
+    ctx.param("detect_period", cfg_.detect_period, "Detector period", "s", Range::positive(3600.0));
+    ctx.param("detect_radius", cfg_.detect_radius, "Detector looks this far around the robot", "m",
+              Range::positive(1e3));
     ctx.param("detect_dirty_only", cfg_.detect_dirty_only,
               "Re-run the detector only when a voxel in its box changed state (else reuse the last "
               "pass)");
     auto& d = cfg_.det;
-    ctx.param("target_length", cfg_.target_length, "Lying-person long axis [min, max]", "m");
-    ctx.param("target_width", cfg_.target_width, "Lying-person short axis [min, max]", "m");
-    ctx.param("target_height", cfg_.target_height, "Lying-person top above ground [min, max]", "m");
-    ctx.param("band", cfg_.band, "Height band above local ground searched [min, max]", "m");
-    ctx.param("cluster_tolerance", d.cluster_tolerance, "Euclidean clustering distance", "m");
-    ctx.param("min_cluster_voxels", d.min_cluster_voxels, "Smallest cluster considered");
-    ctx.param("confirm_hits", cfg_.tracker.confirm_hits, "Detections needed to confirm a target");
-    ctx.param("max_ground_slope", d.max_slope_deg, "Steepest ground the detector follows", "deg");
+    ctx.param("target_length", cfg_.target_length, "Lying-person long axis [min, max]", "m",
+              Range::closed(0, 100.0));
+    ctx.param("target_width", cfg_.target_width, "Lying-person short axis [min, max]", "m",
+              Range::closed(0, 100.0));
+    ctx.param("target_height", cfg_.target_height, "Lying-person top above ground [min, max]", "m",
+              Range::closed(0, 100.0));
+    ctx.param("band", cfg_.band, "Height band above local ground searched [min, max]", "m",
+              Range::closed(-10.0, 10.0));
+    ctx.param("cluster_tolerance", d.cluster_tolerance, "Euclidean clustering distance", "m",
+              Range::positive(10.0));
+    ctx.param("min_cluster_voxels", d.min_cluster_voxels, "Smallest cluster considered", "",
+              Range::closed(1, 1e7));
+    ctx.param("confirm_hits", cfg_.tracker.confirm_hits, "Detections needed to confirm a target",
+              "", Range::closed(1, 1e6));
+    ctx.param("max_ground_slope", d.max_slope_deg, "Steepest ground the detector follows", "deg",
+              Range::closed(0, 90.0));
 
     auto pair = [&](const char* key, const std::vector<double>& v, double& lo, double& hi) {
       if (v.size() != 2 || !(v[0] <= v[1]))
@@ -90,8 +106,6 @@ class MappingComponent : public Component {
       lo = v[0];
       hi = v[1];
     };
-    if (m.resolution <= 0.0 || m.resolution > 1.0)
-      ctx.fail_param("resolution", "must be in (0, 1] m");
     if (m.max_range <= m.min_range) ctx.fail_param("max_range", "must exceed min_range");
     if (cfg_.lidar_offset.size() != 3) ctx.fail_param("lidar_offset", "expected [x, y, z]");
     if (cfg_.fixed_origin.size() != 3) ctx.fail_param("fixed_origin", "expected [x, y, z]");

@@ -1,5 +1,6 @@
 // odometry: LiDAR-inertial odometry. imu + lidar/points -> odom (frame rate), odom/fast (IMU
 // rate), cloud/registered (deskewed, world frame), diagnostics per frame.
+#include <cmath>
 #include <deque>
 #include <memory>
 
@@ -40,92 +41,113 @@ class Odometry : public Component {
     ctx.param("initial_pose", initial_pose_,
               "LiDAR pose in world at start [x, y, z, roll, pitch, yaw]; roll/pitch are "
               "re-estimated from gravity",
-              "m, rad");
+              "m, rad", Range::closed(-1e4, 1e4));
     ctx.param("pivot_in_lidar", pivot_,
-              "Published position point (shell centre) in the LiDAR frame [x, y, z]", "m");
+              "Published position point (shell centre) in the LiDAR frame [x, y, z]", "m",
+              Range::closed(-10.0, 10.0));
     ctx.param("lidar_in_imu", lidar_in_imu_,
               "LiDAR origin in the IMU frame [x, y, z] (MID360 built-in IMU: [-0.011, -0.02329, "
               "0.04412], user manual v1.0 p. 12)",
-              "m");
+              "m", Range::closed(-10.0, 10.0));
     ctx.param("lidar_rpy_in_imu", lidar_rpy_in_imu_,
-              "LiDAR axes in the IMU frame [roll, pitch, yaw] (ZYX), p_imu = R p_lidar + t", "rad");
+              "LiDAR axes in the IMU frame [roll, pitch, yaw] (ZYX), p_imu = R p_lidar + t", "rad",
+              Range::closed(-2 * M_PI, 2 * M_PI));
     ctx.param("imu_time_offset", c.imu_time_offset,
-              "Added to IMU stamps to put them on the LiDAR clock", "s");
+              "Added to IMU stamps to put them on the LiDAR clock", "s", Range::closed(-1.0, 1.0));
     ctx.param(
         "imu_outage", c.imu_stamps.outage,
-        "IMU silence beyond which frames are tracked LiDAR-only and the filter re-initialises",
-        "s");
+        "IMU silence beyond which frames are tracked LiDAR-only and the filter re-initialises", "s",
+        Range::positive(60.0));
     ctx.param("clock_jump", c.imu_stamps.jump,
-              "Stamp step minus receive-clock step beyond which the IMU clock jumped", "s");
+              "Stamp step minus receive-clock step beyond which the IMU clock jumped", "s",
+              Range::positive(3600.0));
     ctx.param("jump_confirm", c.imu_stamps.confirm,
               "IMU samples that must agree on a new timeline (fewer: outlier stamps, dropped)",
-              "samples");
+              "samples", Range::closed(2, 1000));
     ctx.param("degenerate_eigenvalue", c.degeneracy.min_eigenvalue,
               "Normalised registration information below which a pose direction is degenerate "
               "(projected out)",
-              "ratio");
+              "ratio", Range::closed(0, 1.0));
     ctx.param("max_speed", c.max_speed, "Estimated speed above which the filter counts as diverged",
-              "m/s");
+              "m/s", Range::positive(1e3));
     ctx.param("reinit_frames", c.reinit_frames, "Registered frames that end a re-initialisation",
-              "frames");
+              "frames", Range::closed(1, 1e6));
     ctx.param("child_frame_id", child_frame_, "child_frame_id of odom and odom/fast");
-    ctx.param("init_duration", c.init.duration, "Stationary IMU interval averaged at start", "s");
+    ctx.param("init_duration", c.init.duration, "Stationary IMU interval averaged at start", "s",
+              Range::positive(60.0));
     ctx.param("init_max_gyro_std", c.init.max_gyro_std,
-              "Gyro std above which the start interval counts as moving", "rad/s");
+              "Gyro std above which the start interval counts as moving", "rad/s",
+              Range::positive(1e3));
     ctx.param("init_max_acc_std", c.init.max_acc_std,
-              "Accel std above which the start interval counts as moving", "m/s^2");
-    ctx.param("gravity", c.init.gravity, "Local gravity magnitude", "m/s^2");
-    ctx.param("gyro_noise", c.noise.gyro_noise, "Gyro white-noise density", "rad/s/sqrt(Hz)");
-    ctx.param("acc_noise", c.noise.acc_noise, "Accel white-noise density", "m/s^2/sqrt(Hz)");
-    ctx.param("gyro_bias_walk", c.noise.gyro_bias_walk, "Gyro bias random walk",
-              "rad/s^2/sqrt(Hz)");
-    ctx.param("acc_bias_walk", c.noise.acc_bias_walk, "Accel bias random walk", "m/s^3/sqrt(Hz)");
-    ctx.param("map_resolution", c.map.resolution, "Voxel edge of the local map", "m");
+              "Accel std above which the start interval counts as moving", "m/s^2",
+              Range::positive(1e3));
+    ctx.param("gravity", c.init.gravity, "Local gravity magnitude", "m/s^2",
+              Range::closed(0.1, 100.0));
+    ctx.param("gyro_noise", c.noise.gyro_noise, "Gyro white-noise density", "rad/s/sqrt(Hz)",
+              Range::positive(1e3));
+    ctx.param("acc_noise", c.noise.acc_noise, "Accel white-noise density", "m/s^2/sqrt(Hz)",
+              Range::positive(1e3));
+    ctx.param("gyro_bias_walk", c.noise.gyro_bias_walk, "Gyro bias random walk", "rad/s^2/sqrt(Hz)",
+              Range::closed(0, 1e3));
+    ctx.param("acc_bias_walk", c.noise.acc_bias_walk, "Accel bias random walk", "m/s^3/sqrt(Hz)",
+              Range::closed(0, 1e3));
+    ctx.param("map_resolution", c.map.resolution, "Voxel edge of the local map", "m",
+              Range::closed(0.01, 100.0));
     ctx.param("map_points_per_voxel", c.map.max_points_per_voxel, "Points kept per map voxel",
-              "points");
+              "points", Range::closed(1, 1000));
     ctx.param("map_min_point_dist", c.map.min_point_dist,
-              "New map points closer than this to a kept one are skipped", "m");
+              "New map points closer than this to a kept one are skipped", "m",
+              Range::closed(0, 100.0));
     ctx.param("map_radius", c.map.radius, "Map voxels farther than this from the robot are dropped",
-              "m");
+              "m", Range::positive(1e4));
     ctx.param("map_neighbourhood", c.map.neighbourhood, "Voxels searched per query: 7, 19 or 27",
               "voxels");
-    ctx.param("knn", c.plane.knn, "Neighbours per plane fit (<= 8)", "points");
-    ctx.param("max_nn_dist", c.plane.max_nn_dist, "Farthest neighbour accepted for a plane", "m");
+    ctx.param("knn", c.plane.knn, "Neighbours per plane fit (<= 8)", "points",
+              Range::closed(3, VoxelMap::kMaxK));
+    ctx.param("max_nn_dist", c.plane.max_nn_dist, "Farthest neighbour accepted for a plane", "m",
+              Range::positive(100.0));
     ctx.param("max_plane_dev", c.plane.max_plane_dev,
-              "Plane rejected if a neighbour is farther from it", "m");
+              "Plane rejected if a neighbour is farther from it", "m", Range::positive(100.0));
     ctx.param("max_plane_flatness", c.plane.max_flatness,
               "Plane rejected unless smallest/middle neighbour covariance eigenvalue is below this "
               "(line-like neighbourhoods)",
-              "ratio");
+              "ratio", Range::closed(0, 1.0));
     ctx.param("residual_gate", c.plane.gate, "Residual accepted below gate*sqrt(range)",
-              "m/sqrt(m)");
+              "m/sqrt(m)", Range::positive(100.0));
     ctx.param("max_residual", c.plane.max_residual,
-              "Hard cap on an accepted point-to-plane residual", "m");
+              "Hard cap on an accepted point-to-plane residual", "m", Range::positive(100.0));
     ctx.param("downsample", c.downsample, "Voxel size of the points used in the update (0: all)",
-              "m");
-    ctx.param("max_iterations", c.max_iterations, "Iterations of the iterated update",
-              "iterations");
+              "m", Range::closed(0, 100.0));
+    ctx.param("max_iterations", c.max_iterations, "Iterations of the iterated update", "iterations",
+              Range::closed(1, 100));
     ctx.param("plane_searches", c.plane_searches,
-              "Iterations that re-search map neighbours (later ones keep the planes)",
-              "iterations");
+              "Iterations that re-search map neighbours (later ones keep the planes)", "iterations",
+              Range::closed(1, 100));
     ctx.param("research_step", c.research_step,
               "Re-search neighbours only if the iterate moved more than this since the last search "
               "(rotation counted at 10 m)",
-              "m");
+              "m", Range::closed(0, 100.0));
     ctx.param("converged_step", c.converged_step, "Stop iterating when the update is smaller",
-              "m, rad");
-    ctx.param("point_noise", c.point_noise, "Std of one point-to-plane residual", "m");
-    ctx.param("min_points", c.min_points, "Fewer downsampled points: coast on the IMU", "points");
-    ctx.param("min_inliers", c.min_inliers, "Fewer plane matches: coast on the IMU", "points");
+              "m, rad", Range::closed(0, 100.0));
+    ctx.param("point_noise", c.point_noise, "Std of one point-to-plane residual", "m",
+              Range::positive(100.0));
+    ctx.param("min_points", c.min_points, "Fewer downsampled points: coast on the IMU", "points",
+              Range::closed(0, 1e7));
+    ctx.param("min_inliers", c.min_inliers, "Fewer plane matches: coast on the IMU", "points",
+              Range::closed(0, 1e7));
     ctx.param("max_coast", c.max_coast,
-              "Time without a LiDAR update before the pose is reported degraded", "s");
-    ctx.param("imu_gap", c.imu_stamps.gap, "IMU interval counted as a gap", "s");
+              "Time without a LiDAR update before the pose is reported degraded", "s",
+              Range::positive(3600.0));
+    ctx.param("imu_gap", c.imu_stamps.gap, "IMU interval counted as a gap", "s",
+              Range::positive(60.0));
     ctx.param("frame_wait", frame_wait_,
-              "Longest wait for IMU to cover a frame before extrapolating", "s");
+              "Longest wait for IMU to cover a frame before extrapolating", "s",
+              Range::closed(0, 10.0));
     ctx.param("degraded_covariance", degraded_cov_,
-              "Pose variance published while degraded (marks it invalid)", "m^2, rad^2");
+              "Pose variance published while degraded (marks it invalid)", "m^2, rad^2",
+              Range::positive());
     ctx.param("fast_decimation", fast_decimation_, "Publish odom/fast every n-th IMU sample",
-              "samples");
+              "samples", Range::closed(1, 1e6));
     ctx.param("publish_registered", publish_registered_, "Publish cloud/registered");
     if (initial_pose_.size() != 6)
       ctx.fail_param("initial_pose", "needs 6 numbers [x, y, z, roll, pitch, yaw]");
@@ -135,19 +157,9 @@ class Odometry : public Component {
       ctx.fail_param("lidar_rpy_in_imu", "needs 3 numbers [roll, pitch, yaw]");
     if (!(c.imu_stamps.outage > c.imu_stamps.gap))
       ctx.fail_param("imu_outage", "must be > imu_gap");
-    if (c.imu_stamps.confirm < 2)
-      ctx.fail_param("jump_confirm", "must be >= 2 (one sample alone is an outlier)");
-    if (c.reinit_frames < 1) ctx.fail_param("reinit_frames", "must be >= 1");
-    if (c.map.resolution <= 0) ctx.fail_param("map_resolution", "must be > 0 m");
-    if (c.plane.knn < 3 || c.plane.knn > VoxelMap::kMaxK)
-      ctx.fail_param("knn", "must be in [3, 8]");
     if (c.map.neighbourhood != 7 && c.map.neighbourhood != 19 && c.map.neighbourhood != 27)
       ctx.fail_param("map_neighbourhood",
                      "must be 7, 19 or 27, got " + std::to_string(c.map.neighbourhood));
-    if (c.max_iterations < 1) ctx.fail_param("max_iterations", "must be >= 1");
-    if (c.plane_searches < 1) ctx.fail_param("plane_searches", "must be >= 1");
-    if (c.point_noise <= 0) ctx.fail_param("point_noise", "must be > 0 m");
-    if (fast_decimation_ < 1) ctx.fail_param("fast_decimation", "must be >= 1");
     c.initial_lidar_pose = Eigen::Isometry3d::Identity();
     c.initial_lidar_pose.linear() =
         rpy_to_rot(initial_pose_[3], initial_pose_[4], initial_pose_[5]);

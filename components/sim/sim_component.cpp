@@ -46,116 +46,158 @@ class SimComponent : public Component {
     if (!sim::parse_platform_kind(cfg_.platform, kind))
       ctx.fail_param("platform", "unknown platform");
     sc.platform = sim::platform_defaults(kind);
-    ctx.param("start", cfg_.start, "Start pose [x, y, yaw] overriding the world's", "m, m, deg");
+    ctx.param("start", cfg_.start, "Start pose [x, y, yaw] overriding the world's", "m, m, deg",
+              Range::closed(-1e4, 1e4));
     ctx.param("wheel_radius", sp.wheel_radius,
-              "drive/wheels convention r (sphere: its wheels; = the controller's)", "m");
+              "drive/wheels convention r (sphere: its wheels; = the controller's)", "m",
+              Range::positive(1.0));
     ctx.param("wheel_track", sp.wheel_track,
-              "drive/wheels convention d (sphere: its wheels; = the controller's)", "m");
-    ctx.param("shell_radius", sp.shell_radius, "Sphere: shell radius R_s", "m");
-    ctx.param("shell_mass", sp.shell_mass, "Sphere: shell mass M", "kg");
-    ctx.param("unit_mass", sp.unit_mass, "Sphere: drive unit (pendulum) mass m", "kg");
+              "drive/wheels convention d (sphere: its wheels; = the controller's)", "m",
+              Range::positive(5.0));
+    ctx.param("shell_radius", sp.shell_radius, "Sphere: shell radius R_s", "m",
+              Range::positive(5.0));
+    ctx.param("shell_mass", sp.shell_mass, "Sphere: shell mass M", "kg", Range::closed(0, 1e3));
+    ctx.param("unit_mass", sp.unit_mass, "Sphere: drive unit (pendulum) mass m", "kg",
+              Range::positive(1e3));
     ctx.param("unit_com_offset", sp.unit_com_offset, "Sphere: unit COM distance l below the centre",
-              "m");
-    ctx.param("unit_inertia", sp.unit_inertia, "Sphere: unit inertia about its COM", "kg m^2");
+              "m", Range::closed(0, 5.0));
+    ctx.param("unit_inertia", sp.unit_inertia, "Sphere: unit inertia about its COM", "kg m^2",
+              Range::closed(0, 1e3));
     ctx.param("rolling_resistance", sp.rolling_resistance, "Sphere: viscous rolling resistance c_r",
-              "N m s/rad");
+              "N m s/rad", Range::closed(0, 1e3));
     ctx.param("speed_loop_gain", sp.speed_loop_gain,
-              "Wheel-speed loop gain (shell torque per rad/s)", "N m s/rad");
-    ctx.param("max_torque", sp.max_torque, "Sphere: shell torque saturation", "N m");
-    ctx.param("motor_lag", sp.motor_lag, "First-order lag of the wheel-speed set points", "s");
+              "Wheel-speed loop gain (shell torque per rad/s)", "N m s/rad", Range::closed(0, 1e3));
+    ctx.param("max_torque", sp.max_torque, "Sphere: shell torque saturation", "N m",
+              Range::positive(1e3));
+    ctx.param("motor_lag", sp.motor_lag, "First-order lag of the wheel-speed set points", "s",
+              Range::closed(0, 10.0));
     ctx.param("max_wheel_speed", sp.max_wheel_speed,
-              "Sphere: set-point clamp = motor no-load speed at the battery", "rad/s");
+              "Sphere: set-point clamp = motor no-load speed at the battery", "rad/s",
+              Range::positive(1e3));
     // Drive as built (PLATFORMS.md "Drive as built"): on by default, as the real robots have them.
     ctx.param("deadband", sp.deadband,
-              "Sphere: set points below this are not driven (motor start speed)", "rad/s");
+              "Sphere: set points below this are not driven (motor start speed)", "rad/s",
+              Range::closed(0, 1e3));
     ctx.param("motor_stall_torque", sp.motor_stall_torque,
-              "Sphere: per motor at the battery (speed-torque line; 0 = none)", "N m");
+              "Sphere: per motor at the battery (speed-torque line; 0 = none)", "N m",
+              Range::closed(0, 100.0));
     ctx.param("firmware_period", sp.firmware_period,
-              "Sphere: board speed-loop period on encoder counts (0 = continuous)", "s");
+              "Sphere: board speed-loop period on encoder counts (0 = continuous)", "s",
+              Range::closed(0, 0.1));
     ctx.param("encoder_cpr", sp.encoder_cpr,
-              "Sphere: encoder counts per wheel revolution (0 = exact)", "counts");
+              "Sphere: encoder counts per wheel revolution (0 = exact)", "counts",
+              Range::closed(0, 1e7));
     ctx.param("traction_mu", sp.traction_mu,
-              "Sphere: wheel-shell friction coefficient (0 = rigid wheels)");
-    ctx.param("slip_stiffness", sp.slip_stiffness, "Sphere: creep slip s = F / (slip_stiffness N)");
-    ctx.param("command_latency", sc.link.latency, "drive/wheels -> board: serial frame + USB", "s");
-    ctx.param("feedback_rate", sc.feedback_rate, "drive/feedback (WHEEL_FB) rate", "Hz");
-    ctx.param("feedback_latency", feedback_latency_, "board -> host delay of drive/feedback", "s");
+              "Sphere: wheel-shell friction coefficient (0 = rigid wheels)", "",
+              Range::closed(0, 3.0));
+    ctx.param("slip_stiffness", sp.slip_stiffness, "Sphere: creep slip s = F / (slip_stiffness N)",
+              "", Range::positive());
+    ctx.param("command_latency", sc.link.latency, "drive/wheels -> board: serial frame + USB", "s",
+              Range::closed(0, 1.0));
+    ctx.param("feedback_rate", sc.feedback_rate, "drive/feedback (WHEEL_FB) rate", "Hz",
+              Range::closed(0, 1e3));
+    ctx.param("feedback_latency", feedback_latency_, "board -> host delay of drive/feedback", "s",
+              Range::closed(0, 1.0));
     ctx.param("lidar_latency", lidar_latency_,
-              "Frame end -> lidar/raw delivery (last packet + the odometry's processing)", "s");
-    ctx.param("imu_latency", imu_latency_, "IMU sample -> imu delivery (UDP)", "s");
+              "Frame end -> lidar/raw delivery (last packet + the odometry's processing)", "s",
+              Range::closed(0, 1.0));
+    ctx.param("imu_latency", imu_latency_, "IMU sample -> imu delivery (UDP)", "s",
+              Range::closed(0, 1.0));
     ctx.param("ideal_drive", ideal_drive_,
               "No drive effects or latencies (deadband, slip, quantisation, loop period, delays): "
               "for comparisons only");
     cfg_.lidar_offset = {sc.platform.lidar_offset.x(), sc.platform.lidar_offset.y(),
                          sc.platform.lidar_offset.z()};
     ctx.param("lidar_offset", cfg_.lidar_offset,
-              "LiDAR optical centre from the pivot, unit/base frame [x, y, z]", "m");
-    ctx.param("base_height", sc.platform.base_height, "Mecanum: pivot height above the floor", "m");
+              "LiDAR optical centre from the pivot, unit/base frame [x, y, z]", "m",
+              Range::closed(-10.0, 10.0));
+    ctx.param("base_height", sc.platform.base_height, "Mecanum: pivot height above the floor", "m",
+              Range::closed(0, 10.0));
     auto& mc = sc.platform.mecanum;
     ctx.param("mecanum_roller_efficiency", mc.roller_efficiency,
-              "Mecanum: forward speed / r w (roller slip)");
-    ctx.param("mecanum_yaw_efficiency", mc.yaw_efficiency,
-              "Mecanum: yaw rate / kinematic yaw rate");
+              "Mecanum: forward speed / r w (roller slip)", "", Range::positive(1.0));
+    ctx.param("mecanum_yaw_efficiency", mc.yaw_efficiency, "Mecanum: yaw rate / kinematic yaw rate",
+              "", Range::positive(1.0));
     ctx.param("mecanum_friction", mc.friction,
-              "Mecanum: roller-floor friction coefficient (slope limit atan(mu/sqrt 2))");
-    ctx.param("mecanum_motor_lag", mc.motor_lag, "Mecanum: wheel speed-loop time constant", "s");
+              "Mecanum: roller-floor friction coefficient (slope limit atan(mu/sqrt 2))", "",
+              Range::closed(0, 3.0));
+    ctx.param("mecanum_motor_lag", mc.motor_lag, "Mecanum: wheel speed-loop time constant", "s",
+              Range::closed(0, 10.0));
     ctx.param("mecanum_deadband", mc.deadband,
-              "Mecanum: wheel set points below this are not driven", "rad/s");
+              "Mecanum: wheel set points below this are not driven", "rad/s",
+              Range::closed(0, 1e3));
     auto& qc = sc.platform.quadruped;
-    ctx.param("gait_frequency", qc.gait_frequency, "Quadruped: trot cycle frequency", "Hz");
+    ctx.param("gait_frequency", qc.gait_frequency, "Quadruped: trot cycle frequency", "Hz",
+              Range::closed(0, 50.0));
     ctx.param("gait_bob", qc.bob_amplitude,
-              "Quadruped: body height bob amplitude (at 2 x gait frequency)", "m");
+              "Quadruped: body height bob amplitude (at 2 x gait frequency)", "m",
+              Range::closed(0, 1.0));
     ctx.param("gait_roll", qc.roll_amplitude,
-              "Quadruped: body roll amplitude at the gait frequency", "rad");
+              "Quadruped: body roll amplitude at the gait frequency", "rad", Range::closed(0, 1.5));
     ctx.param("gait_pitch", qc.pitch_amplitude,
-              "Quadruped: body pitch amplitude at the gait frequency", "rad");
+              "Quadruped: body pitch amplitude at the gait frequency", "rad",
+              Range::closed(0, 1.5));
     ctx.param("velocity_lag", qc.velocity_lag, "Quadruped: body-velocity tracking time constant",
-              "s");
-    ctx.param("tilt_deg", sc.platform.tilt_deg, "static_tilt: LiDAR pitch, > 0 nose down", "deg");
+              "s", Range::closed(0, 10.0));
+    ctx.param("tilt_deg", sc.platform.tilt_deg, "static_tilt: LiDAR pitch, > 0 nose down", "deg",
+              Range::closed(-90.0, 90.0));
     ctx.param("rotate_axis", cfg_.rotate_axis,
-              "rotating: spin axis in the base frame (IMU stays on the base)", "");
+              "rotating: spin axis in the base frame (IMU stays on the base)", "",
+              Range::closed(-1e3, 1e3));
     ctx.param("rotate_rate", sc.platform.rotate_rate,
-              "rotating: spin rate; mount angle = rotate_rate * sim time", "rad/s");
+              "rotating: spin rate; mount angle = rotate_rate * sim time", "rad/s",
+              Range::closed(-100.0, 100.0));
     ctx.param("vibration", sc.platform.vibration,
-              "Mecanum: chassis vibration (roller passes) at 0.5 m/s", "rad");
+              "Mecanum: chassis vibration (roller passes) at 0.5 m/s", "rad",
+              Range::closed(0, 1.0));
     ctx.param("lidar_enabled", cfg_.lidar_enabled, "Cast LiDAR rays (off: IMU + truth only)");
-    ctx.param("points_per_second", sc.lidar.points_per_second, "MID360 emission rate", "1/s");
-    ctx.param("frame_rate", sc.lidar.frame_rate, "MID360 frame rate", "Hz");
+    ctx.param("points_per_second", sc.lidar.points_per_second, "MID360 emission rate", "1/s",
+              Range::positive(2e6));
+    ctx.param("frame_rate", sc.lidar.frame_rate, "MID360 frame rate", "Hz",
+              Range::closed(1.0, 100.0));
     auto& rm = sc.lidar.returns;
-    ctx.param("max_range", rm.max_range, "MID360 range ceiling (datasheet: 70 m @ 80 %)", "m");
+    ctx.param("max_range", rm.max_range, "MID360 range ceiling (datasheet: 70 m @ 80 %)", "m",
+              Range::positive(1e3));
     ctx.param("range_noise", rm.range_noise,
-              "MID360 range noise at normal incidence, strong return (1 sigma)", "m");
+              "MID360 range noise at normal incidence, strong return (1 sigma)", "m",
+              Range::closed(0, 10.0));
     ctx.param("detection_range", rm.reference_range,
-              "MID360 range with 50 % detection on a 10 % target at normal incidence", "m");
+              "MID360 range with 50 % detection on a 10 % target at normal incidence", "m",
+              Range::positive(1e3));
     ctx.param("beam_divergence", rm.beam_divergence,
-              "MID360 beam divergence (range spread on inclined surfaces)", "rad");
+              "MID360 beam divergence (range spread on inclined surfaces)", "rad",
+              Range::closed(0, 0.1));
     ctx.param(
         "ideal_returns", ideal_returns_,
         "Every hit within range returns (no incidence/reflectivity loss): for comparisons only");
     ctx.param("lidar_frame", cfg_.lidar_frame, "frame_id of lidar/raw and imu");
-    ctx.param("imu_rate", sc.imu.rate, "IMU rate (also the simulator's publish tick)", "Hz");
-    ctx.param("gyro_noise_density", sc.imu.gyro_noise_density, "Gyro white noise",
-              "rad/s/sqrt(Hz)");
+    ctx.param("imu_rate", sc.imu.rate, "IMU rate (also the simulator's publish tick)", "Hz",
+              Range::closed(1.0, 1e4));
+    ctx.param("gyro_noise_density", sc.imu.gyro_noise_density, "Gyro white noise", "rad/s/sqrt(Hz)",
+              Range::closed(0, 1e3));
     ctx.param("accel_noise_density", sc.imu.accel_noise_density, "Accelerometer white noise",
-              "m/s^2/sqrt(Hz)");
-    ctx.param("gyro_bias_walk", sc.imu.gyro_bias_walk, "Gyro bias random walk", "rad/s^2/sqrt(Hz)");
+              "m/s^2/sqrt(Hz)", Range::closed(0, 1e3));
+    ctx.param("gyro_bias_walk", sc.imu.gyro_bias_walk, "Gyro bias random walk", "rad/s^2/sqrt(Hz)",
+              Range::closed(0, 1e3));
     ctx.param("accel_bias_walk", sc.imu.accel_bias_walk, "Accelerometer bias random walk",
-              "m/s^3/sqrt(Hz)");
+              "m/s^3/sqrt(Hz)", Range::closed(0, 1e3));
     ctx.param(
         "imu_lever_arm", imu_lever_,
         "IMU origin in the LiDAR (mount) frame [x, y, z]; MID360 chip: [0.011, 0.02329, -0.04412]",
-        "m");
+        "m", Range::closed(-10.0, 10.0));
     ctx.param("imu_rpy", imu_rpy_, "IMU axes in the LiDAR (mount) frame [roll, pitch, yaw] (ZYX)",
-              "rad");
+              "rad", Range::closed(-2 * M_PI, 2 * M_PI));
     ctx.param("imu_time_offset", sc.imu.time_offset,
-              "IMU stamp minus true time (odometry: imu_time_offset = minus this)", "s");
+              "IMU stamp minus true time (odometry: imu_time_offset = minus this)", "s",
+              Range::closed(-1.0, 1.0));
     if (imu_lever_.size() != 3) ctx.fail_param("imu_lever_arm", "needs 3 numbers [x, y, z]");
     if (imu_rpy_.size() != 3) ctx.fail_param("imu_rpy", "needs 3 numbers [roll, pitch, yaw]");
     sc.imu.lever_arm = Eigen::Vector3d(imu_lever_[0], imu_lever_[1], imu_lever_[2]);
     sc.imu.rpy = Eigen::Vector3d(imu_rpy_[0], imu_rpy_[1], imu_rpy_[2]);
-    ctx.param("dynamics_rate", sc.dynamics_rate, "Internal RK4 rate", "Hz");
-    ctx.param("ground_truth_rate", sc.ground_truth_rate, "sim/ground_truth and sim/odom rate",
-              "Hz");
+    ctx.param("dynamics_rate", sc.dynamics_rate, "Internal RK4 rate", "Hz",
+              Range::closed(10.0, 1e5));
+    ctx.param("ground_truth_rate", sc.ground_truth_rate, "sim/ground_truth and sim/odom rate", "Hz",
+              Range::closed(0.1, 1e4));
     setup();
   }
 
@@ -182,47 +224,25 @@ class SimComponent : public Component {
       sc.start = sim::Pose2D{cfg_.start[0], cfg_.start[1], cfg_.start[2] * M_PI / 180.0};
     }
     sc.lidar_enabled = cfg_.lidar_enabled;
-    auto positive = [&](const char* key, double v) {
-      if (!(v > 0)) ctx.fail_param(key, "must be > 0, got " + std::to_string(v));
-    };
-    auto in_range = [&](const char* key, double v, double lo, double hi) {
-      if (!(v >= lo && v <= hi))
-        ctx.fail_param(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                                "], got " + std::to_string(v));
-    };
+    // Bounds of single params are their Range (configure()); what depends on two params is here.
     auto& sp = sc.platform.sphere;
-    in_range("deadband", sp.deadband, 0.0, sp.max_wheel_speed);
-    in_range("mecanum_deadband", sc.platform.mecanum.deadband, 0.0,
-             sc.platform.mecanum.max_wheel_speed);
-    in_range("motor_stall_torque", sp.motor_stall_torque, 0.0, 100.0);
-    in_range("firmware_period", sp.firmware_period, 0.0, 0.1);
-    in_range("encoder_cpr", sp.encoder_cpr, 0.0, 1e7);
-    in_range("traction_mu", sp.traction_mu, 0.0, 3.0);
-    positive("slip_stiffness", sp.slip_stiffness);
-    for (auto [key, v] : {std::pair<const char*, double>{"command_latency", sc.link.latency},
-                          {"feedback_latency", feedback_latency_},
-                          {"lidar_latency", lidar_latency_},
-                          {"imu_latency", imu_latency_}})
-      in_range(key, v, 0.0, 1.0);
-    in_range("feedback_rate", sc.feedback_rate, 0.0, 1000.0);
+    if (sp.deadband > sp.max_wheel_speed)
+      ctx.fail_param("deadband", "must be <= max_wheel_speed (" +
+                                     std::to_string(sp.max_wheel_speed) + " rad/s), got " +
+                                     std::to_string(sp.deadband));
+    if (sc.platform.mecanum.deadband > sc.platform.mecanum.max_wheel_speed)
+      ctx.fail_param("mecanum_deadband", "must be <= the mecanum wheel speed limit (" +
+                                             std::to_string(sc.platform.mecanum.max_wheel_speed) +
+                                             " rad/s), got " +
+                                             std::to_string(sc.platform.mecanum.deadband));
     if (ideal_drive_) {
       sp = sim::ideal_drive(sp);
       sc.platform.mecanum.deadband = 0;
       sc.platform.encoder_cpr = 0;
       sc.link.latency = feedback_latency_ = lidar_latency_ = imu_latency_ = 0;
     }
-    positive("points_per_second", sc.lidar.points_per_second);
-    positive("frame_rate", sc.lidar.frame_rate);
-    positive("imu_rate", sc.imu.rate);
-    positive("dynamics_rate", sc.dynamics_rate);
-    positive("ground_truth_rate", sc.ground_truth_rate);
-    positive("shell_radius", sc.platform.sphere.shell_radius);
-    positive("wheel_radius", sc.platform.sphere.wheel_radius);
-    positive("wheel_track", sc.platform.sphere.wheel_track);
     if (const std::string why = sim::validate_platform(sc.platform); !why.empty())
       ctx.fail_param("lidar_offset", why);
-    positive("max_range", sc.lidar.returns.max_range);
-    positive("detection_range", sc.lidar.returns.reference_range);
     sc.lidar.returns.enabled = !ideal_returns_;
     const std::string path = sim::World::resolve(cfg_.world);
     if (path.empty())
@@ -239,17 +259,18 @@ class SimComponent : public Component {
           if (sim_) sim_->set_wheels(m->left(), m->right());  // held until the next command
           ++commands_;
         });
-    if (ctx.dry_run()) return;
+    // The world file and the timers are checked in `peral check` too (same errors as `run`).
     try {
       world_ = std::make_unique<sim::World>(sim::World::load(path));
     } catch (const sim::WorldError& e) {
       ctx.fail_param("world", e.what());
     }
-    sim_ = std::make_unique<sim::Simulator>(*world_, sc, ctx.seed());
     // With delayed outputs the tick runs at the dynamics rate so every delay holds to 1 step.
     const bool delayed = lidar_latency_ > 0 || imu_latency_ > 0 || feedback_latency_ > 0;
     ctx.timer(delayed ? 1.0 / sc.dynamics_rate : 1.0 / sc.imu.rate, [this] { tick(); });
     ctx.timer(1.0, [this] { report(); });
+    if (ctx.dry_run()) return;  // the ray caster (Embree BVH) only for a run
+    sim_ = std::make_unique<sim::Simulator>(*world_, sc, ctx.seed());
   }
 
   void tick() {

@@ -28,15 +28,13 @@ class DriveBoardEmulator : public Component {
         "link", link_,
         "Path of the symlink to the emulated board's serial port (what serial_drive opens)");
     ctx.param("feedback_rate", feedback_rate_,
-              "WHEEL_FB frames per second (SERIAL_PROTOCOL.md: >= 50 Hz)", "Hz");
-    ctx.param("lag", lag_, "Wheel-speed response time constant of the emulated motors", "s");
+              "WHEEL_FB frames per second (SERIAL_PROTOCOL.md: >= 50 Hz)", "Hz",
+              Range::positive(1e3));
+    ctx.param("lag", lag_, "Wheel-speed response time constant of the emulated motors", "s",
+              Range{0.0, 5.0, true, true});
     ctx.param("stop_timeout", stop_timeout_,
-              "Board obligation: wheels to zero this long after the last valid WHEEL_CMD", "s");
-    if (!(feedback_rate_ > 0 && feedback_rate_ <= 1000))
-      ctx.fail_param("feedback_rate", "must be in (0, 1000] Hz");
-    if (!(lag_ > 0 && lag_ < 5)) ctx.fail_param("lag", "must be in (0, 5) s");
-    if (!(stop_timeout_ > 0 && stop_timeout_ <= 1))
-      ctx.fail_param("stop_timeout", "must be in (0, 1] s");
+              "Board obligation: wheels to zero this long after the last valid WHEEL_CMD", "s",
+              Range::positive(1.0));
     ctx.timer(0.001, [this] { tick(); });
     ctx.timer(1.0, [this] { report(); });
     if (ctx.dry_run()) return;

@@ -20,16 +20,16 @@ class SoakMonitor : public Component {
  public:
   void configure(Context& ctx) override {
     ctx_ = &ctx;
-    ctx.param("pid", pid_, "Process id of the robot process to sample (0: none)");
+    ctx.param("pid", pid_, "Process id of the robot process to sample (0: none)", "",
+              Range::closed(0, 4194304));
     ctx.param("out", out_, "Report file (Markdown), rewritten atomically");
     ctx.param("warmup", warmup_,
-              "Memory is judged flat against its level at the end of this warm-up", "s");
-    ctx.param("report_period", report_period_, "Rewrite the report this often", "s");
-    ctx.param("frame_rate", frame_rate_, "Expected odom rate (the LiDAR frame rate)", "Hz");
-    if (pid_ < 0) ctx.fail_param("pid", "must be >= 0");
-    if (!(warmup_ >= 0)) ctx.fail_param("warmup", "must be >= 0 s");
-    if (!(report_period_ > 0)) ctx.fail_param("report_period", "must be > 0 s");
-    if (!(frame_rate_ > 0)) ctx.fail_param("frame_rate", "must be > 0 Hz");
+              "Memory is judged flat against its level at the end of this warm-up", "s",
+              Range::closed(0, 86400.0));
+    ctx.param("report_period", report_period_, "Rewrite the report this often", "s",
+              Range::closed(0.1, 86400.0));
+    ctx.param("frame_rate", frame_rate_, "Expected odom rate (the LiDAR frame rate)", "Hz",
+              Range::positive(1e3));
     ctx.subscribe<nav_msgs::msg::Odometry>("odom", [this](const auto& m) {
       const Time now = ctx_->now();
       odom_latency_.add((now - from_msg(m->header().stamp())).sec());

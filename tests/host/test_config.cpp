@@ -133,6 +133,44 @@ TEST(Config, CheckRefusesWhatRunRefusesWithFileLineKey) {
        "c.yaml:2: host", "duplicate key (first given at line 1)"},
       {std::string(kHead) + "  - {name: r, type: test_required}\n", "components.r.params.path",
        "missing required value"},
+      // Session 4: the hand-written bounds of sim, controller, odometry, livox_replay and soak
+      // became Ranges; sim loads its world and creates its timers in dry runs too.
+      {std::string(kHead) + "  - name: a\n    type: sim\n    params:\n      imu_rate: 1e12\n",
+       "c.yaml:6: components.a.params.imu_rate", "must be in [1, 10000] Hz, got 1e+12"},
+      {std::string(kHead) + "  - name: a\n    type: sim\n    params:\n      dynamics_rate: 1e12\n",
+       "c.yaml:6: components.a.params.dynamics_rate", "must be in [10, 100000] Hz, got 1e+12"},
+      {std::string(kHead) +
+           "  - name: a\n    type: sim\n    params:\n      points_per_second: 1e15\n",
+       "c.yaml:6: components.a.params.points_per_second", "must be in (0, 2e+06] 1/s, got 1e+15"},
+      {std::string(kHead) + "  - name: a\n    type: sim\n    params:\n      world: " +
+           write_tmp("bad_world.yaml", "floor: {height: [1, 2}\n") + "\n",
+       "c.yaml:6: components.a.params.world", "bad_world.yaml"},  // run used to be the only one
+      {std::string(kHead) + "  - name: a\n    type: controller\n    params:\n      rate: 5\n",
+       "c.yaml:6: components.a.params.rate", "must be in [10, 1000] Hz, got 5"},
+      {std::string(kHead) +
+           "  - name: a\n    type: controller\n    params:\n      envelope_share: 0\n",
+       "c.yaml:6: components.a.params.envelope_share", "must be in (0, 1], got 0"},
+      {std::string(kHead) + "  - name: a\n    type: odometry\n    params:\n      knn: 9\n",
+       "c.yaml:6: components.a.params.knn", "must be in [3, 8] points, got 9"},
+      {std::string(kHead) +
+           "  - name: a\n    type: odometry\n    params:\n      map_resolution: 0\n",
+       "c.yaml:6: components.a.params.map_resolution", "must be in [0.01, 100] m, got 0"},
+      {std::string(kHead) + "  - name: a\n    type: livox_replay\n    params:\n      loss: 1\n",
+       "c.yaml:6: components.a.params.loss", "must be in [0, 1), got 1"},
+      {std::string(kHead) +
+           "  - name: a\n    type: livox_replay\n    params:\n      dest_ip: robot.local\n",
+       "c.yaml:6: components.a.params.dest_ip", "is not an IPv4 address"},
+      {std::string(kHead) +
+           "  - name: a\n    type: soak_monitor\n    params:\n      report_period: 0\n",
+       "c.yaml:6: components.a.params.report_period", "must be in [0.1, 86400] s, got 0"},
+      {std::string(kHead) +
+           "  - name: a\n    type: drive_board_emulator\n    params:\n      link: /tmp/x\n"
+           "      lag: 5\n",
+       "c.yaml:7: components.a.params.lag", "must be in (0, 5) s, got 5"},
+      {std::string(kHead) +
+           "  - name: a\n    type: serial_drive\n    params:\n      device: /dev/null\n"
+           "      baud: 12345\n",
+       "c.yaml:7: components.a.params.baud", "unsupported baud rate 12345"},
   };
   for (const auto& c : cases) {
     const auto [run, check] = run_and_check_errors(c.yaml);
