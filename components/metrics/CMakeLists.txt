@@ -12,6 +12,7 @@ add_library(peral_metrics_core STATIC
   core/src/completeness_series.cpp
   core/src/run_metrics.cpp
   core/src/run_verdict.cpp
+  core/src/run_csv.cpp
   core/src/atomic_file.cpp)
 add_library(peral::metrics_core ALIAS peral_metrics_core)
 target_include_directories(peral_metrics_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)

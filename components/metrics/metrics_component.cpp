@@ -17,13 +17,14 @@
 #include "peral/metrics/detection.hpp"
 #include "peral/metrics/energy.hpp"
 #include "peral/metrics/false_targets.hpp"
+#include "peral/metrics/run_csv.hpp"
 #include "peral/metrics/run_metrics.hpp"
 #include "peral/metrics/run_verdict.hpp"
 #include "peral/metrics/tracking_error.hpp"
 #include "peral/metrics/tum_writer.hpp"
 #include "peral/msgs.hpp"
 
-namespace peral {
+namespace peral::metrics {
 namespace {
 
 struct MetricsConfig {
@@ -35,13 +36,6 @@ struct MetricsConfig {
   std::string ate_align{"none"};   ///< none | se3
   metrics::VerdictConfig verdict;  ///< when a run counts as failed (run_verdict.hpp)
 };
-
-std::string num(double v, const char* fmt = "%.6f") {
-  if (!std::isfinite(v)) return "";
-  char b[64];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
 
 double pitch_of(const Eigen::Quaterniond& q) {
   // Pitch of the body x axis above the horizontal, positive nose-down (ROS convention: +y
@@ -156,22 +150,26 @@ class MetricsComponent : public Component {
 
   void add_row(double t, const Eigen::Vector3d& p, const msg::GroundTruth& m,
                std::optional<double> err, double lidar_pitch) {
-    const auto x = ref_.at(t);
     const double nan = std::nan("");
+    const auto x = ref_.at(t);
     const auto last = completeness_.last();
-    rows_ += num(t, "%.3f") + "," + num(p.x()) + "," + num(p.y()) + "," + num(p.z()) + "," +
-             (est_.empty() ? ",,"
-                           : num(est_.back().p.x()) + "," + num(est_.back().p.y()) + "," +
-                                 num(est_.back().p.z())) +
-             "," + num(x ? x->x() : nan) + "," + num(x ? x->y() : nan) + "," +
-             num(err ? *err : nan) + "," + num(ref_.empty() ? nan : ref_.progress(t), "%.5f") +
-             "," + num(m.unit_pitch() * 180.0 / M_PI, "%.4f") + "," +
-             num(m.unit_roll() * 180.0 / M_PI, "%.4f") + "," +
-             num(lidar_pitch * 180.0 / M_PI, "%.4f") + "," + num(m.motor_power(), "%.4f") + "," +
-             num(m.twist().linear().x(), "%.4f") + "," +
-             num(last.total >= 0 ? last.total : nan, "%.5f") + "," +
-             num(last.near_ground >= 0 ? last.near_ground : nan, "%.5f") + "," +
-             num(excitation_amp_, "%.4f") + "\n";
+    metrics::TimeseriesRow r;
+    r.t_s = t;
+    r.truth_x_m = p.x(), r.truth_y_m = p.y(), r.truth_z_m = p.z();
+    if (!est_.empty())
+      r.est_x_m = est_.back().p.x(), r.est_y_m = est_.back().p.y(), r.est_z_m = est_.back().p.z();
+    if (x) r.ref_x_m = x->x(), r.ref_y_m = x->y();
+    r.tracking_error_m = err ? *err : nan;
+    r.progress = ref_.empty() ? nan : ref_.progress(t);
+    r.unit_pitch_deg = m.unit_pitch() * 180.0 / M_PI;
+    r.unit_roll_deg = m.unit_roll() * 180.0 / M_PI;
+    r.lidar_pitch_deg = lidar_pitch * 180.0 / M_PI;
+    r.motor_power_w = m.motor_power();
+    r.speed_mps = m.twist().linear().x();
+    r.completeness = last.total >= 0 ? last.total : nan;
+    r.completeness_near_ground = last.near_ground >= 0 ? last.near_ground : nan;
+    r.excitation_amplitude = excitation_amp_;
+    timeseries_.add(r);
   }
 
   void on_odom(const nav_msgs::msg::Odometry& m) {
@@ -272,9 +270,10 @@ class MetricsComponent : public Component {
     std::string why;
     bool ok = metrics::write_tum(d + "traj_estimate.tum", est_, &why) &&
               metrics::write_tum(d + "traj_truth.tum", truth_, &why) &&
-              metrics::write_file_atomic(d + "timeseries.csv", kHeader + rows_, &why) &&
-              metrics::write_file_atomic(d + "completeness.csv", completeness_csv(), &why) &&
-              metrics::write_file_atomic(d + "reference.csv", reference_csv(), &why) &&
+              metrics::write_file_atomic(d + "timeseries.csv", timeseries_.text(), &why) &&
+              metrics::write_file_atomic(d + "completeness.csv",
+                                         metrics::completeness_csv(completeness_), &why) &&
+              metrics::write_file_atomic(d + "reference.csv", metrics::reference_csv(ref_), &why) &&
               metrics::write_file_atomic(d + "metrics.yaml", metrics::to_yaml(r),
                                          &why);  // last: marks "complete"
     if (!ok)
@@ -282,29 +281,6 @@ class MetricsComponent : public Component {
     else
       ctx_->log().info("metrics: wrote {} (status {})", d + "metrics.yaml", r.status);
   }
-
-  std::string completeness_csv() const {
-    std::string s = "t_s,completeness,completeness_near_ground,occupied_voxels\n";
-    for (const auto& c : completeness_.samples())
-      s += num(c.t, "%.3f") + "," + num(c.total, "%.5f") + "," + num(c.near_ground, "%.5f") + "," +
-           std::to_string(c.occupied) + "\n";
-    return s;
-  }
-
-  std::string reference_csv() const {
-    std::string s = "t_s,x_m,y_m,yaw_rad\n";
-    for (const auto& p : ref_.samples())
-      s += num(ref_.start() + p.t, "%.3f") + "," + num(p.x) + "," + num(p.y) + "," + num(p.yaw) +
-           "\n";
-    return s;
-  }
-
-  static inline const std::string kHeader =
-      "t_s,truth_x_m,truth_y_m,truth_z_m,est_x_m,est_y_m,est_z_m,ref_x_m,ref_y_m,tracking_error_m,"
-      "progress,"
-      "unit_pitch_deg,unit_roll_deg,lidar_pitch_deg,motor_power_w,speed_mps,completeness,"
-      "completeness_near_ground,"
-      "excitation_amplitude\n";
 
   Context* ctx_{nullptr};
   MetricsConfig cfg_;
@@ -324,11 +300,11 @@ class MetricsComponent : public Component {
   double pitch_sq_{0.0}, pitch_max_{0.0};
   std::size_t pitch_n_{0}, odom_nonfinite_{0}, targets_msgs_{0};
   double next_row_t_{-1e9};
-  std::string rows_;
+  metrics::TimeseriesCsv timeseries_;
   std::string first_error_;
 };
 
-}  // namespace peral
+}  // namespace peral::metrics
 
-PERAL_REGISTER_COMPONENT(peral::MetricsComponent, "metrics",
+PERAL_REGISTER_COMPONENT(peral::metrics::MetricsComponent, "metrics",
                          "Experiment metrics: records a run, writes result files")

@@ -13,6 +13,7 @@
 #include "peral/msgs.hpp"
 #include "peral/planner/astar_planner.hpp"
 #include "peral/planner/costmap_builder.hpp"
+#include "peral/planner/goal_navigator.hpp"
 #include "peral/planner/trajectory_generator.hpp"
 
 namespace peral::planner {
@@ -144,8 +145,9 @@ class PlannerComponent : public Component {
               "m");
     ctx.param("unknown_is_obstacle", c.unknown_is_obstacle, "Treat unobserved cells as obstacles");
     ctx.param("unknown_cost", c.unknown_cost, "Extra cost of unobserved cells");
-    ctx.param("goal_tolerance", goal_tolerance_, "REACHED within this distance", "m");
-    ctx.param("replan_period", replan_period_,
+    GoalNavigatorConfig nav;
+    ctx.param("goal_tolerance", nav.goal_tolerance, "REACHED within this distance", "m");
+    ctx.param("replan_period", nav.replan_period,
               "Replan at most this often on map changes (always when blocked)", "s");
     ctx.param("plan_rate", plan_rate_, "Planning loop rate", "Hz", Range::positive(50.0));
     ctx.param("max_cells", c.max_cells,
@@ -155,6 +157,7 @@ class PlannerComponent : public Component {
               "m");
     if (!initial_goal_.empty() && initial_goal_.size() != 2)
       ctx.fail_param("goal", "must be [x, y]");
+    nav_ = GoalNavigator(nav);
     if (initial_goal_.size() == 2) set_goal({initial_goal_[0], initial_goal_[1]});
     plan_pub_ = ctx.publish<nav_msgs::msg::Path>("plan", Qos::latched());
     ctx.subscribe<geometry_msgs::msg::PoseStamped>(
@@ -164,7 +167,7 @@ class PlannerComponent : public Component {
     ctx.subscribe<nav_msgs::msg::Odometry>(
         "odom", [this](const std::shared_ptr<const nav_msgs::msg::Odometry>& m) {
           const double x = m->pose().pose().position().x(), y = m->pose().pose().position().y();
-          if (std::isfinite(x) && std::isfinite(y)) pose_ = {x, y}, has_pose_ = true;
+          if (std::isfinite(x) && std::isfinite(y)) nav_.set_pose({x, y});
         });
     ctx.subscribe<peral::msg::Octomap>(
         "map/octomap", [this](const std::shared_ptr<const peral::msg::Octomap>& m) { on_map(*m); },
@@ -173,16 +176,8 @@ class PlannerComponent : public Component {
   }
 
   void set_goal(Point2 g) {
-    if (!std::isfinite(g.x) || !std::isfinite(g.y)) {
+    if (!nav_.set_goal(g))
       publish_status(S::UNREACHABLE, "goal has non-finite coordinates", {0, 0});
-      return;
-    }
-    goal_ = g;
-    has_goal_ = true;
-    reached_ = false;
-    path_.clear();
-    failed_for_map_ = false;
-    need_plan_ = true;
   }
 
   void on_map(const peral::msg::Octomap& m) {
@@ -199,63 +194,44 @@ class PlannerComponent : public Component {
       ctx_->report(DiagLevel::Warn, "map/octomap ignored: " + st.rejected);
       return;
     }
-    costmap_ = std::move(built);
+    nav_.set_costmap(std::move(built));
     build_ms_ =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    map_changed_ = true;
     stats_ = st;
   }
 
   void tick_goal() {
     const Time now = ctx_->now();
-    if (!has_goal_) return publish_status(S::IDLE, "no goal", {0, 0});
-    if (reached_) return publish_status(S::REACHED, "goal reached", goal_);
-    if (!has_pose_) return publish_status(S::PLANNING, "waiting for odom", goal_);
-    if (std::hypot(pose_.x - goal_.x, pose_.y - goal_.y) < goal_tolerance_) {
-      reached_ = true;
-      publish_path({}, now);
-      return publish_status(S::REACHED, "goal reached", goal_);
-    }
-    if (costmap_.empty()) return publish_status(S::PLANNING, "waiting for map/octomap", goal_);
-    // Replan when there is no path, when the path is blocked in a new map, or periodically on map
-    // changes.
-    std::size_t progress = 0;
-    double best = 1e18;
-    for (std::size_t k = 0; k < path_.size(); ++k) {
-      const double d = std::hypot(path_[k].x - pose_.x, path_[k].y - pose_.y);
-      if (d < best) best = d, progress = k;
-    }
-    const bool blocked =
-        map_changed_ && !path_.empty() && AStarPlanner::blocked(costmap_, path_, progress);
-    const bool periodic = map_changed_ && (now - last_plan_).sec() >= replan_period_;
-    const bool retry = failed_for_map_ ? map_changed_ : (path_.empty() || need_plan_);
-    map_changed_ = false;
-    if (!(blocked || periodic || retry)) return publish_status(last_state_, last_text_, goal_);
-    need_plan_ = false;
-    last_plan_ = now;
-    const PlanResult r = AStarPlanner::plan(costmap_, pose_, goal_);
-    ++plans_;
-    if (r.status == PlanStatus::Ok) {
-      failed_for_map_ = false;
-      path_ = r.path;
-      publish_path(path_, now);
-      publish_status(S::FOLLOWING, r.text + (blocked ? " (replanned: blocked)" : ""), goal_);
-    } else {
-      failed_for_map_ = true;
-      path_.clear();
-      publish_path({}, now);
-      const bool outside =
-          r.status == PlanStatus::GoalOutside || r.status == PlanStatus::StartOutside;
-      publish_status(outside ? S::OUTSIDE_MAP : S::UNREACHABLE, r.text, goal_);
-      ctx_->report(DiagLevel::Warn, r.text);
-    }
-    ctx_->report(DiagLevel::Ok, last_text_,
-                 {{"plans", static_cast<double>(plans_)},
-                  {"expanded", static_cast<double>(r.expanded)},
+    const GoalStep s = nav_.step(now.sec());
+    if (s.publish_path) publish_path(s.path, now);
+    publish_status(to_msg(s.state), s.text, nav_.has_goal() ? nav_.goal() : Point2{});
+    if (!s.planned) return;
+    // One report per plan: a failed plan is a warning until the next plan succeeds.
+    ctx_->report(s.failed ? DiagLevel::Warn : DiagLevel::Ok, s.text,
+                 {{"plans", static_cast<double>(nav_.plans())},
+                  {"expanded", static_cast<double>(s.plan.expanded)},
                   {"costmap_build_ms", build_ms_},
                   {"lethal_cells", static_cast<double>(stats_.lethal)},
                   {"slope_cells", static_cast<double>(stats_.slope)},
                   {"unknown_cells", static_cast<double>(stats_.unknown)}});
+  }
+
+  static std::uint8_t to_msg(GoalState st) {
+    switch (st) {
+      case GoalState::Idle:
+        return S::IDLE;
+      case GoalState::Planning:
+        return S::PLANNING;
+      case GoalState::Following:
+        return S::FOLLOWING;
+      case GoalState::Reached:
+        return S::REACHED;
+      case GoalState::Unreachable:
+        return S::UNREACHABLE;
+      case GoalState::OutsideMap:
+        return S::OUTSIDE_MAP;
+    }
+    return S::IDLE;
   }
 
   void publish_path(const std::vector<Point2>& pts, Time now) {
@@ -310,19 +286,14 @@ class PlannerComponent : public Component {
   Time start_{};
   // goal
   CostmapConfig cost_cfg_;
-  Costmap costmap_;
+  GoalNavigator nav_;
   CostmapStats stats_;
   Publisher<nav_msgs::msg::Path> plan_pub_;
   std::vector<double> initial_goal_;
-  double goal_tolerance_{0.15}, replan_period_{3.0}, plan_rate_{2.0}, build_ms_{0.0};
-  Point2 goal_, pose_;
-  bool has_goal_{false}, has_pose_{false}, reached_{false}, map_changed_{false},
-      failed_for_map_{false}, need_plan_{false};
-  std::vector<Point2> path_;
-  Time last_plan_{}, last_status_{-1000000000000};
+  double plan_rate_{2.0}, build_ms_{0.0};
+  Time last_status_{-1000000000000};
   std::uint8_t last_state_{255};
   std::string last_text_;
-  std::uint64_t plans_{0};
 };
 
 }  // namespace peral::planner

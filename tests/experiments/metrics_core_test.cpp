@@ -1,11 +1,15 @@
 // Metrics core against analytic cases.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "peral/metrics/ate.hpp"
 #include "peral/metrics/detection.hpp"
 #include "peral/metrics/energy.hpp"
+#include "peral/metrics/run_csv.hpp"
 #include "peral/metrics/run_metrics.hpp"
 #include "peral/metrics/run_verdict.hpp"
 #include "peral/metrics/tracking_error.hpp"
@@ -208,4 +212,24 @@ TEST(ExceedanceTimer, LongestContinuousStretchAboveThreshold) {
   for (int i = 0; i < 10; ++i) timer.add(0.5 * i, err[i]);
   EXPECT_DOUBLE_EQ(timer.longest_s(), 1.5);        // t = 2.0 .. 3.5
   EXPECT_DOUBLE_EQ(timer.longest_start_s(), 2.0);  // NaN (no reference) ended the last stretch
+}
+
+TEST(RunCsv, TimeseriesRowsHaveOneCellPerHeaderColumnAndEmptyCellsForMissingValues) {
+  TimeseriesCsv csv;
+  TimeseriesRow r;
+  r.t_s = 1.23456, r.truth_x_m = 1.0, r.speed_mps = 0.5;
+  csv.add(r);  // no odometry, reference or map yet
+  r.est_x_m = r.est_y_m = r.est_z_m = 0.25, r.completeness = 0.5;
+  csv.add(r);
+  const std::string text = csv.text();
+  std::vector<std::string> lines;
+  for (std::size_t a = 0, b; (b = text.find('\n', a)) != std::string::npos; a = b + 1)
+    lines.push_back(text.substr(a, b - a));
+  ASSERT_EQ(lines.size(), 3u);
+  const auto cells = [](const std::string& l) { return std::count(l.begin(), l.end(), ',') + 1; };
+  EXPECT_EQ(cells(lines[1]), cells(lines[0]));
+  EXPECT_EQ(cells(lines[2]), cells(lines[0]));
+  EXPECT_EQ(lines[1].rfind("1.235,1.000000,0.000000,0.000000,,,,,,,,", 0), 0u) << lines[1];
+  EXPECT_NE(lines[2].find(",0.250000,0.250000,0.250000,"), std::string::npos) << lines[2];
+  EXPECT_NE(lines[2].find(",0.50000,,"), std::string::npos) << lines[2];  // near-ground missing
 }

@@ -1,5 +1,5 @@
 peral_test(planner_core_test
-  SOURCES trajectory_test.cpp astar_test.cpp
+  SOURCES trajectory_test.cpp astar_test.cpp goal_navigator_test.cpp
   LIBS peral::planner_core)
 peral_test(planner_component_test
   SOURCES planner_component_test.cpp
