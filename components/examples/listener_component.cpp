@@ -1,15 +1,15 @@
 // listener: records the Blob sequence numbers it receives; writes them to a file in stop(),
 // which is how tests see that shutdown ran stop() and that nothing was duplicated.
-#include <filesystem>
-#include <fstream>
+#include <string>
 
 #include "peral/component.hpp"
 #include "peral/convert.hpp"
 #include "peral/msgs.hpp"
+#include "peral/util/atomic_file.hpp"
 
 namespace peral::examples {
 
-class Listener : public Component {
+class ListenerComponent : public Component {
  public:
   struct Config {
     std::string topic{"chatter"};
@@ -34,12 +34,10 @@ class Listener : public Component {
   void stop() override {
     ctx_->log().info("received {} samples", got_.size());
     if (cfg_.out.empty()) return;
-    auto tmp = cfg_.out + ".tmp";
-    {
-      std::ofstream f(tmp);
-      for (auto& [t, s] : got_) f << t << " " << s << "\n";
-    }
-    std::filesystem::rename(tmp, cfg_.out);  // atomic: readers never see a half file
+    std::string text;
+    for (auto& [t, s] : got_) text += std::to_string(t) + " " + std::to_string(s) + "\n";
+    std::string why;  // atomic: readers never see a half file
+    if (!util::write_file_atomic(cfg_.out, text, &why)) ctx_->log().error("listener: {}", why);
   }
 
  private:
@@ -50,5 +48,5 @@ class Listener : public Component {
 
 }  // namespace peral::examples
 
-PERAL_REGISTER_COMPONENT(peral::examples::Listener, "listener",
-                         "Records received Blob sequence numbers to a file on stop")
+PERAL_REGISTER_COMPONENT(peral::examples::ListenerComponent, "listener",
+                         "Example: records received Blob sequence numbers to a file on stop")

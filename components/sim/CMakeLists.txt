@@ -1,7 +1,4 @@
 # Simulator: world + robot platforms + MID360 + IMU. Core is DDS-free (peral::sim_core).
-find_package(embree 3 REQUIRED)
-find_package(octomap REQUIRED)
-find_package(PNG REQUIRED)
 
 add_library(peral_sim_core STATIC
   core/src/material.cpp
@@ -25,7 +22,7 @@ add_library(peral_sim_core STATIC
 add_library(peral::sim_core ALIAS peral_sim_core)
 target_include_directories(peral_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_include_directories(peral_sim_core SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(peral_sim_core PUBLIC Eigen3::Eigen peral::util PRIVATE yaml-cpp embree ${OCTOMAP_LIBRARIES} PNG::PNG)
+target_link_libraries(peral_sim_core PUBLIC Eigen3::Eigen peral::util PRIVATE yaml-cpp embree ${OCTOMAP_LIBRARIES} peral::png)
 target_compile_definitions(peral_sim_core PRIVATE PERAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 peral_warnings(peral_sim_core)
 

@@ -166,14 +166,9 @@ TEST_F(ExperimentE2E, InterruptKeepsFinishedRuns) {
       "  - {name: slow2, overrides: {robot: {slow: 3000}}}\n",
       30.0, "[1]");
   const std::string out = (dir_ / "out").string();
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int fd = ::open((dir_ / "int.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 1), ::dup2(fd, 2);
-    ::execl(peral_.c_str(), peral_.c_str(), "experiment", (dir_ / "exp.yaml").c_str(), "--out",
-            out.c_str(), "--jobs", "1", "--plain", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  const pid_t pid = peral::testing::spawn(
+      {peral_, "experiment", (dir_ / "exp.yaml").string(), "--out", out, "--jobs", "1", "--plain"},
+      dir_ / "int.log");
   // Wait (bounded) for the first finished row, then interrupt like Ctrl-C would.
   bool seen = false;
   for (int i = 0; i < 1200 && !seen; ++i) {

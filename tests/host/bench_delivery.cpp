@@ -17,6 +17,7 @@
 #include "peral/host/dds_bridge.hpp"
 #include "peral/host/host.hpp"
 #include "peral/msgs.hpp"
+#include "peral/util/process.hpp"
 
 using namespace peral;
 
@@ -100,13 +101,11 @@ std::string g_self;
 
 std::vector<double> inter_process(std::size_t bytes, int n, int domain) {
   auto file = "/tmp/peral_bench_" + std::to_string(::getpid()) + ".txt";
-  pid_t child = ::fork();
-  if (child == 0) {
-    auto d = std::to_string(domain), secs = std::to_string(3.0 + n * (bytes > 4096 ? 0.06 : 0.01));
-    ::execl(g_self.c_str(), g_self.c_str(), "--subscriber", d.c_str(), file.c_str(), secs.c_str(),
-            g_shm_only ? "shm" : "udp", (char*)nullptr);
-    ::_exit(127);
-  }
+  const auto d = std::to_string(domain),
+             secs = std::to_string(3.0 + n * (bytes > 4096 ? 0.06 : 0.01));
+  util::SpawnOptions so;
+  so.args = {g_self, "--subscriber", d, file, secs, g_shm_only ? "shm" : "udp"};
+  const pid_t child = util::spawn_process(so);
   {
     host::Host h(cfg(true, domain));
     h.configure();
@@ -123,8 +122,7 @@ std::vector<double> inter_process(std::size_t bytes, int n, int domain) {
           std::chrono::milliseconds(bytes > 4096 ? 50 : 5));  // ~10 Hz for clouds, like the LiDAR
     }
   }
-  int st;
-  ::waitpid(child, &st, 0);
+  util::wait_exit(child);
   std::vector<double> lat;
   std::ifstream f(file);
   double x;

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "peral/util/process.hpp"
+
 namespace peral::testing {
 
 inline std::string find_chromium() {
@@ -30,35 +32,27 @@ class Chromium {
            const std::filesystem::path& log) {
     int in[2], out[2];
     if (::pipe(in) != 0 || ::pipe(out) != 0) return;
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::dup2(in[0], 3);
-      ::dup2(out[1], 4);
-      if (FILE* f = std::fopen(log.c_str(), "w")) {
-        ::dup2(fileno(f), 1);
-        ::dup2(fileno(f), 2);
-      }
-      for (int fd = 5; fd < 1024; ++fd) ::close(fd);
-      std::string prof = "--user-data-dir=" + profile_dir.string();
-      // The flags a root, offline, GPU-less machine needs (see the machine notes).
-      const char* argv[] = {binary.c_str(),
-                            "--headless",
-                            "--no-sandbox",
-                            "--disable-gpu",
-                            "--disable-quic",
-                            "--no-first-run",
-                            "--disable-background-networking",
-                            "--disable-component-update",
-                            "--disable-sync",
-                            "--disable-dev-shm-usage",
-                            "--window-size=1400,900",
-                            "--remote-debugging-pipe",
-                            prof.c_str(),
-                            "about:blank",
-                            nullptr};
-      ::execv(argv[0], const_cast<char* const*>(argv));
-      ::_exit(127);
-    }
+    // The flags a root, offline, GPU-less machine needs (see the machine notes); the DevTools
+    // pipe is fds 3 (commands in) and 4 (replies out).
+    util::SpawnOptions o;
+    o.args = {binary,
+              "--headless",
+              "--no-sandbox",
+              "--disable-gpu",
+              "--disable-quic",
+              "--no-first-run",
+              "--disable-background-networking",
+              "--disable-component-update",
+              "--disable-sync",
+              "--disable-dev-shm-usage",
+              "--window-size=1400,900",
+              "--remote-debugging-pipe",
+              "--user-data-dir=" + profile_dir.string(),
+              "about:blank"};
+    o.log = log.string();
+    o.fds = {{in[0], 3}, {out[1], 4}};
+    o.close_from = 5;
+    pid_ = util::spawn_process(o);
     ::close(in[0]);
     ::close(out[1]);
     wr_ = in[1];

@@ -34,7 +34,7 @@ using Recorder = std::vector<Recorded<T>>;
 
 struct HarnessOptions {
   std::uint64_t seed{1};
-  std::string plugin_dir{PERAL_PLUGIN_DIR};
+  std::string plugin_dir{PERAL_PLUGIN_DIR};  ///< plugin directories, ':'-separated
   bool dds{false};  ///< also bridge to Fast DDS (then give a unique domain id)
   int domain_id{0};
 };

@@ -3,12 +3,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "peral/util/process.hpp"
 
 namespace peral::testing {
 
@@ -20,28 +23,14 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-/// fork + exec `args` (args[0] is the binary), stdout and stderr to `log`.
+/// Start `args` (args[0] is the binary), stdout and stderr to `log`.
 inline pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log) {
-  pid_t pid = ::fork();
-  if (pid == 0) {
-    if (FILE* f = std::fopen(log.c_str(), "w")) {
-      ::dup2(fileno(f), 1);
-      ::dup2(fileno(f), 2);
-    }
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  return pid;
+  util::SpawnOptions o;
+  o.args = args;
+  o.log = log.string();
+  return util::spawn_process(o);
 }
 
-/// Exit code of `pid`, or 128 + signal.
-inline int wait_exit(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
+using util::wait_exit;
 
 }  // namespace peral::testing

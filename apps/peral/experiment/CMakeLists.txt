@@ -1,13 +1,11 @@
 # Experiment runner: YAML matrix -> child `peral run` processes -> runs.csv, summary.md, plots.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # Small plot library (lines, points, axes, ticks, legend) on cairo: real fonts, PNG/SVG/PDF.
 add_library(peral_plot STATIC plot/src/color.cpp plot/src/text.cpp plot/src/ticks.cpp plot/src/line_plot.cpp
                               plot/src/figure.cpp)
 add_library(peral::plot ALIAS peral_plot)
 target_include_directories(peral_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/plot/include)
-target_link_libraries(peral_plot PUBLIC peral::util PRIVATE PkgConfig::CAIRO)
+target_link_libraries(peral_plot PUBLIC peral::util PRIVATE PkgConfig::CAIRO peral::png)
 peral_warnings(peral_plot)
 
 add_library(peral_experiment_core STATIC

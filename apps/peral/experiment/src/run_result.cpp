@@ -6,15 +6,14 @@
 #include <cstdlib>
 #include <functional>
 
+#include "peral/util/number_format.hpp"
+
 namespace peral::experiment {
 namespace {
 
-// Fixed decimals so identical runs give byte-identical rows; "not applicable" is empty.
+// Fixed decimals so identical runs give byte-identical rows; "not applicable" (< 0) is empty.
 std::string num(double v, int decimals = 6) {
-  if (!std::isfinite(v) || v < 0.0) return "";
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
+  return v < 0.0 ? std::string() : util::csv_number(v, decimals);
 }
 
 std::string quote(const std::string& s) {

@@ -1,8 +1,6 @@
 #include "peral/experiment/runner.hpp"
 
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,6 +21,7 @@
 #include "peral/experiment/run_scorer.hpp"
 #include "peral/experiment/summary.hpp"
 #include "peral/metrics/atomic_file.hpp"
+#include "peral/util/process.hpp"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -57,34 +56,20 @@ class SignalGuard {
 };
 
 // Start `args` as a child in its own process group (so a terminal Ctrl-C reaches only the
-// runner, which then stops children in order), output to `log`, environment child_environment()
-// (built before fork: the child only execs). Returns the pid or -1.
+// runner, which then stops children in order), output to `log`, environment child_environment().
+// Returns the pid or -1.
 pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
-  const std::vector<std::string> env = child_environment(environ);
-  std::vector<char*> envp;
-  for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
-  envp.push_back(nullptr);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid != 0) return pid;
-  ::setpgid(0, 0);
-  ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // never outlive a killed runner
-  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  const int null = ::open("/dev/null", O_RDONLY);
-  if (fd >= 0) ::dup2(fd, 1), ::dup2(fd, 2);
-  if (null >= 0) ::dup2(null, 0);
-  ::execve(argv[0], argv.data(), envp.data());
-  std::fprintf(stderr, "exec %s failed\n", argv[0]);
-  ::_exit(127);
+  util::SpawnOptions o;
+  o.args = args;
+  o.env = child_environment(environ);
+  o.log = log;
+  o.stdin_null = true;
+  o.own_group = true;
+  o.die_with_parent = true;  // never outlive a killed runner
+  return util::spawn_process(o);
 }
 
-std::string describe_exit(int status) {
-  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return std::string("killed by signal ") + strsignal(WTERMSIG(status));
-  return "unknown exit";
-}
+using util::describe_exit;
 
 // The most telling line of a child's log: the last one mentioning an error, else the last.
 std::string log_hint(const std::string& log) {

@@ -1,16 +1,11 @@
 #include "peral/metrics/run_verdict.hpp"
 
 #include <cmath>
-#include <cstdio>
+
+#include "peral/util/number_format.hpp"
 
 namespace peral::metrics {
 namespace {
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 Verdict failed(std::string why) {
   return {"failed", std::move(why)};
@@ -22,21 +17,22 @@ Verdict judge_run(const VerdictConfig& cfg, const VerdictEvidence& ev) {
   if (cfg.fail_on_component_error && !ev.first_error.empty()) return failed(ev.first_error);
   if (ev.odom_nonfinite > 0) return failed("odometry diverged (non-finite pose)");
   if (ev.ate_rmse_m > cfg.divergence_ate_m)
-    return failed("odometry diverged (ATE " + fmt("%.2f", ev.ate_rmse_m) + " m > " +
-                  fmt("%.2f", cfg.divergence_ate_m) + " m)");
+    return failed("odometry diverged (ATE " + util::fixed(ev.ate_rmse_m, 2) + " m > " +
+                  util::fixed(cfg.divergence_ate_m, 2) + " m)");
   if (cfg.require_odometry && ev.odom_samples == 0)
     return failed("no odometry received (odometry never initialised)");
   if (ev.truth_samples == 0) return failed("no ground truth received (is the sim running?)");
   // A flip explains the tracking loss that follows it, so it is reported first.
   if (ev.unit_pitch_max_rad > cfg.flip_pitch_rad)
     return failed("drive unit flipped over (|unit pitch| " +
-                  fmt("%.0f", ev.unit_pitch_max_rad * 180.0 / M_PI) + " deg > " +
-                  fmt("%.0f", cfg.flip_pitch_rad * 180.0 / M_PI) + " deg): the robot rolled back");
+                  util::fixed(ev.unit_pitch_max_rad * 180.0 / M_PI, 0) + " deg > " +
+                  util::fixed(cfg.flip_pitch_rad * 180.0 / M_PI, 0) +
+                  " deg): the robot rolled back");
   if (ev.tracking_beyond_s >= cfg.divergence_hold_s)
     return failed("robot lost its path (tracking error > " +
-                  fmt("%.2f", cfg.divergence_tracking_m) + " m for " +
-                  fmt("%.1f", ev.tracking_beyond_s) +
-                  " s from t = " + fmt("%.1f", ev.tracking_beyond_at_s) +
+                  util::fixed(cfg.divergence_tracking_m, 2) + " m for " +
+                  util::fixed(ev.tracking_beyond_s, 1) +
+                  " s from t = " + util::fixed(ev.tracking_beyond_at_s, 1) +
                   " s): stalled, slid back or never reached the goal");
   return {};
 }

@@ -1,7 +1,5 @@
 #include "peral/sim/world_preview.hpp"
 
-#include <png.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <vector>
 
 #include "peral/sim/ray_caster.hpp"
+#include "peral/util/png.hpp"
 
 namespace peral::sim {
 namespace {
@@ -48,29 +47,7 @@ class Canvas {
     }
   }
   bool write(const std::string& path, std::string* why) const {
-    FILE* fp = std::fopen(path.c_str(), "wb");
-    if (!fp) {
-      if (why) *why = "cannot write '" + path + "'";
-      return false;
-    }
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-    png_infop info = png ? png_create_info_struct(png) : nullptr;
-    if (!png || !info || setjmp(png_jmpbuf(png))) {
-      png_destroy_write_struct(&png, &info);
-      std::fclose(fp);
-      if (why) *why = "libpng failed writing '" + path + "'";
-      return false;
-    }
-    png_init_io(png, fp);
-    png_set_IHDR(png, info, png_uint_32(w_), png_uint_32(h_), 8, PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    png_write_info(png, info);
-    for (int r = 0; r < h_; ++r)
-      png_write_row(png, const_cast<png_bytep>(rgb_.data() + 3 * r * w_));
-    png_write_end(png, nullptr);
-    png_destroy_write_struct(&png, &info);
-    std::fclose(fp);
-    return true;
+    return util::write_png_rgb(path, w_, h_, rgb_.data(), why);
   }
 
  private:

@@ -4,9 +4,12 @@
 #include <cairo-svg.h>
 #include <cairo.h>
 
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "peral/util/atomic_file.hpp"
+#include "peral/util/png.hpp"
 #include "text.hpp"
 
 namespace peral::plot {
@@ -64,7 +67,25 @@ bool Figure::save(const std::string& path, std::string* why) const {
   cairo_destroy(cr);
   cairo_surface_flush(surface);
   if (kind == Kind::Png) {
-    if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_write_to_png_stream(surface, append, &bytes);
+    if (st != CAIRO_STATUS_SUCCESS) {
+      if (why) *why = path + ": cairo: " + cairo_status_to_string(st);
+      return false;
+    }
+    // cairo's RGB24 pixels are native-endian 0x00RRGGBB words; the PNG encoder takes RGB bytes.
+    const int w = cairo_image_surface_get_width(surface),
+              h = cairo_image_surface_get_height(surface);
+    const int stride = cairo_image_surface_get_stride(surface);
+    const unsigned char* data = cairo_image_surface_get_data(surface);
+    std::vector<std::uint8_t> rgb(3 * std::size_t(w) * std::size_t(h));
+    for (int r = 0; r < h; ++r) {
+      const auto* row = reinterpret_cast<const std::uint32_t*>(data + std::size_t(r) * stride);
+      for (int c = 0; c < w; ++c) {
+        const std::uint32_t px = row[c];
+        std::uint8_t* o = &rgb[3 * (std::size_t(r) * w + c)];
+        o[0] = std::uint8_t(px >> 16), o[1] = std::uint8_t(px >> 8), o[2] = std::uint8_t(px);
+      }
+    }
+    return util::write_png_rgb(path, w, h, rgb.data(), why);
   } else {
     cairo_surface_finish(surface);  // SVG/PDF bytes are complete only after finish
     if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_status(surface);

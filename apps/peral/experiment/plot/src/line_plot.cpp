@@ -26,8 +26,10 @@ std::pair<double, double> data_range(const std::vector<Series>& ss, bool use_x) 
   return {lo, hi};
 }
 
-void set_color(cairo_t* cr, Color c) {
-  cairo_set_source_rgb(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0);
+/// Solid or 6-on-4 px dashes, as the series' style says (curves and legend keys alike).
+void set_dash(cairo_t* cr, Series::Style style) {
+  static const double dash[] = {6.0, 4.0};
+  cairo_set_dash(cr, dash, style == Series::Style::Dashed ? 2 : 0, 0);
 }
 
 }  // namespace
@@ -159,8 +161,7 @@ void LinePlot::render(cairo_t* cr, const Rect& a) const {
       continue;
     }
     cairo_set_line_width(cr, s.width);
-    const double dash[] = {6.0, 4.0};
-    cairo_set_dash(cr, dash, s.style == Series::Style::Dashed ? 2 : 0, 0);
+    set_dash(cr, s.style);
     bool pen = false;
     for (std::size_t i = 0; i < n; ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || std::abs(X(s.x[i])) > 1e6 ||
@@ -200,8 +201,7 @@ void LinePlot::render(cairo_t* cr, const Rect& a) const {
       cairo_fill(cr);
     } else {
       cairo_set_line_width(cr, std::clamp(s.width, 1.0, 4.0));
-      const double dash[] = {6.0, 4.0};
-      cairo_set_dash(cr, dash, s.style == Series::Style::Dashed ? 2 : 0, 0);
+      set_dash(cr, s.style);
       cairo_move_to(cr, box.x + 6, y), cairo_line_to(cr, box.x + 30, y), cairo_stroke(cr);
       cairo_set_dash(cr, nullptr, 0, 0);
     }

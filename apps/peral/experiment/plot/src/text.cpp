@@ -28,6 +28,10 @@ double fitting_size(cairo_t* cr, const std::string& s, double size, double max_w
   return size;
 }
 
+void set_color(cairo_t* cr, Color c) {
+  cairo_set_source_rgb(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0);
+}
+
 void draw_text(cairo_t* cr, const std::string& s, double size, double x, double y, Anchor anchor,
                Color c, bool bold, bool vertical) {
   if (s.empty()) return;
@@ -58,7 +62,7 @@ void draw_text(cairo_t* cr, const std::string& s, double size, double x, double 
   cairo_translate(cr, x, y);
   if (vertical) cairo_rotate(cr, -M_PI / 2);
   cairo_move_to(cr, dx, dy);
-  cairo_set_source_rgb(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0);
+  set_color(cr, c);
   cairo_show_text(cr, s.c_str());
   cairo_restore(cr);
 }

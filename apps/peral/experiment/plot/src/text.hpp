@@ -11,6 +11,8 @@ namespace peral::plot {
 
 enum class Anchor { TopCenter, BottomCenter, MiddleLeft, MiddleRight, TopLeft };
 
+/// Make `c` cairo's current source colour.
+void set_color(cairo_t* cr, Color c);
 /// [px] advance width of `s` at font `size`.
 double text_width(cairo_t* cr, const std::string& s, double size, bool bold = false);
 /// Largest size <= `size` (down to 8 px) at which `s` fits in `max_width`.
