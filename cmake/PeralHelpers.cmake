@@ -28,7 +28,7 @@ function(peral_test name)
   endif()
   cmake_parse_arguments(PT "SERIAL" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${PT_SOURCES})
-  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${PT_LIBS})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main peral::util ${PT_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)  # header-only helpers
   target_compile_definitions(${name} PRIVATE
     PERAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -1,4 +1,5 @@
 // run / check / components: the runtime host from the command line.
+#include <algorithm>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -98,12 +99,15 @@ int components(const std::string& describe) {
   cfg.dds.enabled = false;
   host::Host h(cfg);
   if (describe.empty()) {
-    for (auto& type : h.plugins().available()) {
+    const auto types = h.plugins().available();
+    std::size_t w = 0;
+    for (const auto& type : types) w = std::max(w, type.size());
+    for (const auto& type : types) {
+      std::cout << std::left << std::setw(int(w + 2)) << type;
       try {
-        auto& info = h.plugins().load(type);
-        std::cout << std::left << std::setw(16) << type << info.summary << "\n";
+        std::cout << h.plugins().load(type).summary << "\n";
       } catch (const std::exception& e) {
-        std::cout << std::left << std::setw(16) << type << "(broken: " << e.what() << ")\n";
+        std::cout << "(broken: " << e.what() << ")\n";
       }
     }
     return 0;

@@ -10,14 +10,17 @@ add_library(peral_controller_core STATIC
   core/src/safety_monitor.cpp
   core/src/drive_controller.cpp
   core/src/ground_coverage.cpp
-  core/src/serial_protocol.cpp
-  core/src/serial_port.cpp)
+  core/src/serial_protocol.cpp)
 add_library(peral::controller_core ALIAS peral_controller_core)
 target_include_directories(peral_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
-find_package(octomap REQUIRED)
 target_include_directories(peral_controller_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(peral_controller_core PUBLIC ${OCTOMAP_LIBRARIES})
 peral_warnings(peral_controller_core)
+# The adapters' side: the serial port (termios) the serial_drive driver talks through.
+add_library(peral_controller_io STATIC io/src/serial_port.cpp)
+add_library(peral::controller_io ALIAS peral_controller_io)
+target_include_directories(peral_controller_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
+peral_warnings(peral_controller_io)
 
 peral_component(TYPE controller SOURCES controller_component.cpp LIBS peral::controller_core peral::util)
-peral_component(TYPE serial_drive SOURCES serial_drive_component.cpp LIBS peral::controller_core)
+peral_component(TYPE serial_drive SOURCES serial_drive_component.cpp LIBS peral::controller_core peral::controller_io)

@@ -5,7 +5,7 @@
 
 namespace peral::examples {
 
-class Talker : public Component {
+class TalkerComponent : public Component {
  public:
   struct Config {
     double rate{10.0};  ///< [Hz]
@@ -46,5 +46,5 @@ class Talker : public Component {
 
 }  // namespace peral::examples
 
-PERAL_REGISTER_COMPONENT(peral::examples::Talker, "talker",
-                         "Publishes Blob samples with a sequence number at a rate")
+PERAL_REGISTER_COMPONENT(peral::examples::TalkerComponent, "talker",
+                         "Example: publishes Blob samples with a sequence number at a rate")

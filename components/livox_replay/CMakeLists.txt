@@ -6,4 +6,4 @@ target_include_directories(peral_livox_replay_core PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(peral_livox_replay_core PUBLIC peral::lidar_ingest_core)
 peral_warnings(peral_livox_replay_core)
 
-peral_component(TYPE livox_replay SOURCES livox_replay_component.cpp LIBS peral::livox_replay_core)
+peral_component(TYPE livox_replay SOURCES livox_replay_component.cpp LIBS peral::livox_replay_core peral::lidar_ingest_io)

@@ -1,6 +1,4 @@
 # Mapping: OctoMap occupancy map, completeness against a reference, ground-target detector.
-find_package(octomap REQUIRED)
-find_package(PCL 1.13 REQUIRED COMPONENTS common search segmentation)
 
 add_library(peral_mapping_core STATIC
   core/src/voxel_set.cpp

@@ -1,7 +1,5 @@
 # Ground station: follows a robot over DDS; browser view (HTTP + server-sent events, assets
 # embedded from web/), log lines, latest map on disk, optional teleop.
-find_package(octomap REQUIRED)
-find_package(nlohmann_json REQUIRED)
 
 file(GLOB PERAL_WEB_FILES ${CMAKE_CURRENT_SOURCE_DIR}/web/*)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PERAL_WEB_FILES})

@@ -6,8 +6,13 @@
 
 using peral::testing::Harness;
 
+namespace {
+// The examples (talker) and the test-only thrower.
+const std::string kPlugins = std::string(PERAL_PLUGIN_DIR) + ":" + PERAL_TEST_PLUGIN_DIR;
+}  // namespace
+
 TEST(Faults, ThrowingComponentDoesNotStopOthers) {
-  Harness h;
+  Harness h({.plugin_dir = kPlugins});
   h.add("thrower", "bad", "{after_ticks: 3, period: 0.1}");
   h.add("talker", "good", "{rate: 10}");
   auto& chatter = h.record<peral::msg::Blob>("chatter");
@@ -30,7 +35,7 @@ TEST(Faults, StopPolicyEndsTheRun) {
   cfg.sim_clock = true;
   cfg.dds.enabled = false;
   cfg.on_failure = "stop";
-  cfg.plugin_path = {PERAL_PLUGIN_DIR};
+  cfg.plugin_path = {PERAL_PLUGIN_DIR, PERAL_TEST_PLUGIN_DIR};
   cfg.components.push_back({"bad", "thrower", YAML::Load("{after_ticks: 2, period: 0.5}"), {}, 1});
   peral::host::Host h(cfg);
   h.configure();

@@ -4,9 +4,9 @@
 
 #include <stdexcept>
 
-namespace peral::examples {
+namespace peral::testing {
 
-class Thrower : public Component {
+class ThrowerComponent : public Component {
  public:
   void configure(Context& ctx) override {
     ctx.param("after_ticks", after_, "Throw on this tick", "ticks");
@@ -23,7 +23,7 @@ class Thrower : public Component {
   int ticks_{0};
 };
 
-}  // namespace peral::examples
+}  // namespace peral::testing
 
-PERAL_REGISTER_COMPONENT(peral::examples::Thrower, "thrower",
+PERAL_REGISTER_COMPONENT(peral::testing::ThrowerComponent, "thrower",
                          "Throws from its timer after N ticks (tests fault handling)")

@@ -4,7 +4,6 @@
 #       idl/ by Cyclone's own idlc) receives rt/odom from a host with default DDS settings
 #   interop.remote_station_over_veth              robot and `peral station` in two namespaces
 #       joined by a veth pair: telemetry and the browser view's HTTP cross a real interface
-find_package(CycloneDDS QUIET)
 set(netns ${CMAKE_CURRENT_SOURCE_DIR}/netns_test.sh)
 if(CycloneDDS_FOUND)
   set(gen ${CMAKE_CURRENT_BINARY_DIR}/cyclone_types)

@@ -8,7 +8,6 @@ if(TARGET peral::test_support)
 endif()
 peral_benchmark(bench_detector SOURCES bench_detector.cpp LIBS peral::mapping_core)
 # The detector's PCL neighbour search (a private header of the core) against PCL's kd-tree.
-find_package(PCL 1.13 REQUIRED COMPONENTS common search segmentation kdtree)
 peral_test(voxel_hash_search_test SOURCES test_voxel_hash_search.cpp
   ${CMAKE_SOURCE_DIR}/components/mapping/core/src/voxel_hash_search.cpp
   LIBS ${PCL_COMMON_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES} ${PCL_KDTREE_LIBRARIES})

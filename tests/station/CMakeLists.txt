@@ -1,6 +1,5 @@
 # Station: the ground station follows a simulated robot in another process over Fast DDS; its
 # HTTP parser is total; its page works in headless Chromium (screenshots in test-artifacts/).
-find_package(nlohmann_json REQUIRED)
 peral_test(station_tests SERIAL SOURCES test_station.cpp)
 add_dependencies(station_tests peral)
 peral_test(station_core_test SOURCES test_http.cpp test_station_state.cpp test_loopback_pinning.cpp

@@ -9,7 +9,6 @@ add_library(peral::host ALIAS peral_host)
 target_include_directories(peral_host PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # TBB is linked (and so loaded) up front: dlopening a plugin that pulls it in first (the sim,
 # through Embree) can hang in TBB's start-up under the loader lock.
-find_package(TBB REQUIRED)
 target_link_libraries(peral_host PUBLIC peral::sdk fastrtps fastcdr Threads::Threads ${CMAKE_DL_LIBS} PRIVATE TBB::tbb peral::util peral::security)
 target_link_options(peral_host PRIVATE -Wl,--no-as-needed)
 peral_warnings(peral_host)

@@ -1,7 +1,6 @@
 # DDS Security tooling without DDS: keystore creation (CA, identities, signed governance and
 # permissions, CRL) and the pre-flight check of a participant's files. OpenSSL's libcrypto, and
 # tinyxml2 (already a Fast DDS dependency) to read the signed permissions back.
-find_package(OpenSSL REQUIRED)
 find_library(PERAL_TINYXML2 tinyxml2 REQUIRED)
 add_library(peral_security STATIC src/openssl_util.cpp src/documents.cpp src/keystore.cpp src/identity_check.cpp)
 add_library(peral::security ALIAS peral_security)
