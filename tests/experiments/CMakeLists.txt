@@ -10,7 +10,7 @@ if(TARGET peral::experiment_core)
   target_link_libraries(peral_component_exp_fake_robot PRIVATE peral::sdk)
   peral_warnings(peral_component_exp_fake_robot)
 
-  peral_test(experiment_config_test SOURCES experiment_config_test.cpp plot_test.cpp LIBS peral::experiment_core PNG::PNG)
+  peral_test(experiment_config_test SOURCES experiment_config_test.cpp plot_test.cpp summary_targets_test.cpp LIBS peral::experiment_core PNG::PNG)
   peral_test(experiment_e2e_test SOURCES experiment_e2e_test.cpp LIBS peral::experiment_core)
   peral_test(child_env_test SOURCES child_env_test.cpp LIBS peral::experiment_core)
   peral_test(deploy_test SOURCES deploy_test.cpp LIBS yaml-cpp)

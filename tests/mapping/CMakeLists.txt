@@ -14,3 +14,6 @@ peral_test(voxel_hash_search_test SOURCES test_voxel_hash_search.cpp
 target_include_directories(voxel_hash_search_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_include_directories(voxel_hash_search_test PRIVATE ${CMAKE_SOURCE_DIR}/components/mapping/core/src)
 target_compile_definitions(voxel_hash_search_test PRIVATE ${PCL_DEFINITIONS})
+# The detector on maps the simulated platforms build in the ground-target worlds (one test per
+# world x platform; ~20 s of simulation each).
+peral_test(mapping_detector_sim_test SOURCES test_detector_sim.cpp LIBS peral::mapping_core peral::sim_core)

@@ -13,10 +13,13 @@
 #include "peral/mapping/occupancy_mapper.hpp"
 #include "peral/mapping/target_tracker.hpp"
 #include "synthetic_scene.hpp"
+#include "map_query.hpp"
 
 using namespace peral::mapping;
 using peral::mapping::testing::rot_zy;
 using peral::mapping::testing::Scene;
+
+using peral::mapping::testing::query_of;
 
 namespace {
 
@@ -66,15 +69,6 @@ const OccupancyMapper& lookalike_map() {
     return map_of(s, {{-3, -3}, {-3, 3}, {3, -3}, {3, 3}, {0, 0}});
   }();
   return *m;
-}
-
-VoxelQuery query_of(const OccupancyMapper& m) {
-  return [&m](const Eigen::Vector3f& p) {
-    const auto* n = m.tree().search(double(p.x()), double(p.y()), double(p.z()));
-    return !n                           ? VoxelState::Unknown
-           : m.tree().isNodeOccupied(n) ? VoxelState::Occupied
-                                        : VoxelState::Free;
-  };
 }
 
 /// One pass as the component runs it: occupied centres in the box, then detect().

@@ -45,7 +45,9 @@ std::string describe(const DetectorResult& r) {
          std::to_string(d.fill) + " cues " + std::to_string(d.shape.cues) + " contrast " +
          std::to_string(d.shape.contrast) + " end " + std::to_string(d.shape.end_width_ratio) +
          " flat " + std::to_string(d.shape.flat_top) + " under " +
-         std::to_string(d.shape.under_free) + (d.split ? " split" : "");
+         std::to_string(d.shape.under_free) + " observed " +
+         std::to_string(d.shape.observed_slices) + "/" + std::to_string(d.shape.slices) +
+         (d.split ? " split" : "");
   return s;
 }
 
@@ -162,10 +164,15 @@ struct Mapped {
   }
 };
 
+/// Every ray carved (carve_rays 0): the free space beside the objects is observed, so the
+/// narrow-end cue is measured (with the default budget most widths stay unobserved; the sim-level
+/// test, test_detector_sim.cpp, covers that case).
 DetectorResult map_and_detect_q(const Scene& scene, const std::vector<Eigen::Vector3d>& views,
                                 const DetectorConfig& cfg = {}, int rays = 20000) {
   std::mt19937 rng(7);
-  Mapped mp;
+  MapperConfig mc;
+  mc.carve_rays = 0;
+  Mapped mp(mc);
   for (const auto& v : views)
     for (int k = 0; k < 2; ++k) mp.m.insert(scene.scan(v, rays, rng), v.cast<float>());
   return GroundTargetDetector(cfg).detect(mp.m.occupied_centres(), mp.query());

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <functional>
 
+#include "peral/util/number_format.hpp"
+
 namespace peral::experiment {
 namespace {
 
@@ -172,6 +174,77 @@ std::string recall_table(const ExperimentSpec& spec, const std::vector<RunResult
   return s;
 }
 
+double median(std::vector<double> v) {
+  if (v.empty()) return -1.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The detector's side of the runs (runs.csv target_detected, target_error_m, time_to_detect_s,
+// false_targets; the metrics score the world's first target): per world and platform, runs
+// that confirmed the target and misses, the planar error of the detection, the time to its
+// first confirmation, and false alarms = distinct tracks confirmed farther than the detection
+// radius from every true target (retracted ones included). Empty when no run scored targets.
+std::string ground_target_table(const ExperimentSpec& spec, const std::vector<RunResult>& results) {
+  auto scored = [](const RunResult& r) {
+    return r.m.status == "ok" && (r.m.target_detected >= 0 || r.m.false_targets >= 0);
+  };
+  if (std::none_of(results.begin(), results.end(), scored)) return "";
+  std::string s =
+      "\n## Ground targets\n\nPer world and platform over the successful runs: target confirmed "
+      "(misses), planar localisation error of the detection, time from the start to its first "
+      "confirmation, and false alarms (distinct tracks confirmed farther than " +
+      util::fixed(spec.metrics.detection_radius, 2) +
+      " m from every true target, retracted ones included).\n\n| world | platform | found | "
+      "misses | error [m] | time to detect [s] | false alarms | runs with false alarms "
+      "|\n|---|---|---|---|---|---|---|---|\n";
+  std::size_t all_runs = 0, all_target = 0, all_found = 0, all_false = 0, all_false_runs = 0;
+  std::vector<double> all_err, all_time;
+  for (std::size_t w = 0; w < spec.worlds.size(); ++w)
+    for (std::size_t p = 0; p < spec.platforms.size(); ++p) {
+      std::vector<const RunResult*> runs, found;
+      std::size_t with_target = 0, false_alarms = 0, false_runs = 0;
+      for (const auto& r : results) {
+        if (r.job.world != w || r.job.platform != p || !scored(r)) continue;
+        runs.push_back(&r);
+        if (r.m.target_detected >= 0) ++with_target;
+        if (r.m.target_detected > 0) found.push_back(&r);
+        if (r.m.false_targets > 0) false_alarms += r.m.false_targets, ++false_runs;
+      }
+      if (runs.empty()) continue;
+      std::string times = "–";
+      if (!found.empty()) {
+        const auto t = stat(found, [](auto& r) { return r.m.time_to_detect_s; });
+        double lo = 1e300, hi = -1e300;
+        for (const auto* r : found) {
+          lo = std::min(lo, r->m.time_to_detect_s), hi = std::max(hi, r->m.time_to_detect_s);
+          all_err.push_back(r->m.target_error_m), all_time.push_back(r->m.time_to_detect_s);
+        }
+        times = pm(t, 1, 1) + " (" + util::fixed(lo, 1) + "–" + util::fixed(hi, 1) + ")";
+      }
+      s += "| " + spec.worlds[w].label + " | " + spec.platforms[p].label + " | " +
+           (with_target ? std::to_string(found.size()) + "/" + std::to_string(with_target) : "–") +
+           " | " + (with_target ? std::to_string(with_target - found.size()) : "–") + " | " +
+           pm(stat(found, [](auto& r) { return r.m.target_error_m; }), 1, 3) + " | " + times +
+           " | " + std::to_string(false_alarms) + " | " + std::to_string(false_runs) + "/" +
+           std::to_string(runs.size()) + " |\n";
+      all_runs += runs.size(), all_target += with_target, all_found += found.size();
+      all_false += false_alarms, all_false_runs += false_runs;
+    }
+  s += "\nOver all " + std::to_string(all_runs) + " runs: target confirmed in " +
+       std::to_string(all_found) + " of " + std::to_string(all_target) + " runs with a target";
+  if (all_target > 0)
+    s += " (" + util::fixed(100.0 * double(all_found) / double(all_target), 0) + " %)";
+  if (!all_err.empty())
+    s += "; localisation error median " + util::fixed(median(all_err), 3) + " m (max " +
+         util::fixed(*std::max_element(all_err.begin(), all_err.end()), 3) +
+         " m); time to detect median " + util::fixed(median(all_time), 1) + " s";
+  s += "; " + std::to_string(all_false) + " false alarms in " + std::to_string(all_false_runs) +
+       " of " + std::to_string(all_runs) + " runs.\n";
+  return s;
+}
+
 // What a run costs: CPU seconds per run and simulated seconds per CPU second, per platform
 // (wall-clock realtime factors depend on how loaded the machine is; CPU time much less).
 std::string cost_table(const ExperimentSpec& spec, const std::vector<RunResult>& results) {
@@ -261,6 +334,7 @@ std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunRe
     }
   }
   s += recall_table(spec, results);
+  s += ground_target_table(spec, results);
   if (failed > 0) {
     s += "\n## Failed runs\n\n";
     for (const auto& r : results)

@@ -140,16 +140,16 @@ Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g,
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
   const Eigen::Vector2d major = es.eigenvectors().col(1), minor = es.eigenvectors().col(0);
-  double a0 = 1e9, a1 = -1e9, b0 = 1e9, b1 = -1e9, hmax = -1e9;
+  double hmax = -1e9;
+  std::vector<double> as, bs;
+  as.reserve(idx.size());
+  bs.reserve(idx.size());
   std::unordered_map<std::int64_t, Column> columns;
   std::set<int> cells;
   for (int i : idx) {
     const Eigen::Vector2d dd = pts[i].getVector3fMap().head<2>().cast<double>() - mean.head<2>();
-    const double a = dd.dot(major), b = dd.dot(minor);
-    a0 = std::min(a0, a);
-    a1 = std::max(a1, a);
-    b0 = std::min(b0, b);
-    b1 = std::max(b1, b);
+    as.push_back(dd.dot(major));
+    bs.push_back(dd.dot(minor));
     hmax = std::max(hmax, double(band.height[i]));
     auto [it, fresh] = columns.try_emplace(column_key(pts[i].x, pts[i].y, v));
     auto& c = it->second;
@@ -162,7 +162,18 @@ Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g,
     c.bottom = std::min(c.bottom, band.height[i]);
     cells.insert(band.cell[i]);
   }
+  // Extent between the trim_fraction and 1 - trim_fraction quantiles of the voxels along each
+  // axis: a LiDAR's mixed returns at an edge (a beam footprint on both the object and what lies
+  // behind it) leave a sparse fringe of single voxels beyond the object that min/max would count.
   // Height: top voxel centre above the ground voxel centre (~ the object's height, +-1 voxel).
+  auto quantile = [](std::vector<double>& x, double q) {
+    const auto k = static_cast<std::ptrdiff_t>(std::floor(q * double(x.size() - 1) + 0.5));
+    std::nth_element(x.begin(), x.begin() + k, x.end());
+    return x[static_cast<std::size_t>(k)];
+  };
+  const double t = cfg.trim_fraction;
+  const double a0 = quantile(as, t), a1 = quantile(as, 1 - t), b0 = quantile(bs, t),
+               b1 = quantile(bs, 1 - t);
   d.extent = {a1 - a0 + v, b1 - b0 + v, hmax};
   d.yaw = std::atan2(major.y(), major.x());
   d.position = mean;
@@ -176,7 +187,7 @@ Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g,
   std::size_t tall = 0;
   for (int c : cells) tall += g.cells[c].tall >= 2 ? 1 : 0;
   if (double(tall) > cfg.max_tall_fraction * double(cells.size())) return Reject::Tall;
-  if (cfg.shape_test) {
+  {  // measured always (the box test alone reports it too), decides only with shape_test
     std::vector<Column> cols;
     cols.reserve(columns.size());
     for (const auto& kv : columns) cols.push_back(kv.second);
@@ -185,8 +196,8 @@ Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g,
       return x.xy.x() != y.xy.x() ? x.xy.x() < y.xy.x() : x.xy.y() < y.xy.y();
     });
     d.shape = measure_body_shape(cols, major, cfg.shape, query);
-    if (d.shape.veto) return Reject::Under;
-    if (!d.shape.body) return Reject::Shape;
+    if (cfg.shape_test && d.shape.veto) return Reject::Under;
+    if (cfg.shape_test && !d.shape.body) return Reject::Shape;
   }
   d.cells.clear();
   d.cells.reserve(idx.size());

@@ -44,6 +44,9 @@ struct DetectorConfig {
   /// form a 1.3 x 0.7 m cluster; a lying person (the sim dummy: 0.22 m) is far lower.
   double height_min{0.1}, height_max{0.4};
   double min_fill{0.2};  ///< occupied XY voxel columns / (length*width) footprint
+  /// Length and width span the voxels between this quantile and 1 - this along each axis (mixed
+  /// returns at edges leave a sparse fringe of voxels beyond an object).
+  double trim_fraction{0.03};
   double peel_min{
       0.3};  ///< [m] lowest level columns are peeled at when splitting (chest depth ~0.25 m)
   bool shape_test{true};  ///< false: the box test alone (steps 1-4, for comparison)
