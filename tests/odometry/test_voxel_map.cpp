@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "peral/odometry/voxel_downsample.hpp"
@@ -28,6 +29,44 @@ TEST(VoxelMap, KnnMatchesBruteForceWithinOneVoxel) {
     while (expect < 5 && d2[expect] <= 1.0f) ++expect;
     ASSERT_EQ(nn.n, expect);
     for (int i = 0; i < nn.n; ++i) EXPECT_FLOAT_EQ(nn.d2[i], d2[i]);
+  }
+}
+
+// The search skips neighbour voxels that cannot hold a result point (their box lies farther
+// than the current k-th distance): the result must be exactly that of scanning every point of
+// the 7 voxels (default neighbourhood, 0.5 m voxels, 1 m search radius as in the odometry).
+TEST(VoxelMap, KnnEqualsAScanOfTheSevenVoxels) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-4, 4);
+  std::vector<Eigen::Vector3f> pts(30000);
+  for (auto& p : pts) p = {u(rng), u(rng), 0.25f * u(rng)};
+  VoxelMapConfig cfg;
+  cfg.max_points_per_voxel = 1000;
+  cfg.min_point_dist = 0.0;
+  VoxelMap map(cfg);
+  map.insert(pts);
+  ASSERT_EQ(map.num_points(), pts.size());
+  const float inv = 1.0f / static_cast<float>(cfg.resolution);
+  auto cell = [&](const Eigen::Vector3f& p) {
+    return Eigen::Vector3i(int(std::floor(p.x() * inv)), int(std::floor(p.y() * inv)),
+                           int(std::floor(p.z() * inv)));
+  };
+  VoxelMap::Knn nn;
+  for (int q = 0; q < 400; ++q) {
+    const Eigen::Vector3f c(u(rng), u(rng), 0.25f * u(rng));
+    for (int k : {1, 5, 8}) {
+      map.knn(c, k, 1.0f, nn);
+      std::vector<float> d2;
+      for (const auto& p : pts)
+        if ((cell(p) - cell(c)).cwiseAbs().sum() <= 1 && (p - c).squaredNorm() <= 1.0f)
+          d2.push_back((p - c).squaredNorm());
+      std::sort(d2.begin(), d2.end());
+      ASSERT_EQ(nn.n, std::min<int>(k, static_cast<int>(d2.size())));
+      for (int i = 0; i < nn.n; ++i) {
+        ASSERT_EQ(nn.d2[i], d2[i]) << "query " << q << " k " << k << " rank " << i;
+        ASSERT_EQ((nn.pts[i] - c).squaredNorm(), nn.d2[i]);
+      }
+    }
   }
 }
 

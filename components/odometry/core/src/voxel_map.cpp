@@ -103,11 +103,30 @@ void VoxelMap::insert(const std::vector<Eigen::Vector3f>& world_points) {
 void VoxelMap::knn(const Eigen::Vector3f& q, int k, float max_d2, Knn& out) const {
   k = std::clamp(k, 1, kMaxK);
   out.n = 0;
-  const int cx = static_cast<int>(std::floor(q.x() * inv_res_));
-  const int cy = static_cast<int>(std::floor(q.y() * inv_res_));
-  const int cz = static_cast<int>(std::floor(q.z() * inv_res_));
+  const int c[3] = {static_cast<int>(std::floor(q.x() * inv_res_)),
+                    static_cast<int>(std::floor(q.y() * inv_res_)),
+                    static_cast<int>(std::floor(q.z() * inv_res_))};
+  // Distance from q to the lower / upper face of its voxel per axis, less a slack far above the
+  // float rounding of the voxel assignment and of d2 (~1e-7 of the coordinate): a lower bound
+  // of the distance to any point of a neighbour voxel.
+  const float res = static_cast<float>(cfg_.resolution);
+  float below[3], above[3];
+  for (int a = 0; a < 3; ++a) {
+    const float slack = 1e-4f + 1e-6f * std::abs(q[a]);
+    below[a] = std::max(0.0f, q[a] - static_cast<float>(c[a]) * res - slack);
+    above[a] = std::max(0.0f, static_cast<float>(c[a] + 1) * res - q[a] - slack);
+  }
   for (const auto& o : offsets_) {
-    const int idx = find(pack(cx + o[0], cy + o[1], cz + o[2]));
+    // A voxel none of whose points could enter the result is skipped before its lookup: the
+    // same points are inserted in the same order as without the bound, so the result is
+    // identical.
+    float lb2 = 0.0f;
+    for (int a = 0; a < 3; ++a) {
+      const float g = o[a] < 0 ? below[a] : o[a] > 0 ? above[a] : 0.0f;
+      lb2 += g * g;
+    }
+    if (lb2 > max_d2 || (out.n == k && lb2 >= out.d2[k - 1])) continue;
+    const int idx = find(pack(c[0] + o[0], c[1] + o[1], c[2] + o[2]));
     if (idx < 0) continue;
     for (const auto& p : voxels_[static_cast<std::size_t>(idx)].pts) {
       const float d2 = (p - q).squaredNorm();
