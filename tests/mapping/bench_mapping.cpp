@@ -63,7 +63,7 @@ void run_update(benchmark::State& state, bool plain, bool all_rays = false,
                 bool see_through = false) {
   const auto& frames = frames30();
   std::vector<double> ms, cpu;
-  std::size_t free_updates = 0, occ_updates = 0;
+  std::size_t free_updates = 0, occ_updates = 0, st_steps = 0, st_blocks = 0;
   for (auto _ : state) {
     MapperConfig cfg;
     cfg.plain = plain;
@@ -83,6 +83,8 @@ void run_update(benchmark::State& state, bool plain, bool all_rays = false,
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       free_updates += r.free_updates;
       occ_updates += r.occupied_updates;
+      st_steps += r.see_through_steps;
+      st_blocks += r.see_through_blocks;
     }
     benchmark::DoNotOptimize(m.tree().size());
   }
@@ -91,6 +93,10 @@ void run_update(benchmark::State& state, bool plain, bool all_rays = false,
   state.counters["points_per_frame"] = double(frames[0].pts.size());
   state.counters["free_updates_per_frame"] = double(free_updates) / double(ms.size());
   state.counters["occ_updates_per_frame"] = double(occ_updates) / double(ms.size());
+  if (see_through) {
+    state.counters["see_through_voxel_steps_per_frame"] = double(st_steps) / double(ms.size());
+    state.counters["see_through_blocks_per_frame"] = double(st_blocks) / double(ms.size());
+  }
 }
 
 void BM_MapUpdateFast(benchmark::State& s) {

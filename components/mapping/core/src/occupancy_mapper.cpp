@@ -113,6 +113,7 @@ InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points,
           range > st_r ? Eigen::Vector3f(origin + d * (st_r / range)) : points[i];
       r.see_through_steps += walker.walk(origin, e, margin, through_);
     }
+    r.see_through_blocks = walker.blocks_visited();
     for (auto& k : through_) k = morton::encode(VoxelSet::unpack(k));
     sort_unique(through_, sort_tmp_);
     subtract(through_, occ_);

@@ -82,6 +82,7 @@ std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::V
   while (true) {
     const int a = blk.axis();
     const double t_exit = std::min(blk.t_max[a], 1.0);
+    ++blocks_;
     const std::uint32_t b = index_.find(blk.c[0], blk.c[1], blk.c[2]);
     const bool holds_end =
         int(ex) / B == blk.c[0] && int(ey) / B == blk.c[1] && int(ez) / B == blk.c[2];

@@ -46,9 +46,10 @@ struct InsertResult {
   std::size_t occupied_updates{0};
   std::size_t free_updates{0};
   std::size_t rays{0};
-  std::size_t clamped_skips{0};      ///< voxel updates skipped: leaf already clamped that way
-  std::size_t seen_through{0};       ///< occupied voxels cleared by the seen-through walk
-  std::size_t see_through_steps{0};  ///< single-voxel steps of that walk (its cost)
+  std::size_t clamped_skips{0};       ///< voxel updates skipped: leaf already clamped that way
+  std::size_t seen_through{0};        ///< occupied voxels cleared by the seen-through walk
+  std::size_t see_through_steps{0};   ///< single-voxel steps of that walk (its cost)
+  std::size_t see_through_blocks{0};  ///< 8^3-voxel blocks it entered
 };
 
 /// Voxels at the map resolution (a pruned leaf of size 2^k counts 8^k).

@@ -26,6 +26,7 @@ class SeeThroughWalker {
   /// Returns the number of single-voxel steps taken (cost).
   std::size_t walk(const Eigen::Vector3f& origin, const Eigen::Vector3f& end, float margin,
                    std::vector<std::uint64_t>& out);
+  std::size_t blocks_visited() const { return blocks_; }  ///< 8^3 blocks entered (all walks)
 
  private:
   struct Cand {
@@ -40,6 +41,7 @@ class SeeThroughWalker {
   double t_limit_{1.0};  ///< voxels left after this t are within the margin
   std::vector<Cand> run_;
   std::vector<std::uint64_t>* out_{nullptr};
+  std::size_t blocks_{0};
 };
 
 }  // namespace peral::mapping
