@@ -1,6 +1,6 @@
 // timing_probe: measures, inside the robot's process, what a station must never degrade: the
 // wall-clock period of the control loop (drive/wheels) and the frame latency from a raw LiDAR
-// frame to its registered cloud (lidar/raw -> cloud/registered, matched by header stamp). On
+// frame to its registered cloud (lidar/raw -> cloud/registered, matched by stamp). On
 // stop it logs and writes p50 / p99 / max to `out` (one `key value` line each). With `split_at`
 // the same numbers come twice, for [warmup, split_at) (`*_before`) and after (`*_after`), so one
 // run compares e.g. a live station with the same station killed at that moment.
@@ -41,9 +41,16 @@ class TimingProbe : public Component {
     ctx.subscribe<sensor_msgs::msg::PointCloud2>(
         "cloud/registered",
         [this](const std::shared_ptr<const sensor_msgs::msg::PointCloud2>& m) {
-          auto it = raw_at_.find(from_msg(m->header().stamp()).ns);
-          double t = wall();
-          if (it != raw_at_.end() && t > warmup_) latency_.push_back({t, t - it->second});
+          // Odometry stamps the registered cloud at its frame's end: the raw frame is the last
+          // one that started before it, at most two frame periods earlier.
+          const auto ns = from_msg(m->header().stamp()).ns;
+          auto it = raw_at_.upper_bound(ns);
+          if (it == raw_at_.begin()) return;
+          --it;
+          if (ns - it->first > 200'000'000) return;
+          const double t = wall();
+          if (t > warmup_) latency_.push_back({t, t - it->second});
+          raw_at_.erase(raw_at_.begin(), std::next(it));
         },
         Qos::sensor(5));
   }

@@ -18,7 +18,11 @@ record  `peral record` of every topic for --record-for s from the same robot: fi
 timing  the robot alone / with a live `peral station` / with the station killed -9 at
         --split s / with the station stopped (SIGSTOP) at --split s, --run s each, --reps times:
         control-loop period (drive/wheels, 100 Hz) and lidar/raw -> cloud/registered latency
-        from timing_probe before and after the split, and the robot's CPU in each phase.
+        from timing_probe before and after the split, and the robot's CPU in each phase. The
+        robot here is config/soak/robot.yaml (+ cloud_preview): the composed process as on the
+        sphere, system clock, one thread per component, MID360 packets over UDP, serial_drive
+        on an emulated board (in lockstep, --timing-robot sim, frame latency means nothing: the
+        probe's mailbox is drained after odometry's).
 
 Every process runs under nice 10 with PERAL_LOCALHOST_ONLY=1: nothing leaves this machine.
 Medians over the repetitions are printed; everything is also in OUT/results.json.
@@ -138,6 +142,24 @@ def robot_config(out, domain, probe_out, split):
             "--set", "host.name=robot", "--set", "planner.laps=100"]  # keeps driving
 
 
+def soak_robot(out, domain, probe_out, split):
+    """config/soak/robot.yaml: the composed robot as on the sphere (system clock, one thread per
+    component, MID360 packets over UDP from livox_replay, serial_drive to a drive board emulated
+    on a pty) + cloud_preview + timing_probe; and the board's host config."""
+    text = (REPO / "config/soak/robot.yaml").read_text()
+    text = text.replace("domain_id: 42", f"domain_id: {domain}").replace("/tmp/peral_soak",
+                                                                        str(out))
+    text = text.rstrip("\n") + "\n  - {name: preview, type: cloud_preview}\n"
+    text += (f"  - {{name: probe, type: timing_probe, params: {{out: {probe_out}, warmup: 5, "
+             f"split_at: {split}}}}}\n")
+    (Path(out) / "robot.yaml").write_text(text)
+    (Path(out) / "board.yaml").write_text(
+        f"host: {{name: bench, domain_id: {domain}, clock: system, dds: {{localhost_only: true}}}}\n"
+        f"components:\n  - {{name: board, type: drive_board_emulator, params: {{link: "
+        f"{out}/ttyDRIVE}}}}\n")
+    return [str(Path(out) / "robot.yaml")], [str(Path(out) / "board.yaml")]
+
+
 def parse_topics(text):
     rates = {}
     for line in text.splitlines()[1:]:
@@ -223,7 +245,12 @@ def timing(a, out, res):
             d.mkdir(exist_ok=True)
             domain = 150 + (os.getpid() + 7 * rep + scenarios.index(sc)) % 80
             probe = d / "probe.txt"
-            cfg = robot_config(d, domain, probe, a.split)
+            board = None
+            if a.timing_robot == "soak":
+                cfg, board_cfg = soak_robot(d, domain, probe, a.split)
+                board = spawn([a.peral, "run", *board_cfg], d / "board.log")
+            else:
+                cfg = robot_config(d, domain, probe, a.split)
             station = None
             if sc != "none":
                 station = spawn([a.peral, "station", "--domain", str(domain), "--port", "0",
@@ -235,6 +262,8 @@ def timing(a, out, res):
             t0 = wait_for(d / "robot.log", r"timing probe started", 120)
             if t0 is None:
                 finish(robot)
+                if board:
+                    finish(board)
                 if station:
                     finish(station, signal.SIGKILL)
                 sys.exit("robot did not start:\n" + (d / "robot.log").read_text())
@@ -248,6 +277,8 @@ def timing(a, out, res):
                 if at == a.split and sc == "stopped":
                     os.kill(station.pid, signal.SIGSTOP)
             cpu_total = finish(robot, signal.SIGINT, timeout=a.run + 60)
+            if board:
+                finish(board)
             if station:
                 if sc == "stopped":
                     os.kill(station.pid, signal.SIGKILL)
@@ -332,6 +363,9 @@ def main():
     ap.add_argument("--split", type=float, default=25, help="[s] when the station dies")
     ap.add_argument("--out", default=None)
     ap.add_argument("--netns", action="store_true", help="also measure UDP over a veth pair")
+    ap.add_argument("--timing-robot", choices=["soak", "sim"], default="soak",
+                    help="soak: config/soak/robot.yaml (system clock, threads, MID360 over UDP); "
+                         "sim: sim_lab.yaml in lockstep at pace 1")
     a = ap.parse_args()
     a.peral = str(Path(a.peral).resolve())
     a.only = a.only.split(",")
