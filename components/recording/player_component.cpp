@@ -109,7 +109,13 @@ class Player : public Component {
   }
 
   std::int64_t due(const McapMessage& m) const {
-    if (ctx_->sim_clock()) return static_cast<std::int64_t>(m.log_time);
+    // A lockstep recording replays at its recorded instants. One made on the system clock
+    // (log_time since 1970, e.g. `peral record` over DDS) starts more than an hour after the sim
+    // clock: it is shifted to start now, else the host would step through decades of ticks.
+    constexpr std::int64_t kHour = 3'600'000'000'000;
+    if (ctx_->sim_clock() && first_log_ - start_ < kHour)
+      return static_cast<std::int64_t>(m.log_time);
+    if (ctx_->sim_clock()) return start_ + (static_cast<std::int64_t>(m.log_time) - first_log_);
     return start_ +
            static_cast<std::int64_t>(
                static_cast<double>(static_cast<std::int64_t>(m.log_time) - first_log_) / cfg_.rate);
