@@ -66,11 +66,15 @@ bool Figure::save(const std::string& path, std::string* why) const {
   cairo_status_t st = cairo_status(cr);
   cairo_destroy(cr);
   cairo_surface_flush(surface);
+  if (kind != Kind::Png) {
+    cairo_surface_finish(surface);  // SVG/PDF bytes are complete only after finish
+    if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_status(surface);
+  }
+  if (st != CAIRO_STATUS_SUCCESS) {
+    if (why) *why = path + ": cairo: " + cairo_status_to_string(st);
+    return false;
+  }
   if (kind == Kind::Png) {
-    if (st != CAIRO_STATUS_SUCCESS) {
-      if (why) *why = path + ": cairo: " + cairo_status_to_string(st);
-      return false;
-    }
     // cairo's RGB24 pixels are native-endian 0x00RRGGBB words; the PNG encoder takes RGB bytes.
     const int w = cairo_image_surface_get_width(surface),
               h = cairo_image_surface_get_height(surface);
@@ -86,13 +90,6 @@ bool Figure::save(const std::string& path, std::string* why) const {
       }
     }
     return util::write_png_rgb(path, w, h, rgb.data(), why);
-  } else {
-    cairo_surface_finish(surface);  // SVG/PDF bytes are complete only after finish
-    if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_status(surface);
-  }
-  if (st != CAIRO_STATUS_SUCCESS) {
-    if (why) *why = path + ": cairo: " + cairo_status_to_string(st);
-    return false;
   }
   return util::write_file_atomic(path, bytes, why);
 }
