@@ -36,6 +36,9 @@ class TalkerComponent : public Component {
     b.data(std::vector<std::uint8_t>(static_cast<std::size_t>(cfg_.size),
                                      static_cast<std::uint8_t>(seq_)));
     pub_.publish(std::move(b));
+    // Once, so that tests can wait for "all published" instead of sleeping.
+    if (cfg_.count > 0 && seq_ == static_cast<std::uint64_t>(cfg_.count))
+      ctx_->log().info("published all {} samples", cfg_.count);
   }
 
   Context* ctx_{nullptr};
