@@ -39,6 +39,10 @@ int run(const RunArgs& a) {
     host::Host::install_signal_handlers();
     host::Host h(cfg);
     h.configure();
+    h.start();
+    // Readiness line: every component has started; tests and scripts wait for it.
+    std::cerr << "peral: running " << a.file << " (" << cfg.components.size() << " components)"
+              << std::endl;
     auto r = h.run_for(a.seconds);
     h.stop();
     std::cerr << "peral run: stopped (" << r.stop_reason << ") after " << std::fixed

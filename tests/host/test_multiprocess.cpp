@@ -35,14 +35,43 @@ std::string write_config(const std::string& name, int domain, const std::string&
   return p.string();
 }
 
+struct Proc {
+  pid_t pid;
+  fs::path log;  ///< its stdout + stderr
+};
+
 // `peral run CONFIG [--for SECONDS]`, log next to the config.
-pid_t spawn(const std::string& config, double seconds) {
+Proc spawn(const std::string& config, double seconds) {
   std::vector<std::string> args{std::string(PERAL_BIN_DIR) + "/peral", "run", config};
   if (seconds > 0) args.insert(args.end(), {"--for", std::to_string(seconds)});
-  return peral::testing::spawn(args, tmp_dir() / (fs::path(config).stem().string() + ".log"));
+  const auto log = tmp_dir() / (fs::path(config).stem().string() + ".log");
+  return {peral::testing::spawn(args, log), log};
 }
 
-using peral::testing::wait_exit;
+int wait_exit(const Proc& p) {
+  return peral::testing::wait_exit(p.pid);
+}
+
+bool exited(pid_t pid) {  // without reaping it: wait_exit still gets the status
+  siginfo_t info{};
+  return ::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+         info.si_pid == pid;
+}
+
+// Waits until the process's log holds `needle`: a condition, polled, instead of a fixed sleep.
+// False after `timeout_s` or once the process has exited without printing it.
+bool wait_for_line(const Proc& p, const std::string& needle, double timeout_s = 60.0) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    const bool gone = exited(p.pid);  // checked before reading: its last words are in the log
+    if (peral::testing::slurp(p.log).find(needle) != std::string::npos) return true;
+    if (gone || std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+// `peral run` prints this on stderr once every component has started (cmd_host.cpp).
+constexpr const char* kRunning = "peral: running ";
 
 std::vector<std::uint64_t> read_seqs(const fs::path& p) {
   std::vector<std::uint64_t> out;
@@ -51,10 +80,6 @@ std::vector<std::uint64_t> read_seqs(const fs::path& p) {
   std::uint64_t s;
   while (f >> t >> s) out.push_back(s);
   return out;
-}
-
-void sleep_s(double s) {
-  std::this_thread::sleep_for(std::chrono::duration<double>(s));
 }
 
 }  // namespace
@@ -70,7 +95,7 @@ TEST(MultiProcess, TypedMessagesCrossProcessesExactlyOnce) {
   auto b = spawn(
       write_config("b", d, "  - {name: rx, type: listener, params: {out: " + out.string() + "}}\n"),
       14.0);
-  sleep_s(0.5);
+  EXPECT_TRUE(wait_for_line(b, kRunning)) << peral::testing::slurp(b.log);
   // The publishing process also has a local listener: it must get each sample once, not
   // once in-process and again over DDS.
   auto a = spawn(
@@ -99,7 +124,8 @@ TEST(MultiProcess, LateJoinerGetsLatchedSample) {
       write_config("latch_pub", d,
                    "  - {name: tx, type: talker, params: {rate: 20, count: 1, latched: true}}\n"),
       12.0);
-  sleep_s(2.0);  // the only sample is long published before the subscriber exists
+  // The only sample is published before the subscriber exists.
+  EXPECT_TRUE(wait_for_line(a, "published all 1 samples")) << peral::testing::slurp(a.log);
   auto b = spawn(write_config("latch_sub", d,
                               "  - {name: rx, type: listener, params: {latched: true, out: " +
                                   out.string() + "}}\n"),
@@ -115,15 +141,19 @@ TEST(MultiProcess, SigtermRunsStopAndExitsZero) {
   auto out = tmp_dir() / "sigterm.txt";
   fs::remove(out);
   auto cfg = write_config("sig", domain_for(3),
-                          "  - {name: tx, type: talker, params: {rate: 100}}\n"
+                          "  - {name: tx, type: talker, params: {rate: 50, count: 30}}\n"
                           "  - {name: rx, type: listener, params: {out: " +
                               out.string() + "}}\n");
-  auto p = spawn(cfg, 0);
-  sleep_s(1.5);
-  ::kill(p, SIGTERM);
-  EXPECT_EQ(wait_exit(p), 0);
+  auto p = spawn(cfg, 0);  // runs until a signal
+  EXPECT_TRUE(wait_for_line(p, "published all 30 samples")) << peral::testing::slurp(p.log);
+  ::kill(p.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(p), 0) << peral::testing::slurp(p.log);
   ASSERT_TRUE(fs::exists(out)) << "listener.stop() did not run";
-  EXPECT_GT(read_seqs(out).size(), 20u);
+  // In-process, reliable keep-last 10: all 30 unless the listener fell 10 samples (200 ms)
+  // behind; the newest may still wait in its queue when the signal stops the host.
+  const auto got = read_seqs(out);
+  EXPECT_GE(got.size(), 20u);
+  for (std::size_t i = 1; i < got.size(); ++i) EXPECT_GT(got[i], got[i - 1]);
 }
 
 namespace {
@@ -143,26 +173,40 @@ TEST(MultiProcess, TopicsAndEchoSeeALiveSimClockHost) {
   std::ofstream(p) << "host: {name: paced, domain_id: " << d
                    << ", clock: sim, pace: 1.0}\ncomponents:\n"
                    << "  - {name: tx, type: talker, params: {rate: 20}}\n";
-  auto a = spawn(p.string(), 12.0);
+  auto a = spawn(p.string(), 0);  // until the signal at the end: each client below is a
+                                  // process whose start-up alone took seconds under TSan
+  EXPECT_TRUE(wait_for_line(a, kRunning)) << peral::testing::slurp(a.log);
   const std::string peral = std::string(PERAL_BIN_DIR) + "/peral";
+  const std::string dom = " --domain " + std::to_string(d);
   // Discovery of both topics can take longer than one listing's wait on a loaded machine: list
-  // again until both are seen (each listing waits 1.5 s; at most ~8 s of the host's 12).
+  // again until both are seen (each listing waits 1.5 s), for at most 60 s.
   std::string topics;
-  for (int i = 0; i < 5; ++i) {
-    topics = run_capture(peral + " topics --domain " + std::to_string(d) + " --wait 1.5");
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < until) {
+    topics = run_capture(peral + " topics --wait 1.5" + dom);
     if (topics.find("chatter") != std::string::npos && topics.find("clock") != std::string::npos)
       break;
   }
   EXPECT_NE(topics.find("chatter"), std::string::npos) << topics;
   EXPECT_NE(topics.find("peral::msg::dds_::Blob_"), std::string::npos) << topics;
   EXPECT_NE(topics.find("clock"), std::string::npos) << topics;  // sim time for other processes
-  auto echo =
-      run_capture(peral + " echo chatter --count 2 --timeout 5 --domain " + std::to_string(d));
+  // echo looks for a publisher for 5 s: under TSan its own start-up and discovery took longer,
+  // so try again (each returns as soon as its samples arrived) for at most 60 s.
+  const auto echo_until = [&](const std::string& args, const std::string& want) {
+    std::string out;
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < end) {
+      out = run_capture(peral + " echo " + args + " --timeout 30" + dom);
+      if (out.find(want) != std::string::npos) break;
+    }
+    return out;
+  };
+  auto echo = echo_until("chatter --count 2", "seq: ");
   EXPECT_NE(echo.find("seq: "), std::string::npos) << echo;
-  auto clock =
-      run_capture(peral + " echo clock --count 1 --timeout 5 --domain " + std::to_string(d));
+  auto clock = echo_until("clock --count 1", "clock: ");
   EXPECT_NE(clock.find("clock: "), std::string::npos) << clock;
-  EXPECT_EQ(wait_exit(a), 0);
+  ::kill(a.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(a), 0) << peral::testing::slurp(a.log);
 }
 
 TEST(MultiProcess, SharedMemoryOnlyTransportDelivers) {
@@ -175,7 +219,7 @@ TEST(MultiProcess, SharedMemoryOnlyTransportDelivers) {
       write_config("shm_sub", d,
                    "  - {name: rx, type: listener, params: {out: " + out.string() + "}}\n", shm),
       12.0);
-  sleep_s(1.0);
+  EXPECT_TRUE(wait_for_line(b, kRunning)) << peral::testing::slurp(b.log);
   auto a = spawn(
       write_config("shm_pub", d,
                    "  - {name: tx, type: talker, params: {rate: 20, count: 100, size: 327680}}\n",
