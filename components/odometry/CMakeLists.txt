@@ -8,6 +8,7 @@ add_library(peral_odometry_core STATIC
   core/src/point_to_plane.cpp
   core/src/scan_registration.cpp
   core/src/stamp_monitor.cpp
+  core/src/frame_sync.cpp
   core/src/degeneracy.cpp
   core/src/lidar_inertial_odometry.cpp
   core/src/recording.cpp)

@@ -1,24 +1,25 @@
 // odometry: LiDAR-inertial odometry. imu + lidar/points -> odom (frame rate), odom/fast (IMU
 // rate), cloud/registered (deskewed, world frame), diagnostics per frame.
 #include <cmath>
-#include <deque>
 #include <memory>
 
 #include "peral/component.hpp"
 #include "peral/convert.hpp"
 #include "peral/msgs.hpp"
+#include "peral/odometry/frame_sync.hpp"
 #include "peral/odometry/lidar_inertial_odometry.hpp"
 #include "peral/odometry/so3.hpp"
 #include "peral/pointcloud.hpp"
 
-namespace peral::odom {
+namespace peral::odometry {
 
-class Odometry : public Component {
+class OdometryComponent : public Component {
  public:
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     declare(ctx);
     lio_ = std::make_unique<LidarInertialOdometry>(cfg_);
+    sync_ = FrameSync(sync_cfg_);
     odom_pub_ = ctx.publish<nav_msgs::msg::Odometry>("odom", Qos::state());
     fast_pub_ = ctx.publish<nav_msgs::msg::Odometry>("odom/fast", Qos::sensor(20));
     cloud_pub_ = ctx.publish<sensor_msgs::msg::PointCloud2>("cloud/registered", Qos::sensor());
@@ -30,12 +31,6 @@ class Odometry : public Component {
   }
 
  private:
-  struct Pending {
-    double t_end;
-    Time arrived;
-    LidarFrame frame;
-  };
-
   void declare(Context& ctx) {
     auto& c = cfg_;
     ctx.param("initial_pose", initial_pose_,
@@ -140,7 +135,7 @@ class Odometry : public Component {
               Range::positive(3600.0));
     ctx.param("imu_gap", c.imu_stamps.gap, "IMU interval counted as a gap", "s",
               Range::positive(60.0));
-    ctx.param("frame_wait", frame_wait_,
+    ctx.param("frame_wait", sync_cfg_.max_wait,
               "Longest wait for IMU to cover a frame before extrapolating", "s",
               Range::closed(0, 10.0));
     ctx.param("degraded_covariance", degraded_cov_,
@@ -197,21 +192,14 @@ class Odometry : public Component {
       report_frame(nullptr, "malformed lidar/points: " + why);
       return;
     }
-    Pending p{0, ctx_->now(), {}};
-    p.frame.stamp = from_msg(m.header().stamp()).sec();
-    p.frame.points.resize(v->size());
-    float t_max = 0;
+    LidarFrame f;
+    f.stamp = from_msg(m.header().stamp()).sec();
+    f.points.resize(v->size());
     for (std::size_t i = 0; i < v->size(); ++i) {
       const PointXYZIT q = v->packed() ? v->packed()[i] : v->point(i);
-      p.frame.points[i] = {Eigen::Vector3f(q.x, q.y, q.z), q.t, q.intensity};
-      t_max = std::max(t_max, q.t);
+      f.points[i] = {Eigen::Vector3f(q.x, q.y, q.z), q.t, q.intensity};
     }
-    p.t_end = p.frame.stamp + t_max;
-    pending_.push_back(std::move(p));
-    if (pending_.size() > 3) {  // IMU stalled for long: keep the newest frames only
-      pending_.pop_front();
-      ++dropped_queue_;
-    }
+    sync_.push(std::move(f), ctx_->now().ns);
     process_ready(false);
   }
 
@@ -237,19 +225,15 @@ class Odometry : public Component {
 
   /// Process frames whose end the IMU has reached; with `timeout`, also frames waited on too long.
   void process_ready(bool timeout) {
-    while (!pending_.empty()) {
-      const Pending& p = pending_.front();
-      const bool covered = lio_->last_imu_time() >= p.t_end;
-      const bool waited = timeout && (ctx_->now() - p.arrived).sec() > frame_wait_;
-      if (!covered && !waited) break;
-      const FrameResult r = lio_->add_frame(p.frame, p.arrived.sec());
-      publish(r, p.frame);
-      pending_.pop_front();
+    while (auto p = sync_.pop(lio_->last_imu_time(), ctx_->now().ns, timeout)) {
+      const FrameResult r = lio_->add_frame(p->frame, Time{p->arrived_ns}.sec());
+      publish(r, p->frame);
     }
   }
 
   void publish(const FrameResult& r, const LidarFrame& f) {
     using S = FrameResult::Status;
+    if (r.status == S::NotInitialised) warn_if_never_still();
     if (r.status != S::NotInitialised && r.status != S::TimeBackwards &&
         r.status != S::ClockMismatch) {
       odom_pub_.publish(make_odom(r.state, r.P, last_gyro_ - r.state.bg, lio_->degraded()));
@@ -266,6 +250,19 @@ class Odometry : public Component {
     report_frame(&r);
   }
 
+  /// Frames keep coming but the IMU was never still: say so once (a recording started while
+  /// the robot moved, or a robot started rolling), not only in diagnostics.
+  void warn_if_never_still() {
+    ++uninitialised_frames_;
+    if (!first_uninitialised_.ns) first_uninitialised_ = ctx_->now();
+    if (warned_never_still_ || (ctx_->now() - first_uninitialised_).sec() < kNeverStillWarn) return;
+    warned_never_still_ = true;
+    ctx_->log().warn(
+        "{} frames dropped in {:.1f} s: no stationary IMU interval yet (the odometry initialises "
+        "at rest at initial_pose)",
+        uninitialised_frames_, (ctx_->now() - first_uninitialised_).sec());
+  }
+
   void report_frame(const FrameResult* r, const std::string& problem = "") {
     const auto& k = lio_->counters();
     std::vector<std::pair<std::string, double>> c{
@@ -276,7 +273,7 @@ class Odometry : public Component {
         {"frames_too_few_points", double(k.frames_too_few)},
         {"frames_no_match", double(k.frames_no_match)},
         {"frames_malformed", double(rejected_malformed_)},
-        {"frames_dropped_queue", double(dropped_queue_)},
+        {"frames_dropped_queue", double(sync_.dropped())},
         {"imu", double(k.imu)},
         {"imu_time_backwards", double(k.imu_time_backwards)},
         {"imu_gaps", double(k.imu_gaps)},
@@ -362,9 +359,7 @@ class Odometry : public Component {
       for (int j = 0; j < 3; ++j)
         o.twist().covariance()[static_cast<std::size_t>(i * 6 + j)] =
             degraded ? degraded_cov_ * (i == j) : Pv(i, j);
-    const double rate =
-        lio_->imu_rate() > 0 ? lio_->imu_rate() : 200.0;  // measured, 200 Hz before two samples
-    const double gn = cfg_.noise.gyro_noise * cfg_.noise.gyro_noise * rate;  // per-sample variance
+    const double gn = lio_->gyro_sample_variance();
     for (int i = 3; i < 6; ++i) o.twist().covariance()[static_cast<std::size_t>(i * 6 + i)] = gn;
     return o;
   }
@@ -375,21 +370,25 @@ class Odometry : public Component {
   std::vector<double> initial_pose_{0, 0, 0, 0, 0, 0}, pivot_{0, 0, -0.047}, lidar_in_imu_{0, 0, 0},
       lidar_rpy_in_imu_{0, 0, 0};
   Eigen::Vector3d pivot_in_lidar_{0, 0, -0.047};
-  double frame_wait_{0.05}, degraded_cov_{1e6};
+  FrameSyncConfig sync_cfg_;
+  FrameSync sync_;
+  double degraded_cov_{1e6};
   int fast_decimation_{1};
   bool publish_registered_{true};
   std::string child_frame_{"base"};
-  std::deque<Pending> pending_;
   Eigen::Vector3d last_gyro_{Eigen::Vector3d::Zero()};
   unsigned imu_count_{0};
-  long rejected_malformed_{0}, dropped_queue_{0};
+  long rejected_malformed_{0}, uninitialised_frames_{0};
+  static constexpr double kNeverStillWarn = 2.0;  ///< [s] of frames without initialisation
+  Time first_uninitialised_{};
+  bool warned_never_still_{false};
   Health reported_health_{Health::Initialising};
   Publisher<nav_msgs::msg::Odometry> odom_pub_, fast_pub_;
   Publisher<sensor_msgs::msg::PointCloud2> cloud_pub_;
 };
 
-}  // namespace peral::odom
+}  // namespace peral::odometry
 
-PERAL_REGISTER_COMPONENT(peral::odom::Odometry, "odometry",
+PERAL_REGISTER_COMPONENT(peral::odometry::OdometryComponent, "odometry",
                          "LiDAR-inertial odometry (iterated error-state Kalman filter, iVox map): "
                          "odom, odom/fast, cloud/registered")

@@ -5,7 +5,7 @@ peral_warnings(peral_odometry_testdata)
 
 peral_test(test_odometry_core
   SOURCES test_propagation.cpp test_deskew.cpp test_scan_pair.cpp test_voxel_map.cpp test_lio_synthetic.cpp
-    test_lio_faults.cpp
+    test_lio_faults.cpp test_frame_sync.cpp
   LIBS peral_odometry_testdata peral::util)
 
 if(TARGET peral::test_support)

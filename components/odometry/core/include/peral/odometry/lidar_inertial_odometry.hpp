@@ -21,7 +21,7 @@
 #include "peral/odometry/voxel_downsample.hpp"
 #include "peral/odometry/voxel_map.hpp"
 
-namespace peral::odom {
+namespace peral::odometry {
 
 struct LioConfig {
   ImuInitConfig init{};
@@ -34,6 +34,7 @@ struct LioConfig {
   double degenerate_rate_std{
       1e-3};  ///< [rad/s/sqrt(Hz)] unmodelled rate error about a weak rotation
   StampMonitorConfig imu_stamps{};  ///< gap / outage / jump bounds of the IMU stream
+  double nominal_imu_rate{200.0};   ///< [Hz] until measured (MID360 IMU: 200 Hz, datasheet)
   double downsample{0.4};           ///< [m] voxel size of the points used in the update (0 = all)
   int max_iterations{4};            ///< iterated-update iterations
   int plane_searches{2};        ///< most iterations that search neighbours (then planes are kept)
@@ -120,6 +121,12 @@ class LidarInertialOdometry {
   double last_imu_time() const { return imu_clock_.started() ? imu_clock_.last() : -1e300; }
   /// [Hz] measured IMU rate (0 before two samples).
   double imu_rate() const { return imu_clock_.period() > 0 ? 1.0 / imu_clock_.period() : 0.0; }
+  /// [(rad/s)^2] variance of one gyro sample: white-noise density^2 x the (measured, else
+  /// nominal) IMU rate.
+  double gyro_sample_variance() const {
+    const double rate = imu_rate() > 0 ? imu_rate() : cfg_.nominal_imu_rate;
+    return cfg_.noise.gyro_noise * cfg_.noise.gyro_noise * rate;
+  }
   /// LiDAR pose in world for a body state.
   Eigen::Isometry3d lidar_pose(const NavState& x) const;
 
@@ -166,4 +173,4 @@ class LidarInertialOdometry {
   std::vector<PointToPlane::Plane> planes_;
 };
 
-}  // namespace peral::odom
+}  // namespace peral::odometry
