@@ -16,10 +16,12 @@ target_include_directories(peral_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_include_directories(peral_controller_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(peral_controller_core PUBLIC ${OCTOMAP_LIBRARIES})
 peral_warnings(peral_controller_core)
-# The adapters' side: the serial port (termios) the serial_drive driver talks through.
-add_library(peral_controller_io STATIC io/src/serial_port.cpp)
+# The adapters' side: the serial port (termios) serial_drive talks through, the pty the board
+# emulator (components/soak) serves.
+add_library(peral_controller_io STATIC io/src/serial_port.cpp io/src/pseudo_terminal.cpp)
 add_library(peral::controller_io ALIAS peral_controller_io)
 target_include_directories(peral_controller_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
+target_link_libraries(peral_controller_io PRIVATE util)  # openpty
 peral_warnings(peral_controller_io)
 
 peral_component(TYPE controller SOURCES controller_component.cpp LIBS peral::controller_core peral::util)

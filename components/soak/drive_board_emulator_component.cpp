@@ -4,23 +4,18 @@
 // board's obligation (wheels to zero within `stop_timeout` of the last valid WHEEL_CMD,
 // SERIAL_PROTOCOL.md) and answers with WHEEL_FB at `feedback_rate` (measured speed = a
 // first-order lag of the set-point). It counts what a firmware engineer would want to know.
-#include <fcntl.h>
-#include <pty.h>
-#include <termios.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 
 #include "peral/component.hpp"
+#include "peral/controller/pseudo_terminal.hpp"
 #include "peral/controller/serial_protocol.hpp"
 
 namespace peral::soak {
 
 using namespace peral::controller;
 
-class DriveBoardEmulator : public Component {
+class DriveBoardEmulatorComponent : public Component {
  public:
   void configure(Context& ctx) override {
     ctx_ = &ctx;
@@ -38,29 +33,12 @@ class DriveBoardEmulator : public Component {
     ctx.timer(0.001, [this] { tick(); });
     ctx.timer(1.0, [this] { report(); });
     if (ctx.dry_run()) return;
-    int slave = -1;
-    char name[256];
-    if (openpty(&master_, &slave, name, nullptr, nullptr) != 0)
-      ctx.fail_param("link", "openpty failed");
-    termios tio{};
-    tcgetattr(slave, &tio);
-    cfmakeraw(&tio);
-    tcsetattr(slave, TCSANOW, &tio);
-    ::close(slave);
-    ::fcntl(master_, F_SETFL, ::fcntl(master_, F_GETFL) | O_NONBLOCK);
-    std::error_code ec;
-    std::filesystem::remove(link_, ec);
-    std::filesystem::create_symlink(name, link_, ec);
-    if (ec)
-      ctx.fail_param("link",
-                     "cannot create symlink " + link_ + " -> " + name + ": " + ec.message());
+    std::string err;
+    if (!pty_.open(link_, &err)) ctx.fail_param("link", err);
   }
 
   void stop() override {
-    if (master_ >= 0) ::close(master_);
-    master_ = -1;
-    std::error_code ec;
-    std::filesystem::remove(link_, ec);
+    pty_.close();
     ctx_->log().info(
         "board: {} commands, {} heartbeats, {} watchdog stops, longest command gap {:.3f} s, {} "
         "crc errors",
@@ -69,12 +47,12 @@ class DriveBoardEmulator : public Component {
 
  private:
   void tick() {
-    if (master_ < 0) return;
+    if (!pty_.master().is_open()) return;
     const Time now = ctx_->now();
     std::uint8_t buf[4096];
     for (;;) {
-      const ssize_t n = ::read(master_, buf, sizeof buf);
-      if (n <= 0) break;
+      const long n = pty_.master().read_some(buf, sizeof buf);
+      if (n <= 0) break;  // nothing more, or no serial_drive on the other end yet
       for (const WheelFrame& f : decoder_.feed(buf, static_cast<std::size_t>(n))) {
         if (f.type == kHeartbeat) {
           ++heartbeats_;
@@ -103,7 +81,7 @@ class DriveBoardEmulator : public Component {
       last_fb_ = now;
       const auto bytes = encode(
           {kWheelFeedback, fb_seq_++, static_cast<float>(meas_l_), static_cast<float>(meas_r_), 0});
-      if (::write(master_, bytes.data(), bytes.size()) < 0) ++write_errors_;
+      if (!pty_.master().write_all(bytes.data(), bytes.size())) ++write_errors_;
     }
   }
 
@@ -120,7 +98,7 @@ class DriveBoardEmulator : public Component {
   Context* ctx_{nullptr};
   std::string link_;
   double feedback_rate_{50.0}, lag_{0.05}, stop_timeout_{0.2};
-  int master_{-1};
+  controller::PseudoTerminal pty_;
   FrameDecoder decoder_;
   Time last_cmd_{}, last_fb_{}, last_tick_{};
   double set_l_{0}, set_r_{0}, meas_l_{0}, meas_r_{0}, max_gap_{0};
@@ -131,5 +109,5 @@ class DriveBoardEmulator : public Component {
 
 }  // namespace peral::soak
 
-PERAL_REGISTER_COMPONENT(peral::soak::DriveBoardEmulator, "drive_board_emulator",
+PERAL_REGISTER_COMPONENT(peral::soak::DriveBoardEmulatorComponent, "drive_board_emulator",
                          "Motor-board side of the serial link on a pty (bench tests, robot soak)")

@@ -15,6 +15,11 @@ class SerialPort {
 
   /// Opens `device` at `baud` (9600 .. 921600). False + `error` (with strerror) on failure.
   bool open(const std::string& device, int baud, std::string* error);
+  /// Takes ownership of an open, non-blocking descriptor (e.g. a pty master).
+  void adopt(int fd) {
+    close();
+    fd_ = fd;
+  }
   void close();
   bool is_open() const { return fd_ >= 0; }
   /// Writes all bytes (retrying short writes briefly); false on error.
