@@ -100,7 +100,7 @@ class LivoxReplayComponent : public Component {
       return;
     }
     const Time stamp = from_msg(m.header().stamp());
-    std::vector<ingest::RawPoint> pts(view->size());
+    std::vector<lidar_ingest::RawPoint> pts(view->size());
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const auto q = view->point(i);
       pts[i] = {q.x, q.y, q.z, q.intensity, q.t};
@@ -177,7 +177,7 @@ class LivoxReplayComponent : public Component {
   Config cfg_;
   PacketizerConfig pk_;
   LivoxPacketizer packetizer_;
-  ingest::UdpSocket sock_;
+  lidar_ingest::UdpSocket sock_;
   std::deque<Due> queue_;
   std::int64_t offset_ns_{0};
   bool started_{false}, reset_done_{false};

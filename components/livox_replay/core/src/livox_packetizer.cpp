@@ -7,19 +7,20 @@
 
 namespace peral::livox_replay {
 
-namespace livox = peral::ingest::livox;
+namespace livox = peral::lidar_ingest::livox;
 
 LivoxPacketizer::LivoxPacketizer(PacketizerConfig cfg)
     : cfg_(cfg), shot_ns_(1e9 / cfg.points_per_second), rng_(cfg.seed) {}
 
 std::vector<OutPacket> LivoxPacketizer::frame(std::uint64_t stamp_ns,
-                                              const std::vector<ingest::RawPoint>& pts) {
+                                              const std::vector<lidar_ingest::RawPoint>& pts) {
   // 1. Place every return on the sensor's shot grid (absolute shot index from its time).
   const auto n_pp = static_cast<std::int64_t>(cfg_.points_per_packet);
   std::int64_t last_shot = -1;
   // The grid starts at the first frame's stamp (a system-clock stamp is not a multiple of the
   // shot period); integer nanoseconds keep it exact over hours.
   if (!have_origin_) origin_ns_ = stamp_ns, have_origin_ = true;
+  const auto old_end = static_cast<std::ptrdiff_t>(pending_.size());
   for (const auto& p : pts) {
     const std::int64_t t_ns = static_cast<std::int64_t>(stamp_ns - origin_ns_) +
                               std::llround(static_cast<double>(p.t) * 1e9);
@@ -33,8 +34,11 @@ std::vector<OutPacket> LivoxPacketizer::frame(std::uint64_t stamp_ns,
   ++frame_cnt_;
   std::vector<OutPacket> out;
   if (last_shot < 0) return out;
-  std::sort(pending_.begin(), pending_.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  // What was pending is sorted already: sort the new returns and merge (stable: a later return
+  // on the same shot stays behind the earlier one and overwrites it in its packet).
+  const auto by_shot = [](const auto& a, const auto& b) { return a.first < b.first; };
+  std::stable_sort(pending_.begin() + old_end, pending_.end(), by_shot);
+  std::inplace_merge(pending_.begin(), pending_.begin() + old_end, pending_.end(), by_shot);
   if (next_block_ < 0) next_block_ = pending_.front().first / n_pp;
   // 2. Every block before the one holding the newest shot is complete: send it.
   emit_until(last_shot / n_pp, out);
@@ -48,17 +52,19 @@ std::vector<OutPacket> LivoxPacketizer::flush() {
 }
 
 void LivoxPacketizer::emit_until(std::int64_t block_end, std::vector<OutPacket>& out) {
+  auto next = pending_.begin();  // sent returns leave `pending_` once, not per packet
   for (; next_block_ >= 0 && next_block_ < block_end; ++next_block_)
-    out.push_back(encode_block(next_block_));
+    out.push_back(encode_block(next_block_, next));
+  pending_.erase(pending_.begin(), next);
 }
 
-OutPacket LivoxPacketizer::encode_block(std::int64_t block) {
+OutPacket LivoxPacketizer::encode_block(std::int64_t block, Pending::iterator& next) {
   const auto n_pp = static_cast<std::int64_t>(cfg_.points_per_packet);
   const std::int64_t first = block * n_pp;
-  std::vector<ingest::LivoxPoint> shots(static_cast<std::size_t>(n_pp),
-                                        ingest::LivoxPoint{0.f, 0.f, 0.f, 0, 0, 0});
-  // Returns of this block leave `pending_` (it is sorted, so they are at its front).
-  auto it = pending_.begin();
+  std::vector<lidar_ingest::LivoxPoint> shots(static_cast<std::size_t>(n_pp),
+                                              lidar_ingest::LivoxPoint{0.f, 0.f, 0.f, 0, 0, 0});
+  // Returns of this block are the next ones of `pending_` (it is sorted).
+  auto& it = next;
   for (; it != pending_.end() && it->first < first + n_pp; ++it) {
     if (it->first < first) continue;  // older than the first block sent: cannot be represented
     auto& s = shots[static_cast<std::size_t>(it->first - first)];
@@ -66,8 +72,7 @@ OutPacket LivoxPacketizer::encode_block(std::int64_t block) {
     s.reflectivity = static_cast<std::uint8_t>(std::clamp(it->second.intensity, 0.f, 255.f));
     ++st_.returns;
   }
-  pending_.erase(pending_.begin(), it);
-  ingest::LivoxHeader h;
+  lidar_ingest::LivoxHeader h;
   h.version = 0;
   h.udp_cnt = udp_cnt_++;
   h.frame_cnt = frame_cnt_;
@@ -86,10 +91,10 @@ OutPacket LivoxPacketizer::encode_block(std::int64_t block) {
 }
 
 OutPacket LivoxPacketizer::imu(std::uint64_t t_ns, const float gyro[3], const float acc_g[3]) {
-  ingest::LivoxHeader h;
+  lidar_ingest::LivoxHeader h;
   h.timestamp = static_cast<std::uint64_t>(static_cast<std::int64_t>(t_ns) + clock_offset_);
   h.time_type = 0;
-  ingest::LivoxImu m{};
+  lidar_ingest::LivoxImu m{};
   for (int k = 0; k < 3; ++k) m.gyro[k] = gyro[k], m.acc[k] = acc_g[k];
   ++st_.imu_packets;
   return OutPacket{t_ns, true, livox::encode_imu(h, m)};

@@ -38,7 +38,8 @@ class LivoxPacketizer {
   explicit LivoxPacketizer(PacketizerConfig cfg = {});
   /// One frame (points with `t` relative to `stamp_ns`, any order). Returns the packets whose
   /// shots are complete; the last partial packet waits for the next frame.
-  std::vector<OutPacket> frame(std::uint64_t stamp_ns, const std::vector<ingest::RawPoint>& pts);
+  std::vector<OutPacket> frame(std::uint64_t stamp_ns,
+                               const std::vector<lidar_ingest::RawPoint>& pts);
   /// Remaining partial packet (on shutdown).
   std::vector<OutPacket> flush();
   /// One IMU sample: gyro [rad/s], acc [g] (the Mid-360's units).
@@ -48,14 +49,16 @@ class LivoxPacketizer {
   const PacketizerStats& stats() const { return st_; }
 
  private:
-  OutPacket encode_block(std::int64_t block);
+  using Pending = std::vector<std::pair<std::int64_t, lidar_ingest::RawPoint>>;
+  /// Encodes `block` from the pending returns starting at `next` (advanced past them).
+  OutPacket encode_block(std::int64_t block, Pending::iterator& next);
   void emit_until(std::int64_t block_end, std::vector<OutPacket>& out);  // blocks < block_end
   std::vector<OutPacket> faults(std::vector<OutPacket> pkts);
 
   PacketizerConfig cfg_;
   double shot_ns_;
   std::int64_t next_block_{-1};  ///< first block not sent yet (-1: none seen)
-  std::vector<std::pair<std::int64_t, ingest::RawPoint>> pending_;  ///< (shot index, point), unsent
+  Pending pending_;              ///< (shot index, point), unsent, sorted by shot
   std::int64_t clock_offset_{0};
   std::uint64_t origin_ns_{0};  ///< [ns] sensor time of shot 0 (the first frame's stamp)
   bool have_origin_{false};
