@@ -36,7 +36,7 @@ host::HostConfig station_config(const DdsArgs& a) {
 }
 
 int topics(const DdsArgs& a) {
-  try {
+  return guarded([&] {
     host::Host::install_signal_handlers();
     host::Host h(station_config(a));
     h.configure();
@@ -71,17 +71,11 @@ int topics(const DdsArgs& a) {
       std::cout << "(no topics seen on domain " << h.config().domain_id << " within " << a.wait
                 << " s)\n";
     return 0;
-  } catch (const host::ConfigProblem& e) {  // also a DDS Security file that cannot be used
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
+  });  // a DDS Security file that cannot be used is a config problem too
 }
 
 int echo(const DdsArgs& a) {
-  try {
+  return guarded([&] {
     host::Host::install_signal_handlers();
     host::Host h(station_config(a));
     h.configure();
@@ -119,13 +113,7 @@ int echo(const DdsArgs& a) {
       h.run_for(0.1);
     }
     return 0;
-  } catch (const host::ConfigProblem& e) {  // also a DDS Security file that cannot be used
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
+  });  // a DDS Security file that cannot be used is a config problem too
 }
 
 void add_dds_commands(CLI::App& app, Exit& exit) {

@@ -13,10 +13,11 @@
 #include "peral/soak/latency_stats.hpp"
 #include "peral/soak/process_sampler.hpp"
 #include "peral/util/atomic_file.hpp"
+#include "peral/util/number_format.hpp"
 
 namespace peral::soak {
 
-class SoakMonitor : public Component {
+class SoakMonitorComponent : public Component {
  public:
   void configure(Context& ctx) override {
     ctx_ = &ctx;
@@ -76,27 +77,20 @@ class SoakMonitor : public Component {
     if (t <= warmup_) rss_at_warmup_ = s->rss_mb;
   }
 
-  static std::string fmt(double v, int prec = 3) {
-    std::ostringstream o;
-    o.setf(std::ios::fixed);
-    o.precision(prec);
-    o << v;
-    return o.str();
-  }
-
   void write_report() {
     std::ostringstream r;
     const double dur = (ctx_->now() - start_).sec();
-    r << "# Soak report\n\nmonitored for " << fmt(dur, 1) << " s\n\n## Robot process\n\n";
+    r << "# Soak report\n\nmonitored for " << util::fixed(dur, 1) << " s\n\n## Robot process\n\n";
     if (first_ && last_ && last_->first > first_->first) {
       const double cpu =
           (last_->second.cpu_s - first_->second.cpu_s) / (last_->first - first_->first);
       r << "| CPU share of one core | peak RSS [MB] | RSS at warm-up end [MB] | RSS now [MB] | "
            "growth after warm-up [MB] | threads |\n"
         << "| --- | --- | --- | --- | --- | --- |\n"
-        << "| " << fmt(100.0 * cpu, 1) << " % | " << fmt(last_->second.peak_rss_mb, 1) << " | "
-        << fmt(rss_at_warmup_, 1) << " | " << fmt(last_->second.rss_mb, 1) << " | "
-        << fmt(last_->second.rss_mb - rss_at_warmup_, 1) << " | " << last_->second.threads
+        << "| " << util::fixed(100.0 * cpu, 1) << " % | "
+        << util::fixed(last_->second.peak_rss_mb, 1) << " | " << util::fixed(rss_at_warmup_, 1)
+        << " | " << util::fixed(last_->second.rss_mb, 1) << " | "
+        << util::fixed(last_->second.rss_mb - rss_at_warmup_, 1) << " | " << last_->second.threads
         << " |\n\n";
     } else {
       r << "(no /proc samples: pid " << pid_ << ")\n\n";
@@ -106,21 +100,21 @@ class SoakMonitor : public Component {
     const double expected = odom_span * frame_rate_ + 1.0;
     r << "## Timing (received over DDS on loopback)\n\n| series | count | p50 | p90 | p99 | max "
          "|\n| --- | --- | --- | --- | --- | --- |\n"
-      << "| odom latency [ms] (receive − stamp) | " << ol.count << " | " << fmt(1e3 * ol.p50, 1)
-      << " | " << fmt(1e3 * ol.p90, 1) << " | " << fmt(1e3 * ol.p99, 1) << " | "
-      << fmt(1e3 * ol.max, 1) << " |\n"
-      << "| control loop period [ms] (drive/wheels) | " << wp.count << " | " << fmt(1e3 * wp.p50, 2)
-      << " | " << fmt(1e3 * wp.p90, 2) << " | " << fmt(1e3 * wp.p99, 2) << " | "
-      << fmt(1e3 * wp.max, 2) << " |\n\n"
-      << "odom messages: " << odom_count_ << " of " << fmt(expected, 0) << " expected at "
-      << fmt(frame_rate_, 0) << " Hz over their span (missing: "
-      << fmt(std::max(0.0, expected - static_cast<double>(odom_count_)), 0) << ")\n\n";
+      << "| odom latency [ms] (receive − stamp) | " << ol.count << " | "
+      << util::fixed(1e3 * ol.p50, 1) << " | " << util::fixed(1e3 * ol.p90, 1) << " | "
+      << util::fixed(1e3 * ol.p99, 1) << " | " << util::fixed(1e3 * ol.max, 1) << " |\n"
+      << "| control loop period [ms] (drive/wheels) | " << wp.count << " | "
+      << util::fixed(1e3 * wp.p50, 2) << " | " << util::fixed(1e3 * wp.p90, 2) << " | "
+      << util::fixed(1e3 * wp.p99, 2) << " | " << util::fixed(1e3 * wp.max, 2) << " |\n\n"
+      << "odom messages: " << odom_count_ << " of " << util::fixed(expected, 0) << " expected at "
+      << util::fixed(frame_rate_, 0) << " Hz over their span (missing: "
+      << util::fixed(std::max(0.0, expected - static_cast<double>(odom_count_)), 0) << ")\n\n";
     r << "## Components (last diagnostics)\n\n| component | level | text | counters |\n| --- | --- "
          "| --- | --- |\n";
     for (const auto& [name, d] : diag_) {
       r << "| " << name << " | " << d.level << " | " << d.text << " | ";
       for (const auto& [k, v] : d.counters)
-        r << k << "=" << fmt(v, v == std::floor(v) ? 0 : 3) << " ";
+        r << k << "=" << util::fixed(v, v == std::floor(v) ? 0 : 3) << " ";
       r << "|\n";
     }
     if (!out_.empty()) util::write_file_atomic(out_, r.str());
@@ -141,6 +135,6 @@ class SoakMonitor : public Component {
 
 }  // namespace peral::soak
 
-PERAL_REGISTER_COMPONENT(peral::soak::SoakMonitor, "soak_monitor",
+PERAL_REGISTER_COMPONENT(peral::soak::SoakMonitorComponent, "soak_monitor",
                          "Watches a robot process from outside: CPU, memory, odom latency, "
                          "control-loop jitter, diagnostics")
