@@ -8,11 +8,11 @@ using peral::testing::Harness;
 
 namespace {
 // The examples (talker) and the test-only thrower.
-const std::string kPlugins = std::string(PERAL_PLUGIN_DIR) + ":" + PERAL_TEST_PLUGIN_DIR;
+const std::vector<std::string> kPlugins{PERAL_PLUGIN_DIR, PERAL_TEST_PLUGIN_DIR};
 }  // namespace
 
 TEST(Faults, ThrowingComponentDoesNotStopOthers) {
-  Harness h({.plugin_dir = kPlugins});
+  Harness h({.plugin_path = kPlugins});
   h.add("thrower", "bad", "{after_ticks: 3, period: 0.1}");
   h.add("talker", "good", "{rate: 10}");
   auto& chatter = h.record<peral::msg::Blob>("chatter");

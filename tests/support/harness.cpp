@@ -9,11 +9,7 @@ Harness::Harness(HarnessOptions opts) {
   cfg.name = "harness";
   cfg.sim_clock = true;
   cfg.seed = opts.seed;
-  cfg.plugin_path.clear();
-  for (std::size_t a = 0, b = 0; b != std::string::npos; a = b + 1) {
-    b = opts.plugin_dir.find(':', a);
-    cfg.plugin_path.push_back(opts.plugin_dir.substr(a, b == std::string::npos ? b : b - a));
-  }
+  cfg.plugin_path = opts.plugin_path;
   cfg.dds.enabled = opts.dds;
   cfg.domain_id = opts.domain_id;
   cfg.source = "<harness>";

@@ -34,8 +34,9 @@ using Recorder = std::vector<Recorded<T>>;
 
 struct HarnessOptions {
   std::uint64_t seed{1};
-  std::string plugin_dir{PERAL_PLUGIN_DIR};  ///< plugin directories, ':'-separated
-  bool dds{false};  ///< also bridge to Fast DDS (then give a unique domain id)
+  std::vector<std::string> plugin_path{
+      PERAL_PLUGIN_DIR};  ///< plugin directories, searched in order
+  bool dds{false};        ///< also bridge to Fast DDS (then give a unique domain id)
   int domain_id{0};
 };
 
