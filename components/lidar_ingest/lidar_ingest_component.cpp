@@ -10,9 +10,9 @@
 #include "peral/msgs.hpp"
 #include "peral/pointcloud.hpp"
 
-namespace peral::ingest {
+namespace peral::lidar_ingest {
 
-class LidarIngest : public Component {
+class LidarIngestComponent : public Component {
  public:
   void configure(Context& ctx) override {
     ctx_ = &ctx;
@@ -158,8 +158,8 @@ class LidarIngest : public Component {
   std::string last_reject_;
 };
 
-}  // namespace peral::ingest
+}  // namespace peral::lidar_ingest
 
 PERAL_REGISTER_COMPONENT(
-    peral::ingest::LidarIngest, "lidar_ingest",
+    peral::lidar_ingest::LidarIngestComponent, "lidar_ingest",
     "Cleans raw LiDAR frames: invalid/blind/self/range filter, time sort, downsampling")

@@ -14,9 +14,9 @@
 #include "peral/msgs.hpp"
 #include "peral/pointcloud.hpp"
 
-namespace peral::ingest {
+namespace peral::lidar_ingest {
 
-class Mid360 : public Component {
+class Mid360Component : public Component {
  public:
   void configure(Context& ctx) override {
     ctx_ = &ctx;
@@ -205,7 +205,7 @@ class Mid360 : public Component {
   Publisher<sensor_msgs::msg::Imu> imu_pub_;
 };
 
-}  // namespace peral::ingest
+}  // namespace peral::lidar_ingest
 
-PERAL_REGISTER_COMPONENT(peral::ingest::Mid360, "mid360",
+PERAL_REGISTER_COMPONENT(peral::lidar_ingest::Mid360Component, "mid360",
                          "Livox Mid-360 UDP driver (SDK2 point/IMU packets) -> lidar/raw, imu")

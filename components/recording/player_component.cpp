@@ -10,7 +10,7 @@
 
 namespace peral::recording {
 
-class Player : public Component {
+class PlayerComponent : public Component {
  public:
   struct Config {
     std::string file;                 ///< .mcap to play (required)
@@ -134,5 +134,5 @@ class Player : public Component {
 }  // namespace peral::recording
 
 PERAL_REGISTER_COMPONENT(
-    peral::recording::Player, "player",
+    peral::recording::PlayerComponent, "player",
     "Publishes an MCAP recording into the host (recorded instants on the sim clock)")

@@ -12,7 +12,7 @@
 
 namespace peral::recording {
 
-class Recorder : public Component {
+class RecorderComponent : public Component {
  public:
   struct Config {
     std::string out;                    ///< .mcap path (required)
@@ -118,5 +118,5 @@ class Recorder : public Component {
 }  // namespace peral::recording
 
 PERAL_REGISTER_COMPONENT(
-    peral::recording::Recorder, "recorder",
+    peral::recording::RecorderComponent, "recorder",
     "Records topics to an MCAP file (ros2msg schemas, CDR payloads, chunked, indexed)")

@@ -17,7 +17,7 @@
 #include "peral/sim/platform_specs.hpp"
 #include "peral/sim/simulator.hpp"
 
-namespace peral {
+namespace peral::sim {
 namespace {
 
 struct SimComponentConfig {
@@ -404,8 +404,8 @@ class SimComponent : public Component {
 };
 
 }  // namespace
-}  // namespace peral
+}  // namespace peral::sim
 
 PERAL_REGISTER_COMPONENT(
-    peral::SimComponent, "sim",
+    peral::sim::SimComponent, "sim",
     "Simulated robot: world, sphere/baseline platforms, MID360 LiDAR, IMU, ground truth")

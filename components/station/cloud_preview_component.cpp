@@ -8,7 +8,7 @@
 
 namespace peral::station {
 
-class CloudPreview : public Component {
+class CloudPreviewComponent : public Component {
  public:
   struct Config {
     std::string input{"cloud/registered"};  ///< cloud to preview
@@ -62,5 +62,5 @@ class CloudPreview : public Component {
 }  // namespace peral::station
 
 PERAL_REGISTER_COMPONENT(
-    peral::station::CloudPreview, "cloud_preview",
+    peral::station::CloudPreviewComponent, "cloud_preview",
     "Bounded cloud for a remote station: voxel-downsampled cloud/preview, <= 100 kB at <= 2 Hz")

@@ -40,7 +40,7 @@ bool retracted(const T& t) {
 }
 }  // namespace
 
-class Station : public Component {
+class StationComponent : public Component {
  public:
   struct Config {
     std::string map_out{
@@ -343,5 +343,5 @@ class Station : public Component {
 }  // namespace peral::station
 
 PERAL_REGISTER_COMPONENT(
-    peral::station::Station, "station",
+    peral::station::StationComponent, "station",
     "Ground station: browser view (--http_port), log lines, latest map on disk, optional teleop")

@@ -15,7 +15,7 @@
 
 namespace peral::station {
 
-class TimingProbe : public Component {
+class TimingProbeComponent : public Component {
  public:
   void configure(Context& ctx) override {
     ctx_ = &ctx;
@@ -119,5 +119,5 @@ class TimingProbe : public Component {
 }  // namespace peral::station
 
 PERAL_REGISTER_COMPONENT(
-    peral::station::TimingProbe, "timing_probe",
+    peral::station::TimingProbeComponent, "timing_probe",
     "Measures control-loop period and LiDAR frame latency (wall clock) inside a robot process")

@@ -1,13 +1,13 @@
 peral_test(controller_core_test
-  SOURCES drive_core_test.cpp excitation_test.cpp safety_watchdog_test.cpp
+  SOURCES test_drive_core.cpp test_excitation.cpp test_safety_watchdog.cpp
   LIBS peral::controller_core)
 peral_test(controller_component_test
-  SOURCES controller_component_test.cpp serial_drive_test.cpp
+  SOURCES test_controller_component.cpp test_serial_drive.cpp
   LIBS peral::controller_core peral::controller_io peral::test_support)
 # Closed loop with the simulator, when it is part of the build.
 if(TARGET peral_component_sim)
   peral_test(controller_closed_loop_test
-    SOURCES closed_loop_test.cpp
+    SOURCES test_closed_loop.cpp
     LIBS peral::controller_core peral::planner_core peral::sim_core peral::test_support)
   # The sim plugin pulls in TBB (via Embree); TBB's initialiser deadlocks when it first loads
   # inside dlopen, so load it with the executable.

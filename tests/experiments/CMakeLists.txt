@@ -1,5 +1,5 @@
 # Experiments: metrics core, plot library, experiment config/runner, end-to-end runs.
-peral_test(metrics_core_test SOURCES metrics_core_test.cpp LIBS peral::metrics_core)
+peral_test(metrics_core_test SOURCES test_metrics_core.cpp LIBS peral::metrics_core)
 
 if(TARGET peral::experiment_core)
   # A stand-in robot plugin for runner tests, kept out of the main plugin directory.
@@ -10,18 +10,18 @@ if(TARGET peral::experiment_core)
   target_link_libraries(peral_component_exp_fake_robot PRIVATE peral::sdk)
   peral_warnings(peral_component_exp_fake_robot)
 
-  peral_test(experiment_config_test SOURCES experiment_config_test.cpp plot_test.cpp summary_targets_test.cpp LIBS peral::experiment_core PNG::PNG)
-  peral_test(experiment_e2e_test SOURCES experiment_e2e_test.cpp LIBS peral::experiment_core)
-  peral_test(child_env_test SOURCES child_env_test.cpp LIBS peral::experiment_core)
-  peral_test(deploy_test SOURCES deploy_test.cpp LIBS yaml-cpp)
+  peral_test(experiment_config_test SOURCES test_experiment_config.cpp test_plot.cpp test_summary_targets.cpp LIBS peral::experiment_core PNG::PNG)
+  peral_test(experiment_e2e_test SOURCES test_experiment_e2e.cpp LIBS peral::experiment_core)
+  peral_test(child_env_test SOURCES test_child_env.cpp LIBS peral::experiment_core)
+  peral_test(deploy_test SOURCES test_deploy.cpp LIBS yaml-cpp)
   add_dependencies(deploy_test peral)
   target_compile_definitions(experiment_e2e_test PRIVATE EXP_TEST_PLUGIN_DIR="${EXP_TEST_PLUGIN_DIR}")
   add_dependencies(experiment_e2e_test peral peral_component_exp_fake_robot)
 endif()
 
 if(TARGET peral::experiment_core AND BUILD_TESTING)
-  peral_test(stack_e2e_test SOURCES stack_e2e_test.cpp LIBS peral::experiment_core)
+  peral_test(stack_e2e_test SOURCES test_stack_e2e.cpp LIBS peral::experiment_core)
   add_dependencies(stack_e2e_test peral)
-  peral_test(reference_independence_test SOURCES reference_independence_test.cpp LIBS peral::experiment_core)
+  peral_test(reference_independence_test SOURCES test_reference_independence.cpp LIBS peral::experiment_core)
   add_dependencies(reference_independence_test peral)
 endif()

@@ -9,7 +9,7 @@
 #include "peral/lidar_ingest/livox_frame_assembler.hpp"
 #include "peral/lidar_ingest/livox_packet.hpp"
 
-using namespace peral::ingest;
+using namespace peral::lidar_ingest;
 
 namespace {
 void check(const AssembledFrame& f, const AssemblerConfig& cfg) {

@@ -6,7 +6,7 @@
 
 #include "peral/lidar_ingest/cloud_filter.hpp"
 
-using namespace peral::ingest;
+using namespace peral::lidar_ingest;
 
 namespace {
 std::vector<RawPoint> frame(int n) {

@@ -6,7 +6,7 @@
 
 #include "peral/lidar_ingest/cloud_filter.hpp"
 
-using namespace peral::ingest;
+using namespace peral::lidar_ingest;
 
 TEST(CloudFilter, DropsEachBadKindAndCountsIt) {
   const float nan = std::numeric_limits<float>::quiet_NaN(),

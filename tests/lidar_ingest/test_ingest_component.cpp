@@ -39,14 +39,14 @@ int test_port(int slot) {
 
 std::vector<std::uint8_t> point_packet(std::uint64_t t_ns, std::uint16_t cnt,
                                        std::uint8_t time_type = 0) {
-  ingest::LivoxHeader hd;
+  lidar_ingest::LivoxHeader hd;
   hd.timestamp = t_ns;
   hd.udp_cnt = cnt;
   hd.time_type = time_type;
   hd.time_interval = 4000;
-  std::vector<ingest::LivoxPoint> pts;
+  std::vector<lidar_ingest::LivoxPoint> pts;
   for (int i = 0; i < 96; ++i) pts.push_back({3.0f, 0.01f * i, 0.5f, 50, 0, 0});
-  return ingest::livox::encode_points(hd, pts);
+  return lidar_ingest::livox::encode_points(hd, pts);
 }
 
 // The driver with host time, its diagnostics recorded; packets sent from a second socket.
@@ -72,7 +72,7 @@ struct Driver {
   peral::testing::Recorder<sensor_msgs::msg::Imu>& imu{
       h.record<sensor_msgs::msg::Imu>("imu", Qos::sensor(200))};
   peral::testing::Recorder<msg::Diagnostics>& diag{h.record<msg::Diagnostics>("diagnostics")};
-  ingest::UdpSocket tx;
+  lidar_ingest::UdpSocket tx;
 };
 }  // namespace
 
@@ -108,10 +108,10 @@ TEST(Mid360Hostile, CrcOnByDefaultNonFiniteImuRejectedSwappedPairNotLost) {
     auto b = point_packet(2'000'000'000ULL + cnt * 5'000'000ULL, cnt);
     if (k == 20) b[300] ^= 0x10;  // corrupted in flight
     d.send(b);
-    ingest::LivoxHeader hd;
+    lidar_ingest::LivoxHeader hd;
     hd.timestamp = 2'000'000'000ULL + k * 5'000'000ULL;
-    ingest::LivoxImu m{0, {0, 0, k == 7 ? NAN : 0.1f}, {0, 0, k == 8 ? INFINITY : 1.0f}};
-    d.send(ingest::livox::encode_imu(hd, m), 1);
+    lidar_ingest::LivoxImu m{0, {0, 0, k == 7 ? NAN : 0.1f}, {0, 0, k == 8 ? INFINITY : 1.0f}};
+    d.send(lidar_ingest::livox::encode_imu(hd, m), 1);
   }
   pump(d.h, [&] { return d.imu.size() >= 38 && d.clouds.size() >= 1 && !d.diag.empty(); });
   EXPECT_EQ(d.imu.size(), 38u);
@@ -129,7 +129,7 @@ TEST(Mid360Hostile, FloodWithOneTimestampKeepsFramesBounded) {
   for (std::uint16_t k = 0; k < 3000; ++k) {  // 288,000 points, all at t = 5.0 s (time_interval 0)
     auto same = point_packet(5'000'000'000ULL, k);
     same[3] = same[4] = 0;  // time_interval 0: every point at the header time
-    const std::uint32_t crc = ingest::livox::crc32(same.data() + 28, same.size() - 28);
+    const std::uint32_t crc = lidar_ingest::livox::crc32(same.data() + 28, same.size() - 28);
     std::memcpy(same.data() + 24, &crc, 4);
     d.send(same);
   }
@@ -202,21 +202,21 @@ TEST(Mid360Component, ReceivesCraftedUdpPacketsOnLoopback) {
   auto& clouds = h.record<sensor_msgs::msg::PointCloud2>("lidar/raw", Qos::sensor());
   auto& imu = h.record<sensor_msgs::msg::Imu>("imu", Qos::sensor(200));
   h.start();
-  ingest::UdpSocket tx;
+  lidar_ingest::UdpSocket tx;
   // 0.25 s of sensor time: 50 packets of 96 points every 5 ms, IMU every 5 ms, one corrupt packet.
   for (std::uint16_t k = 0; k < 50; ++k) {
-    ingest::LivoxHeader hd;
+    lidar_ingest::LivoxHeader hd;
     hd.timestamp = 2'000'000'000ULL + k * 5'000'000ULL;
     hd.udp_cnt = k;
     hd.time_interval = 4000;
-    std::vector<ingest::LivoxPoint> pts;
+    std::vector<lidar_ingest::LivoxPoint> pts;
     for (int i = 0; i < 96; ++i) pts.push_back({3.0f, 0.01f * i, 0.5f, 50, 0, 0});
-    auto bytes = ingest::livox::encode_points(hd, pts);
+    auto bytes = lidar_ingest::livox::encode_points(hd, pts);
     if (k == 5) bytes[200] ^= 0x55;
     ASSERT_TRUE(tx.send_to("127.0.0.1", static_cast<std::uint16_t>(port), bytes));
-    ingest::LivoxImu m{0, {0, 0, 0.1f}, {0, 0, 1.0f}};
+    lidar_ingest::LivoxImu m{0, {0, 0, 0.1f}, {0, 0, 1.0f}};
     ASSERT_TRUE(tx.send_to("127.0.0.1", static_cast<std::uint16_t>(port + 1),
-                           ingest::livox::encode_imu(hd, m)));
+                           lidar_ingest::livox::encode_imu(hd, m)));
     if (k % 10 == 9)
       std::this_thread::sleep_for(std::chrono::milliseconds(2));  // let the kernel buffer drain
   }

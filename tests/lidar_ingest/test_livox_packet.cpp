@@ -13,7 +13,7 @@
 #include "peral/lidar_ingest/packet_sequence.hpp"
 #include "peral/lidar_ingest/udp_socket.hpp"
 
-using namespace peral::ingest;
+using namespace peral::lidar_ingest;
 
 namespace {
 std::vector<LivoxPoint> ramp(int n, float x0) {

@@ -7,7 +7,7 @@
 
 #include "peral/lidar_ingest/mount_derotator.hpp"
 
-using namespace peral::ingest;
+using namespace peral::lidar_ingest;
 
 namespace {
 // What a sensor spinning by angle(t) = rate * t about `axis` sees of the fixed point P at time t.

@@ -9,13 +9,13 @@
 
 using namespace peral;
 using namespace peral::livox_replay;
-namespace livox = peral::ingest::livox;
+namespace livox = peral::lidar_ingest::livox;
 
 namespace {
 
 // A frame of 0.1 s at 200k shots/s starting at `stamp_ns`, returns on every `every`-th shot.
-std::vector<ingest::RawPoint> frame_points(int every, int shots = 20000) {
-  std::vector<ingest::RawPoint> pts;
+std::vector<lidar_ingest::RawPoint> frame_points(int every, int shots = 20000) {
+  std::vector<lidar_ingest::RawPoint> pts;
   for (int k = 0; k < shots; k += every)
     pts.push_back({1.0f + 0.001f * static_cast<float>(k % 997), -2.0f, 0.25f,
                    static_cast<float>(k % 200), k * 5e-6f});
@@ -34,7 +34,7 @@ TEST(LivoxPacketizer, FramesBecomeFullPacketsThatParseBackToTheSamePointsAndTime
   // 20000 shots / 96 per packet: 208 complete packets from the first frame (the 209th straddles
   // the frame boundary and goes out with the second frame).
   ASSERT_GE(pkts.size(), 209u);
-  std::map<std::uint64_t, ingest::LivoxPoint> got;  // sensor time -> point
+  std::map<std::uint64_t, lidar_ingest::LivoxPoint> got;  // sensor time -> point
   std::uint16_t cnt = 0;
   for (std::size_t i = 0; i < pkts.size(); ++i) {
     const auto& b = pkts[i].bytes;
@@ -64,8 +64,8 @@ TEST(LivoxPacketizer, FramesBecomeFullPacketsThatParseBackToTheSamePointsAndTime
 
 TEST(LivoxPacketizer, ShotsWithoutReturnAreSentAsZeroPoints) {
   LivoxPacketizer pz;
-  std::vector<ingest::RawPoint> one{{3.f, 0.f, 0.f, 10.f, 0.f},
-                                    {3.f, 0.f, 0.f, 10.f, 0.0999f}};  // first and last shot
+  std::vector<lidar_ingest::RawPoint> one{{3.f, 0.f, 0.f, 10.f, 0.f},
+                                          {3.f, 0.f, 0.f, 10.f, 0.0999f}};  // first and last shot
   auto pkts = pz.frame(0, one);
   auto rest = pz.flush();
   pkts.insert(pkts.end(), rest.begin(), rest.end());

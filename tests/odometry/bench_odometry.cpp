@@ -10,8 +10,8 @@
 #include "lio_replay.hpp"
 #include "sim_recordings.hpp"
 
-using namespace peral::odom;
-using namespace peral::odom::test;
+using namespace peral::odometry;
+using namespace peral::odometry::test;
 
 namespace {
 

@@ -5,7 +5,7 @@
 
 #include "peral/odometry/so3.hpp"
 
-namespace peral::odom::test {
+namespace peral::odometry::test {
 
 double FaultRun::max_valid_err(double t_from) const {
   double m = 0;
@@ -94,4 +94,4 @@ FaultRun run_faults(LidarInertialOdometry& lio, const SyntheticWorld& world, con
   return run;
 }
 
-}  // namespace peral::odom::test
+}  // namespace peral::odometry::test

@@ -8,7 +8,7 @@
 #include "peral/odometry/lidar_inertial_odometry.hpp"
 #include "synthetic_world.hpp"
 
-namespace peral::odom::test {
+namespace peral::odometry::test {
 
 struct FaultPlan {
   std::function<bool(double)> drop_imu = [](double) {
@@ -52,4 +52,4 @@ FaultRun run_faults(LidarInertialOdometry& lio, const SyntheticWorld& world, con
 /// Config with the initial pose of `traj` and the extrinsic of `plan` (as a user would set it).
 LioConfig config_for(const Trajectory& traj, const FaultPlan& plan = {});
 
-}  // namespace peral::odom::test
+}  // namespace peral::odometry::test

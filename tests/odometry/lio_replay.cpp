@@ -6,7 +6,7 @@
 
 #include "peral/odometry/so3.hpp"
 
-namespace peral::odom::test {
+namespace peral::odometry::test {
 
 ReplayScore replay(const Recording& rec, LioConfig cfg, const Eigen::Vector3d& pivot_in_lidar,
                    const std::function<void(const FrameResult&)>& on_frame) {
@@ -49,4 +49,4 @@ ReplayScore replay(const Recording& rec, LioConfig cfg, const Eigen::Vector3d& p
   return sc;
 }
 
-}  // namespace peral::odom::test
+}  // namespace peral::odometry::test

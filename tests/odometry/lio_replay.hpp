@@ -5,7 +5,7 @@
 #include "peral/odometry/lidar_inertial_odometry.hpp"
 #include "peral/odometry/recording.hpp"
 
-namespace peral::odom::test {
+namespace peral::odometry::test {
 
 struct ReplayScore {
   double ate_rmse{0};   ///< [m] pivot position RMSE over frames
@@ -23,4 +23,4 @@ ReplayScore replay(const Recording& rec, LioConfig cfg,
                    const Eigen::Vector3d& pivot_in_lidar = {0, 0, -0.047},
                    const std::function<void(const FrameResult&)>& on_frame = {});
 
-}  // namespace peral::odom::test
+}  // namespace peral::odometry::test

@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const auto rec = peral::odom::test::simulate(peral::odom::test::scenario(argv[1]), 1);
+    const auto rec = peral::odometry::test::simulate(peral::odometry::test::scenario(argv[1]), 1);
     rec.save(argv[2]);
     std::printf("%s: %zu IMU samples, %zu frames, %zu truth samples\n", argv[2], rec.imu.size(),
                 rec.frames.size(), rec.truth.size());

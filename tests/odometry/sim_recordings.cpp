@@ -9,7 +9,7 @@
 
 #include "peral/sim/simulator.hpp"
 
-namespace peral::odom::test {
+namespace peral::odometry::test {
 namespace {
 
 // Wheel speeds [rad/s] for forward speed v [m/s] and yaw rate w [rad/s] (sphere kinematics:
@@ -207,4 +207,4 @@ Recording cached_recording(const std::string& name) {
   return rec;
 }
 
-}  // namespace peral::odom::test
+}  // namespace peral::odometry::test

@@ -7,7 +7,7 @@
 
 #include "peral/odometry/recording.hpp"
 
-namespace peral::odom::test {
+namespace peral::odometry::test {
 
 struct Scenario {
   std::string name;
@@ -39,4 +39,4 @@ Recording simulate(const Scenario& s, std::uint64_t seed, bool keep = true,
 /// Load `<build>/odometry_recordings/<name>.rec`, generating and saving it first if absent.
 Recording cached_recording(const std::string& name);
 
-}  // namespace peral::odom::test
+}  // namespace peral::odometry::test

@@ -4,7 +4,7 @@
 
 #include "peral/odometry/so3.hpp"
 
-namespace peral::odom::test {
+namespace peral::odometry::test {
 
 SyntheticWorld::SyntheticWorld() {
   obstacles.push_back({{1.5, 1.5, 0}, {2.7, 2.3, 0.75}});     // desk
@@ -121,4 +121,4 @@ Trajectory straight_run(double x0, double speed, double rest) {
   };
 }
 
-}  // namespace peral::odom::test
+}  // namespace peral::odometry::test

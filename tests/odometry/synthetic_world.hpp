@@ -7,7 +7,7 @@
 
 #include "peral/odometry/types.hpp"
 
-namespace peral::odom::test {
+namespace peral::odometry::test {
 
 struct Box {
   Eigen::Vector3d lo, hi;
@@ -55,4 +55,4 @@ Trajectory wobbly_figure8(double rest = 1.0, double speed_scale = 1.0, double wo
 /// weave and the pitch/roll wobble of wobbly_figure8.
 Trajectory straight_run(double x0, double speed, double rest = 1.0);
 
-}  // namespace peral::odom::test
+}  // namespace peral::odometry::test

@@ -8,8 +8,8 @@
 #include "peral/odometry/so3.hpp"
 #include "synthetic_world.hpp"
 
-using namespace peral::odom;
-using namespace peral::odom::test;
+using namespace peral::odometry;
+using namespace peral::odometry::test;
 
 TEST(Deskew, SpinningSensorFrameIsUndistorted) {
   SyntheticWorld world;

@@ -8,8 +8,8 @@
 #include "lio_fault_run.hpp"
 #include "peral/odometry/so3.hpp"
 
-using namespace peral::odom;
-using namespace peral::odom::test;
+using namespace peral::odometry;
+using namespace peral::odometry::test;
 
 namespace {
 

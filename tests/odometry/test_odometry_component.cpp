@@ -11,8 +11,8 @@
 #include "synthetic_world.hpp"
 
 using namespace peral;
-using namespace peral::odom;
-using namespace peral::odom::test;
+using namespace peral::odometry;
+using namespace peral::odometry::test;
 
 namespace {
 

@@ -9,7 +9,7 @@
 #include "sim_recordings.hpp"
 
 using namespace peral;
-using namespace peral::odom;
+using namespace peral::odometry;
 
 TEST(OdometryPipeline, RecordedLabFramesThroughIngestAndOdometry) {
   const Recording rec = test::cached_recording("lab_fig8_exc_on");

@@ -8,7 +8,7 @@
 #include "peral/odometry/imu_propagator.hpp"
 #include "peral/odometry/so3.hpp"
 
-using namespace peral::odom;
+using namespace peral::odometry;
 
 namespace {
 void run(ImuPropagator& prop, NavState& x, Cov& P, const std::function<ImuSample(double)>& imu,

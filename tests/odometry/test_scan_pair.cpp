@@ -9,7 +9,7 @@
 #include "peral/odometry/voxel_downsample.hpp"
 #include "peral/util/pcd.hpp"
 
-using namespace peral::odom;
+using namespace peral::odometry;
 
 namespace {
 std::vector<Eigen::Vector3f> downsample(const std::vector<Eigen::Vector3f>& in, double res) {

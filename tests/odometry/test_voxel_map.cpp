@@ -8,7 +8,7 @@
 #include "peral/odometry/voxel_downsample.hpp"
 #include "peral/odometry/voxel_map.hpp"
 
-using namespace peral::odom;
+using namespace peral::odometry;
 
 TEST(VoxelMap, KnnMatchesBruteForceWithinOneVoxel) {
   std::mt19937 rng(3);

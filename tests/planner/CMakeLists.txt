@@ -1,7 +1,7 @@
 peral_test(planner_core_test
-  SOURCES trajectory_test.cpp astar_test.cpp goal_navigator_test.cpp
+  SOURCES test_trajectory.cpp test_astar.cpp test_goal_navigator.cpp
   LIBS peral::planner_core)
 peral_test(planner_component_test
-  SOURCES planner_component_test.cpp
+  SOURCES test_planner_component.cpp
   LIBS peral::planner_core peral::test_support)
 peral_benchmark(bench_planner SOURCES bench_planner.cpp LIBS peral::planner_core)

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace peral::ingest {
+namespace peral::lidar_ingest {
 
 CloudFilter::CloudFilter(CloudFilterConfig cfg) : cfg_(std::move(cfg)) {}
 
@@ -112,4 +112,4 @@ CloudFilterStats CloudFilter::apply(const std::vector<RawPoint>& in, std::vector
   return st;
 }
 
-}  // namespace peral::ingest
+}  // namespace peral::lidar_ingest

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace peral::ingest {
+namespace peral::lidar_ingest {
 namespace {
 std::uint64_t to_ns(double s) {
   return s > 0 ? static_cast<std::uint64_t>(std::llround(s * 1e9)) : 0;
@@ -115,4 +115,4 @@ std::optional<AssembledFrame> LivoxFrameAssembler::flush() {
   return f;
 }
 
-}  // namespace peral::ingest
+}  // namespace peral::lidar_ingest

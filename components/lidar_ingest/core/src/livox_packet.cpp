@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-namespace peral::ingest::livox {
+namespace peral::lidar_ingest::livox {
 namespace {
 
 template <class T>
@@ -162,4 +162,4 @@ std::vector<std::uint8_t> encode_imu(LivoxHeader h, const LivoxImu& m) {
   return b;
 }
 
-}  // namespace peral::ingest::livox
+}  // namespace peral::lidar_ingest::livox

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace peral::ingest {
+namespace peral::lidar_ingest {
 
 MountDerotator::MountDerotator(MountConfig cfg) : rate_(cfg.rate) {
   const double n =
@@ -35,4 +35,4 @@ std::size_t MountDerotator::apply(double stamp, std::vector<RawPoint>& pts) cons
   return n;
 }
 
-}  // namespace peral::ingest
+}  // namespace peral::lidar_ingest

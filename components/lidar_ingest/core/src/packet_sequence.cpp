@@ -1,6 +1,6 @@
 #include "peral/lidar_ingest/packet_sequence.hpp"
 
-namespace peral::ingest {
+namespace peral::lidar_ingest {
 
 PacketSequence::Kind PacketSequence::add(std::uint16_t seq) {
   const auto slot = [](std::uint32_t s) { return static_cast<std::size_t>(s % kWindow); };
@@ -42,4 +42,4 @@ PacketSequence::Kind PacketSequence::add(std::uint16_t seq) {
   return Kind::Restart;
 }
 
-}  // namespace peral::ingest
+}  // namespace peral::lidar_ingest

@@ -9,7 +9,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace peral::ingest {
+namespace peral::lidar_ingest {
 
 UdpSocket::~UdpSocket() {
   close();
@@ -89,4 +89,4 @@ bool UdpSocket::send_to(const std::string& ip, std::uint16_t port,
          static_cast<ssize_t>(data.size());
 }
 
-}  // namespace peral::ingest
+}  // namespace peral::lidar_ingest

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-namespace peral::odom {
+namespace peral::odometry {
 
 DegeneracyResult Degeneracy::analyse(const Mat6& H, int n, double mean_range2) const {
   DegeneracyResult r;
@@ -46,4 +46,4 @@ std::string DegeneracyResult::describe() const {
   return out;
 }
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

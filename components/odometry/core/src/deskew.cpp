@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace peral::odom {
+namespace peral::odometry {
 
 void deskew(const LidarFrame& frame, const std::vector<TrajSample>& traj, const NavState& end,
             const Eigen::Isometry3d& lidar_in_body, std::vector<Eigen::Vector3f>& out) {
@@ -53,4 +53,4 @@ void deskew(const LidarFrame& frame, const std::vector<TrajSample>& traj, const 
   }
 }
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

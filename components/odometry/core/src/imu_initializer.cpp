@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace peral::odom {
+namespace peral::odometry {
 
 std::optional<ImuInitResult> ImuInitializer::add(const ImuSample& s) {
   window_.push_back(s);
@@ -35,4 +35,4 @@ std::optional<ImuInitResult> ImuInitializer::add(const ImuSample& s) {
   return r;
 }
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

@@ -2,7 +2,7 @@
 
 #include "peral/odometry/so3.hpp"
 
-namespace peral::odom {
+namespace peral::odometry {
 
 void ImuPropagator::step(NavState& x, Cov* P, const Eigen::Vector3d& gyro,
                          const Eigen::Vector3d& acc, double t_to,
@@ -40,4 +40,4 @@ void ImuPropagator::step(NavState& x, Cov* P, const Eigen::Vector3d& gyro,
   x.t = t_to;
 }
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

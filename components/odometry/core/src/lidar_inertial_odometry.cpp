@@ -9,7 +9,7 @@
 #include "peral/odometry/deskew.hpp"
 #include "peral/odometry/so3.hpp"
 
-namespace peral::odom {
+namespace peral::odometry {
 namespace {
 
 // Stage costs are CPU time of the calling thread: what the frame costs, independent of how
@@ -549,4 +549,4 @@ FrameResult LidarInertialOdometry::add_frame(const LidarFrame& f, double arrival
   return res;
 }
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

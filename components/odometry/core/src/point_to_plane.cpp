@@ -3,7 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-namespace peral::odom {
+namespace peral::odometry {
 
 bool PointToPlane::fit(const VoxelMap::Knn& nn, Plane& out) const {
   out.valid = false;
@@ -74,4 +74,4 @@ PlaneSystem PointToPlane::build(const VoxelMap& map, const std::vector<Eigen::Ve
   return sys;
 }
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

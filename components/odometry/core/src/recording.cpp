@@ -6,7 +6,7 @@
 #include <fstream>
 #include <stdexcept>
 
-namespace peral::odom {
+namespace peral::odometry {
 namespace {
 
 constexpr char kMagic[8] = {'P', 'E', 'R', 'A', 'L', 'R', 'E', 'C'};
@@ -160,4 +160,4 @@ TruthSample Recording::truth_at(double t) const {
   return s;
 }
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

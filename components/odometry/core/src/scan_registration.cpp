@@ -4,7 +4,7 @@
 
 #include "peral/odometry/so3.hpp"
 
-namespace peral::odom {
+namespace peral::odometry {
 
 RegistrationResult ScanRegistration::align(const VoxelMap& map,
                                            const std::vector<Eigen::Vector3f>& source,
@@ -34,4 +34,4 @@ RegistrationResult ScanRegistration::align(const VoxelMap& map,
   return res;
 }
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

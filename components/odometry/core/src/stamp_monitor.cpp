@@ -1,6 +1,6 @@
 #include "peral/odometry/stamp_monitor.hpp"
 
-namespace peral::odom {
+namespace peral::odometry {
 
 bool StampMonitor::continues(double t0, double a0, double t, double a) const {
   const double d = t - t0;
@@ -44,4 +44,4 @@ StampMonitor::Verdict StampMonitor::check(double t, double arrival) {
   return Verdict::Jump;
 }
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace peral::odom {
+namespace peral::odometry {
 
 void VoxelDownsample::apply(const std::vector<Eigen::Vector3f>& pts,
                             std::vector<std::uint32_t>& keep) {
@@ -48,4 +48,4 @@ void VoxelDownsample::apply(const std::vector<Eigen::Vector3f>& pts,
   }
 }
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

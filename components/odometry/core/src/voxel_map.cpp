@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace peral::odom {
+namespace peral::odometry {
 namespace {
 
 constexpr std::uint64_t kEmpty = ~0ULL;
@@ -176,4 +176,4 @@ std::size_t VoxelMap::memory_bytes() const {
   return b;
 }
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

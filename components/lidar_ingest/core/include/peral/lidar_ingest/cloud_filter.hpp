@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace peral::ingest {
+namespace peral::lidar_ingest {
 
 struct RawPoint {
   float x, y, z;
@@ -54,4 +54,4 @@ class CloudFilter {
   std::uint32_t gen_{0};
 };
 
-}  // namespace peral::ingest
+}  // namespace peral::lidar_ingest

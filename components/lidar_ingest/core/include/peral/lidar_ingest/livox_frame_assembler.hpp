@@ -19,7 +19,7 @@
 #include "peral/lidar_ingest/livox_packet.hpp"
 #include "peral/lidar_ingest/packet_sequence.hpp"
 
-namespace peral::ingest {
+namespace peral::lidar_ingest {
 
 struct AssemblerConfig {
   double period{0.1};  ///< [s] frame window, sensor time
@@ -88,4 +88,4 @@ class LivoxFrameAssembler {
   mutable AssemblerStats st_;
 };
 
-}  // namespace peral::ingest
+}  // namespace peral::lidar_ingest

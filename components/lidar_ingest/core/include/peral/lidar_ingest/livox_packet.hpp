@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace peral::ingest {
+namespace peral::lidar_ingest {
 
 struct LivoxHeader {
   std::uint8_t version{0};
@@ -57,4 +57,4 @@ std::vector<std::uint8_t> encode_points(LivoxHeader h, const std::vector<LivoxPo
 std::vector<std::uint8_t> encode_imu(LivoxHeader h, const LivoxImu& imu);
 }  // namespace livox
 
-}  // namespace peral::ingest
+}  // namespace peral::lidar_ingest

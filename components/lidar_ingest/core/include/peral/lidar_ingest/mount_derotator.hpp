@@ -10,7 +10,7 @@
 
 #include "peral/lidar_ingest/cloud_filter.hpp"
 
-namespace peral::ingest {
+namespace peral::lidar_ingest {
 
 struct MountConfig {
   std::array<double, 3> axis{0.0, 0.0,
@@ -34,4 +34,4 @@ class MountDerotator {
   bool enabled_{false};
 };
 
-}  // namespace peral::ingest
+}  // namespace peral::lidar_ingest

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <optional>
 
-namespace peral::ingest {
+namespace peral::lidar_ingest {
 
 struct SequenceStats {
   std::uint64_t lost{0}, reordered{0}, duplicates{0}, restarts{0};
@@ -27,4 +27,4 @@ class PacketSequence {
   SequenceStats st_;
 };
 
-}  // namespace peral::ingest
+}  // namespace peral::lidar_ingest

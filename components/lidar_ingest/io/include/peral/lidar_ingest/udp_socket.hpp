@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace peral::ingest {
+namespace peral::lidar_ingest {
 
 class UdpSocket {
  public:
@@ -29,4 +29,4 @@ class UdpSocket {
   std::uint16_t port_{0};
 };
 
-}  // namespace peral::ingest
+}  // namespace peral::lidar_ingest

@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <string>
 
-namespace peral::odom {
+namespace peral::odometry {
 
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
@@ -41,4 +41,4 @@ class Degeneracy {
   DegeneracyConfig cfg_;
 };
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

@@ -6,7 +6,7 @@
 #include "peral/odometry/imu_propagator.hpp"
 #include "peral/odometry/types.hpp"
 
-namespace peral::odom {
+namespace peral::odometry {
 
 /// `traj` sorted by t, `end` the state at the frame end. Points are LiDAR-frame, `lidar_in_body`
 /// the LiDAR pose (axes and origin) in the body (IMU) frame. Writes body-frame (end-of-frame)
@@ -15,4 +15,4 @@ namespace peral::odom {
 void deskew(const LidarFrame& frame, const std::vector<TrajSample>& traj, const NavState& end,
             const Eigen::Isometry3d& lidar_in_body, std::vector<Eigen::Vector3f>& out);
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

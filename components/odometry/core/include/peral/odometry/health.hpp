@@ -1,6 +1,6 @@
 #pragma once
 // What the odometry knows about itself: one health state with a reason, per frame and on demand.
-namespace peral::odom {
+namespace peral::odometry {
 
 /// Ordered by severity. Ok and Degenerate publish a usable pose (Degenerate: with a covariance
 /// inflated along the weak directions); every other state publishes the pose as invalid.
@@ -21,4 +21,4 @@ inline bool pose_valid(Health h) {
   return h == Health::Ok || h == Health::Degenerate;
 }
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

@@ -5,7 +5,7 @@
 
 #include "peral/odometry/types.hpp"
 
-namespace peral::odom {
+namespace peral::odometry {
 
 struct ImuInitConfig {
   double duration{0.5};       ///< [s] stationary interval to average
@@ -34,4 +34,4 @@ class ImuInitializer {
   int restarts_{0};
 };
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

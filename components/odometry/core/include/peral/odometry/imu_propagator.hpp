@@ -4,7 +4,7 @@
 
 #include "peral/odometry/types.hpp"
 
-namespace peral::odom {
+namespace peral::odometry {
 
 struct ImuNoise {
   double gyro_noise{2e-3};      ///< [rad/s/sqrt(Hz)] gyro white-noise density
@@ -39,4 +39,4 @@ class ImuPropagator {
   ImuNoise noise_;
 };
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

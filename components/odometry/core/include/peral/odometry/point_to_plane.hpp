@@ -6,7 +6,7 @@
 #include "peral/odometry/voxel_map.hpp"
 #include "peral/odometry/types.hpp"
 
-namespace peral::odom {
+namespace peral::odometry {
 
 struct PointToPlaneConfig {
   int knn{5};                 ///< neighbours per plane
@@ -48,4 +48,4 @@ class PointToPlane {
   PointToPlaneConfig cfg_;
 };
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

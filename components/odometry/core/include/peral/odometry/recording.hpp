@@ -11,7 +11,7 @@
 
 #include "peral/odometry/types.hpp"
 
-namespace peral::odom {
+namespace peral::odometry {
 
 struct TruthSample {
   double t{0};
@@ -33,4 +33,4 @@ struct Recording {
   TruthSample truth_at(double t) const;
 };
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

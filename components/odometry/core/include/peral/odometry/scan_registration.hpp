@@ -7,7 +7,7 @@
 #include "peral/odometry/point_to_plane.hpp"
 #include "peral/odometry/voxel_map.hpp"
 
-namespace peral::odom {
+namespace peral::odometry {
 
 struct ScanRegistrationConfig {
   PointToPlaneConfig plane{};
@@ -33,4 +33,4 @@ class ScanRegistration {
   ScanRegistrationConfig cfg_;
 };
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

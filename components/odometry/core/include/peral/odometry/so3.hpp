@@ -4,7 +4,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-namespace peral::odom {
+namespace peral::odometry {
 
 inline Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d m;
@@ -37,4 +37,4 @@ inline double yaw_of(const Eigen::Matrix3d& R) {
   return std::atan2(R(1, 0), R(0, 0));
 }
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

@@ -6,7 +6,7 @@
 // so one bad stamp never moves the timeline (it is dropped and counted).
 #include <cmath>
 
-namespace peral::odom {
+namespace peral::odometry {
 
 struct StampMonitorConfig {
   double gap{0.05};    ///< [s] interval counted as a gap
@@ -47,4 +47,4 @@ class StampMonitor {
   long outliers_{0}, backwards_{0};
 };
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

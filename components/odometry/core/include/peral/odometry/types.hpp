@@ -4,7 +4,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
-namespace peral::odom {
+namespace peral::odometry {
 
 struct ImuSample {
   double t{0};                                    ///< [s]
@@ -42,4 +42,4 @@ constexpr int kP = 0, kTh = 3, kV = 6, kBg = 9, kBa = 12, kG = 15, kDim = 18;
 using Cov = Eigen::Matrix<double, kDim, kDim>;
 using Vec18 = Eigen::Matrix<double, kDim, 1>;
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

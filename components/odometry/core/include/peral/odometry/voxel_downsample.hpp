@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-namespace peral::odom {
+namespace peral::odometry {
 
 class VoxelDownsample {
  public:
@@ -22,4 +22,4 @@ class VoxelDownsample {
   std::uint32_t gen_{0};
 };
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

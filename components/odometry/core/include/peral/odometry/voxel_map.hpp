@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-namespace peral::odom {
+namespace peral::odometry {
 
 struct VoxelMapConfig {
   double resolution{0.5};        ///< [m] voxel edge
@@ -60,4 +60,4 @@ class VoxelMap {
   std::size_t num_points_{0};
 };
 
-}  // namespace peral::odom
+}  // namespace peral::odometry

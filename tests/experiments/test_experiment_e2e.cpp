@@ -189,32 +189,9 @@ TEST_F(ExperimentE2E, InterruptKeepsFinishedRuns) {
   EXPECT_TRUE(fs::exists(dir_ / "out/runs/lab/fast/circle/s1/metrics.yaml"));
 }
 
-TEST_F(ExperimentE2E, CsvContractRequiredColumnsFirstThenTheNewOnes) {
-  const std::vector<std::string> required{"world",
-                                          "platform",
-                                          "trajectory",
-                                          "seed",
-                                          "duration_s",
-                                          "completeness",
-                                          "completeness_near_ground",
-                                          "tracking_error_mean_m",
-                                          "tracking_error_max_m",
-                                          "ate_rmse_m",
-                                          "energy_j",
-                                          "target_detected",
-                                          "target_error_m",
-                                          "time_to_detect_s",
-                                          "realtime_factor"};
+// The column order itself is RunsCsv.SchemaStartsWithTheRequiredColumns (experiment_config_test).
+TEST_F(ExperimentE2E, CsvRowsCarryTheNewColumns) {
   const auto& cols = peral::experiment::runs_csv_columns();
-  ASSERT_GE(cols.size(), required.size() + 4);
-  for (std::size_t i = 0; i < required.size(); ++i)
-    EXPECT_EQ(cols[i], required[i]) << "column " << i;
-  for (const char* extra :
-       {"completeness_roi", "map_precision", "false_targets", "lidar_height_m"}) {
-    const auto it = std::find(cols.begin(), cols.end(), extra);
-    ASSERT_NE(it, cols.end()) << extra;
-    EXPECT_GE(static_cast<std::size_t>(it - cols.begin()), required.size()) << extra;
-  }
   // The fake robot's LiDAR rides at 0.125 m; a retracted false alarm still counts.
   write_experiment(
       "  - {name: good, overrides: {robot: {lag: 0.1}}}\n"

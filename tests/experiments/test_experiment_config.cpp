@@ -2,6 +2,7 @@
 // runs.csv schema.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <cmath>
 #include <fstream>
@@ -189,6 +190,12 @@ TEST(RunsCsv, SchemaStartsWithTheRequiredColumns) {
   const auto& cols = runs_csv_columns();
   ASSERT_GE(cols.size(), required.size());
   for (std::size_t i = 0; i < required.size(); ++i) EXPECT_EQ(cols[i], required[i]) << i;
+  for (const char* extra :  // PERAL's own columns come after DESIGN.md's required ones
+       {"completeness_roi", "map_precision", "false_targets", "lidar_height_m"}) {
+    const auto it = std::find(cols.begin(), cols.end(), extra);
+    ASSERT_NE(it, cols.end()) << extra;
+    EXPECT_GE(static_cast<std::size_t>(it - cols.begin()), required.size()) << extra;
+  }
   EXPECT_EQ(cols[15], "status");
   EXPECT_EQ(cols[16], "reason");
 
