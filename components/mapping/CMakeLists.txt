@@ -10,6 +10,7 @@ add_library(peral_mapping_core STATIC
   core/src/map_files.cpp
   core/src/body_shape.cpp
   core/src/ground_target_detector.cpp
+  core/src/return_heights.cpp
   core/src/voxel_hash_search.cpp
   core/src/target_tracker.cpp)
 add_library(peral::mapping_core ALIAS peral_mapping_core)

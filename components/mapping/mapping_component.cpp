@@ -144,6 +144,15 @@ class MappingComponent : public Component {
     }
     mapper_ = std::make_unique<OccupancyMapper>(m);
     detector_ = std::make_unique<GroundTargetDetector>(d);
+    if (cfg_.detector) {  // heights inside voxels for the detector, same returns as the map's hits
+      ReturnHeightsConfig h;
+      h.voxel = m.resolution;
+      h.min_range = m.min_range;
+      h.max_range = m.max_range;
+      h.z_min = cfg_.completeness.floor_height - 1.0;  // the detector's box (detect())
+      h.z_max = cfg_.completeness.floor_height + 2.5;
+      heights_.emplace(h);
+    }
     tracker_ = std::make_unique<TargetTracker>(cfg_.tracker);
   }
 
@@ -246,6 +255,7 @@ class MappingComponent : public Component {
     }
     robot_ = *origin;
     const auto r = mapper_->insert(points_, *origin);
+    if (heights_) heights_->add(points_, *origin);
     non_finite_ += r.non_finite;
     if (r.non_finite > 0) ++clouds_with_nan_;
     octomap_dirty_ = true;
@@ -332,6 +342,7 @@ class MappingComponent : public Component {
     };
     const auto batch = mapper_->changes_since(change_cursor_);
     change_cursor_ = batch.next;
+    heights_->forget_freed(batch.changes);  // returns of what the map no longer holds
     bool dirty =
         !cfg_.detect_dirty_only || !batch.complete || !last_box_ || !last_box_->isApprox(lo);
     for (std::size_t i = 0; !dirty && i < batch.changes.size(); ++i) {
@@ -340,7 +351,8 @@ class MappingComponent : public Component {
               c.y() <= hi.y() && c.z() <= hi.z();
     }
     if (dirty) {
-      last_detections_ = detector_->detect(mapper_->occupied_centres(lo, hi), query).detections;
+      last_detections_ =
+          detector_->detect(mapper_->occupied_centres(lo, hi), query, &*heights_).detections;
       last_box_ = lo;
     } else {
       ++clean_passes_;
@@ -409,6 +421,7 @@ class MappingComponent : public Component {
   std::unique_ptr<OccupancyMapper> mapper_;
   std::unique_ptr<GroundTargetDetector> detector_;
   std::unique_ptr<TargetTracker> tracker_;
+  std::optional<ReturnHeights> heights_;  ///< detector only
   std::optional<CompletenessTracker> eval_;
   std::uint64_t eval_cursor_{0};
   Publisher<peral::msg::MapStats> stats_pub_;

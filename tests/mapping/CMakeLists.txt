@@ -1,12 +1,12 @@
 # Mapping tests: completeness, insertion, files, detector, tracker (+ component, CLI when available).
 peral_test(mapping_core_test
-  SOURCES test_completeness.cpp test_mapper.cpp test_map_changes.cpp test_see_through.cpp test_map_files.cpp test_detector.cpp test_tracker.cpp test_map_cli.cpp
+  SOURCES test_completeness.cpp test_mapper.cpp test_map_changes.cpp test_see_through.cpp test_map_files.cpp test_detector.cpp test_return_heights.cpp test_tracker.cpp test_map_cli.cpp
   LIBS peral::mapping_core peral::sim_core)
 peral_benchmark(bench_mapping SOURCES bench_mapping.cpp LIBS peral::mapping_core peral::sim_core)
 if(TARGET peral::test_support)
   peral_test(mapping_component_test SOURCES test_mapping_component.cpp LIBS peral::test_support peral::mapping_core)
 endif()
-peral_benchmark(bench_detector SOURCES bench_detector.cpp LIBS peral::mapping_core)
+peral_benchmark(bench_detector SOURCES bench_detector.cpp LIBS peral::mapping_core peral::sim_core)
 # The detector's PCL neighbour search (a private header of the core) against PCL's kd-tree.
 peral_test(voxel_hash_search_test SOURCES test_voxel_hash_search.cpp
   ${CMAKE_SOURCE_DIR}/components/mapping/core/src/voxel_hash_search.cpp

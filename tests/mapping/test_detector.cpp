@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <tuple>
+
 #include "peral/mapping/ground_target_detector.hpp"
 #include "peral/mapping/occupancy_mapper.hpp"
+#include "peral/mapping/return_heights.hpp"
 #include "peral/mapping/voxel_query.hpp"
 #include "synthetic_scene.hpp"
 
@@ -167,15 +171,23 @@ struct Mapped {
 /// Every ray carved (carve_rays 0): the free space beside the objects is observed, so the
 /// narrow-end cue is measured (with the default budget most widths stay unobserved; the sim-level
 /// test, test_detector_sim.cpp, covers that case).
+/// `heights`: also keep the returns' heights and give them to the detector.
 DetectorResult map_and_detect_q(const Scene& scene, const std::vector<Eigen::Vector3d>& views,
-                                const DetectorConfig& cfg = {}, int rays = 20000) {
+                                const DetectorConfig& cfg = {}, int rays = 20000,
+                                bool heights = false) {
   std::mt19937 rng(7);
   MapperConfig mc;
   mc.carve_rays = 0;
   Mapped mp(mc);
+  ReturnHeights h;
   for (const auto& v : views)
-    for (int k = 0; k < 2; ++k) mp.m.insert(scene.scan(v, rays, rng), v.cast<float>());
-  return GroundTargetDetector(cfg).detect(mp.m.occupied_centres(), mp.query());
+    for (int k = 0; k < 2; ++k) {
+      const auto pts = scene.scan(v, rays, rng);
+      mp.m.insert(pts, v.cast<float>());
+      h.add(pts, v.cast<float>());
+    }
+  return GroundTargetDetector(cfg).detect(mp.m.occupied_centres(), mp.query(),
+                                          heights ? &h : nullptr);
 }
 
 /// A horizontal cylinder (rolled carpet, duffel bag) lying on the floor, as a union of boxes whose
@@ -301,8 +313,8 @@ TEST(GroundTargetDetector, BodyEvidenceCuesOfTheDummyAndABench) {
   const auto& body = r.detections[0].position.x() < 0 ? r.detections[0] : r.detections[1];
   const auto& bench = r.detections[0].position.x() < 0 ? r.detections[1] : r.detections[0];
   // The head end is narrow, the bench's ends are as wide as its middle. (The bench's top lies on
-  // a voxel boundary, 0.25 m: its height cues A and C pass or fail by where hits quantize, which
-  // is why the narrow end is required.)
+  // a voxel boundary, 0.25 m: with voxel-centre heights its cues A and C pass or fail by where
+  // hits quantize.)
   EXPECT_LE(body.shape.end_width_ratio, 0.7);
   EXPECT_GE(body.shape.cue_count(), 2);
   EXPECT_TRUE(body.shape.cues & 2u);
@@ -310,6 +322,68 @@ TEST(GroundTargetDetector, BodyEvidenceCuesOfTheDummyAndABench) {
   EXPECT_FALSE(bench.shape.cues & 2u);
   DetectorConfig strict;
   EXPECT_EQ(map_and_detect_q(s, views, strict).detections.size(), 1u);
+  // With the returns' heights the bench's flat top reads flat and the dummy keeps its profile
+  // (this scene's dummy: legs 0.16 m, torso 0.24 m, a 0.08 m step).
+  const auto h = map_and_detect_q(s, views, cfg, 20000, true);
+  ASSERT_EQ(h.detections.size(), 2u) << describe(h);
+  const bool first_is_body = h.detections[0].position.x() < 0;
+  const auto& hbody = h.detections[first_is_body ? 0 : 1].shape;
+  const auto& hbench = h.detections[first_is_body ? 1 : 0].shape;
+  EXPECT_NEAR(hbody.profile_step, 0.08, 0.03) << describe(h);
+  EXPECT_GE(hbody.contrast, 0.2) << describe(h);
+  EXPECT_LT(hbench.profile_step, 0.02) << describe(h);
+  EXPECT_LT(hbench.contrast, 0.1) << describe(h);
+  const auto t = map_and_detect_q(s, views, strict, 20000, true);
+  ASSERT_EQ(t.detections.size(), 1u) << describe(t);
+  EXPECT_LT(t.detections[0].position.x(), 0.0);
+}
+
+// Seen from below its top with its far side occluded (no observed width: both height cues must
+// hold), a flat bench top on a voxel boundary reads one voxel higher over part of its length
+// (returns a millimetre above the boundary): with voxel-centre heights that step passes the
+// profile and the top cue, with the surface heights it does not; a body passes with either.
+TEST(BodyShape, FlatTopOnAVoxelBoundaryPassesTheHeightCuesOnlyWithVoxelCentres) {
+  const double v = 0.05;
+  auto columns = [v](auto top_of) {  // along +x, 5 cm columns; top_of(x) -> {top, surface, half}
+    std::vector<Column> cols;
+    for (double x = 0.5 * v; x < 1.7; x += v) {
+      const auto [top, surface, half_width] = top_of(x);
+      for (double y = -half_width + 0.5 * v; y < half_width; y += v) {
+        Column c;
+        c.xy = {x, y};
+        c.top = float(top);
+        c.bottom = 0.125f;
+        c.surface = float(surface);
+        cols.push_back(c);
+      }
+    }
+    return cols;
+  };
+  auto bench = columns([](double x) {  // the first 0.5 m reads one voxel higher
+    return x < 0.5 ? std::tuple{0.275, 0.2502, 0.2} : std::tuple{0.225, 0.2498, 0.2};
+  });
+  auto body = columns([](double x) {  // legs 0.15 m, torso 0.22 m, head 0.22 m and narrow
+    return x < 0.86   ? std::tuple{0.125, 0.149, 0.15}
+           : x < 1.44 ? std::tuple{0.225, 0.219, 0.2}
+                      : std::tuple{0.225, 0.218, 0.08};
+  });
+  const VoxelQuery unknown = [](const Eigen::Vector3f&) { return VoxelState::Unknown; };
+  const BodyShapeConfig cfg;
+  const auto with = [&](std::vector<Column> cols, bool surface) {
+    if (!surface)
+      for (auto& c : cols) c.surface = std::numeric_limits<float>::quiet_NaN();
+    return measure_body_shape(cols, Eigen::Vector2d::UnitX(), cfg, unknown);
+  };
+  const auto bench_voxels = with(bench, false), bench_surface = with(bench, true);
+  EXPECT_FALSE(bench_voxels.end_observed);
+  EXPECT_TRUE(bench_voxels.body) << "contrast " << bench_voxels.contrast << " flat "
+                                 << bench_voxels.flat_top;  // the false alarm
+  EXPECT_FALSE(bench_surface.body) << "contrast " << bench_surface.contrast;
+  EXPECT_LT(bench_surface.contrast, 0.01);
+  const auto body_surface = with(body, true);
+  EXPECT_TRUE(body_surface.body) << "contrast " << body_surface.contrast << " flat "
+                                 << body_surface.flat_top;
+  EXPECT_NEAR(body_surface.contrast, 0.32, 0.02);
 }
 
 TEST(GroundTargetDetector, SeatOnLegsIsVetoedByTheFreeSpaceUnderIt) {

@@ -2,15 +2,17 @@
 // 0.172 m on the sphere, 0.207 m on the wheeled base, 10 deg nose-down tilt) drive the loop of
 // config/experiments/ground_target.yaml (1.3 m circle, 0.4 m/s) through its worlds; every
 // frame goes into the mapper with the true LiDAR pose (the detector is under test here, not
-// the odometry), and the detector and tracker run once per simulated second on the box around
-// the robot, as in the mapping component. What must be confirmed: the world's dummy, within
-// 0.3 m; what must not: anything farther than 0.75 m from it (the metrics' false_targets).
+// the odometry) and into the returns' heights (ReturnHeights), and the detector and tracker run
+// once per simulated second on the box around the robot, as in the mapping component. What must be
+// confirmed: the world's dummy, within 0.3 m; what must not: anything farther than 0.75 m from it
+// (the metrics' false_targets).
 #include <gtest/gtest.h>
 
 #include <sstream>
 
 #include "peral/mapping/ground_target_detector.hpp"
 #include "peral/mapping/occupancy_mapper.hpp"
+#include "peral/mapping/return_heights.hpp"
 #include "peral/mapping/target_tracker.hpp"
 #include "trajectory_frames.hpp"
 #include "map_query.hpp"
@@ -32,30 +34,38 @@ struct Confirmed {
 /// Everything one detector + tracker confirmed during a drive.
 struct Detecting {
   DetectorConfig cfg;
+  bool heights{true};  ///< surface heights from the returns (false: voxel centres)
   GroundTargetDetector detector{cfg};
   TargetTracker tracker;
   std::vector<Confirmed> confirmed;
-  explicit Detecting(const DetectorConfig& c) : cfg(c), detector(c) {}
+  explicit Detecting(const DetectorConfig& c, bool h = true) : cfg(c), heights(h), detector(c) {}
 };
 
 /// Drive `d` for `seconds`; every run in `runs` sees the same map.
 Eigen::Vector3d drive(const Drive& d, double seconds, std::vector<Detecting>& runs) {
   TrajectoryFrames frames(d);
   OccupancyMapper mapper;
+  ReturnHeights heights;  // fed and pruned as the mapping component does
+  std::uint64_t cursor = 0;
   const VoxelQuery query = query_of(mapper);
   double next = 1.0;
   for (;;) {
     const auto& f = frames.next();
     if (f.t > seconds) break;
     mapper.insert(f.pts, f.origin);
+    heights.add(f.pts, f.origin);
     if (f.t < next) continue;
     next += 1.0;
+    const auto batch = mapper.changes_since(cursor);
+    cursor = batch.next;
+    heights.forget_freed(batch.changes);
     // The component's box: 8 m around the robot (detect_radius), floor - 1 m to floor + 2.5 m.
     const Eigen::Vector3f lo(f.origin.x() - 8.0f, f.origin.y() - 8.0f, -1.0f),
         hi(f.origin.x() + 8.0f, f.origin.y() + 8.0f, 2.5f);
     const auto occupied = mapper.occupied_centres(lo, hi);
     for (auto& r : runs) {
-      const auto dets = r.detector.detect(occupied, query).detections;
+      const auto dets =
+          r.detector.detect(occupied, query, r.heights ? &heights : nullptr).detections;
       const auto ev = r.tracker.update(dets, static_cast<std::int64_t>(f.t * 1e9), query);
       for (auto id : ev.confirmed) r.confirmed.push_back({id, f.t, r.tracker.find(id)->det});
     }
@@ -85,6 +95,10 @@ struct Case {
   Eigen::Vector2d centre;  ///< of the loop
 };
 
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.world << " world, " << c.platform_name;
+}
+
 std::vector<Case> cases() {
   using K = peral::sim::PlatformKind;
   std::vector<Case> v;
@@ -103,9 +117,13 @@ class DetectorSim : public ::testing::TestWithParam<Case> {};
 
 // The loop's look-alikes (bench box, low bench, rolled carpet, cushions, bag), touching objects
 // (dummy against a crate and a box, bench against a crate) and the tactical hall (ramp,
-// barriers, crates): only the dummy is confirmed. For the rolled carpet on the sphere also: the
-// narrow-end cue measured on every slice (as if its occluded far side had been seen) confirms it
-// -- the false alarm this test guards against.
+// barriers, crates): only the dummy is confirmed. Two regressions are also shown to be caught:
+// - the rolled carpet on the sphere: the narrow-end cue measured on every slice (as if its
+//   occluded far side had been seen) confirms it, with voxel-centre heights (with the returns'
+//   heights its top reads flat and it fails the other cues as well);
+// - the bench box (0.25 m, a flat top on a voxel boundary, seen from below it) on the sphere in
+//   the touching room: with voxel-centre heights instead of the returns' heights, a one-voxel
+//   step along it passes the profile and top cues, and it is confirmed.
 TEST_P(DetectorSim, OnlyTheDummyIsConfirmed) {
   const Case& c = GetParam();
   Drive d;
@@ -116,7 +134,9 @@ TEST_P(DetectorSim, OnlyTheDummyIsConfirmed) {
   d.speed = 0.4;
   DetectorConfig unobserved;
   unobserved.shape.observed_widths = false;
-  std::vector<Detecting> runs{Detecting(DetectorConfig{}), Detecting(unobserved)};
+  // Each regression alone (the other fix still on would also reject the carpet).
+  std::vector<Detecting> runs{Detecting(DetectorConfig{}), Detecting(unobserved, false),
+                              Detecting(DetectorConfig{}, false)};
   const Eigen::Vector3d truth = drive(d, 24.0, runs);
   const auto& got = runs[0].confirmed;
   std::size_t near = 0;
@@ -128,20 +148,19 @@ TEST_P(DetectorSim, OnlyTheDummyIsConfirmed) {
     }
   }
   EXPECT_EQ(near, 1u) << describe(got, truth);
-  // Known false alarm (DETECTOR.md "Not covered"): on the sphere the bench box (0.25 m, above the
-  // LiDAR) is seen from one side only, its widths unobserved, and its flat top straddles a voxel
-  // boundary: a one-voxel height step passes the profile and top cues. It must stay the only one.
-  std::size_t known = 0;
-  if (c.world == "touching" && c.platform == peral::sim::PlatformKind::Sphere)
-    for (const auto& x : got)
-      known += (x.det.position.head<2>() - Eigen::Vector2d(-2.3, 0.0)).norm() < 0.75 ? 1 : 0;
-  EXPECT_EQ(got.size(), near + known) << "false alarms: " << describe(got, truth);
+  EXPECT_EQ(got.size(), near) << "false alarms: " << describe(got, truth);
+  auto taken = [](const std::vector<Confirmed>& v, const Eigen::Vector2d& at) {
+    bool t = false;
+    for (const auto& x : v) t |= (x.det.position.head<2>() - at).norm() < 0.75;
+    return t;
+  };
   if (c.world == "lookalikes" && c.platform == peral::sim::PlatformKind::Sphere) {
-    const Eigen::Vector2d carpet(-0.6, -2.5);
-    bool carpet_taken = false;
-    for (const auto& x : runs[1].confirmed)
-      carpet_taken |= (x.det.position.head<2>() - carpet).norm() < 0.75;
-    EXPECT_TRUE(carpet_taken) << "unobserved widths: " << describe(runs[1].confirmed, truth);
+    EXPECT_TRUE(taken(runs[1].confirmed, {-0.6, -2.5}))
+        << "unobserved widths: " << describe(runs[1].confirmed, truth);
+  }
+  if (c.world == "touching" && c.platform == peral::sim::PlatformKind::Sphere) {
+    EXPECT_TRUE(taken(runs[2].confirmed, {-2.3, 0.0}))
+        << "voxel-centre heights: " << describe(runs[2].confirmed, truth);
   }
 }
 

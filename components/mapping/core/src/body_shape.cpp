@@ -90,11 +90,11 @@ BodyShape measure_body_shape(const std::vector<Column>& columns, const Eigen::Ve
     const double a = c.xy.dot(axis), b = c.xy.dot(across);
     auto& sl = slices[std::min<std::size_t>(static_cast<std::size_t>((a - a0) / cfg.slice),
                                             slices.size() - 1)];
-    sl.tops.push_back(c.top);
+    sl.tops.push_back(c.height());
     sl.ext.add(c, b);
     if (a - a0 <= cfg.end_length) end0.add(c, b);
     if (a1 - a <= cfg.end_length) end1.add(c, b);
-    tops.push_back(c.top);
+    tops.push_back(c.height());
   }
   // A width counts only where both of its edges are observed (see bounded()). Without a map to
   // ask (synthetic callers) every width counts.
@@ -131,7 +131,7 @@ BodyShape measure_body_shape(const std::vector<Column>& columns, const Eigen::Ve
   // C. Top level: share of columns within about half a voxel of the 90th-percentile top.
   const double top_level = percentile(tops, 0.9);
   std::size_t flat = 0;
-  for (const auto& c : columns) flat += c.top >= top_level - 0.6 * cfg.voxel ? 1 : 0;
+  for (const auto& c : columns) flat += c.height() >= top_level - 0.6 * cfg.voxel ? 1 : 0;
   s.flat_top = double(flat) / double(columns.size());
   // Veto: raised columns with observed free space just under their lowest voxel.
   if (query) {

@@ -11,6 +11,7 @@
 #include <deque>
 #include <limits>
 #include <set>
+#include <tuple>
 #include <unordered_map>
 
 #include "voxel_hash_search.hpp"
@@ -23,8 +24,12 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr std::size_t kMaxCells = 4'000'000;  // 400 m x 400 m at 0.2 m; larger inputs are refused
 
 struct Cell {
-  float zmin{std::numeric_limits<float>::infinity()};
-  float ground{kNaN};  ///< local ground height, NaN = unknown
+  float zmin{std::numeric_limits<float>::infinity()};  ///< centre of the lowest voxel [m]
+  float ground{kNaN};  ///< local ground height (voxel centres), NaN = unknown
+  /// Surface heights from the returns (ReturnHeights): mean return height in the lowest voxels
+  /// (a floor scatters its returns about its height), and the local ground from those [m].
+  float zsurf{kNaN}, ground_surf{kNaN};
+  int zsurf_n{0};
   bool is_ground{false};
   int tall{0};  ///< voxels between band_max and clearance_max
 };
@@ -75,15 +80,16 @@ std::size_t grow_ground(Grid& g, const DetectorConfig& cfg) {
   return n;
 }
 
-/// Ground height under a non-ground cell: least-squares plane through ground cells nearby.
-float fit_ground(const Grid& g, int i, double radius) {
+/// Ground height under a non-ground cell: least-squares plane through ground cells nearby, of
+/// their lowest voxel centres and (second value) of their surface heights.
+std::pair<float, float> fit_ground(const Grid& g, int i, double radius) {
   const Eigen::Vector2d c = g.centre(i);
   const int r = static_cast<int>(std::ceil(radius / g.cell));
   const int ix = i % g.nx, iy = i / g.nx;
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 3, 2> b = Eigen::Matrix<double, 3, 2>::Zero();
   int n = 0;
-  double zsum = 0;
+  Eigen::Vector2d zsum = Eigen::Vector2d::Zero();
   for (int jy = std::max(0, iy - r); jy <= std::min(g.ny - 1, iy + r); ++jy)
     for (int jx = std::max(0, ix - r); jx <= std::min(g.nx - 1, ix + r); ++jx) {
       const auto& nb = g.cells[jy * g.nx + jx];
@@ -91,29 +97,32 @@ float fit_ground(const Grid& g, int i, double radius) {
       const Eigen::Vector2d p = g.centre(jy * g.nx + jx) - c;
       if (p.norm() > radius) continue;
       const Eigen::Vector3d row(1.0, p.x(), p.y());
+      const Eigen::Vector2d z(nb.zmin, std::isnan(nb.zsurf) ? nb.zmin : nb.zsurf);
       A += row * row.transpose();
-      b += row * nb.zmin;
-      zsum += nb.zmin;
+      b += row * z.transpose();
+      zsum += z;
       ++n;
     }
-  if (n == 0) return kNaN;
+  if (n == 0) return {kNaN, kNaN};
   if (n >= 6) {
     Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
     if (ldlt.info() == Eigen::Success && std::abs(ldlt.vectorD().minCoeff()) > 1e-6 * n) {
-      const Eigen::Vector3d x = ldlt.solve(b);
-      if (x.allFinite()) return static_cast<float>(x[0]);  // plane value at the cell centre
+      const Eigen::Matrix<double, 3, 2> x = ldlt.solve(b);
+      if (x.allFinite())  // plane values at the cell centre
+        return {static_cast<float>(x(0, 0)), static_cast<float>(x(0, 1))};
     }
   }
-  return static_cast<float>(zsum / n);
+  return {static_cast<float>(zsum[0] / n), static_cast<float>(zsum[1] / n)};
 }
 
 /// Band voxels (step 2) with what every later step needs per voxel.
 struct Band {
   std::shared_ptr<pcl::PointCloud<pcl::PointXYZ>> cloud{
       std::make_shared<pcl::PointCloud<pcl::PointXYZ>>()};
-  std::vector<float> height;  ///< above the local ground [m]
-  std::vector<float> ground;  ///< local ground under it [m]
-  std::vector<int> cell;      ///< ground-grid cell
+  std::vector<float> height;       ///< above the local ground [m]
+  std::vector<float> ground;       ///< local ground under it [m]
+  std::vector<float> ground_surf;  ///< local ground from the returns' heights [m] (NaN: none)
+  std::vector<int> cell;           ///< ground-grid cell
 };
 
 enum class Reject { None, Size, Extent, Height, Fill, Tall, Shape, Under };
@@ -124,9 +133,20 @@ std::int64_t column_key(float x, float y, double v) {
   return (ix << 32) ^ (iy & 0xffffffffLL);
 }
 
+/// Surface height of a column's top above the local ground, from the returns: the highest
+/// return inside its top voxel (a side seen from below its top returns up to its edge; a top seen
+/// from above, at its height) over the ground's surface height. No returns kept for that voxel:
+/// its centre over the same ground.
+float surface_height(const Column& c, float ground_surf, const ReturnHeights& heights) {
+  const float top_z = c.ground + c.top;  // the top voxel's centre
+  const float h = heights.highest(Eigen::Vector3f(float(c.xy.x()), float(c.xy.y()), top_z));
+  return (std::isnan(h) ? top_z : h) - ground_surf;
+}
+
 /// Step 5 for one candidate: the box test (extent, height, fill, clearance), then body evidence.
 Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g,
-                const DetectorConfig& cfg, const VoxelQuery& query, Detection& d) {
+                const DetectorConfig& cfg, const VoxelQuery& query, const ReturnHeights* heights,
+                Detection& d) {
   if (static_cast<int>(idx.size()) < cfg.min_cluster_voxels) return Reject::Size;
   const auto& pts = band.cloud->points;
   const double v = cfg.voxel;
@@ -145,6 +165,7 @@ Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g,
   as.reserve(idx.size());
   bs.reserve(idx.size());
   std::unordered_map<std::int64_t, Column> columns;
+  std::unordered_map<std::int64_t, float> ground_surf;  // per column (only with `heights`)
   std::set<int> cells;
   for (int i : idx) {
     const Eigen::Vector2d dd = pts[i].getVector3fMap().head<2>().cast<double>() - mean.head<2>();
@@ -157,6 +178,7 @@ Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g,
       c.xy = {(std::floor(pts[i].x / v) + 0.5) * v, (std::floor(pts[i].y / v) + 0.5) * v};
       c.ground = band.ground[i];
       c.top = c.bottom = band.height[i];
+      if (heights) ground_surf[it->first] = band.ground_surf[i];
     }
     c.top = std::max(c.top, band.height[i]);
     c.bottom = std::min(c.bottom, band.height[i]);
@@ -190,7 +212,10 @@ Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g,
   {  // measured always (the box test alone reports it too), decides only with shape_test
     std::vector<Column> cols;
     cols.reserve(columns.size());
-    for (const auto& kv : columns) cols.push_back(kv.second);
+    for (const auto& [key, col] : columns) {
+      cols.push_back(col);
+      if (heights) cols.back().surface = surface_height(col, ground_surf[key], *heights);
+    }
     // Hash order must not decide anything: sort the columns by position.
     std::sort(cols.begin(), cols.end(), [](const Column& x, const Column& y) {
       return x.xy.x() != y.xy.x() ? x.xy.x() < y.xy.x() : x.xy.y() < y.xy.y();
@@ -286,7 +311,8 @@ GroundTargetDetector::GroundTargetDetector(const DetectorConfig& cfg) : cfg_(cfg
 }
 
 DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& occupied,
-                                            const VoxelQuery& query) const {
+                                            const VoxelQuery& query,
+                                            const ReturnHeights* heights) const {
   DetectorResult r;
   r.input_voxels = occupied.size();
   if (occupied.empty()) return r;
@@ -310,13 +336,24 @@ DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& 
     auto& c = g.cells[g.index(p.x(), p.y())];
     c.zmin = std::min(c.zmin, p.z());
   }
+  if (heights)  // surface height of each cell's lowest voxels: the mean of their returns
+    for (const auto& p : occupied) {
+      auto& c = g.cells[g.index(p.x(), p.y())];
+      if (p.z() != c.zmin) continue;
+      const float m = heights->mean(p);
+      if (std::isnan(m)) continue;
+      c.zsurf = c.zsurf_n == 0 ? m : c.zsurf + (m - c.zsurf) / float(c.zsurf_n + 1);
+      ++c.zsurf_n;
+    }
   r.ground_cells = grow_ground(g, cfg_);
   for (int i = 0; i < static_cast<int>(g.cells.size()); ++i) {
     auto& c = g.cells[i];
-    if (c.is_ground)
+    if (c.is_ground) {
       c.ground = c.zmin;
-    else if (std::isfinite(c.zmin))
-      c.ground = fit_ground(g, i, cfg_.fit_radius);
+      c.ground_surf = std::isnan(c.zsurf) ? c.zmin : c.zsurf;
+    } else if (std::isfinite(c.zmin)) {
+      std::tie(c.ground, c.ground_surf) = fit_ground(g, i, cfg_.fit_radius);
+    }
   }
 
   // 2. Height band above the local ground; voxels above it mark furniture-like cells.
@@ -330,6 +367,7 @@ DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& 
       band.cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
       band.height.push_back(h);
       band.ground.push_back(c.ground);
+      band.ground_surf.push_back(c.ground_surf);
       band.cell.push_back(ci);
     } else if (h > cfg_.band_max && h <= cfg_.clearance_max) {
       ++c.tall;
@@ -355,7 +393,7 @@ DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& 
   // at height discontinuities, level by level, and its pieces tested.
   for (const auto& cl : clusters) {
     Detection d;
-    const Reject why = classify(band, cl.indices, g, cfg_, query, d);
+    const Reject why = classify(band, cl.indices, g, cfg_, query, heights, d);
     if (why == Reject::None) {
       r.detections.push_back(std::move(d));
       continue;
@@ -367,7 +405,7 @@ DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& 
         for (const auto& piece : peel(band, cl.indices, level, cfg_.voxel)) {
           if (piece.size() == cl.indices.size()) continue;  // nothing peeled at this level
           Detection p;
-          if (classify(band, piece, g, cfg_, query, p) != Reject::None) continue;
+          if (classify(band, piece, g, cfg_, query, heights, p) != Reject::None) continue;
           p.split = true;
           r.detections.push_back(std::move(p));
           found = true;

@@ -11,6 +11,8 @@
 //  veto: observed free space under the object (a seat on legs, a shelf board).
 // A body needs at least `min_cues` of A, B, C and no veto.
 #include <Eigen/Core>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "peral/mapping/voxel_query.hpp"
@@ -22,6 +24,10 @@ struct Column {
   float ground{0};     ///< local ground height [m]
   float top{0};        ///< highest occupied voxel centre above the ground [m]
   float bottom{0};     ///< lowest occupied voxel centre above the ground [m]
+  /// Surface height at the column's top above the ground [m], from the returns inside the top
+  /// voxel (ReturnHeights); NaN: not known, `top` stands for it. Cues A and C read this.
+  float surface{std::numeric_limits<float>::quiet_NaN()};
+  float height() const { return std::isnan(surface) ? top : surface; }
 };
 
 struct BodyShapeConfig {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "peral/mapping/body_shape.hpp"
+#include "peral/mapping/return_heights.hpp"
 #include "peral/mapping/voxel_query.hpp"
 
 namespace peral::mapping {
@@ -80,9 +81,11 @@ struct DetectorResult {
 class GroundTargetDetector {
  public:
   explicit GroundTargetDetector(const DetectorConfig& cfg = {});
-  /// `query` (optional) answers free space for the "nothing under it" veto.
-  DetectorResult detect(const std::vector<Eigen::Vector3f>& occupied,
-                        const VoxelQuery& query = {}) const;
+  /// `query` (optional) answers free space for the "nothing under it" veto and the observed
+  /// widths; `heights` (optional) gives the surface heights inside voxels for the height cues
+  /// (without it: voxel centres, which a flat top near a voxel boundary fools).
+  DetectorResult detect(const std::vector<Eigen::Vector3f>& occupied, const VoxelQuery& query = {},
+                        const ReturnHeights* heights = nullptr) const;
   const DetectorConfig& config() const { return cfg_; }
 
  private:
