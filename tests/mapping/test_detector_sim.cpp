@@ -165,6 +165,4 @@ TEST_P(DetectorSim, OnlyTheDummyIsConfirmed) {
 }
 
 INSTANTIATE_TEST_SUITE_P(GroundTargetLoop, DetectorSim, ::testing::ValuesIn(cases()),
-                         [](const auto& info) {
-                           return info.param.world + "_" + info.param.platform_name;
-                         });
+                         [](const auto& p) { return p.param.world + "_" + p.param.platform_name; });
