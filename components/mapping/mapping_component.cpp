@@ -363,9 +363,11 @@ class MappingComponent : public Component {
       const auto& t = *tracker_->find(id);
       ctx_->log().info(
           "ground target {} confirmed at ({:.2f}, {:.2f}, {:.2f}) extent {:.2f} x {:.2f} x {:.2f} "
-          "m, cues {}{}",
+          "m, cues {} (profile step {:.3f} m, contrast {:.2f}, flat top {:.2f}, end {:.2f}{}){}",
           id, t.det.position.x(), t.det.position.y(), t.det.position.z(), t.det.extent.x(),
-          t.det.extent.y(), t.det.extent.z(), t.det.shape.cues, t.det.split ? " (split)" : "");
+          t.det.extent.y(), t.det.extent.z(), t.det.shape.cues, t.det.shape.profile_step,
+          t.det.shape.contrast, t.det.shape.flat_top, t.det.shape.end_width_ratio,
+          t.det.shape.end_observed ? "" : " unobserved", t.det.split ? " (split)" : "");
       ++confirmed_events_;
     }
     for (auto id : ev.retracted) {
