@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "peral/odometry/voxel_downsample.hpp"
@@ -106,4 +107,66 @@ TEST(VoxelDownsample, OnePointPerVoxel) {
   EXPECT_EQ(keep, (std::vector<std::uint32_t>{0, 2, 3}));
   ds.apply(pts, keep);  // reuse of the table between frames
   EXPECT_EQ(keep.size(), 3u);
+}
+
+// Points from outside (a hostile lidar/points sample): non-finite, 1e30 m, or so far that the
+// 21-bit key would wrap onto the voxel at the origin. Each is refused and counted; none reaches
+// a float -> int conversion (undefined for these values) or takes a near voxel's place.
+TEST(VoxelMap, PointsWithoutAKeyAreRefusedAndCounted) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  const float res = 0.5f;
+  const float edge = static_cast<float>(VoxelMap::kKeyRange) * res;  // 524287.5 m: no key
+  VoxelMap map({res, 20, 0.0, 1e9, 7});
+  const std::vector<Eigen::Vector3f> hostile{
+      {nan, 0, 0},
+      {0, inf, 0},
+      {0, 0, -inf},
+      {1e30f, 0, 0},
+      {0, -1e30f, 0},
+      {edge, 0, 0},
+      {0, 0, -edge},
+      {2097152.0f * res + 0.1f, 0.1f, 0.1f},  // 2^21 voxels: its wrapped key is the origin's
+  };
+  map.insert(hostile);
+  EXPECT_EQ(map.num_points(), 0u);
+  EXPECT_EQ(map.num_voxels(), 0u);
+  EXPECT_EQ(map.refused_points(), hostile.size());
+
+  // Just inside the range: kept, and only its own neighbours find it.
+  const Eigen::Vector3f far(edge - res, 0.1f, 0.1f);
+  map.insert({{0.1f, 0.1f, 0.1f}, far});
+  EXPECT_EQ(map.num_points(), 2u);
+  EXPECT_EQ(map.num_voxels(), 2u);
+  EXPECT_EQ(map.refused_points(), hostile.size());
+  VoxelMap::Knn nn;
+  map.knn({0.1f, 0.1f, 0.2f}, 8, 1.0f, nn);
+  ASSERT_EQ(nn.n, 1);
+  EXPECT_FLOAT_EQ(nn.pts[0].x(), 0.1f);
+  map.knn(far, 8, 1.0f, nn);
+  ASSERT_EQ(nn.n, 1);
+  EXPECT_FLOAT_EQ(nn.pts[0].x(), far.x());
+  for (const auto& q : hostile) {  // a query without a key finds nothing
+    map.knn(q, 8, 1e30f, nn);
+    EXPECT_EQ(nn.n, 0) << q.transpose();
+  }
+  map.clear();
+  EXPECT_EQ(map.refused_points(), hostile.size()) << "counted since construction";
+}
+
+TEST(VoxelDownsample, PointsWithoutAVoxelAreDroppedAndCounted) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  VoxelDownsample ds(0.4);
+  const std::vector<Eigen::Vector3f> pts{{0.1f, 0.1f, 0.1f},
+                                         {nan, 0, 0},
+                                         {0, 1e30f, 0},
+                                         {5.f, 0, 0},
+                                         {0, 0, -std::numeric_limits<float>::infinity()},
+                                         {838860.9f, 0.1f, 0.1f}};  // 2^21 voxels of 0.4 m
+  std::vector<std::uint32_t> keep;
+  ds.apply(pts, keep);
+  EXPECT_EQ(keep, (std::vector<std::uint32_t>{0, 3}));
+  EXPECT_EQ(ds.refused(), 4u);
+  ds.apply(pts, keep);
+  EXPECT_EQ(ds.refused(), 8u);
 }

@@ -1,6 +1,6 @@
 #include "peral/odometry/voxel_downsample.hpp"
 
-#include <cmath>
+#include "peral/odometry/voxel_map.hpp"
 
 namespace peral::odometry {
 
@@ -25,12 +25,12 @@ void VoxelDownsample::apply(const std::vector<Eigen::Vector3f>& pts,
   const std::size_t mask = keys_.size() - 1;
   const float inv = static_cast<float>(1.0 / res_);
   for (std::uint32_t i = 0; i < pts.size(); ++i) {
-    const auto& p = pts[i];
-    const auto u = [](float v) {
-      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v)) + (1 << 20)) &
-             0x1FFFFF;
-    };
-    const std::uint64_t key = (u(p.x() * inv) << 42) | (u(p.y() * inv) << 21) | u(p.z() * inv);
+    std::array<int, 3> c;
+    if (!VoxelMap::voxel_coords(pts[i], inv, c)) {  // not finite or 1e30 m: no voxel, dropped
+      ++refused_;
+      continue;
+    }
+    const std::uint64_t key = VoxelMap::pack(c[0], c[1], c[2]);
     std::uint64_t h = key * 0x9E3779B97F4A7C15ULL;
     std::size_t s = static_cast<std::size_t>(h >> 20) & mask;
     bool found = false;

@@ -42,10 +42,23 @@ std::uint64_t VoxelMap::pack(int x, int y, int z) {
   return (u(x) << 42) | (u(y) << 21) | u(z);
 }
 
-std::uint64_t VoxelMap::key_of(const Eigen::Vector3f& p) const {
-  return pack(static_cast<int>(std::floor(p.x() * inv_res_)),
-              static_cast<int>(std::floor(p.y() * inv_res_)),
-              static_cast<int>(std::floor(p.z() * inv_res_)));
+bool VoxelMap::voxel_coords(const Eigen::Vector3f& p, float inv_res, std::array<int, 3>& c) {
+  constexpr float lim = static_cast<float>(kKeyRange);  // exact in a float (< 2^24)
+  std::array<int, 3> v{};
+  for (int a = 0; a < 3; ++a) {
+    const float s = p[a] * inv_res;
+    if (!(s > -lim && s < lim)) return false;  // NaN fails both comparisons
+    v[static_cast<std::size_t>(a)] = static_cast<int>(std::floor(s));
+  }
+  c = v;
+  return true;
+}
+
+bool VoxelMap::key_of(const Eigen::Vector3f& p, std::uint64_t& key) const {
+  std::array<int, 3> c;
+  if (!voxel_coords(p, inv_res_, c)) return false;
+  key = pack(c[0], c[1], c[2]);
+  return true;
 }
 
 int VoxelMap::find(std::uint64_t key) const {
@@ -75,8 +88,11 @@ void VoxelMap::insert(const std::vector<Eigen::Vector3f>& world_points) {
   const float min_d2 = static_cast<float>(cfg_.min_point_dist * cfg_.min_point_dist);
   const float res = static_cast<float>(cfg_.resolution);
   for (const auto& p : world_points) {
-    if (!p.allFinite()) continue;
-    const std::uint64_t key = key_of(p);
+    std::uint64_t key;
+    if (!key_of(p, key)) {
+      ++refused_;
+      continue;
+    }
     int idx = find(key);
     if (idx < 0) {
       if ((voxels_.size() + 1) * 2 > tkeys_.size()) rehash(tkeys_.size() * 2);  // load <= 0.5
@@ -103,9 +119,8 @@ void VoxelMap::insert(const std::vector<Eigen::Vector3f>& world_points) {
 void VoxelMap::knn(const Eigen::Vector3f& q, int k, float max_d2, Knn& out) const {
   k = std::clamp(k, 1, kMaxK);
   out.n = 0;
-  const int c[3] = {static_cast<int>(std::floor(q.x() * inv_res_)),
-                    static_cast<int>(std::floor(q.y() * inv_res_)),
-                    static_cast<int>(std::floor(q.z() * inv_res_))};
+  std::array<int, 3> c;
+  if (!voxel_coords(q, inv_res_, c)) return;
   // Distance from q to the lower / upper face of its voxel per axis, less a slack far above the
   // float rounding of the voxel assignment and of d2 (~1e-7 of the coordinate): a lower bound
   // of the distance to any point of a neighbour voxel.
