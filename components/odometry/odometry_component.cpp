@@ -293,6 +293,7 @@ class OdometryComponent : public Component {
         {"imu_rate", lio_->imu_rate()},
         {"map_voxels", double(lio_->map().num_voxels())},
         {"map_points", double(lio_->map().num_points())},
+        {"points_refused", double(k.points_refused)},
         {"map_bytes", double(lio_->map().memory_bytes())}};
     std::string text = "ok";
     DiagLevel level = DiagLevel::Ok;

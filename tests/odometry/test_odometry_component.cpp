@@ -2,6 +2,8 @@
 // odom close to truth, odom/fast at IMU rate, cloud/registered in world, dropout -> degraded.
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <limits>
 #include <random>
 
 #include "harness.hpp"
@@ -48,9 +50,11 @@ double counter(const msg::Diagnostics& d, const std::string& name) {
   return -1;
 }
 
-/// Drive the harness for T seconds; frames in [drop_from, drop_to) are not sent.
+/// Drive the harness for T seconds; frames in [drop_from, drop_to) are not sent; `edit` may
+/// change each frame before it is sent.
 void drive(peral::testing::Harness& h, const Trajectory& traj, double T, double drop_from = 1e9,
-           double drop_to = 1e9, double imu_gap_from = 1e9, double imu_gap_to = 1e9) {
+           double drop_to = 1e9, double imu_gap_from = 1e9, double imu_gap_to = 1e9,
+           const std::function<void(LidarFrame&)>& edit = {}) {
   SyntheticWorld world;
   std::mt19937 rng(3);
   FrameOptions fo;
@@ -63,8 +67,11 @@ void drive(peral::testing::Harness& h, const Trajectory& traj, double T, double 
       h.inject("imu", imu_msg(imu_at(traj, t)), Qos::sensor(200));
     const double t0 = frame * 0.1;
     if (t + 1e-9 >= t0 + 0.1) {
-      if (t0 < drop_from || t0 >= drop_to)
-        h.inject("lidar/points", cloud_msg(make_frame(world, traj, t0, fo, rng)), Qos::sensor());
+      if (t0 < drop_from || t0 >= drop_to) {
+        LidarFrame f = make_frame(world, traj, t0, fo, rng);
+        if (edit) edit(f);
+        h.inject("lidar/points", cloud_msg(f), Qos::sensor());
+      }
       ++frame;
     }
     h.run_for(0.005);
@@ -212,4 +219,38 @@ TEST(OdometryComponent, ImuOutageIsReportedDegraded) {
     reported =
         reported || (d.msg->level() == 2 && d.msg->text().find("imu_outage") != std::string::npos);
   EXPECT_TRUE(reported);
+}
+
+// A lidar/points sample from outside with points no voxel can hold (NaN, infinite, 1e30 m,
+// 2^21 voxels away): they are dropped and counted (points_refused), never converted to a voxel
+// index (undefined behaviour for such values), and tracking on the remaining points holds.
+TEST(OdometryComponent, HostilePointsAreRefusedCountedAndTrackingHolds) {
+  const Trajectory traj = wobbly_figure8(1.0, 0.5, 0.5);
+  peral::testing::Harness h;
+  h.add("odometry", "odom", params_for(traj));
+  auto& odom = h.record<nav_msgs::msg::Odometry>("odom");
+  auto& diag = h.record<msg::Diagnostics>("diagnostics");
+  h.start();
+  const float bad[] = {std::numeric_limits<float>::quiet_NaN(),
+                       std::numeric_limits<float>::infinity(), 1e30f, -1e30f, 2.1e6f};
+  int edited = 0;
+  drive(h, traj, 3.0, 1e9, 1e9, 1e9, 1e9, [&](LidarFrame& f) {
+    for (std::size_t i = 0; i < f.points.size(); i += 50)  // 2 % of each frame
+      f.points[i].p[static_cast<Eigen::Index>(i % 3)] = bad[(i / 50) % 5];
+    ++edited;
+  });
+  ASSERT_FALSE(h.failed("odom"));
+  ASSERT_FALSE(diag.empty());
+  const auto& d = *diag.back().msg;
+  // 60 per frame; frames before the IMU initialisation are not processed.
+  EXPECT_GE(counter(d, "points_refused"), 60 * (edited / 2)) << edited << " frames";
+  EXPECT_LE(counter(d, "points_refused"), 60 * edited);
+  EXPECT_EQ(counter(d, "frames_malformed"), 0);
+  ASSERT_FALSE(odom.empty());
+  const auto& last = *odom.back().msg;
+  const Pose P = traj(from_msg(last.header().stamp()).sec());
+  EXPECT_LT(
+      (to_eigen(last.pose().pose()).translation() - (P.p + P.R * Eigen::Vector3d(0, 0, -0.175)))
+          .norm(),
+      0.03);
 }

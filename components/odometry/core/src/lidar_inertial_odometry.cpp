@@ -541,6 +541,7 @@ FrameResult LidarInertialOdometry::add_frame(const LidarFrame& f, double arrival
         set_health(Health::Ok, "");
     }
   }
+  cnt_.points_refused = static_cast<long>(down_.refused() + map_.refused_points());
   reset_fast();
   res.health = health_;
   res.state = state_;

@@ -90,6 +90,9 @@ struct LioCounters {
   long frames{0}, frames_ok{0}, frames_before_init{0}, frames_time_backwards{0}, frames_too_few{0},
       frames_no_match{0}, frames_clock_mismatch{0}, frames_lidar_only{0}, frames_degenerate{0};
   long degraded_events{0}, recoveries{0}, reinits{0}, divergences{0};
+  /// Points dropped for having no voxel (not finite, or beyond VoxelMap::kKeyRange voxels):
+  /// by the downsampling, and by the map (a registered point out of its reach).
+  long points_refused{0};
 };
 
 const char* to_string(FrameResult::Status s);
