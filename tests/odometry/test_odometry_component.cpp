@@ -50,6 +50,13 @@ double counter(const msg::Diagnostics& d, const std::string& name) {
   return -1;
 }
 
+/// [m] Distance of an odom pose from the true pivot (0.175 m below the LiDAR) at its stamp.
+double pivot_error(const Trajectory& traj, const nav_msgs::msg::Odometry& m) {
+  const Pose P = traj(from_msg(m.header().stamp()).sec());
+  return (to_eigen(m.pose().pose()).translation() - (P.p + P.R * Eigen::Vector3d(0, 0, -0.175)))
+      .norm();
+}
+
 /// Drive the harness for T seconds; frames in [drop_from, drop_to) are not sent; `edit` may
 /// change each frame before it is sent.
 void drive(peral::testing::Harness& h, const Trajectory& traj, double T, double drop_from = 1e9,
@@ -197,12 +204,7 @@ TEST(OdometryComponent, ImuGapAndStaleFramesAreCountedNotFatal) {
   EXPECT_EQ(counter(d, "frames_time_backwards"), backwards0 + 1);
   EXPECT_NE(d.text().find("malformed"), std::string::npos);
   EXPECT_EQ(counter(d, "frames_malformed"), 1);
-  const auto& last = *odom.back().msg;
-  const Pose P = traj(from_msg(last.header().stamp()).sec());
-  EXPECT_LT(
-      (to_eigen(last.pose().pose()).translation() - (P.p + P.R * Eigen::Vector3d(0, 0, -0.175)))
-          .norm(),
-      0.03);
+  EXPECT_LT(pivot_error(traj, *odom.back().msg), 0.03);
 }
 
 TEST(OdometryComponent, ImuOutageIsReportedDegraded) {
@@ -247,10 +249,5 @@ TEST(OdometryComponent, HostilePointsAreRefusedCountedAndTrackingHolds) {
   EXPECT_LE(counter(d, "points_refused"), 60 * edited);
   EXPECT_EQ(counter(d, "frames_malformed"), 0);
   ASSERT_FALSE(odom.empty());
-  const auto& last = *odom.back().msg;
-  const Pose P = traj(from_msg(last.header().stamp()).sec());
-  EXPECT_LT(
-      (to_eigen(last.pose().pose()).translation() - (P.p + P.R * Eigen::Vector3d(0, 0, -0.175)))
-          .norm(),
-      0.03);
+  EXPECT_LT(pivot_error(traj, *odom.back().msg), 0.03);
 }
