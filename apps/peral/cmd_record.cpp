@@ -81,7 +81,8 @@ int info(const std::string& file) {
             << "\n";
   std::cout << std::left << std::setw(24) << "topic" << std::setw(34) << "type" << std::right
             << std::setw(10) << "messages" << std::setw(10) << "MB" << std::setw(10) << "kB/msg"
-            << std::setw(10) << "rate [Hz]\n";
+            << std::setw(11) << "rate [Hz]"
+            << "\n";
   for (const auto& [id, t] : per) {
     auto ch = r.channels().find(id);
     std::string topic = ch != r.channels().end() ? ch->second.topic : "?";
@@ -93,7 +94,7 @@ int info(const std::string& file) {
     std::cout << std::left << std::setw(24) << topic << std::setw(34) << type << std::right
               << std::setw(10) << t.messages << std::setw(10) << std::setprecision(2)
               << 1e-6 * double(t.bytes) << std::setw(10) << std::setprecision(1)
-              << 1e-3 * double(t.bytes) / double(t.messages) << std::setw(10)
+              << 1e-3 * double(t.bytes) / double(t.messages) << std::setw(11)
               << std::setprecision(2) << (tspan > 0 ? double(t.messages - 1) / tspan : 0.0) << "\n";
   }
   return st.state == recording::McapReadStatus::State::Error ? 1 : 0;

@@ -29,7 +29,7 @@ set(PERAL_GCC12_FALSE_POSITIVES -Wno-stringop-overflow -Wno-stringop-overread -W
 target_compile_options(peral_recording_core PRIVATE ${PERAL_GCC12_FALSE_POSITIVES})
 
 # DDS-aware part: CDR (de)serialization and typed pub/sub of every PERAL type.
-add_library(peral_recording STATIC src/recordable_types.cpp)
+add_library(peral_recording STATIC src/recordable_types.cpp src/topic_writer.cpp src/topic_reader.cpp)
 add_library(peral::recording ALIAS peral_recording)
 target_include_directories(peral_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(peral_recording PUBLIC peral::sdk peral::recording_core)

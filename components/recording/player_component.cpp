@@ -2,11 +2,14 @@
 // data. On the sim clock each message goes out at its recorded log_time (a lockstep host then
 // runs as fast as the CPU allows, and a recording made in a lockstep run replays at the very
 // instants it was made); on the system clock at the recorded spacing divided by `rate`.
+#include <map>
 #include <set>
 
 #include "peral/component.hpp"
+#include "peral/msgs.hpp"
 #include "peral/recording/mcap_reader.hpp"
 #include "peral/recording/recordable_types.hpp"
+#include "peral/recording/topic_reader.hpp"
 
 namespace peral::recording {
 
@@ -38,15 +41,14 @@ class PlayerComponent : public Component {
     while (scan.next(m)) {}
     if (scan.status().state == McapReadStatus::State::Error)
       ctx.fail_param("file", scan.status().error);
-    std::set<std::string> wanted(cfg_.topics.begin(), cfg_.topics.end());
+    const std::set<std::string> wanted(cfg_.topics.begin(), cfg_.topics.end());
+    std::set<std::string> missing = wanted;
     for (auto& [id, ch] : scan.channels()) {
-      std::string topic = ch.topic.size() > 1 && ch.topic[0] == '/' ? ch.topic.substr(1) : ch.topic;
+      const std::string topic = TopicReader::ros_topic(ch);
       if (!wanted.empty() && !wanted.count(topic)) continue;
-      auto s = scan.schemas().find(ch.schema_id);
-      const RecordableType* rt = s == scan.schemas().end() || ch.message_encoding != "cdr"
-                                     ? nullptr
-                                     : find_recordable(s->second.name);
+      const RecordableType* rt = TopicReader::channel_type(scan, ch);
       if (!rt) {
+        auto s = scan.schemas().find(ch.schema_id);
         ctx.log().warn("{}: channel {} ({}) is not a PERAL type over CDR: skipped", cfg_.file,
                        ch.topic, s == scan.schemas().end() ? "no schema" : s->second.name);
         continue;
@@ -54,9 +56,21 @@ class PlayerComponent : public Component {
       const KnownTopic* known = find_known_topic(topic);
       Qos qos = known && known->ros2_type == rt->ros2_name ? known->qos : Qos::state();
       channels_[id] = {rt, rt->advertise(ctx, topic, qos)};
-      wanted.erase(topic);
+      missing.erase(topic);
     }
-    for (auto& t : wanted) ctx.log().warn("{}: no channel for topic '{}'", cfg_.file, t);
+    for (auto& t : missing) ctx.log().warn("{}: no channel for topic '{}'", cfg_.file, t);
+    // The components' last word, said when the recording ends: a replay that produced nothing
+    // (an odometry that never initialised, say) then says why instead of ending quietly.
+    bool plays_diagnostics = false;
+    for (auto& [id, ch] : scan.channels())
+      plays_diagnostics |= channels_.count(id) && TopicReader::ros_topic(ch) == "diagnostics";
+    if (!plays_diagnostics)
+      ctx.subscribe<msg::Diagnostics>(
+          "diagnostics",
+          [this](const std::shared_ptr<const msg::Diagnostics>& d) {
+            last_word_[d->component()] = {d->level(), d->text()};
+          },
+          Qos::state(50));
     if (!reader_.open(cfg_.file, &err)) ctx.fail_param("file", err);
     ctx.timer(cfg_.tick, [this] { release(); });
   }
@@ -75,6 +89,11 @@ class PlayerComponent : public Component {
       if (cfg_.exit_at_end && !asked_) {
         asked_ = true;
         ctx_->log().info("played {} messages from {} ({} undecodable)", played_, cfg_.file, bad_);
+        for (const auto& [component, word] : last_word_)
+          if (word.first >= msg::Diagnostics_Constants::WARN)
+            ctx_->log().warn("at the end of the recording {} reports {}: {}", component,
+                             word.first >= msg::Diagnostics_Constants::ERROR ? "ERROR" : "WARN",
+                             word.second);
         ctx_->request_shutdown("recording played");
       }
       return;
@@ -129,6 +148,7 @@ class PlayerComponent : public Component {
   bool have_next_{false}, done_{false}, asked_{false}, origin_set_{false};
   std::int64_t first_log_{0}, start_{0};
   std::uint64_t played_{0}, bad_{0};
+  std::map<std::string, std::pair<std::uint8_t, std::string>> last_word_;  // level, text
 };
 
 }  // namespace peral::recording

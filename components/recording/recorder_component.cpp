@@ -3,12 +3,11 @@
 // station (`peral record`). log_time = the host clock when the message arrives (sim time in a
 // lockstep run, so `peral play` can replay it at the same instants).
 #include <chrono>
-#include <map>
+#include <set>
 
 #include "peral/component.hpp"
-#include "peral/recording/mcap_writer.hpp"
 #include "peral/recording/recordable_types.hpp"
-#include "peral/recording/ros2msg.hpp"
+#include "peral/recording/topic_writer.hpp"
 
 namespace peral::recording {
 
@@ -34,7 +33,7 @@ class RecorderComponent : public Component {
       o.chunk_size = cfg_.chunk_size;
       if (!writer_.open(cfg_.out, o, &err)) ctx.fail_param("out", err);
     }
-    std::map<std::string, std::uint16_t> schema_ids;
+    std::set<std::string> listed;
     for (auto& spec : cfg_.topics) {
       auto colon = spec.find(':');
       std::string topic = spec.substr(0, colon);
@@ -52,16 +51,12 @@ class RecorderComponent : public Component {
       Qos qos = known && known->ros2_type == rt->ros2_name ? known->qos : Qos::sensor(50);
       qos.depth = std::max(qos.depth, 100);
       std::uint16_t channel = 0;
-      if (!ctx.dry_run()) {
-        auto [it, fresh] = schema_ids.emplace(rt->ros2_name, 0);
-        if (fresh)
-          it->second = writer_.add_schema(rt->ros2_name, "ros2msg",
-                                          builtin_ros2msg_catalog().schema(rt->ros2_name));
-        channel = writer_.add_channel(it->second, dds_topic(topic), "cdr",
-                                      {{"offered_qos_profiles", ""}});
-      }
-      rt->subscribe(ctx, topic, qos, [this, rt, channel](const std::shared_ptr<const void>& m) {
-        record(*rt, channel, m.get());
+      if (!listed.insert(topic).second)
+        ctx.fail_param("topics", "topic '" + topic + "' is listed twice");
+      if (!ctx.dry_run() && (channel = writer_.channel(topic, *rt)) == 0)
+        ctx.fail_param("topics", "too many topics or types for one MCAP file (65535)");
+      rt->subscribe(ctx, topic, qos, [this, channel](const std::shared_ptr<const void>& m) {
+        record(channel, m.get());
       });
     }
     ctx.timer(cfg_.flush_period, [this] { writer_.flush(); });
@@ -88,28 +83,17 @@ class RecorderComponent : public Component {
   }
 
  private:
-  // ROS 2 tools name DDS topics rt/<name> but bags and MCAP files store the ROS name, /<name>.
-  static std::string dds_topic(const std::string& t) {
-    return t.empty() || t[0] == '/' ? t : "/" + t;
-  }
-
-  void record(const RecordableType& rt, std::uint16_t channel, const void* msg) {
+  void record(std::uint16_t channel, const void* msg) {
     if (!writer_.is_open()) return;
     auto t0 = std::chrono::steady_clock::now();
-    if (!rt.to_cdr(msg, buf_)) {
-      ++failed_;
-      return;
-    }
     auto now = static_cast<std::uint64_t>(std::max<std::int64_t>(0, ctx_->now().ns));
-    writer_.write(channel, seq_[channel]++, now, now, buf_.data(), buf_.size());
+    if (!writer_.write(channel, msg, now)) ++failed_;
     write_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
   Context* ctx_{nullptr};
   Config cfg_;
-  McapWriter writer_;
-  std::vector<std::uint8_t> buf_;
-  std::map<std::uint16_t, std::uint32_t> seq_;
+  TopicWriter writer_;
   std::uint64_t failed_{0};
   double write_seconds_{0};
   std::chrono::steady_clock::time_point wall_start_{};

@@ -36,4 +36,4 @@ peral_warnings(peral_station_core)
 
 peral_component(TYPE station SOURCES station_component.cpp LIBS peral::station_core peral::util)
 peral_component(TYPE cloud_preview SOURCES cloud_preview_component.cpp LIBS peral::station_core)
-peral_component(TYPE timing_probe SOURCES timing_probe_component.cpp)
+peral_component(TYPE timing_probe SOURCES timing_probe_component.cpp LIBS peral::util)

@@ -7,7 +7,6 @@
 // to cmd/manual (the controller's override timeout applies).
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -20,6 +19,7 @@
 #include "peral/station/http_server.hpp"
 #include "peral/station/station_state.hpp"
 #include "peral/station/web_assets.hpp"
+#include "peral/util/atomic_file.hpp"
 #include "peral/util/octree_bytes.hpp"
 
 namespace peral::station {
@@ -307,19 +307,19 @@ class StationComponent : public Component {
   }
 
   // map/octomap carries OcTree::writeBinaryData bytes; rebuild the tree to write a proper .bt
-  // (its header holds the node count), to a temp file renamed into place.
+  // (its header holds the node count), atomically: a reader never sees half a map.
   void save(const peral::msg::Octomap& m) {
     if (cfg_.map_out.empty()) return;
     octomap::OcTree tree(m.resolution());
     std::istringstream in(
         std::string(reinterpret_cast<const char*>(m.data().data()), m.data().size()));
     tree.readBinaryData(in);
-    auto tmp = cfg_.map_out + ".tmp";
-    if (!tree.writeBinary(tmp)) {
-      ctx_->log().error("cannot write {}", tmp);
+    std::string why;
+    if (!util::write_atomically(
+            cfg_.map_out, [&](std::ostream& out) { return tree.writeBinary(out); }, &why)) {
+      ctx_->log().error("cannot write {}: {}", cfg_.map_out, why);
       return;
     }
-    std::filesystem::rename(tmp, cfg_.map_out);
     ++maps_saved_;
   }
 

@@ -6,12 +6,13 @@
 // run compares e.g. a live station with the same station killed at that moment.
 #include <algorithm>
 #include <chrono>
-#include <fstream>
 #include <map>
+#include <sstream>
 
 #include "peral/component.hpp"
 #include "peral/convert.hpp"
 #include "peral/msgs.hpp"
+#include "peral/util/atomic_file.hpp"
 
 namespace peral::station {
 
@@ -74,8 +75,10 @@ class TimingProbeComponent : public Component {
       summarise(split_at_, 1e300, "_after", s);
     }
     if (out_.empty()) return;
-    std::ofstream f(out_);
-    for (auto& [k, v] : s) f << k << " " << v << "\n";
+    std::ostringstream text;
+    for (auto& [k, v] : s) text << k << " " << v << "\n";
+    if (std::string why; !util::write_file_atomic(out_, text.str(), &why))
+      ctx_->log().error("timing probe: {}", why);
   }
 
  private:

@@ -7,18 +7,24 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <thread>
 
 #include "peral/recording/mcap_reader.hpp"
+#include "peral/recording/mcap_writer.hpp"
+#include "peral/util/pcd.hpp"
 #include "process.hpp"
 
 namespace fs = std::filesystem;
 using peral::recording::McapMessage;
 using peral::recording::McapReader;
 using peral::recording::McapReadStatus;
+using peral::recording::McapWriter;
 using peral::testing::slurp;
 using peral::testing::spawn;
 using peral::testing::wait_exit;
@@ -71,6 +77,71 @@ ReadBack read_back(const fs::path& p) {
   return r;
 }
 
+// The payloads of one channel, in file order.
+std::vector<std::vector<std::uint8_t>> payloads(const fs::path& p, const std::string& topic) {
+  std::vector<std::vector<std::uint8_t>> out;
+  McapReader reader;
+  std::string err;
+  if (!reader.open(p.string(), &err)) return out;
+  McapMessage m;
+  while (reader.next(m))
+    if (reader.channels().at(m.channel_id).topic == topic) out.push_back(std::move(m.data));
+  return out;
+}
+
+// N of the last "map saved ... (N frames)" line of a log, -1 when there is none.
+int frames_mapped(const std::string& log) {
+  const auto at = log.rfind("map saved to ");
+  if (at == std::string::npos) return -1;
+  const auto open = log.find('(', at);
+  return open == std::string::npos ? -1 : std::atoi(log.c_str() + open + 1);
+}
+
+// Occupied voxels of a mapping .pcd (voxel centres, keyed to the millimetre).
+std::set<std::array<long, 3>> voxels(const fs::path& pcd) {
+  std::set<std::array<long, 3>> out;
+  for (const auto& p : peral::util::read_pcd(pcd.string()).points)
+    out.insert({std::lround(p.x() * 1e3), std::lround(p.y() * 1e3), std::lround(p.z() * 1e3)});
+  return out;
+}
+
+// |A and B| / |A or B|.
+double jaccard(const std::set<std::array<long, 3>>& a, const std::set<std::array<long, 3>>& b) {
+  std::size_t both = 0;
+  for (const auto& k : a) both += b.count(k);
+  const std::size_t either = a.size() + b.size() - both;
+  return either ? double(both) / double(either) : 1.0;
+}
+
+// Copy the messages of `in` from `from_s` seconds after its first log_time on into `out`, as a
+// recorder started that late would have written them.
+void copy_from(const fs::path& in, const fs::path& out, double from_s) {
+  McapReader r;
+  McapWriter w;
+  std::string err;
+  ASSERT_TRUE(r.open(in.string(), &err)) << err;
+  ASSERT_TRUE(w.open(out.string(), {}, &err)) << err;
+  std::map<std::uint16_t, std::uint16_t> schema, channel;
+  McapMessage m;
+  std::uint64_t first = 0;
+  while (r.next(m)) {
+    if (first == 0) first = m.log_time;
+    if (double(m.log_time - first) < from_s * 1e9) continue;
+    if (!channel.count(m.channel_id)) {
+      const auto& ch = r.channels().at(m.channel_id);
+      if (!schema.count(ch.schema_id)) {
+        const auto& sc = r.schemas().at(ch.schema_id);
+        schema[ch.schema_id] = w.add_schema(sc.name, sc.encoding, sc.data);
+      }
+      channel[m.channel_id] =
+          w.add_channel(schema[ch.schema_id], ch.topic, ch.message_encoding, ch.metadata);
+    }
+    w.write(channel[m.channel_id], m.sequence, m.log_time, m.publish_time, m.data.data(),
+            m.data.size());
+  }
+  ASSERT_TRUE(w.close()) << w.error();
+}
+
 // The independent reader's JSON line, or "" when node or its packages are missing.
 std::string node_check(const fs::path& file, bool stream, std::string* why) {
   if (!fs::exists("/usr/bin/node") && std::system("command -v node >/dev/null 2>&1") != 0)
@@ -112,7 +183,9 @@ TEST_F(Recording, PlayIntoOdometryAndMappingGivesTheSameMap) {
       << ", topics: [lidar/raw, imu, odom, drive/wheels, map/stats, controller/excitation]}}\n";
   std::ofstream(kDir / "replay.yaml")
       << "host: {name: replay, clock: sim, dds: false}\ncomponents:\n"
-      << stack((kDir / "b").string());
+      << stack((kDir / "b").string())
+      << "  - {name: rec, type: recorder, params: {out: " << (kDir / "replay.mcap").string()
+      << ", topics: [odom]}}\n";
   ASSERT_EQ(run({kPeral, "run", (kDir / "original.yaml").string(), "--for", "8"}, "original.log"),
             0)
       << slurp(kDir / "original.log");
@@ -131,6 +204,12 @@ TEST_F(Recording, PlayIntoOdometryAndMappingGivesTheSameMap) {
   ASSERT_GT(a.size(), 1000u) << slurp(kDir / "original.log");
   EXPECT_EQ(a.size(), b.size()) << slurp(kDir / "replay.log");
   EXPECT_TRUE(a == b) << "replayed map differs from the recorded run's";
+  // The odometry reruns to the same estimates: every odom message equal, byte for byte.
+  const auto odom_a = payloads(kDir / "run.mcap", "/odom"),
+             odom_b = payloads(kDir / "replay.mcap", "/odom");
+  EXPECT_GT(odom_a.size(), 60u) << "about 10 Hz for 8 s";
+  EXPECT_EQ(odom_a.size(), odom_b.size());
+  EXPECT_TRUE(odom_a == odom_b) << "replayed odometry differs from the recorded run's";
 
   // Independent reader: Foxglove's @mcap/core, indexed (summary, chunk indexes, CRCs).
   std::string why;
@@ -200,4 +279,79 @@ TEST_F(Recording, RecordOverDdsClosesOnSigintAndSurvivesAKill) {
   js = node_check(kDir / "clean.mcap", false, &why);
   EXPECT_NE(js.find("\"messages\":" + std::to_string(clean.messages) + ","), std::string::npos)
       << js << why;
+}
+
+// A robot on the system clock (log_time and header stamps since 1970), recorded over DDS by
+// `peral record` from before it moves, replays into a lockstep odometry + mapping: the player
+// starts the recording at the sim clock's start, and the map is the robot's own. A recording
+// that starts while the robot moves cannot initialise the odometry (it needs 0.5 s of IMU at
+// rest at initial_pose): the replay maps nothing, and the player says why at the end.
+TEST_F(Recording, WallClockRecordingReplaysIntoLockstepOdometryAndMapping) {
+  const int domain = 60 + (::getpid() + 75) % 150;
+  std::ofstream(kDir / "wall_robot.yaml")
+      << "host: {name: robot, domain_id: " << domain
+      << ", clock: system}\n"
+         "components:\n"
+         "  - {name: sim, type: sim, params: {world: lab, platform: sphere}}\n"
+      << stack((kDir / "wall_a").string())
+      // start_delay: the robot stays at rest for 4 s, so the recorder has matched it well before
+      // it moves, even on a loaded machine.
+      << "  - {name: planner, type: planner, params: {mode: trajectory, shape: figure8, speed: "
+         "0.5, origin_from_odom: true, start_delay: 4}}\n"
+         "  - {name: controller, type: controller, params: {mode: trajectory, excitation: "
+         "fixed}}\n";
+  std::ofstream(kDir / "wall_replay.yaml")
+      << "host: {name: replay, clock: sim, dds: false}\ncomponents:\n"
+      << stack((kDir / "wall_b").string());
+  const fs::path file = kDir / "wall.mcap";
+  pid_t rec = spawn({kPeral, "record", "lidar/raw", "imu", "--out", file.string(), "--domain",
+                     std::to_string(domain)},
+                    kDir / "wall_record.log");
+  // The recorder has its readers once its file exists (the recorder component opened it).
+  for (auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+       !fs::exists(file) && std::chrono::steady_clock::now() < end;)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(fs::exists(file)) << slurp(kDir / "wall_record.log");
+  EXPECT_EQ(
+      run({kPeral, "run", (kDir / "wall_robot.yaml").string(), "--for", "14"}, "wall_robot.log"), 0)
+      << slurp(kDir / "wall_robot.log");
+  ::kill(rec, SIGINT);
+  ASSERT_EQ(wait_exit(rec), 0) << slurp(kDir / "wall_record.log");
+  auto rb = read_back(file);
+  ASSERT_TRUE(rb.status.footer_ok) << rb.status.error;
+  EXPECT_GT(rb.per_topic["/lidar/raw"], 100u) << "10 Hz for 14 s";
+
+  ASSERT_EQ(run({kPeral, "play", file.string(), "--config", (kDir / "wall_replay.yaml").string(),
+                 "--topics", "lidar/raw", "imu"},
+                "wall_replay.log"),
+            0)
+      << slurp(kDir / "wall_replay.log");
+  const std::string robot_log = slurp(kDir / "wall_robot.log"),
+                    replay_log = slurp(kDir / "wall_replay.log");
+  const int robot_frames = frames_mapped(robot_log), replay_frames = frames_mapped(replay_log);
+  ASSERT_GT(robot_frames, 100) << robot_log;
+  // Tolerance: the recorder may match the robot's writers a few frames after the robot's own
+  // mapping starts (discovery), and a best-effort frame may be lost in transit; each missing
+  // frame changes a few voxels of the map.
+  EXPECT_GE(replay_frames, robot_frames - 5) << replay_log;
+  EXPECT_LE(replay_frames, robot_frames) << replay_log;
+  const auto a = voxels(kDir / "wall_a.pcd"), b = voxels(kDir / "wall_b.pcd");
+  ASSERT_GT(a.size(), 10000u);
+  const double same = jaccard(a, b);
+  std::printf("robot %d frames, %zu voxels; replay %d frames, %zu voxels; shared %.4f\n",
+              robot_frames, a.size(), replay_frames, b.size(), same);
+  EXPECT_GE(same, 0.95) << "occupied voxels shared by the robot's and the replayed map";
+
+  // The same recording from 9 s on: the robot is moving (it started at ~4.5 s).
+  copy_from(file, kDir / "late.mcap", 9.0);
+  ASSERT_EQ(run({kPeral, "play", (kDir / "late.mcap").string(), "--config",
+                 (kDir / "wall_replay.yaml").string(), "--topics", "lidar/raw", "imu"},
+                "late_replay.log"),
+            0);
+  const std::string late_log = slurp(kDir / "late_replay.log");
+  EXPECT_EQ(frames_mapped(late_log), 0) << late_log;
+  EXPECT_NE(late_log.find("at the end of the recording odometry reports WARN: waiting for a "
+                          "stationary IMU interval"),
+            std::string::npos)
+      << late_log;
 }
