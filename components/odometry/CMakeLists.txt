@@ -10,8 +10,7 @@ add_library(peral_odometry_core STATIC
   core/src/stamp_monitor.cpp
   core/src/frame_sync.cpp
   core/src/degeneracy.cpp
-  core/src/lidar_inertial_odometry.cpp
-  core/src/recording.cpp)
+  core/src/lidar_inertial_odometry.cpp)
 add_library(peral::odometry_core ALIAS peral_odometry_core)
 target_include_directories(peral_odometry_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_link_libraries(peral_odometry_core PUBLIC Eigen3::Eigen)

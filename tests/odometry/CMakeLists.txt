@@ -14,10 +14,11 @@ if(TARGET peral::test_support)
     LIBS peral::test_support peral_odometry_testdata)
 endif()
 
-# Closed tests on simulator recordings (recorded once into <build>/odometry_recordings).
-if(TARGET peral::sim_core)
-  add_library(peral_odometry_simrec STATIC sim_recordings.cpp lio_replay.cpp)
-  target_link_libraries(peral_odometry_simrec PUBLIC peral::odometry_core PRIVATE peral::sim_core)
+# Closed tests on simulator recordings (MCAP, recorded once into <build>/odometry_recordings).
+if(TARGET peral::sim_core AND TARGET peral::recording)
+  add_library(peral_odometry_simrec STATIC sim_run.cpp sim_recordings.cpp lio_replay.cpp)
+  target_link_libraries(peral_odometry_simrec PUBLIC peral::odometry_core
+    PRIVATE peral::sim_core peral::recording)
   target_include_directories(peral_odometry_simrec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(peral_odometry_simrec PRIVATE PERAL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   peral_warnings(peral_odometry_simrec)
@@ -26,7 +27,9 @@ if(TARGET peral::sim_core)
   peral_warnings(odometry_record)
   peral_test(test_odometry_sim SOURCES test_odometry_sim.cpp LIBS peral_odometry_simrec)
   if(TARGET peral::test_support)
+    # The recording is played by the player plugin, as `peral play` does.
     peral_test(test_odometry_pipeline SOURCES test_odometry_pipeline.cpp LIBS peral::test_support peral_odometry_simrec)
+    add_dependencies(test_odometry_pipeline peral_component_player)
   endif()
   peral_benchmark(bench_odometry SOURCES bench_odometry.cpp LIBS peral_odometry_simrec)
 endif()

@@ -21,8 +21,8 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-const Recording& recording_with(int points_per_frame) {
-  static std::map<int, Recording> cache;
+const SimRun& recording_with(int points_per_frame) {
+  static std::map<int, SimRun> cache;
   auto it = cache.find(points_per_frame);
   if (it != cache.end()) return it->second;
   if (points_per_frame == 20000) return cache[20000] = cached_recording("lab_fig8_exc_on");
@@ -33,7 +33,7 @@ const Recording& recording_with(int points_per_frame) {
 }
 
 // One benchmark iteration = one whole replay; per-frame statistics go into counters.
-void run_frames(benchmark::State& state, const Recording& rec) {
+void run_frames(benchmark::State& state, const SimRun& rec) {
   std::vector<double> total, deskew, down, search, update, pts, used;
   ReplayScore sc;
   for (auto _ : state) {
@@ -83,7 +83,7 @@ void BM_MapMemoryLab10min(benchmark::State& state) {
     std::vector<ImuSample> imu;
     std::size_t peak = 0;
     std::vector<double> total;
-    simulate(s, 1, false, [&](const Recording& chunk) {
+    simulate(s, 1, false, [&](const SimRun& chunk) {
       if (!lio) {
         cfg.initial_lidar_pose =
             chunk.truth.empty() ? Eigen::Isometry3d::Identity() : chunk.truth.front().lidar;

@@ -8,7 +8,7 @@
 
 namespace peral::odometry::test {
 
-ReplayScore replay(const Recording& rec, LioConfig cfg, const Eigen::Vector3d& pivot_in_lidar,
+ReplayScore replay(const SimRun& rec, LioConfig cfg, const Eigen::Vector3d& pivot_in_lidar,
                    const std::function<void(const FrameResult&)>& on_frame) {
   cfg.initial_lidar_pose = rec.initial_lidar;
   LidarInertialOdometry lio(cfg);
@@ -29,7 +29,7 @@ ReplayScore replay(const Recording& rec, LioConfig cfg, const Eigen::Vector3d& p
     const TruthSample truth = rec.truth_at(r.state.t);
     const Eigen::Isometry3d L = lio.lidar_pose(r.state);
     const Eigen::Vector3d pivot = L * pivot_in_lidar;
-    const double e = (pivot - truth.pivot).norm();
+    const double e = (pivot - truth.pivot()).norm();
     se += e * e;
     sa +=
         std::pow(so3_log(truth.lidar.rotation().transpose() * L.rotation()).norm() * 180 / M_PI, 2);
@@ -38,12 +38,12 @@ ReplayScore replay(const Recording& rec, LioConfig cfg, const Eigen::Vector3d& p
       std::printf(
           "  t=%.2f err %.3f m, inliers %d/%d iters %d, est %.3f %.3f %.3f true %.3f %.3f %.3f\n",
           r.state.t, e, r.inliers, r.points_used, r.iterations, pivot.x(), pivot.y(), pivot.z(),
-          truth.pivot.x(), truth.pivot.y(), truth.pivot.z());
+          truth.pivot().x(), truth.pivot().y(), truth.pivot().z());
     sc.ate_max = std::max(sc.ate_max, e);
     sc.end_error = e;
   }
   for (std::size_t k = 1; k < rec.truth.size(); ++k)
-    sc.distance += (rec.truth[k].pivot - rec.truth[k - 1].pivot).norm();
+    sc.distance += (rec.truth[k].pivot() - rec.truth[k - 1].pivot()).norm();
   sc.ate_rmse = n ? std::sqrt(se / n) : 1e9;
   sc.att_rmse_deg = n ? std::sqrt(sa / n) : 1e9;
   return sc;

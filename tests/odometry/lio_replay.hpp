@@ -3,7 +3,7 @@
 #include <functional>
 
 #include "peral/odometry/lidar_inertial_odometry.hpp"
-#include "peral/odometry/recording.hpp"
+#include "sim_run.hpp"
 
 namespace peral::odometry::test {
 
@@ -19,7 +19,7 @@ struct ReplayScore {
 /// `on_frame` sees each result (e.g. for timing). pivot_in_lidar as the odom output uses.
 // Default pivot: the sphere's shell centre, 0.047 m below its MID360 optical centre
 // (components/sim/PLATFORMS.md).
-ReplayScore replay(const Recording& rec, LioConfig cfg,
+ReplayScore replay(const SimRun& rec, LioConfig cfg,
                    const Eigen::Vector3d& pivot_in_lidar = {0, 0, -0.047},
                    const std::function<void(const FrameResult&)>& on_frame = {});
 

@@ -1,5 +1,6 @@
-// odometry_record: write a simulator scenario to a recording file.
-//   odometry_record lab_fig8_exc_on out.rec
+// odometry_record: record a simulator scenario to an MCAP file (imu, lidar/raw,
+// sim/ground_truth), which `peral play` can feed to a host:
+//   odometry_record lab_fig8_exc_on out.mcap
 #include <cstdio>
 #include <exception>
 
@@ -7,12 +8,12 @@
 
 int main(int argc, char** argv) {
   if (argc != 3) {
-    std::fprintf(stderr, "usage: %s SCENARIO FILE.rec\n", argv[0]);
+    std::fprintf(stderr, "usage: %s SCENARIO FILE.mcap\n", argv[0]);
     return 2;
   }
   try {
-    const auto rec = peral::odometry::test::simulate(peral::odometry::test::scenario(argv[1]), 1);
-    rec.save(argv[2]);
+    peral::odometry::test::record(peral::odometry::test::scenario(argv[1]), 1, argv[2]);
+    const auto rec = peral::odometry::test::load_recording(argv[2]);
     std::printf("%s: %zu IMU samples, %zu frames, %zu truth samples\n", argv[2], rec.imu.size(),
                 rec.frames.size(), rec.truth.size());
   } catch (const std::exception& e) {

@@ -2,10 +2,13 @@
 // Simulator recordings for the closed odometry tests and benchmarks (needs peral::sim_core).
 // Scenarios drive the sphere open-loop: wheel speeds for a path, optionally with a bounded,
 // non-periodic excitation added to the forward speed (what the controller's shaper does).
+// A recording is an MCAP file of the topics the sim component publishes (imu, lidar/raw,
+// sim/ground_truth: ros2msg schemas, CDR), so `peral play` feeds it to any host, Foxglove opens
+// it, and `peral record` files of a robot load here too.
 #include <functional>
 #include <string>
 
-#include "peral/odometry/recording.hpp"
+#include "sim_run.hpp"
 
 namespace peral::odometry::test {
 
@@ -31,12 +34,25 @@ struct Scenario {
 /// ms late).
 Scenario scenario(const std::string& name);
 
-/// Run the simulator; `sink` receives each chunk (IMU, truth, frames) as produced. When
-/// `keep` is true the whole run is also returned.
-Recording simulate(const Scenario& s, std::uint64_t seed, bool keep = true,
-                   const std::function<void(const Recording& chunk)>& sink = {});
+/// Run the simulator; `sink` receives each 10 ms step (IMU, truth, frames) as produced; the
+/// first chunk is the state at t = 0 (one truth sample). When `keep` is true the whole run is
+/// also returned.
+SimRun simulate(const Scenario& s, std::uint64_t seed, bool keep = true,
+                const std::function<void(const SimRun& chunk)>& sink = {});
 
-/// Load `<build>/odometry_recordings/<name>.rec`, generating and saving it first if absent.
-Recording cached_recording(const std::string& name);
+/// Simulate `s` into an MCAP recording at `path`: imu, lidar/raw and sim/ground_truth as the sim
+/// component publishes them, each logged at the end of the 10 ms step that produced it (the
+/// truth at t = 0 first). Throws std::runtime_error naming the file on I/O errors.
+void record(const Scenario& s, std::uint64_t seed, const std::string& path);
+
+/// A recording with imu, lidar/raw and sim/ground_truth (stamps in seconds of its clock).
+/// Throws std::runtime_error naming the file when it is unreadable, truncated or lacks one.
+SimRun load_recording(const std::string& path);
+
+/// `<build>/odometry_recordings/<name>.mcap` (scenario `name`, seed 1), recorded first when
+/// absent or not closed; parallel test processes wait for the one that records it.
+std::string cached_recording_path(const std::string& name);
+/// load_recording(cached_recording_path(name)).
+SimRun cached_recording(const std::string& name);
 
 }  // namespace peral::odometry::test

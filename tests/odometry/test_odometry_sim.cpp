@@ -9,7 +9,7 @@ using namespace peral::odometry::test;
 
 namespace {
 ReplayScore score(const std::string& name, const LioConfig& cfg = {}) {
-  const Recording rec = cached_recording(name);
+  const SimRun rec = cached_recording(name);
   const ReplayScore s = replay(rec, cfg);
   std::printf(
       "%s: %d/%d frames ok, ATE %.4f m (max %.4f), attitude RMSE %.3f deg, end error %.4f m over "
@@ -62,4 +62,38 @@ TEST(OdometrySim, MountedImuWithConfiguredExtrinsics) {
   EXPECT_LE(with.ate_rmse, 0.03);
   EXPECT_LE(with.att_rmse_deg, 0.5);
   RecordProperty("ate_mounted_m", std::to_string(with.ate_rmse));
+}
+
+// The MCAP recording the tests replay holds the run as the simulator produced it: replayed from
+// the file (stamps in whole nanoseconds, clouds as PointCloud2) the odometry estimates, frame by
+// frame, what it estimates from the simulator's output in memory.
+TEST(OdometrySim, RecordingReplaysLikeTheSimulatorOutput) {
+  const Scenario sc = scenario("lab_fig8_imu_mounted");
+  const SimRun live = simulate(sc, 1);
+  const SimRun file = cached_recording(sc.name);
+  ASSERT_EQ(file.frames.size(), live.frames.size());
+  ASSERT_EQ(file.imu.size(), live.imu.size());
+  ASSERT_EQ(file.truth.size(), live.truth.size());
+  Eigen::Isometry3d imu_in_lidar = Eigen::Isometry3d::Identity();
+  imu_in_lidar.linear() = (Eigen::AngleAxisd(sc.imu_rpy.z(), Eigen::Vector3d::UnitZ()) *
+                           Eigen::AngleAxisd(sc.imu_rpy.y(), Eigen::Vector3d::UnitY()))
+                              .toRotationMatrix();
+  imu_in_lidar.translation() = sc.imu_lever_arm;
+  LioConfig cfg;
+  cfg.lidar_in_body = imu_in_lidar.inverse();
+  cfg.imu_time_offset = -sc.imu_time_offset;
+  std::vector<Eigen::Vector3d> pa, pb;
+  const ReplayScore a =
+      replay(live, cfg, {0, 0, -0.047}, [&](const FrameResult& r) { pa.push_back(r.state.p); });
+  const ReplayScore b =
+      replay(file, cfg, {0, 0, -0.047}, [&](const FrameResult& r) { pb.push_back(r.state.p); });
+  ASSERT_EQ(pa.size(), pb.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, (pa[i] - pb[i]).norm());
+  std::printf(
+      "in memory: %d/%d frames ok, ATE %.6f m; from the file: %d/%d, ATE %.6f m; largest "
+      "position difference %.3g m\n",
+      a.frames_ok, a.frames, a.ate_rmse, b.frames_ok, b.frames, b.ate_rmse, worst);
+  EXPECT_EQ(a.frames_ok, b.frames_ok);
+  EXPECT_LT(worst, 1e-6);
 }
