@@ -70,10 +70,10 @@ class RecorderComponent : public Component {
     auto& s = writer_.stats();
     double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
-    double span = s.messages ? (s.end_time - s.start_time) * 1e-9 : 0;
+    double span = s.messages ? static_cast<double>(s.end_time - s.start_time) * 1e-9 : 0;
     ctx_->log().info("recorded {} messages ({:.1f} MB, {} chunks, {:.1f} s of data) to {}{}",
-                     s.messages, s.bytes_written / 1e6, s.chunks, span, cfg_.out,
-                     ok ? "" : " — " + writer_.error());
+                     s.messages, static_cast<double>(s.bytes_written) / 1e6, s.chunks, span,
+                     cfg_.out, ok ? "" : " — " + writer_.error());
     ctx_->report(ok ? DiagLevel::Ok : DiagLevel::Error, ok ? "recording closed" : writer_.error(),
                  {{"messages", double(s.messages)},
                   {"bytes", double(s.bytes_written)},

@@ -18,6 +18,18 @@ ReplayScore score(const std::string& name, const LioConfig& cfg = {}) {
       s.distance, 100 * s.end_error / std::max(1e-9, s.distance));
   return s;
 }
+// The odometry configured with the extrinsics the scenario placed the simulated IMU with.
+LioConfig mounted_imu_config(const Scenario& sc) {
+  Eigen::Isometry3d imu_in_lidar = Eigen::Isometry3d::Identity();
+  imu_in_lidar.linear() = (Eigen::AngleAxisd(sc.imu_rpy.z(), Eigen::Vector3d::UnitZ()) *
+                           Eigen::AngleAxisd(sc.imu_rpy.y(), Eigen::Vector3d::UnitY()))
+                              .toRotationMatrix();
+  imu_in_lidar.translation() = sc.imu_lever_arm;
+  LioConfig cfg;
+  cfg.lidar_in_body = imu_in_lidar.inverse();
+  cfg.imu_time_offset = -sc.imu_time_offset;
+  return cfg;
+}
 }  // namespace
 
 TEST(OdometrySim, LabFigure8WithExcitation) {
@@ -48,16 +60,8 @@ TEST(OdometrySim, CorridorDriftBelowHalfPercent) {
 // rotation and a 3 ms stamp lag; configured with the matching extrinsics the odometry tracks
 // as well as with an aligned IMU.
 TEST(OdometrySim, MountedImuWithConfiguredExtrinsics) {
-  const Scenario sc = scenario("lab_fig8_imu_mounted");
-  Eigen::Isometry3d imu_in_lidar = Eigen::Isometry3d::Identity();
-  imu_in_lidar.linear() = (Eigen::AngleAxisd(sc.imu_rpy.z(), Eigen::Vector3d::UnitZ()) *
-                           Eigen::AngleAxisd(sc.imu_rpy.y(), Eigen::Vector3d::UnitY()))
-                              .toRotationMatrix();
-  imu_in_lidar.translation() = sc.imu_lever_arm;
-  LioConfig cfg;
-  cfg.lidar_in_body = imu_in_lidar.inverse();
-  cfg.imu_time_offset = -sc.imu_time_offset;
-  const ReplayScore with = score("lab_fig8_imu_mounted", cfg);
+  const ReplayScore with =
+      score("lab_fig8_imu_mounted", mounted_imu_config(scenario("lab_fig8_imu_mounted")));
   EXPECT_GT(with.frames_ok, with.frames - 10);
   EXPECT_LE(with.ate_rmse, 0.03);
   EXPECT_LE(with.att_rmse_deg, 0.5);
@@ -74,14 +78,7 @@ TEST(OdometrySim, RecordingReplaysLikeTheSimulatorOutput) {
   ASSERT_EQ(file.frames.size(), live.frames.size());
   ASSERT_EQ(file.imu.size(), live.imu.size());
   ASSERT_EQ(file.truth.size(), live.truth.size());
-  Eigen::Isometry3d imu_in_lidar = Eigen::Isometry3d::Identity();
-  imu_in_lidar.linear() = (Eigen::AngleAxisd(sc.imu_rpy.z(), Eigen::Vector3d::UnitZ()) *
-                           Eigen::AngleAxisd(sc.imu_rpy.y(), Eigen::Vector3d::UnitY()))
-                              .toRotationMatrix();
-  imu_in_lidar.translation() = sc.imu_lever_arm;
-  LioConfig cfg;
-  cfg.lidar_in_body = imu_in_lidar.inverse();
-  cfg.imu_time_offset = -sc.imu_time_offset;
+  const LioConfig cfg = mounted_imu_config(sc);
   std::vector<Eigen::Vector3d> pa, pb;
   const ReplayScore a =
       replay(live, cfg, {0, 0, -0.047}, [&](const FrameResult& r) { pa.push_back(r.state.p); });

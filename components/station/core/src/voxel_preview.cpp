@@ -37,7 +37,7 @@ VoxelPreviewResult voxel_preview(const std::vector<PreviewPoint>& in, double vox
   std::vector<const Acc*> ordered(cells.size());
   for (auto& [k, a] : cells) ordered[a.order - 1] = &a;  // input order: deterministic output
   const double stride = max_points && ordered.size() > max_points
-                            ? static_cast<double>(ordered.size()) / max_points
+                            ? static_cast<double>(ordered.size()) / static_cast<double>(max_points)
                             : 1.0;
   for (double f = 0; f < static_cast<double>(ordered.size()) && r.points.size() < max_points;
        f += stride) {
