@@ -1,6 +1,6 @@
 # Host config template for experiment runs: the whole simulated stack in one lockstep process.
 # `peral experiment` fills the ${...} placeholders per run (world_file, world, platform,
-# trajectory, seed, run_dir, reference, resolution, duration_s, start_x, start_y,
+# trajectory, seed, run_dir, reference, reference_bt, resolution, duration_s, start_x, start_y,
 # start_yaw_deg, start_yaw_rad), then applies the experiment's overrides (world, platform,
 # trajectory, in that order), forces clock: sim / dds: false / the run's seed, and appends a
 # `metrics` component that writes the run's results into run_dir.
@@ -30,7 +30,9 @@ components:
     type: mapping
     params:
       resolution: 0.05
-      reference: "${reference}"
+      # The survey's octree (.bt beside the PCD, the PCD when there is none): the same voxels,
+      # read without parsing the PCD (which dominated a run's start-up).
+      reference: "${reference_bt}"
       eval_resolution: "${resolution}"
       output: "${run_dir}/map"
       completeness_csv: "${run_dir}/mapping_completeness.csv"

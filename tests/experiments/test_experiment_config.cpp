@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <unistd.h>
 
 #include "peral/experiment/experiment_spec.hpp"
@@ -128,6 +129,28 @@ TEST_F(ExperimentConfig, HostConfigHasOverridesPlaceholdersAndMetrics) {
   // Distinct jobs get distinct domain ids (in case DDS is switched on).
   EXPECT_NE(make_host_config(spec, jobs[0], "/o", "")["host"]["domain_id"].as<int>(),
             make_host_config(spec, jobs[1], "/o", "")["host"]["domain_id"].as<int>());
+}
+
+// ${reference_bt}: the survey's .bt beside the PCD when it exists or is still to be built (the
+// runner builds both together), the PCD itself when only the PCD exists (an older cache).
+TEST_F(ExperimentConfig, ReferenceBtIsTheOctreeBesideThePcd) {
+  std::ifstream in(dir_ / "stack.yaml");
+  std::string stack((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  stack.replace(stack.find("${reference}"), 12, "${reference_bt}");
+  write("stack.yaml", stack);
+  const auto spec = parse_experiment(kGood, write("exp.yaml", kGood));
+  const auto job = expand_jobs(spec).at(0);
+  auto ref_of = [&](const std::string& pcd) {
+    return make_host_config(spec, job, "/o", pcd)["components"][3]["params"]["reference"]
+        .as<std::string>();
+  };
+  const std::string pcd = (dir_ / "lab_0.1.pcd").string(), bt = (dir_ / "lab_0.1.bt").string();
+  EXPECT_EQ(ref_of(pcd), bt);  // neither exists yet
+  write("lab_0.1.pcd", "x");
+  EXPECT_EQ(ref_of(pcd), pcd);  // a PCD without its .bt
+  write("lab_0.1.bt", "x");
+  EXPECT_EQ(ref_of(pcd), bt);
+  EXPECT_EQ(ref_of(""), "");  // no reference
 }
 
 TEST_F(ExperimentConfig, UnknownKeyNamesFileLineAndValidKeys) {

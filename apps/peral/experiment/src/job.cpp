@@ -28,6 +28,18 @@ void merge(YAML::Node base, const YAML::Node& over) {
   }
 }
 
+// The survey as an octree: `peral world reference` writes a .bt beside each PCD, holding exactly
+// the survey points' voxels at the reference resolution. The mapping loads it in a fraction of the
+// PCD's parse time (46 MB for the tactical hall) with the same voxels, so the same results. A
+// PCD without one beside it (an older cache, a real survey) is used as it is.
+std::string reference_octree(const std::string& pcd) {
+  namespace fs = std::filesystem;
+  if (pcd.empty()) return pcd;
+  const fs::path bt = fs::path(pcd).replace_extension(".bt");
+  // Not built yet: the runner builds the PCD and its .bt together before any run starts.
+  return fs::exists(bt) || !fs::exists(pcd) ? bt.string() : pcd;
+}
+
 YAML::Node find_component(YAML::Node comps, const std::string& name) {
   for (auto c : comps)
     if (c["name"].as<std::string>("") == name) return c;
@@ -122,6 +134,7 @@ YAML::Node make_host_config(const ExperimentSpec& spec, const Job& job, const st
                    {"seed", std::to_string(job.seed)},
                    {"run_dir", run_dir},
                    {"reference", reference_file},
+                   {"reference_bt", reference_octree(reference_file)},
                    {"resolution", fmt(spec.reference.resolution)},
                    {"duration_s", fmt(job.duration_s)},
                    {"start_x", fmt(start[0])},

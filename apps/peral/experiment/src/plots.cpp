@@ -252,13 +252,17 @@ class PlotMaker {
     for (const auto& r : results_)
       if (r.job.world == w && r.m.status == "ok") any = any ? any : &r;
     if (!any) return;
-    // The reference file path is in the run's host config (mapping.reference).
+    // The reference file path is in the run's host config (mapping.reference); the mapping may
+    // load the survey's .bt, the PCD with the survey points lies beside it.
     xr_.reset();
     try {
       const YAML::Node host = YAML::LoadFile(path(*any, "host.yaml"));
       for (const auto& c : host["components"])
         if (c["params"] && c["params"]["reference"])
-          load_pcd_xyz(c["params"]["reference"].as<std::string>(), ref);
+          load_pcd_xyz(fs::path(c["params"]["reference"].as<std::string>())
+                           .replace_extension(".pcd")
+                           .string(),
+                       ref);
     } catch (const YAML::Exception&) {}
     if (!ref.empty()) {
       float x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
