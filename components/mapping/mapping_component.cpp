@@ -216,7 +216,8 @@ class MappingComponent : public Component {
 
   std::optional<Eigen::Vector3f> origin_for(std::int64_t t_ns) {
     if (cfg_.origin_from == "fixed")
-      return Eigen::Vector3f(cfg_.fixed_origin[0], cfg_.fixed_origin[1], cfg_.fixed_origin[2]);
+      return Eigen::Vector3d(cfg_.fixed_origin[0], cfg_.fixed_origin[1], cfg_.fixed_origin[2])
+          .cast<float>();
     const OdomSample* best = nullptr;
     for (const auto& s : odom_)
       if (!best || std::llabs(s.t_ns - t_ns) < std::llabs(best->t_ns - t_ns)) best = &s;
@@ -290,8 +291,8 @@ class MappingComponent : public Component {
         s.completeness_near_ground(c.completeness_near_ground);
       }
     }
-    history_.push_back({ctx_->now().ns * 1e-9, s.completeness(), s.completeness_near_ground(),
-                        counts.occupied, mapper_->memory_bytes()});
+    history_.push_back({static_cast<double>(ctx_->now().ns) * 1e-9, s.completeness(),
+                        s.completeness_near_ground(), counts.occupied, mapper_->memory_bytes()});
     stats_pub_.publish(std::move(s));
     const auto lvl =
         (bad_clouds_ + wrong_frame_ + no_origin_) > 0 ? DiagLevel::Warn : DiagLevel::Ok;

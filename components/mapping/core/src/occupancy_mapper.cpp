@@ -325,19 +325,35 @@ void OccupancyMapper::finish() {
 // current and it holds nothing collapsible (prune() leaves none). Bottom-up, level by level as
 // prune() goes: at each level a node's value becomes its children's maximum, then it is
 // collapsed if its 8 children are equal leaves. Same tree as the full walks (tested), at the
-// cost of the touched paths instead of the whole tree.
+// cost of the touched paths instead of the whole tree. Within a level the codes are sorted, so
+// each descent resumes from the ancestor it shares with the previous code (pruning a depth-d
+// node deletes only nodes below depth d, never one on the cached path).
 void OccupancyMapper::finish_touched() {
   auto& codes = touched_;
   sort_unique(codes, sort_tmp_);
+  octomap::OcTreeNode* path[17]{};
   for (int d = 15; d >= 0 && !codes.empty(); --d) {
     for (auto& c : codes) c >>= 3;  // Morton code of the depth-d ancestor (order is kept)
     codes.erase(std::unique(codes.begin(), codes.end()), codes.end());
+    path[0] = tree_.getRoot();
+    int valid = 0;  // path[0..valid] holds the ancestors of `prev`
+    std::uint64_t prev = 0;
     for (const auto c : codes) {
-      octomap::OcTreeNode* node = tree_.getRoot();
-      for (int i = 0; node && i < d; ++i) {
+      if (valid > 0) {
+        // Shared ancestor depth: the leading 3-bit groups (of d) in which c and prev agree.
+        const std::uint64_t diff = c ^ prev;
+        const int differ = diff == 0 ? 0 : (63 - __builtin_clzll(diff)) / 3 + 1;
+        valid = std::min(valid, d - differ);
+      }
+      prev = c;
+      octomap::OcTreeNode* node = path[valid];
+      int i = valid;
+      for (; node && i < d; ++i) {
         const unsigned pos = static_cast<unsigned>(c >> (3 * (d - 1 - i))) & 7u;
         node = tree_.nodeChildExists(node, pos) ? tree_.getNodeChild(node, pos) : nullptr;
+        path[i + 1] = node;
       }
+      valid = node ? d : std::max(0, i - 1);  // (a missing child: the path ends at its parent)
       if (!node || !tree_.nodeHasChildren(node)) continue;
       node->updateOccupancyChildren();
       if (d > 0) tree_.pruneNode(node);  // prune() never collapses the root

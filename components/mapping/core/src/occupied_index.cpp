@@ -12,26 +12,23 @@ void OccupiedIndex::set(const octomap::OcTreeKey& k, bool occupied) {
   std::uint32_t b = find(bx, by, bz);
   if (b == kNone) {
     if (!occupied) return;
+    const std::uint32_t key = chunk_key(bx, by, bz);
+    std::uint32_t base = chunk(key);
+    if (base == kNone) {
+      base = static_cast<std::uint32_t>(cells_.size());
+      cells_.resize(cells_.size() + kChunkCells, kNone);
+      chunks_.emplace(key, base);
+      cache_[(key * 2654435761u) >> (32 - kCacheBits)] = {key, base};  // never a stale "none"
+    }
     b = static_cast<std::uint32_t>(masks_.size());
     masks_.push_back(Mask{});
-    const auto key = block_key(bx, by, bz);
-    index_.emplace(key, b);
-    cache_[slot_of(key)] = {key, b};  // write-through: the cache never holds a stale "none"
+    cells_[base + cell_of(bx, by, bz)] = b;
   }
   const std::uint64_t bit = std::uint64_t{1} << ((k[1] & 7) * 8 + (k[0] & 7));
   if (occupied)
     masks_[b][k[2] & 7] |= bit;
   else
     masks_[b][k[2] & 7] &= ~bit;
-}
-
-std::uint32_t OccupiedIndex::find(std::uint32_t bx, std::uint32_t by, std::uint32_t bz) const {
-  const auto key = block_key(bx, by, bz);
-  auto& s = cache_[slot_of(key)];
-  if (s.key == key) return s.block;
-  const auto it = index_.find(key);
-  s = {key, it == index_.end() ? kNone : it->second};
-  return s.block;
 }
 
 void OccupiedIndex::keys_in(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi,
@@ -82,9 +79,10 @@ void OccupiedIndex::keys_in(const octomap::OcTreeKey& lo, const octomap::OcTreeK
 }
 
 void OccupiedIndex::clear() {
-  index_.clear();
+  chunks_.clear();
+  cells_.clear();
   masks_.clear();
-  cache_.assign(kCache, Slot{});
+  cache_.fill(Slot{});
 }
 
 }  // namespace peral::mapping

@@ -44,6 +44,24 @@ std::uint64_t pack(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
 }
 }  // namespace
 
+// Could the segment p(t0..t1) of the ray cross an occupied voxel of block `c`? Tests the block's
+// voxels inside the segment's bounding box, widened by a voxel against rounding: no bit there
+// means every voxel the ray crosses in the block is free (a ray over a floor block, above its
+// floor voxels, costs this test instead of ~8 voxel steps).
+bool SeeThroughWalker::crosses_occupied(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                        double t0, double t1, const int c[3],
+                                        std::uint32_t block) const {
+  constexpr int B = 1 << OccupiedIndex::kShift;
+  int lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    const double p0 = o[a] + d[a] * t0 - c[a] * B, p1 = o[a] + d[a] * t1 - c[a] * B;
+    lo[a] = std::max(0, static_cast<int>(std::floor(std::min(p0, p1))) - 1);
+    hi[a] = std::min(B - 1, static_cast<int>(std::floor(std::max(p0, p1))) + 1);
+    if (lo[a] > hi[a]) return true;  // (rounding at a block face: walk it)
+  }
+  return OccupiedIndex::any_in(index_.mask(block), lo, hi);
+}
+
 void SeeThroughWalker::confirm() {
   for (const auto& c : run_)
     if (c.t <= t_limit_) out_->push_back(c.key);
@@ -86,8 +104,8 @@ std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::V
     const std::uint32_t b = index_.find(blk.c[0], blk.c[1], blk.c[2]);
     const bool holds_end =
         int(ex) / B == blk.c[0] && int(ey) / B == blk.c[1] && int(ez) / B == blk.c[2];
-    if (b == OccupiedIndex::kNone && !holds_end) {
-      if (!run_.empty()) confirm();  // an empty block: every voxel crossed in it is free
+    if (!holds_end && (b == OccupiedIndex::kNone || !crosses_occupied(o, d, t, t_exit, blk.c, b))) {
+      if (!run_.empty()) confirm();  // every voxel the ray crosses in this block is free
     } else {
       // Single voxels inside this block, over [t, t_exit].
       const int vlo[3] = {blk.c[0] * B, blk.c[1] * B, blk.c[2] * B};

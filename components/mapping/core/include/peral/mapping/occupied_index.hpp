@@ -1,7 +1,10 @@
 #pragma once
 // A set of map voxels (which are occupied; which are clamped) as 8x8x8-voxel blocks of 512-bit
-// masks: the seen-through carving asks it for every voxel every ray crosses and the map update
-// for every voxel it would update, so a lookup must cost a few ns, not an octree descent. The
+// masks: the seen-through carving asks it for every block every ray crosses and the map update
+// for every voxel it would update, so a lookup must cost a few ns, not an octree descent. Blocks
+// are found through dense 16^3-block chunks (6.4 m at 0.05 m voxels, 16 KB), created where a
+// block first holds a voxel: a lookup is an array index once its chunk is cached (rays and
+// Morton-sorted updates stay in a few chunks), a hash lookup only when the chunk changes. The
 // mapper keeps it in step with the map.
 #include <octomap/OcTree.h>  // (OcTreeKey.h alone does not compile)
 
@@ -21,10 +24,22 @@ class OccupiedIndex {
   void set(const octomap::OcTreeKey& k, bool occupied);
   /// Block index of block coordinates (key >> kShift per axis), or kNone when it has never held
   /// an occupied voxel.
-  std::uint32_t find(std::uint32_t bx, std::uint32_t by, std::uint32_t bz) const;
+  std::uint32_t find(std::uint32_t bx, std::uint32_t by, std::uint32_t bz) const {
+    const std::uint32_t base = chunk(chunk_key(bx, by, bz));
+    return base == kNone ? kNone : cells_[base + cell_of(bx, by, bz)];
+  }
   const Mask& mask(std::uint32_t block) const { return masks_[block]; }
   static bool test(const Mask& m, std::uint32_t x, std::uint32_t y, std::uint32_t z) {
     return (m[z & 7] >> ((y & 7) * 8 + (x & 7))) & 1u;
+  }
+  /// Does the mask hold a voxel with lo <= (x, y, z) & 7 <= hi on every axis (block-local)?
+  static bool any_in(const Mask& m, const int lo[3], const int hi[3]) {
+    std::uint64_t w = 0;
+    for (int z = lo[2]; z <= hi[2]; ++z) w |= m[static_cast<std::size_t>(z)];
+    const std::uint64_t cols =
+        ((0xffull >> (7 - (hi[0] - lo[0]))) << lo[0]) * 0x0101010101010101ull;
+    const std::uint64_t rows = (~0ull >> (8 * (7 - (hi[1] - lo[1])))) << (8 * lo[1]);
+    return (w & cols & rows) != 0;
   }
   bool contains(const octomap::OcTreeKey& k) const {
     const auto b = find(k[0] >> kShift, k[1] >> kShift, k[2] >> kShift);
@@ -38,22 +53,35 @@ class OccupiedIndex {
   void clear();
 
  private:
-  static std::uint64_t block_key(std::uint32_t bx, std::uint32_t by, std::uint32_t bz) {
-    return (std::uint64_t{bx} << 26) | (std::uint64_t{by} << 13) | bz;
+  static constexpr int kChunkShift = 4;  ///< chunk = 2^4 blocks per axis
+  static constexpr std::uint32_t kChunkMask = (1u << kChunkShift) - 1;
+  static constexpr std::uint32_t kChunkCells = 1u << (3 * kChunkShift);
+  static std::uint32_t chunk_key(std::uint32_t bx, std::uint32_t by, std::uint32_t bz) {
+    return ((bx >> kChunkShift) << 18) | ((by >> kChunkShift) << 9) | (bz >> kChunkShift);
+  }
+  static std::uint32_t cell_of(std::uint32_t bx, std::uint32_t by, std::uint32_t bz) {
+    return ((bz & kChunkMask) << (2 * kChunkShift)) | ((by & kChunkMask) << kChunkShift) |
+           (bx & kChunkMask);
+  }
+  /// First cell of the chunk, or kNone when no block of it ever held a voxel.
+  std::uint32_t chunk(std::uint32_t key) const {
+    auto& s = cache_[(key * 2654435761u) >> (32 - kCacheBits)];
+    if (s.key != key) {
+      const auto it = chunks_.find(key);
+      s = {key, it == chunks_.end() ? kNone : it->second};
+    }
+    return s.base;
   }
   struct Slot {
-    std::uint64_t key{~std::uint64_t{0}};
-    std::uint32_t block{kNone};
+    std::uint32_t key{~0u};
+    std::uint32_t base{kNone};
   };
-  static constexpr std::size_t kCache =
-      1u << 14;  ///< direct-mapped: rays from one origin revisit blocks
-  static std::size_t slot_of(std::uint64_t key) {
-    return (key * 0x9E3779B97F4A7C15ull) >> (64 - 14);
-  }
+  static constexpr int kCacheBits = 6;  ///< direct-mapped chunk cache (rays from one origin)
 
-  std::unordered_map<std::uint64_t, std::uint32_t> index_;
+  std::unordered_map<std::uint32_t, std::uint32_t> chunks_;  ///< chunk key -> first cell
+  std::vector<std::uint32_t> cells_;  ///< per block of a chunk: mask index, or kNone
   std::vector<Mask> masks_;
-  mutable std::vector<Slot> cache_ = std::vector<Slot>(kCache);
+  mutable std::array<Slot, std::size_t{1} << kCacheBits> cache_{};
 };
 
 }  // namespace peral::mapping

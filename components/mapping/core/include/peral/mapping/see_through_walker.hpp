@@ -35,6 +35,8 @@ class SeeThroughWalker {
   };
   void voxel(std::uint32_t x, std::uint32_t y, std::uint32_t z, bool occupied, double t_out);
   void confirm();
+  bool crosses_occupied(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t0, double t1,
+                        const int c[3], std::uint32_t block) const;
 
   const OccupiedIndex& index_;
   double inv_res_;
