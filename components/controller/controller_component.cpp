@@ -329,7 +329,7 @@ class ControllerComponent : public Component {
                   {"rejected_reference", static_cast<double>(c.rejected_reference)},
                   {"saturated", static_cast<double>(c.saturated)},
                   {"pitch_clamped", static_cast<double>(core_->shaper().pitch_clamped())},
-                  {"track_err_mean", err_n_ ? err_sum_ / err_n_ : 0.0},
+                  {"track_err_mean", err_n_ ? err_sum_ / static_cast<double>(err_n_) : 0.0},
                   {"track_err_max", err_max_},
                   {"coverage", coverage_},
                   {"odom_age", core_->safety().odom_age(now())},

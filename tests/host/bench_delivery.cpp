@@ -62,7 +62,8 @@ std::vector<double> in_process(std::size_t bytes, int n) {
   h.subscribe_external(
       "bench", type_ops<msg::Blob>(), Qos::sensor(), [&](const std::shared_ptr<const void>& m) {
         lat.push_back(
-            (wall_ns() - from_msg(static_cast<const msg::Blob*>(m.get())->header().stamp()).ns) *
+            static_cast<double>(
+                wall_ns() - from_msg(static_cast<const msg::Blob*>(m.get())->header().stamp()).ns) *
             1e-3);
         ++got;
       });
@@ -88,7 +89,8 @@ int subscriber_main(int domain, const std::string& file, double seconds, bool sh
   h.subscribe_external(
       "bench", type_ops<msg::Blob>(), Qos::state(100), [&](const std::shared_ptr<const void>& m) {
         lat.push_back(
-            (wall_ns() - from_msg(static_cast<const msg::Blob*>(m.get())->header().stamp()).ns) *
+            static_cast<double>(
+                wall_ns() - from_msg(static_cast<const msg::Blob*>(m.get())->header().stamp()).ns) *
             1e-3);
       });
   h.run_for(seconds);

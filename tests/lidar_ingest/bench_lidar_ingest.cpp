@@ -16,7 +16,7 @@ std::vector<RawPoint> frame(int n) {
   for (int i = 0; i < n; ++i) {
     const float a = az(rng), e = el(rng), d = r(rng);
     RawPoint p{d * std::cos(e) * std::cos(a), d * std::cos(e) * std::sin(a), d * std::sin(e), 50.f,
-               0.1f * i / n};
+               0.1f * float(i) / float(n)};
     if (u(rng) < 0.02f) p.x = NAN;
     pts.push_back(p);
   }

@@ -73,7 +73,8 @@ TEST(CloudFilter, SortsOutOfOrderTimesOrRejectsWhenAsked) {
 TEST(CloudFilter, DownsamplingModes) {
   std::vector<RawPoint> in;
   for (int i = 0; i < 100; ++i)
-    in.push_back({5.0f + 0.001f * i, 0, 0, 1, 0.001f * i});  // all in one 5 cm voxel... 10 cm span
+    in.push_back({5.0f + 0.001f * float(i), 0, 0, 1,
+                  0.001f * float(i)});  // all in one 5 cm voxel... 10 cm span
   CloudFilterConfig c;
   c.downsample = "skip";
   c.skip = 4;

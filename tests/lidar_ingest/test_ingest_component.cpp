@@ -45,7 +45,7 @@ std::vector<std::uint8_t> point_packet(std::uint64_t t_ns, std::uint16_t cnt,
   hd.time_type = time_type;
   hd.time_interval = 4000;
   std::vector<lidar_ingest::LivoxPoint> pts;
-  for (int i = 0; i < 96; ++i) pts.push_back({3.0f, 0.01f * i, 0.5f, 50, 0, 0});
+  for (int i = 0; i < 96; ++i) pts.push_back({3.0f, 0.01f * float(i), 0.5f, 50, 0, 0});
   return lidar_ingest::livox::encode_points(hd, pts);
 }
 
@@ -210,7 +210,7 @@ TEST(Mid360Component, ReceivesCraftedUdpPacketsOnLoopback) {
     hd.udp_cnt = k;
     hd.time_interval = 4000;
     std::vector<lidar_ingest::LivoxPoint> pts;
-    for (int i = 0; i < 96; ++i) pts.push_back({3.0f, 0.01f * i, 0.5f, 50, 0, 0});
+    for (int i = 0; i < 96; ++i) pts.push_back({3.0f, 0.01f * float(i), 0.5f, 50, 0, 0});
     auto bytes = lidar_ingest::livox::encode_points(hd, pts);
     if (k == 5) bytes[200] ^= 0x55;
     ASSERT_TRUE(tx.send_to("127.0.0.1", static_cast<std::uint16_t>(port), bytes));

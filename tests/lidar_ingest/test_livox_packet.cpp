@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <thread>
 
 #include "peral/lidar_ingest/livox_frame_assembler.hpp"
@@ -19,7 +20,7 @@ namespace {
 std::vector<LivoxPoint> ramp(int n, float x0) {
   std::vector<LivoxPoint> v;
   for (int i = 0; i < n; ++i)
-    v.push_back({x0 + 0.001f * i, -1.5f, 0.25f, static_cast<std::uint8_t>(i), 0, 0});
+    v.push_back({x0 + 0.001f * float(i), -1.5f, 0.25f, static_cast<std::uint8_t>(i), 0, 0});
   return v;
 }
 LivoxHeader header(std::uint64_t t_ns, std::uint16_t cnt) {
@@ -121,7 +122,7 @@ TEST(LivoxPacket, CrcIsCheckedByDefaultAndNonFiniteImuIsRejected) {
 
 TEST(PacketSequence, SwappedPairWrapAndRestartAreCountedRight) {
   PacketSequence s;
-  for (std::uint16_t k : {5, 7, 6, 8}) s.add(k);  // one swapped pair
+  for (std::uint16_t k : std::initializer_list<std::uint16_t>{5, 7, 6, 8}) s.add(k);  // one swap
   EXPECT_EQ(s.stats().lost, 0u);
   EXPECT_EQ(s.stats().reordered, 1u);
   PacketSequence

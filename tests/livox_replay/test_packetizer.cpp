@@ -18,7 +18,7 @@ std::vector<lidar_ingest::RawPoint> frame_points(int every, int shots = 20000) {
   std::vector<lidar_ingest::RawPoint> pts;
   for (int k = 0; k < shots; k += every)
     pts.push_back({1.0f + 0.001f * static_cast<float>(k % 997), -2.0f, 0.25f,
-                   static_cast<float>(k % 200), k * 5e-6f});
+                   static_cast<float>(k % 200), static_cast<float>(k) * 5e-6f});
   return pts;
 }
 

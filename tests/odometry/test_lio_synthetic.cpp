@@ -139,7 +139,8 @@ TEST(LioSynthetic, BadFramesAreRejectedWithReasons) {
   for (int k = 1; k <= 4; ++k) lio.add_imu(imu_at(traj, before.t + 0.005 * k));
   LidarFrame few;
   few.stamp = before.t;
-  for (int i = 0; i < 10; ++i) few.points.push_back({{2.0f, 0.1f * i, 0.5f}, 0.002f * i, 1.0f});
+  for (int i = 0; i < 10; ++i)
+    few.points.push_back({{2.0f, 0.1f * float(i), 0.5f}, 0.002f * float(i), 1.0f});
   FrameResult r = lio.add_frame(few);
   EXPECT_EQ(r.status, FrameResult::Status::TooFewPoints);
   EXPECT_EQ(lio.counters().frames_too_few, 1);

@@ -201,7 +201,7 @@ TEST(DriveEffects, FeedbackIsQuantisedToWholeEncoderCounts) {
     if (g.t > 2.0) truth += g.state.wheel_left, ++k;
   // Counting loses nothing on average: the mean report equals the true mean speed to a fraction of
   // a count.
-  EXPECT_NEAR(sum / n, truth / k, 0.05 * step);
+  EXPECT_NEAR(sum / n, truth / static_cast<double>(k), 0.05 * step);
   EXPECT_GT(step,
             0.2);  // 0.28 rad/s per count at 100 Hz: coarse next to a 0.3 m/s (8.6 rad/s) wheel
 }

@@ -162,7 +162,7 @@ TEST(RayCaster, DefaultDeviceGivesTheSameBitsAsTheBaselineIsa) {
   std::uint64_t s = 12345;
   auto u = [&] {  // LCG in [-1, 1): no library RNG, so the rays themselves are portable
     s = s * 6364136223846793005ULL + 1442695040888963407ULL;
-    return float((s >> 11) * 0x1.0p-53) * 2.f - 1.f;
+    return float(static_cast<double>(s >> 11) * 0x1.0p-53) * 2.f - 1.f;
   };
   for (int i = 0; i < 50000; ++i) {
     const Eigen::Vector3f o(2.f * u(), 2.f * u(), 0.17f + 0.05f * u());

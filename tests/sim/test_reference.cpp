@@ -77,7 +77,7 @@ TEST(ReferenceScan, LabelsHeightsAndWhatTheSurveyCannotSee) {
     targets += res.labels[i] == 5;
   }
   EXPECT_GT(floor, 1000u);
-  EXPECT_GT(double(floor_low), 0.5 * floor);
+  EXPECT_GT(double(floor_low), 0.5 * double(floor));
   EXPECT_GT(ramp_top, 20u);       // the ramp (slope, platform, sides), 0.2-0.6 m up
   EXPECT_GT(ramp_top_low, 100u);  // its walkable surface is ground: height ~0 above it
   EXPECT_GT(targets, 5u);         // the lying dummy

@@ -32,7 +32,8 @@ double measured_frequency(SphereDynamics& s, double dt, double duration) {
     prev = cur;
   }
   if (crossings.size() < 3) return 0;
-  return 2 * M_PI * (crossings.size() - 1) / (crossings.back() - crossings.front());
+  return 2 * M_PI * static_cast<double>(crossings.size() - 1) /
+         (crossings.back() - crossings.front());
 }
 
 }  // namespace

@@ -270,9 +270,9 @@ ExperimentSpec parse_experiment(const std::string& text, const std::string& file
                    y = wf["floor"]["y"].as<std::vector<double>>();
         if (x.size() == 2 && y.size() == 2) w.floor = {x[0], x[1], y[0], y[1]};
       }
-    } catch (const YAML::Exception& e) {
+    } catch (const YAML::Exception& ex) {
       P.fail(n["file"],
-             "cannot read start pose / floor from world file " + w.file + ": " + e.what());
+             "cannot read start pose / floor from world file " + w.file + ": " + ex.what());
     }
     if (w.start.empty()) w.start = {0.0, 0.0, 0.0};
     if (w.start.size() != 3) P.fail(n, "start must be [x, y, yaw_deg]");

@@ -28,8 +28,9 @@ Stat stat(const std::vector<const RunResult*>& runs,
     ++s.n;
   }
   if (s.n == 0) return s;
-  s.mean = sum / s.n;
-  s.std = s.n > 1 ? std::sqrt(std::max(0.0, (sq - s.n * s.mean * s.mean) / (s.n - 1))) : 0.0;
+  const auto n = static_cast<double>(s.n);
+  s.mean = sum / n;
+  s.std = s.n > 1 ? std::sqrt(std::max(0.0, (sq - n * s.mean * s.mean) / (n - 1))) : 0.0;
   return s;
 }
 

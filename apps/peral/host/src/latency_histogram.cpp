@@ -11,7 +11,7 @@ namespace peral::host {
 int LatencyHistogram::bucket(std::int64_t ns) {
   if (ns < kSub) return static_cast<int>(std::max<std::int64_t>(ns, 0));
   const auto u = static_cast<std::uint64_t>(ns);
-  const int octave = std::bit_width(u) - 1;  // >= 4
+  const int octave = static_cast<int>(std::bit_width(u)) - 1;  // >= 4
   const int sub = static_cast<int>((u >> (octave - 4)) & (kSub - 1));
   return std::min(octave * kSub + sub, kSub * kOctaves - 1);
 }

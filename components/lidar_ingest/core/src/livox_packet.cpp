@@ -113,8 +113,10 @@ LivoxPacket parse(const std::uint8_t* d, std::size_t n, bool check_crc) {
   for (std::size_t i = 0; i < h.dot_num; ++i, s += ss) {
     LivoxPoint q{};
     if (h.data_type == kCartesianHigh) {
-      q.x = rd<std::int32_t>(s) * 1e-3f, q.y = rd<std::int32_t>(s + 4) * 1e-3f,
-      q.z = rd<std::int32_t>(s + 8) * 1e-3f;
+      // [mm] -> [m]; |coordinate| < 2^24 mm (16.7 km) is exact in float
+      q.x = static_cast<float>(rd<std::int32_t>(s)) * 1e-3f,
+      q.y = static_cast<float>(rd<std::int32_t>(s + 4)) * 1e-3f,
+      q.z = static_cast<float>(rd<std::int32_t>(s + 8)) * 1e-3f;
       q.reflectivity = s[12], q.tag = s[13];
     } else if (h.data_type == kCartesianLow) {
       q.x = rd<std::int16_t>(s) * 1e-2f, q.y = rd<std::int16_t>(s + 2) * 1e-2f,

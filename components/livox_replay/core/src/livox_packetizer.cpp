@@ -77,13 +77,14 @@ OutPacket LivoxPacketizer::encode_block(std::int64_t block, Pending::iterator& n
   h.udp_cnt = udp_cnt_++;
   h.frame_cnt = frame_cnt_;
   h.time_type = 0;  // since power-on
-  h.time_interval =
-      static_cast<std::uint16_t>(std::llround((n_pp - 1) * shot_ns_ / 100.0));  // [0.1 us]
+  h.time_interval = static_cast<std::uint16_t>(
+      std::llround(static_cast<double>(n_pp - 1) * shot_ns_ / 100.0));  // [0.1 us]
   h.timestamp =
-      origin_ns_ + static_cast<std::uint64_t>(std::llround(first * shot_ns_) + clock_offset_);
+      origin_ns_ + static_cast<std::uint64_t>(std::llround(static_cast<double>(first) * shot_ns_) +
+                                              clock_offset_);
   OutPacket p;
-  p.sensor_ns =
-      origin_ns_ + static_cast<std::uint64_t>(std::llround((first + n_pp - 1) * shot_ns_));
+  p.sensor_ns = origin_ns_ + static_cast<std::uint64_t>(
+                                 std::llround(static_cast<double>(first + n_pp - 1) * shot_ns_));
   p.bytes = livox::encode_points(h, shots);
   st_.shots += static_cast<std::uint64_t>(n_pp);
   ++st_.packets;

@@ -189,7 +189,7 @@ TrajectoryResult TrajectoryGenerator::generate(const TrajectoryConfig& c) {
   const std::size_t m = static_cast<std::size_t>(std::ceil(pr.T / c.sample_dt));
   r.samples.reserve(m + 1);
   for (std::size_t k = 0; k <= m; ++k) {
-    const double t = std::min(pr.T, k * c.sample_dt);
+    const double t = std::min(pr.T, static_cast<double>(k) * c.sample_dt);
     double sk, vk;
     pr.at(t, sk, vk);
     const auto it = std::lower_bound(s.begin(), s.end(), sk);

@@ -105,11 +105,13 @@ double surface_surveyed(const World& w, const std::vector<Eigen::Vector3f>& pts,
       for (int dx = -1; dx <= 1 && !hit; ++dx)
         for (int dy = -1; dy <= 1 && !hit; ++dy)
           for (int dz = -1; dz <= 1 && !hit; ++dz)
-            hit = seen.count(octomap::OcTreeKey(k[0] + dx, k[1] + dy, k[2] + dz)) > 0;
+            hit = seen.count(octomap::OcTreeKey(static_cast<octomap::key_type>(k[0] + dx),
+                                                static_cast<octomap::key_type>(k[1] + dy),
+                                                static_cast<octomap::key_type>(k[2] + dz))) > 0;
       covered += hit;
     }
   }
-  return total ? static_cast<double>(covered) / total : -1.0;
+  return total ? static_cast<double>(covered) / static_cast<double>(total) : -1.0;
 }
 
 }  // namespace

@@ -94,13 +94,13 @@ SphereDynamics::Deriv SphereDynamics::derivative(const SphereState& s, double sl
         tau = tau_cmd_;  // held by the board between its ticks
       } else {
         // Continuous loop on the true wheel speed (R rel + v_slip(tau))/r: with linear creep
-        // v_slip = tau/R * g, solved for tau.
-        const double g =
+        // v_slip = tau/R * slip_per_torque, solved for tau.
+        const double slip_per_torque =
             cfg_.traction_mu > 0 && normal > 0
                 ? std::max(std::abs(R * rel), cfg_.slip_min_speed) / (cfg_.slip_stiffness * normal)
                 : 0.0;
-        tau = std::clamp(K * (u_ref - R * rel / r) / (1.0 + K * g / (R * r)), -cfg_.max_torque,
-                         cfg_.max_torque);
+        tau = std::clamp(K * (u_ref - R * rel / r) / (1.0 + K * slip_per_torque / (R * r)),
+                         -cfg_.max_torque, cfg_.max_torque);
       }
       // Speed-torque line of the two motors when driving (torque along the wheel speed).
       if (cfg_.motor_stall_torque > 0 && tau * rel >= 0) {

@@ -252,7 +252,8 @@ class Parser {
     for (int sx : {-1, 1})
       for (int sy : {-1, 1}) {
         Eigen::Isometry3f L = T;
-        L.translate(Eigen::Vector3f(sx * (0.5f * a - 0.03f), sy * (0.5f * a - 0.03f), 0));
+        L.translate(
+            Eigen::Vector3f(float(sx) * (0.5f * a - 0.03f), float(sy) * (0.5f * a - 0.03f), 0));
         w.mesh.add_cylinder(L, legr, float(sh - 0.04), 8, sf);
       }
     finish(w);
