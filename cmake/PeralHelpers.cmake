@@ -1,8 +1,11 @@
 # Shared CMake helpers: one warnings function, one way to declare a component plugin,
 # a test, a benchmark.
 
+# -Wconversion -Wshadow as GCC defines them (the toolchain of every build but the fuzz targets);
+# clang's -Wconversion also means -Wsign-conversion, which this tree does not aim at.
 function(peral_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-deprecated-declarations)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror
+                                           $<$<CXX_COMPILER_ID:GNU>:-Wconversion -Wshadow>)
 endfunction()
 
 # peral_component(TYPE <type> SOURCES ... [LIBS ...])

@@ -93,10 +93,10 @@ RunResult run_figure8(const std::string& controller_params, int laps = 2, std::u
     ++r.samples;
   }
   if (r.samples) {
-    r.mean_err = sum / r.samples;
+    const auto n = static_cast<double>(r.samples);
+    r.mean_err = sum / n;
     r.pitch_range = pmax - pmin;
-    r.pitch_std =
-        std::sqrt(std::max(0.0, psq / r.samples - (psum / r.samples) * (psum / r.samples)));
+    r.pitch_std = std::sqrt(std::max(0.0, psq / n - (psum / n) * (psum / n)));
   }
   std::printf("figure8 %s: mean %.4f m, max %.4f m, pitch range %.4f rad (std %.4f), %zu samples\n",
               controller_params.c_str(), r.mean_err, r.max_err, r.pitch_range, r.pitch_std,

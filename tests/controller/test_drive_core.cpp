@@ -279,9 +279,10 @@ TEST(GroundCoverage, ShareOfTheAnnulusWithNearGroundVoxels) {
   // Floor seen only in front of the robot (x > 0), plus a high shelf that must not count.
   for (double x = 0.025; x < 3.0; x += 0.05)
     for (double y = -2.975; y < 3.0; y += 0.05)
-      tree.updateNode(octomap::point3d(x, y, 0.025), true);
+      tree.updateNode(octomap::point3d(float(x), float(y), 0.025f), true);
   for (double x = -3.0; x < 0.0; x += 0.05)
-    for (double y = -3.0; y < 3.0; y += 0.05) tree.updateNode(octomap::point3d(x, y, 1.5), true);
+    for (double y = -3.0; y < 3.0; y += 0.05)
+      tree.updateNode(octomap::point3d(float(x), float(y), 1.5f), true);
   const double c = GroundCoverage::compute(tree, 0, 0);
   EXPECT_NEAR(c, 0.5, 0.05);
   EXPECT_NEAR(GroundCoverage::compute(tree, 20.0, 0), 0.0, 1e-12);

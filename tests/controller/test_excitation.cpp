@@ -63,7 +63,7 @@ void fft(std::vector<std::complex<double>>& a) {  // in-place radix-2
 double max_line_share(const std::vector<double>& x) {
   std::vector<std::complex<double>> a(x.size());
   for (std::size_t i = 0; i < x.size(); ++i)
-    a[i] = x[i] * 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * i / (x.size() - 1)));
+    a[i] = x[i] * 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * double(i) / double(x.size() - 1)));
   fft(a);
   double total = 0.0, peak = 0.0;
   for (std::size_t k = 1; k < x.size() / 2; ++k) {
@@ -83,7 +83,7 @@ double max_autocorrelation(const std::vector<double>& x, std::size_t lag0, std::
   for (std::size_t lag = lag0; lag <= lag1; lag += stride) {
     double r = 0.0;
     for (std::size_t i = 0; i + lag < x.size(); ++i) r += x[i] * x[i + lag];
-    worst = std::max(worst, std::abs(r) / r0 * x.size() / (x.size() - lag));
+    worst = std::max(worst, std::abs(r) / r0 * double(x.size()) / double(x.size() - lag));
   }
   return worst;
 }
@@ -184,7 +184,7 @@ TEST(OscillationShaper, ZeroMeanOverWindows) {
   EXPECT_LT(worst, 0.03 * c.amplitude);
   double rms = 0.0;
   for (double v : x) rms += v * v;
-  EXPECT_GT(std::sqrt(rms / x.size()), 0.2 * c.amplitude);  // it is not just zero
+  EXPECT_GT(std::sqrt(rms / double(x.size())), 0.2 * c.amplitude);  // it is not just zero
 }
 
 TEST(OscillationShaper, NotPeriodic) {
@@ -198,7 +198,7 @@ TEST(OscillationShaper, NotPeriodic) {
   // The same checks flag a periodic signal, so they can fail.
   std::vector<double> sine(x.size());
   for (std::size_t i = 0; i < sine.size(); ++i)
-    sine[i] = std::sin(2.0 * std::numbers::pi * 1.7 * i * kDt);
+    sine[i] = std::sin(2.0 * std::numbers::pi * 1.7 * double(i) * kDt);
   EXPECT_GT(max_line_share(sine), 0.2);
   EXPECT_GT(max_autocorrelation(sine, 300, 10000, 7), 0.9);
 }

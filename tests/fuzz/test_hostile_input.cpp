@@ -23,7 +23,7 @@ namespace {
 
 std::vector<PointXYZIT> some_points(int n) {
   std::vector<PointXYZIT> v;
-  for (int i = 0; i < n; ++i) v.push_back({1.0f + i, 2.0f, 3.0f, 4.0f, 0.001f * i});
+  for (int i = 0; i < n; ++i) v.push_back({1.0f + float(i), 2.0f, 3.0f, 4.0f, 0.001f * float(i)});
   return v;
 }
 
@@ -88,8 +88,8 @@ TEST(HostileCloud, AcceptedViewsNeverReachOutsideTheData) {
   int accepted = 0;
   for (int trial = 0; trial < 20000; ++trial) {
     sensor_msgs::msg::PointCloud2 m = make_cloud(some_points(4), "lidar", 0, 0);
-    auto pick = [&](std::uint32_t small) {
-      return rng() % 4 == 0 ? static_cast<std::uint32_t>(rng()) : rng() % small;
+    auto pick = [&](std::uint32_t small) -> std::uint32_t {
+      return static_cast<std::uint32_t>(rng() % 4 == 0 ? rng() : rng() % small);
     };
     m.width(pick(8)), m.height(pick(3)), m.point_step(pick(32)), m.row_step(pick(200));
     for (auto& f : m.fields()) f.offset(pick(32));
@@ -216,7 +216,7 @@ TEST(HostilePcd, NonNumbersInAsciiDataAreErrorsWithTheLine) {
 
 TEST(HostilePcd, CompressedSizesThatLieAreRejected) {
   std::vector<Eigen::Vector3f> pts;
-  for (int i = 0; i < 500; ++i) pts.emplace_back(0.01f * i, 1.0f, -2.0f);
+  for (int i = 0; i < 500; ++i) pts.emplace_back(0.01f * float(i), 1.0f, -2.0f);
   const std::string good = util::encode_pcd(pts, util::PcdEncoding::BinaryCompressed);
   const std::size_t body = good.find("DATA binary_compressed\n") + 23;
   auto with = [&](std::uint32_t comp, std::uint32_t raw) {
@@ -285,9 +285,10 @@ TEST(HostilePcd, ExtraFieldsRoundTripByNameInEveryEncoding) {
   opt.comment = "label = category, height = m above the floor";
   opt.extra = {{"label", {}}, {"height", {}}};
   for (int i = 0; i < 500; ++i) {
-    pts.emplace_back(0.1f * i, -0.2f * i, i == 7 ? NAN : 0.05f * i);  // point 7 is not finite
+    pts.emplace_back(0.1f * float(i), -0.2f * float(i),
+                     i == 7 ? NAN : 0.05f * float(i));  // point 7 is not finite
     opt.extra[0].values.push_back(float(i % 7));
-    opt.extra[1].values.push_back(0.01f * i);
+    opt.extra[1].values.push_back(0.01f * float(i));
   }
   for (auto enc :
        {util::PcdEncoding::Ascii, util::PcdEncoding::Binary, util::PcdEncoding::BinaryCompressed}) {
@@ -308,8 +309,8 @@ TEST(HostilePcd, ExtraFieldsRoundTripByNameInEveryEncoding) {
     for (std::size_t k = 0; k < 499; ++k) {
       const int i = k < 7 ? int(k) : int(k) + 1;  // file index of the k-th kept point
       ASSERT_EQ(lab[k], float(i % 7)) << k;
-      ASSERT_EQ(h[k], 0.01f * i) << k;
-      ASSERT_EQ(r.points[k].x(), 0.1f * i) << k;
+      ASSERT_EQ(h[k], 0.01f * float(i)) << k;
+      ASSERT_EQ(r.points[k].x(), 0.1f * float(i)) << k;
     }
   }
 }
@@ -385,7 +386,8 @@ TEST(HostilePcd, LzfRejectsReferencesOutsideTheOutput) {
 namespace {
 octomap::OcTree small_tree() {
   octomap::OcTree t(0.1);
-  for (int i = 0; i < 50; ++i) t.updateNode(octomap::point3d(0.1f * i, 0.05f * i, 0.3f), true);
+  for (int i = 0; i < 50; ++i)
+    t.updateNode(octomap::point3d(0.1f * float(i), 0.05f * float(i), 0.3f), true);
   t.updateNode(octomap::point3d(-1, -1, 0), false);
   return t;
 }

@@ -51,7 +51,7 @@ const std::vector<Frame>& frames30() {
 double cpu_ms() {
   timespec ts;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
 double median(std::vector<double> v) {
@@ -136,7 +136,8 @@ void BM_Completeness1M(benchmark::State& state) {
   for (int i = 0; i < 1000; ++i)
     for (int j = 0; j < 500; ++j)
       for (int k = 0; k < 2; ++k)
-        ref.emplace_back((i + 0.5f) * 0.05f, (j + 0.5f) * 0.05f, (k + 0.5f) * 0.05f);
+        ref.emplace_back((float(i) + 0.5f) * 0.05f, (float(j) + 0.5f) * 0.05f,
+                         (float(k) + 0.5f) * 0.05f);
   CompletenessEvaluator ev(VoxelSet::from_points(ref, 0.05));
   octomap::OcTree tree(0.05);
   for (std::size_t n = 0; n < ref.size(); n += 2)

@@ -169,7 +169,8 @@ TEST(MapChanges, OccupiedCentresInABoxEqualATreeWalkWhetherPrunedOrNot) {
       for (int a = 0; a < n; ++a)
         for (int b = 0; b < n; ++b)
           for (int c = 0; c < n; ++c) {
-            const octomap::OcTreeKey k(k0[0] + a, k0[1] + b, k0[2] + c);
+            using K = octomap::key_type;
+            const octomap::OcTreeKey k(K(k0[0] + a), K(k0[1] + b), K(k0[2] + c));
             bool in = true;
             for (int ax = 0; ax < 3; ++ax) in = in && k[ax] >= klo[ax] && k[ax] <= khi[ax];
             if (!in) continue;

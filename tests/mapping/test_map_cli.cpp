@@ -37,8 +37,8 @@ TEST(MapCli, CompletenessOfPcdAndBtMaps) {
   std::vector<Eigen::Vector3f> ref, low;
   for (int i = 0; i < 10; ++i)
     for (int k = 0; k < 20; ++k) {
-      Eigen::Vector3f p((i + 0.5f) * 0.05f, 0.025f,
-                        k < 10 ? (k + 0.5f) * 0.025f : 1.0f + (k + 0.5f) * 0.05f);
+      Eigen::Vector3f p((float(i) + 0.5f) * 0.05f, 0.025f,
+                        k < 10 ? (float(k) + 0.5f) * 0.025f : 1.0f + (float(k) + 0.5f) * 0.05f);
       ref.push_back(p);
       if (k < 10) low.push_back(p);
     }

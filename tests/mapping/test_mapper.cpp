@@ -116,7 +116,7 @@ TEST(OccupancyMapper, RoomScansGiveOnlyFloorAndWallVoxels) {
   std::mt19937 rng(7);
   OccupancyMapper m(all_rays());
   for (int i = 0; i < 3; ++i)
-    m.insert(s.scan({0.5 * i, 0, 0.3}, 20000, rng), Eigen::Vector3f(0.5f * i, 0, 0.3f));
+    m.insert(s.scan({0.5 * i, 0, 0.3}, 20000, rng), Eigen::Vector3f(0.5f * float(i), 0, 0.3f));
   m.finish();
   std::size_t floor = 0, wall = 0, other = 0;
   for (const auto& c : m.occupied_centres()) {
@@ -202,7 +202,7 @@ TEST(OccupancyMapper, FastPathBuildsTheTreeUpdateNodeBuilds) {
       const Eigen::Vector3f e = o + (p - o) * (len / range);
       if (ref.computeRayKeys(octomap::point3d(o.x(), o.y(), o.z()),
                              octomap::point3d(e.x(), e.y(), e.z()), ray))
-        for (const auto& k : ray) carved.insert(k);
+        for (const auto& rk : ray) carved.insert(rk);
     }
     for (const auto& k : hits) ref.updateNode(k, true, true);
     for (const auto& k : carved)

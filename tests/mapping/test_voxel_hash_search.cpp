@@ -35,7 +35,8 @@ Cloud::Ptr voxel_cloud(unsigned seed) {
                          (std::abs(i + 30) < 4 && std::abs(j + 30) < 4);
         const bool floor = k == 0 && !box && sparse(rng);  // scattered small clusters
         if ((box && keep(rng)) || floor)
-          c->push_back(pcl::PointXYZ((i + 0.5f) * v + 3.1f, (j + 0.5f) * v - 7.3f, (k + 0.5f) * v));
+          c->push_back(pcl::PointXYZ((float(i) + 0.5f) * v + 3.1f, (float(j) + 0.5f) * v - 7.3f,
+                                     (float(k) + 0.5f) * v));
       }
   std::shuffle(c->points.begin(), c->points.end(), rng);
   return c;

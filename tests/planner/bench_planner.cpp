@@ -13,7 +13,8 @@ namespace {
 void add_box(octomap::OcTree& t, double x0, double x1, double y0, double y1, double z0, double z1) {
   for (double x = x0 + 0.025; x < x1; x += 0.05)
     for (double y = y0 + 0.025; y < y1; y += 0.05)
-      for (double z = z0 + 0.025; z < z1; z += 0.05) t.updateNode(octomap::point3d(x, y, z), true);
+      for (double z = z0 + 0.025; z < z1; z += 0.05)
+        t.updateNode(octomap::point3d(float(x), float(y), float(z)), true);
 }
 /// 8 x 6 m lab: floor, walls, 25 random boxes (desks, crates).
 const octomap::OcTree& lab() {

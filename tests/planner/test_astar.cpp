@@ -19,7 +19,7 @@ void add_box(octomap::OcTree& t, double x0, double x1, double y0, double y1, dou
   for (double x = x0 + kRes / 2; x < x1; x += kRes)
     for (double y = y0 + kRes / 2; y < y1; y += kRes)
       for (double z = z0 + kRes / 2; z < z1; z += kRes)
-        t.updateNode(octomap::point3d(x, y, z), true);
+        t.updateNode(octomap::point3d(float(x), float(y), float(z)), true);
 }
 
 /// 8 x 5 m room floor (z 0..0.05) with walls; optionally a dividing wall at x = 4 with a gap.
@@ -125,7 +125,7 @@ TEST(CostmapBuilder, SlopesAboveTheClimbableLimitAreObstacles) {
     const double g = std::tan(deg * std::numbers::pi / 180.0);
     for (double x = 2.0 + kRes / 2; x < 3.5; x += kRes)
       for (double y = 1.0 + kRes / 2; y < 3.0; y += kRes)
-        t.updateNode(octomap::point3d(x, y, (x - 2.0) * g), true);
+        t.updateNode(octomap::point3d(float(x), float(y), float((x - 2.0) * g)), true);
     CostmapConfig c = cfg();
     c.step_height = 0.3;  // isolate the slope criterion from the ramp's leading edge
     c.max_ground_z = 1.0;

@@ -73,7 +73,7 @@ TEST(StationState, HistoryStaysBounded) {
 TEST(TopDownMap, HeightsOfTheHighestVoxelPerCell) {
   octomap::OcTree tree(0.1);
   for (int i = 0; i < 10; ++i)
-    tree.updateNode(octomap::point3d(0.05f + 0.1f * i, 0.05f, 0.05f), true);
+    tree.updateNode(octomap::point3d(0.05f + 0.1f * float(i), 0.05f, 0.05f), true);
   tree.updateNode(octomap::point3d(0.05f, 0.05f, 1.05f), true);
   auto g = top_down(tree);
   EXPECT_EQ(g.width, 10);
