@@ -1,5 +1,6 @@
 #include "peral/mapping/return_heights.hpp"
 
+#include <bit>
 #include <cmath>
 
 namespace peral::mapping {
@@ -15,8 +16,58 @@ std::uint64_t pack(std::int64_t ix, std::int64_t iy, std::int64_t iz) {
 
 }  // namespace
 
-ReturnHeights::ReturnHeights(const ReturnHeightsConfig& cfg)
-    : cfg_(cfg), factor_(1.0 / cfg.voxel) {}
+ReturnHeights::ReturnHeights(const ReturnHeightsConfig& cfg) : cfg_(cfg), factor_(1.0 / cfg.voxel) {
+  rehash(1024);
+}
+
+void ReturnHeights::rehash(std::size_t capacity) {
+  std::vector<Slot> old(capacity);
+  old.swap(slots_);
+  shift_ = 64 - std::countr_zero(capacity);
+  size_ = 0;
+  for (const Slot& s : old)
+    if (s.key != kEmpty) *insert(s.key) = s.cell;
+}
+
+std::size_t ReturnHeights::slot_of(std::uint64_t k) const {
+  const std::size_t mask = slots_.size() - 1;
+  for (std::size_t i = home(k);; i = (i + 1) & mask) {
+    if (slots_[i].key == k) return i;
+    if (slots_[i].key == kEmpty) return kAbsent;
+  }
+}
+
+ReturnHeights::Cell* ReturnHeights::insert(std::uint64_t k) {
+  if (2 * (size_ + 1) > slots_.size()) rehash(2 * slots_.size());  // load factor <= 1/2
+  const std::size_t mask = slots_.size() - 1;
+  for (std::size_t i = home(k);; i = (i + 1) & mask) {
+    if (slots_[i].key == k) return &slots_[i].cell;
+    if (slots_[i].key == kEmpty) {
+      slots_[i] = Slot{k, Cell{}};
+      ++size_;
+      return &slots_[i].cell;
+    }
+  }
+}
+
+void ReturnHeights::erase(std::uint64_t k) {
+  const std::size_t mask = slots_.size() - 1;
+  std::size_t i = home(k);
+  for (;; i = (i + 1) & mask) {
+    if (slots_[i].key == kEmpty) return;
+    if (slots_[i].key == k) break;
+  }
+  // Move later entries of the probe run back into the hole unless they would leave their home.
+  for (std::size_t j = (i + 1) & mask; slots_[j].key != kEmpty; j = (j + 1) & mask) {
+    const std::size_t h = home(slots_[j].key);
+    const bool between = i <= j ? (i < h && h <= j) : (i < h || h <= j);
+    if (between) continue;  // its home lies after the hole: it stays reachable
+    slots_[i] = slots_[j];
+    i = j;
+  }
+  slots_[i] = Slot{};
+  --size_;
+}
 
 bool ReturnHeights::key(const Eigen::Vector3f& p, std::uint64_t& k) const {
   // OctoMap's coordToKey: floor(coordinate / resolution), in double, so that a return lands in
@@ -40,15 +91,16 @@ void ReturnHeights::add(const std::vector<Eigen::Vector3f>& points, const Eigen:
     if (!(r >= rmin && r <= rmax)) continue;
     std::uint64_t k;
     if (!key(p, k)) continue;
-    auto it = cells_.find(k);
-    if (it == cells_.end()) {
-      if (cells_.size() >= cfg_.max_voxels) {
+    const std::size_t i = slot_of(k);
+    Cell* cell = i == kAbsent ? nullptr : &slots_[i].cell;
+    if (!cell) {
+      if (size_ >= cfg_.max_voxels) {
         ++dropped_;
         continue;
       }
-      it = cells_.emplace(k, Cell{}).first;
+      cell = insert(k);
     }
-    auto& c = it->second;
+    auto& c = *cell;
     c.highest = std::max(c.highest, p.z());
     ++c.count;
     c.mean += (p.z() - c.mean) / float(c.count);  // running mean: no large float sums
@@ -58,8 +110,8 @@ void ReturnHeights::add(const std::vector<Eigen::Vector3f>& points, const Eigen:
 const ReturnHeights::Cell* ReturnHeights::find(const Eigen::Vector3f& p) const {
   std::uint64_t k;
   if (!key(p, k)) return nullptr;
-  const auto it = cells_.find(k);
-  return it == cells_.end() ? nullptr : &it->second;
+  const std::size_t i = slot_of(k);
+  return i == kAbsent ? nullptr : &slots_[i].cell;
 }
 
 float ReturnHeights::highest(const Eigen::Vector3f& p) const {
@@ -74,8 +126,8 @@ float ReturnHeights::mean(const Eigen::Vector3f& p) const {
 
 void ReturnHeights::forget(const octomap::OcTreeKey& key) {
   constexpr std::int64_t kOctoHalf = 32768;  // OctoMap's tree_max_val at depth 16
-  cells_.erase(pack(std::int64_t(key[0]) - kOctoHalf, std::int64_t(key[1]) - kOctoHalf,
-                    std::int64_t(key[2]) - kOctoHalf));
+  erase(pack(std::int64_t(key[0]) - kOctoHalf, std::int64_t(key[1]) - kOctoHalf,
+             std::int64_t(key[2]) - kOctoHalf));
 }
 
 void ReturnHeights::forget_freed(std::span<const VoxelChange> changes) {

@@ -11,7 +11,6 @@
 #include <cstdint>
 #include <limits>
 #include <span>
-#include <unordered_map>
 #include <vector>
 
 #include "peral/mapping/voxel_change.hpp"
@@ -42,7 +41,7 @@ class ReturnHeights {
   void forget(const octomap::OcTreeKey& key);
   /// Forget every voxel that flipped from occupied to not occupied in `changes`.
   void forget_freed(std::span<const VoxelChange> changes);
-  std::size_t voxels() const { return cells_.size(); }
+  std::size_t voxels() const { return size_; }
   std::size_t dropped() const { return dropped_; }  ///< returns not kept: max_voxels reached
   const ReturnHeightsConfig& config() const { return cfg_; }
 
@@ -52,12 +51,27 @@ class ReturnHeights {
     float mean{0};
     std::uint32_t count{0};
   };
+  // Open addressing with linear probing: one frame looks up ~20k returns, and a node-based map
+  // made each lookup a cache miss (~2.4 ms per frame in a lab run against ~0.5 ms now).
+  struct Slot {
+    std::uint64_t key{kEmpty};
+    Cell cell;
+  };
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  ///< keys use 63 bits
   bool key(const Eigen::Vector3f& p, std::uint64_t& k) const;
   const Cell* find(const Eigen::Vector3f& p) const;
+  std::size_t home(std::uint64_t k) const { return (k * 0x9E3779B97F4A7C15ull) >> shift_; }
+  static constexpr std::size_t kAbsent = ~std::size_t{0};
+  std::size_t slot_of(std::uint64_t k) const;  ///< the key's slot, kAbsent if absent
+  Cell* insert(std::uint64_t k);      ///< the key's cell, added if absent (table grows first)
+  void erase(std::uint64_t k);        ///< backward-shift deletion: no tombstones
+  void rehash(std::size_t capacity);  ///< capacity: a power of two
 
   ReturnHeightsConfig cfg_;
   double factor_{20.0};  ///< 1 / voxel, computed as OctoMap computes its keys
-  std::unordered_map<std::uint64_t, Cell> cells_;
+  std::vector<Slot> slots_;
+  std::size_t size_{0};
+  int shift_{64};
   std::size_t dropped_{0};
 };
 
