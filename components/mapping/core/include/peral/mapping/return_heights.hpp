@@ -23,7 +23,9 @@ struct ReturnHeightsConfig {
   double max_range{12.0};  ///< [m] farther returns are no hits (as the mapper's max_range)
   double z_min{-1.0};      ///< [m] returns below are not kept
   double z_max{2.5};       ///< [m] returns above are not kept (the detector looks lower)
-  std::size_t max_voxels{std::size_t{1} << 21};  ///< voxels kept at most (~64 MB); then counted
+  std::size_t max_voxels{
+      std::size_t{1}
+      << 21};  ///< voxels kept at most (~96 MB: 24 B slots, table at most half full); then counted
 };
 
 class ReturnHeights {
