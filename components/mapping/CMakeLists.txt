@@ -11,16 +11,13 @@ add_library(peral_mapping_core STATIC
   core/src/body_shape.cpp
   core/src/ground_target_detector.cpp
   core/src/return_heights.cpp
-  core/src/voxel_hash_search.cpp
+  core/src/euclidean_clusters.cpp
   core/src/target_tracker.cpp)
 add_library(peral::mapping_core ALIAS peral_mapping_core)
 target_include_directories(peral_mapping_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_include_directories(peral_mapping_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
-# PCL stays private: only ground_target_detector.cpp and voxel_hash_search.cpp include it.
-target_include_directories(peral_mapping_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_compile_definitions(peral_mapping_core PRIVATE ${PCL_DEFINITIONS})
-target_link_libraries(peral_mapping_core PUBLIC peral::util ${OCTOMAP_LIBRARIES} Eigen3::Eigen
-                      PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES})
+# No PCL: the detector's clustering is its own (euclidean_clusters.hpp; PCL is its test's reference).
+target_link_libraries(peral_mapping_core PUBLIC peral::util ${OCTOMAP_LIBRARIES} Eigen3::Eigen)
 peral_warnings(peral_mapping_core)
 
 peral_component(TYPE mapping SOURCES mapping_component.cpp LIBS peral::mapping_core)

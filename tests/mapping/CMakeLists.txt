@@ -7,13 +7,11 @@ if(TARGET peral::test_support)
   peral_test(mapping_component_test SOURCES test_mapping_component.cpp LIBS peral::test_support peral::mapping_core)
 endif()
 peral_benchmark(bench_detector SOURCES bench_detector.cpp LIBS peral::mapping_core peral::sim_core)
-# The detector's PCL neighbour search (a private header of the core) against PCL's kd-tree.
-peral_test(voxel_hash_search_test SOURCES test_voxel_hash_search.cpp
-  ${CMAKE_SOURCE_DIR}/components/mapping/core/src/voxel_hash_search.cpp
-  LIBS ${PCL_COMMON_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES} ${PCL_KDTREE_LIBRARIES})
-target_include_directories(voxel_hash_search_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_include_directories(voxel_hash_search_test PRIVATE ${CMAKE_SOURCE_DIR}/components/mapping/core/src)
-target_compile_definitions(voxel_hash_search_test PRIVATE ${PCL_DEFINITIONS})
 # The detector on maps the simulated platforms build in the ground-target worlds (one test per
 # world x platform; ~20 s of simulation each).
 peral_test(mapping_detector_sim_test SOURCES test_detector_sim.cpp LIBS peral::mapping_core peral::sim_core)
+# The detector's clustering against PCL's Euclidean cluster extraction (kd-tree), its reference.
+peral_test(detector_clusters_test SOURCES test_detector_clusters.cpp
+  LIBS peral::mapping_core ${PCL_COMMON_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES} ${PCL_KDTREE_LIBRARIES})
+target_include_directories(detector_clusters_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(detector_clusters_test PRIVATE ${PCL_DEFINITIONS})

@@ -1,9 +1,4 @@
-// The only translation unit of the mapping core that includes PCL (slow headers).
 #include "peral/mapping/ground_target_detector.hpp"
-
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/segmentation/extract_clusters.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -11,10 +6,11 @@
 #include <deque>
 #include <limits>
 #include <set>
+#include <span>
 #include <tuple>
 #include <unordered_map>
 
-#include "voxel_hash_search.hpp"
+#include "peral/mapping/euclidean_clusters.hpp"
 
 namespace peral::mapping {
 
@@ -117,8 +113,7 @@ std::pair<float, float> fit_ground(const Grid& g, int i, double radius) {
 
 /// Band voxels (step 2) with what every later step needs per voxel.
 struct Band {
-  std::shared_ptr<pcl::PointCloud<pcl::PointXYZ>> cloud{
-      std::make_shared<pcl::PointCloud<pcl::PointXYZ>>()};
+  std::vector<Eigen::Vector3f> pts;
   std::vector<float> height;       ///< above the local ground [m]
   std::vector<float> ground;       ///< local ground under it [m]
   std::vector<float> ground_surf;  ///< local ground from the returns' heights [m] (NaN: none)
@@ -144,18 +139,18 @@ float surface_height(const Column& c, float ground_surf, const ReturnHeights& he
 }
 
 /// Step 5 for one candidate: the box test (extent, height, fill, clearance), then body evidence.
-Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g,
+Reject classify(const Band& band, std::span<const int> idx, const Grid& g,
                 const DetectorConfig& cfg, const VoxelQuery& query, const ReturnHeights* heights,
                 Detection& d) {
   if (static_cast<int>(idx.size()) < cfg.min_cluster_voxels) return Reject::Size;
-  const auto& pts = band.cloud->points;
+  const auto& pts = band.pts;
   const double v = cfg.voxel;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (int i : idx) mean += pts[i].getVector3fMap().cast<double>();
+  for (int i : idx) mean += pts[i].cast<double>();
   mean /= static_cast<double>(idx.size());
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
   for (int i : idx) {
-    const Eigen::Vector2d dd = pts[i].getVector3fMap().head<2>().cast<double>() - mean.head<2>();
+    const Eigen::Vector2d dd = pts[i].head<2>().cast<double>() - mean.head<2>();
     cov += dd * dd.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
@@ -168,14 +163,14 @@ Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g,
   std::unordered_map<std::int64_t, float> ground_surf;  // per column (only with `heights`)
   std::set<int> cells;
   for (int i : idx) {
-    const Eigen::Vector2d dd = pts[i].getVector3fMap().head<2>().cast<double>() - mean.head<2>();
+    const Eigen::Vector2d dd = pts[i].head<2>().cast<double>() - mean.head<2>();
     as.push_back(dd.dot(major));
     bs.push_back(dd.dot(minor));
     hmax = std::max(hmax, double(band.height[i]));
-    auto [it, fresh] = columns.try_emplace(column_key(pts[i].x, pts[i].y, v));
+    auto [it, fresh] = columns.try_emplace(column_key(pts[i].x(), pts[i].y(), v));
     auto& c = it->second;
     if (fresh) {
-      c.xy = {(std::floor(pts[i].x / v) + 0.5) * v, (std::floor(pts[i].y / v) + 0.5) * v};
+      c.xy = {(std::floor(pts[i].x() / v) + 0.5) * v, (std::floor(pts[i].y() / v) + 0.5) * v};
       c.ground = band.ground[i];
       c.top = c.bottom = band.height[i];
       if (heights) ground_surf[it->first] = band.ground_surf[i];
@@ -226,25 +221,25 @@ Reject classify(const Band& band, const std::vector<int>& idx, const Grid& g,
   }
   d.cells.clear();
   d.cells.reserve(idx.size());
-  for (int i : idx) d.cells.push_back(pts[i].getVector3fMap());
+  for (int i : idx) d.cells.push_back(pts[i]);
   return Reject::None;
 }
 
 /// Step 4: drop the columns whose top is above `level` (a taller object touching the body) and
 /// split what is left into connected column groups (neighbours up to 3 columns apart: the map of
 /// a low body seen from 0.3 m is sparse, and what touched it has just been cut away).
-std::vector<std::vector<int>> peel(const Band& band, const std::vector<int>& idx, double level,
+std::vector<std::vector<int>> peel(const Band& band, std::span<const int> idx, double level,
                                    double v) {
   std::unordered_map<std::int64_t, float> top;
   for (int i : idx) {
-    auto [it, fresh] = top.try_emplace(
-        column_key(band.cloud->points[i].x, band.cloud->points[i].y, v), band.height[i]);
+    auto [it, fresh] =
+        top.try_emplace(column_key(band.pts[i].x(), band.pts[i].y(), v), band.height[i]);
     if (!fresh) it->second = std::max(it->second, band.height[i]);
   }
   std::unordered_map<std::int64_t, std::vector<int>> kept;
   std::vector<std::int64_t> order;  // first-seen order keeps the result deterministic
   for (int i : idx) {
-    const auto k = column_key(band.cloud->points[i].x, band.cloud->points[i].y, v);
+    const auto k = column_key(band.pts[i].x(), band.pts[i].y(), v);
     if (top[k] > level) continue;
     auto [it, fresh] = kept.try_emplace(k);
     if (fresh) order.push_back(k);
@@ -364,7 +359,7 @@ DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& 
     if (!std::isfinite(c.ground)) continue;
     const float h = p.z() - c.ground;
     if (h >= cfg_.band_min && h <= cfg_.band_max) {
-      band.cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+      band.pts.push_back(p);
       band.height.push_back(h);
       band.ground.push_back(c.ground);
       band.ground_surf.push_back(c.ground_surf);
@@ -373,27 +368,20 @@ DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& 
       ++c.tall;
     }
   }
-  r.band_voxels = band.cloud->size();
-  if (band.cloud->empty()) return r;
+  r.band_voxels = band.pts.size();
+  if (band.pts.empty()) return r;
 
-  // 3. Euclidean clustering (PCL's, over a hash-grid neighbour search: same clusters as with
-  //    its kd-tree, see voxel_hash_search.hpp).
-  auto tree = std::make_shared<VoxelHashSearch>(cfg_.cluster_tolerance);
-  std::vector<pcl::PointIndices> clusters;
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-  ec.setClusterTolerance(cfg_.cluster_tolerance);
-  ec.setMinClusterSize(1);
-  ec.setMaxClusterSize(std::numeric_limits<int>::max());
-  ec.setSearchMethod(tree);
-  ec.setInputCloud(band.cloud);
-  ec.extract(clusters);
-  r.clusters = clusters.size();
+  // 3. Euclidean clustering: the clusters and order of PCL's extraction with its kd-tree
+  //    (euclidean_clusters.hpp).
+  EuclideanClusters clusters(cfg_.cluster_tolerance, cfg_.voxel);
+  r.clusters = clusters.extract(band.pts);
 
   // 4-5. Shape test per cluster; a cluster too big, too high or under something tall is split
   // at height discontinuities, level by level, and its pieces tested.
-  for (const auto& cl : clusters) {
+  for (std::size_t ci = 0; ci < clusters.size(); ++ci) {
+    const auto cl = clusters[ci];
     Detection d;
-    const Reject why = classify(band, cl.indices, g, cfg_, query, heights, d);
+    const Reject why = classify(band, cl, g, cfg_, query, heights, d);
     if (why == Reject::None) {
       r.detections.push_back(std::move(d));
       continue;
@@ -402,8 +390,8 @@ DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& 
     if (why == Reject::Extent || why == Reject::Height || why == Reject::Tall) {
       for (double level = cfg_.height_max; level >= cfg_.peel_min - 1e-9 && !found;
            level -= cfg_.voxel) {
-        for (const auto& piece : peel(band, cl.indices, level, cfg_.voxel)) {
-          if (piece.size() == cl.indices.size()) continue;  // nothing peeled at this level
+        for (const auto& piece : peel(band, cl, level, cfg_.voxel)) {
+          if (piece.size() == cl.size()) continue;  // nothing peeled at this level
           Detection p;
           if (classify(band, piece, g, cfg_, query, heights, p) != Reject::None) continue;
           p.split = true;
