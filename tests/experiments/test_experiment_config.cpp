@@ -94,6 +94,7 @@ TEST_F(ExperimentConfig, HostConfigHasOverridesPlaceholdersAndMetrics) {
   EXPECT_EQ(cfg["host"]["clock"].as<std::string>(), "sim");
   EXPECT_FALSE(cfg["host"]["dds"].as<bool>());
   EXPECT_EQ(cfg["host"]["seed"].as<int>(), 1);
+  EXPECT_EQ(cfg["host"]["profile"].as<std::string>(), "/out/run/profile.csv");
   const auto comps = cfg["components"];
   ASSERT_EQ(comps.size(), 5u);
   EXPECT_EQ(comps[0]["params"]["world"].as<std::string>(),

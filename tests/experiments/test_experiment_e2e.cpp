@@ -120,7 +120,7 @@ TEST_F(ExperimentE2E, TinyMatrixWritesCsvSummaryAndPlots) {
   // Per-run files.
   const fs::path run = dir_ / "out/runs/lab/good/circle/s1";
   for (const char* f : {"host.yaml", "metrics.yaml", "traj_estimate.tum", "traj_truth.tum",
-                        "timeseries.csv", "log.txt"})
+                        "timeseries.csv", "log.txt", "profile.csv"})
     EXPECT_TRUE(fs::exists(run / f)) << f;
   // Plots are PNGs.
   for (const char* p : {"trajectory_lab_circle.png", "tracking_error_lab_circle.png",
@@ -135,6 +135,7 @@ TEST_F(ExperimentE2E, TinyMatrixWritesCsvSummaryAndPlots) {
   EXPECT_NE(md.find("| broken | 0/2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("4 failed"), std::string::npos) << md;
   EXPECT_NE(md.find("## Failed runs"), std::string::npos);
+  EXPECT_NE(md.find("## CPU per component"), std::string::npos) << md;
   EXPECT_NE(slurp(dir_ / "out.log").find("Good robot"), std::string::npos);  // the table on stdout
 }
 

@@ -1,6 +1,10 @@
 // summary.md's ground-target section from run results (what runs.csv holds): found/misses,
 // localisation error, time to detect and false alarms per world and platform, and the totals.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "peral/experiment/summary.hpp"
 
@@ -68,5 +72,48 @@ TEST(SummaryGroundTargets, PerWorldAndPlatformFoundMissesErrorTimeAndFalseAlarms
 TEST(SummaryGroundTargets, NoSectionWithoutTargets) {
   const std::vector<RunResult> rs{run(0, 0, -1, -1, -1, -1)};
   EXPECT_EQ(summary_markdown(spec(), rs, 1, {}, false).find("## Ground targets"),
+            std::string::npos);
+}
+
+// The "CPU per component" table: medians per world of the profile.csv figures.
+TEST(SummaryCpu, ComponentTableFromTheRunsProfiles) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("peral_summary_cpu_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = (dir / "profile.csv").string();
+  {
+    std::ofstream o(file);
+    o << "kind,component,name,calls,cpu_s,wall_s\n"
+         "process,,,,8.5,20\n"
+         "component,mapping,mapping,10,5.0,\n"
+         "component,odometry,odometry,10,2.0,\n"
+         "component,odometry,odom_b,10,bad,\n"  // unparsable: skipped
+         "callback,mapping,sub cloud,10,4.0,\n";
+  }
+  const auto cpu = read_profile_cpu(file);
+  ASSERT_EQ(cpu.size(), 2u);
+  EXPECT_DOUBLE_EQ(cpu.at("mapping"), 5.0);
+  EXPECT_DOUBLE_EQ(cpu.at("odometry"), 2.0);
+  EXPECT_TRUE(read_profile_cpu((dir / "missing.csv").string()).empty());
+  std::filesystem::remove_all(dir);
+
+  std::vector<RunResult> rs;
+  for (double m : {4.0, 5.0, 9.0}) {  // world 0: medians mapping 5, odometry 2, process 8
+    RunResult r = run(0, 0, -1, -1, -1, -1);
+    r.m.duration_s = 60;
+    r.cpu_s = m + 3.0;
+    r.component_cpu_s = {{"mapping", m}, {"odometry", 2.0}};
+    rs.push_back(r);
+  }
+  const auto md = summary_markdown(spec(), rs, rs.size(), {}, false);
+  ASSERT_NE(md.find("## CPU per component"), std::string::npos) << md;
+  EXPECT_NE(
+      md.find("| world | runs | sim s per CPU s | process CPU s | mapping | odometry | rest |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| hall | 3 | 7.50 | 8.00 | 5.00 | 2.00 | 1.00 |"), std::string::npos) << md;
+  // No profiles: no section.
+  EXPECT_EQ(summary_markdown(spec(), {run(0, 0, -1, -1, -1, -1)}, 1, {}, false)
+                .find("## CPU per component"),
             std::string::npos);
 }

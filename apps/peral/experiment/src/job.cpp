@@ -148,6 +148,9 @@ YAML::Node make_host_config(const ExperimentSpec& spec, const Job& job, const st
   host["seed"] = job.seed;
   host["dds"] = false;
   host["domain_id"] = static_cast<int>(100 + job.index % 100);
+  // Where the run's CPU goes (per component and callback, written at stop): the summary's
+  // "CPU per component" table reads it. Costs two clock reads per callback.
+  if (!host["profile"]) host["profile"] = run_dir + "/profile.csv";
   // Step 4: the metrics recorder (unless the template brings its own named "metrics").
   YAML::Node m = find_component(cfg["components"], "metrics");
   if (m.IsNull()) {

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <functional>
+#include <sstream>
 
 #include "peral/util/number_format.hpp"
 
@@ -188,6 +190,32 @@ bool read_runs_csv(const std::string& text, std::vector<RunResult>& out, std::st
     out.push_back(std::move(res));
   }
   return true;
+}
+
+std::map<std::string, double> read_profile_cpu(const std::string& path) {
+  std::map<std::string, double> cpu;
+  std::ifstream in(path);
+  if (!in) return cpu;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const auto rows = parse_csv(ss.str());
+  if (rows.empty()) return cpu;
+  // Columns by name (kind, name, cpu_s), so a profile with more columns still reads.
+  const auto col = [&](const char* n) {
+    const auto it = std::find(rows[0].begin(), rows[0].end(), n);
+    return it == rows[0].end() ? std::size_t(-1) : std::size_t(it - rows[0].begin());
+  };
+  const std::size_t kind = col("kind"), name = col("name"), cpu_s = col("cpu_s");
+  if (kind == std::size_t(-1) || name == std::size_t(-1) || cpu_s == std::size_t(-1)) return cpu;
+  const std::size_t need = std::max({kind, name, cpu_s});
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const auto& row = rows[r];
+    if (row.size() <= need || row[kind] != "component" || row[name].empty()) continue;
+    char* end = nullptr;
+    const double v = std::strtod(row[cpu_s].c_str(), &end);
+    if (end != row[cpu_s].c_str() && std::isfinite(v) && v >= 0.0) cpu[row[name]] += v;
+  }
+  return cpu;
 }
 
 std::vector<std::vector<std::string>> parse_csv(const std::string& text) {

@@ -350,6 +350,7 @@ class Runner {
     std::string text, why;
     const bool have =
         metrics::read_file(dir + "/metrics.yaml", text) && metrics::from_yaml(text, r.m, &why);
+    r.component_cpu_s = read_profile_cpu(dir + "/profile.csv");
     const bool exit_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
     if (!forced.empty()) {
       r.m.status = "failed";
@@ -474,6 +475,8 @@ ExperimentOutcome merge_experiment(const std::string& out_dir,
         if (ec)
           throw ExperimentError("merge: copying " + (fs::path(d) / r.run_dir).string() + ": " +
                                 ec.message());
+        r.component_cpu_s =
+            read_profile_cpu((fs::path(out_dir) / r.run_dir / "profile.csv").string());
       }
       out.results.push_back(std::move(r));
     }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <map>
 
 #include "peral/util/number_format.hpp"
 
@@ -265,6 +266,57 @@ std::string cost_table(const ExperimentSpec& spec, const std::vector<RunResult>&
   return s;
 }
 
+// Where the CPU goes, per world: medians over the runs of the process's CPU, its sim seconds per
+// CPU second, and each component's CPU from the runs' profile.csv (components by total, largest
+// first; "rest" = process minus the components: start-up, DDS and executor threads, shutdown).
+std::string component_cpu_table(const ExperimentSpec& spec, const std::vector<RunResult>& results) {
+  std::map<std::string, double> total;
+  for (const auto& r : results)
+    for (const auto& [name, cpu] : r.component_cpu_s) total[name] += cpu;
+  if (total.empty()) return "";
+  std::vector<std::string> names;
+  for (const auto& kv : total) names.push_back(kv.first);
+  std::stable_sort(names.begin(), names.end(),
+                   [&](const auto& a, const auto& b) { return total[a] > total[b]; });
+  // Appended piecewise: GCC 12 warns a false -Wrestrict on `"literal" + std::string&&`.
+  std::string s =
+      "\n## CPU per component\n\nMedian over the runs of each world (profile.csv in each run "
+      "directory; CPU seconds per run).\n\n| world | runs | sim s per CPU s | process CPU s |";
+  const auto cell = [&s](const std::string& v) { s.append(" ").append(v).append(" |"); };
+  for (const auto& n : names) cell(n);
+  cell("rest");
+  s += "\n|---|---|---|---|";
+  for (std::size_t i = 0; i <= names.size(); ++i) s += "---|";
+  s += "\n";
+  for (std::size_t w = 0; w < spec.worlds.size(); ++w) {
+    std::vector<const RunResult*> runs;
+    for (const auto& r : results)
+      if (r.job.world == w && r.cpu_s > 0 && !r.component_cpu_s.empty()) runs.push_back(&r);
+    if (runs.empty()) continue;
+    const auto med = [&](const std::function<double(const RunResult&)>& f) {
+      std::vector<double> v;
+      for (const auto* r : runs) v.push_back(f(*r));
+      return util::fixed(median(v), 2);
+    };
+    s.append("| ").append(spec.worlds[w].label).append(" |");
+    cell(std::to_string(runs.size()));
+    cell(med([](auto& r) { return r.m.duration_s / r.cpu_s; }));
+    cell(med([](auto& r) { return r.cpu_s; }));
+    for (const auto& n : names)
+      cell(med([&](auto& r) {
+        auto it = r.component_cpu_s.find(n);
+        return it == r.component_cpu_s.end() ? 0.0 : it->second;
+      }));
+    cell(med([](auto& r) {
+      double c = 0;
+      for (const auto& kv : r.component_cpu_s) c += kv.second;
+      return r.cpu_s - c;
+    }));
+    s += "\n";
+  }
+  return s;
+}
+
 }  // namespace
 
 std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunResult>& results,
@@ -344,6 +396,7 @@ std::string summary_markdown(const ExperimentSpec& spec, const std::vector<RunRe
   }
   if (!spec.energy_baseline.empty()) s += energy_overhead(spec, results);
   s += cost_table(spec, results);
+  s += component_cpu_table(spec, results);
   if (!plots.empty()) {
     s += "\n## Plots\n\n";
     for (const auto& p : plots) s += "![" + p + "](" + p + ")\n";
