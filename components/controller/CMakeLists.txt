@@ -10,6 +10,7 @@ add_library(peral_controller_core STATIC
   core/src/safety_monitor.cpp
   core/src/drive_controller.cpp
   core/src/ground_coverage.cpp
+  core/src/near_ground_cells.cpp
   core/src/serial_protocol.cpp)
 add_library(peral::controller_core ALIAS peral_controller_core)
 target_include_directories(peral_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)

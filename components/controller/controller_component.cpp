@@ -1,16 +1,17 @@
 // controller: 100 Hz drive loop. Reads odometry, the reference / plan, cmd/manual, map coverage and
 // diagnostics; runs the DriveController core; publishes drive/wheels and controller/excitation.
 #include <Eigen/Geometry>
-#include <octomap/OcTree.h>
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "peral/component.hpp"
 #include "peral/controller/drive_controller.hpp"
 #include "peral/controller/ground_coverage.hpp"
+#include "peral/controller/near_ground_cells.hpp"
 #include "peral/convert.hpp"
 #include "peral/msgs.hpp"
 #include "peral/util/octree_bytes.hpp"
@@ -252,25 +253,24 @@ class ControllerComponent : public Component {
   }
 
   void on_octomap(const peral::msg::Octomap& m) {
-    // Outside bytes: OctoMap's reader trusts them, so the structure is checked first.
-    if (m.data().empty() || !util::octree_resolution_ok(m.resolution()) ||
-        !util::check_octree_binary_data(m.data().data(), m.data().size()).ok) {
+    // Outside bytes: only the near-ground band GroundCoverage samples is decoded, no OcTree is
+    // built (NearGroundCells: a total decoder that refuses truncated or malformed trees).
+    if (m.data().empty() || !util::octree_resolution_ok(m.resolution())) {
       ++bad_map_;
       return;
     }
-    auto t = std::make_unique<octomap::OcTree>(m.resolution());
-    std::stringstream ss(std::string(m.data().begin(), m.data().end()),
-                         std::ios::in | std::ios::binary);
-    if (!t->readBinaryData(ss)) {
+    auto c = NearGroundCells::from_binary(m.data().data(), m.data().size(), m.resolution(),
+                                          coverage_cfg_);
+    if (!c) {
       ++bad_map_;
       return;
     }
-    tree_ = std::move(t);
+    cells_ = std::move(c);
   }
 
   void update_coverage() {
     double c = -1.0;
-    if (tree_) c = GroundCoverage::compute(*tree_, pose_.x, pose_.y, coverage_cfg_);
+    if (cells_) c = GroundCoverage::compute(*cells_, pose_.x, pose_.y, coverage_cfg_);
     coverage_ = c;
     core_->set_coverage(c);
   }
@@ -345,7 +345,7 @@ class ControllerComponent : public Component {
   std::unique_ptr<DriveController> core_;
   Publisher<peral::msg::WheelCommand> wheels_pub_;
   Publisher<peral::msg::ExcitationState> exc_pub_;
-  std::unique_ptr<octomap::OcTree> tree_;
+  std::optional<NearGroundCells> cells_;  ///< from the latest good map/octomap
   Pose2 pose_;
   double coverage_{-1.0};
   double err_sum_{0.0}, err_max_{0.0};

@@ -1,5 +1,5 @@
 peral_test(controller_core_test
-  SOURCES test_drive_core.cpp test_excitation.cpp test_safety_watchdog.cpp
+  SOURCES test_drive_core.cpp test_excitation.cpp test_safety_watchdog.cpp test_near_ground_cells.cpp
   LIBS peral::controller_core)
 peral_test(controller_component_test
   SOURCES test_controller_component.cpp test_serial_drive.cpp

@@ -8,6 +8,8 @@ class OcTree;
 
 namespace peral::controller {
 
+class NearGroundCells;
+
 struct GroundCoverageConfig {
   double radius{2.5};      ///< outer radius [m]
   double min_radius{0.3};  ///< inner radius (under the shell nothing is visible) [m]
@@ -20,6 +22,10 @@ class GroundCoverage {
  public:
   /// Coverage in [0, 1]; 0 for an empty tree.
   static double compute(const octomap::OcTree& tree, double x, double y,
+                        const GroundCoverageConfig& cfg = {});
+  /// The same figure from the decoded band (NearGroundCells::from_binary with the same `cfg`):
+  /// equal to compute(tree, ...) on the tree those bytes describe.
+  static double compute(const NearGroundCells& cells, double x, double y,
                         const GroundCoverageConfig& cfg = {});
 };
 
