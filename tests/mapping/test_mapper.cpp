@@ -164,24 +164,52 @@ std::vector<Leaf> all_nodes(const octomap::OcTree& t) {  // inner nodes too
     out.push_back({it.getKey(), it.getDepth(), it->getLogOdds()});
   return sorted(std::move(out));
 }
+octomap::OcTree reference_tree(const MapperConfig& cfg) {
+  octomap::OcTree ref(cfg.resolution);
+  ref.setProbHit(cfg.prob_hit);
+  ref.setProbMiss(cfg.prob_miss);
+  ref.setClampingThresMin(cfg.clamp_min);
+  ref.setClampingThresMax(cfg.clamp_max);
+  return ref;
+}
+// What the fast path does to a frame with every ray carved (carve_rays = 0), by
+// OcTree::updateNode on each distinct hit and carved key; returns the number of hit keys.
+std::size_t reference_insert(octomap::OcTree& ref, const MapperConfig& cfg,
+                             const std::vector<Eigen::Vector3f>& pts, const Eigen::Vector3f& o) {
+  octomap::KeySet hits, carved;
+  octomap::KeyRay ray;
+  for (const auto& p : pts) {
+    const float range = (p - o).norm();
+    if (!p.allFinite() || range < cfg.min_range) continue;
+    octomap::OcTreeKey k;
+    if (range <= cfg.max_range && ref.coordToKeyChecked(p.x(), p.y(), p.z(), k)) hits.insert(k);
+    const float len = std::min(range - float(cfg.carve_end_margin),
+                               float(std::min(cfg.carve_range, cfg.max_range)));
+    if (len <= cfg.resolution) continue;
+    const Eigen::Vector3f e = o + (p - o) * (len / range);
+    if (ref.computeRayKeys(octomap::point3d(o.x(), o.y(), o.z()),
+                           octomap::point3d(e.x(), e.y(), e.z()), ray))
+      for (const auto& rk : ray) carved.insert(rk);
+  }
+  for (const auto& k : hits) ref.updateNode(k, true, true);
+  for (const auto& k : carved)
+    if (!hits.count(k)) ref.updateNode(k, false, true);
+  return hits.size();
+}
 }  // namespace
 
-// The fast path (one descent per distinct voxel, skipping voxels known to be clamped) builds the
-// tree OcTree::updateNode builds from the same distinct hit and carved keys: same leaves, depths
-// and log-odds, frame after frame, with pruning in between (pruned leaves get expanded again);
-// and finish() (inner values + prune along the touched paths) gives the tree, inner nodes and
-// memory of OcTree::updateInnerOccupancy() + prune().
+// The fast path (a level-synchronous descent to the distinct voxels, skipping voxels known to be
+// clamped) builds the tree OcTree::updateNode builds from the same distinct hit and carved keys:
+// same leaves, depths and log-odds, frame after frame, with pruning in between (pruned leaves get
+// expanded again); and finish() (inner values + prune along the touched paths) gives the tree,
+// inner nodes and memory of OcTree::updateInnerOccupancy() + prune().
 TEST(OccupancyMapper, FastPathBuildsTheTreeUpdateNodeBuilds) {
   Scene s;
   s.lab();
   MapperConfig cfg;
   cfg.carve_rays = 0;  // every ray, so that the reference can recompute the carved keys
   OccupancyMapper m(cfg);
-  octomap::OcTree ref(cfg.resolution);
-  ref.setProbHit(cfg.prob_hit);
-  ref.setProbMiss(cfg.prob_miss);
-  ref.setClampingThresMin(cfg.clamp_min);
-  ref.setClampingThresMax(cfg.clamp_max);
+  auto ref = reference_tree(cfg);
   std::mt19937 rng(5);
   std::size_t skips = 0;
   for (int f = 0; f < 12; ++f) {
@@ -189,24 +217,7 @@ TEST(OccupancyMapper, FastPathBuildsTheTreeUpdateNodeBuilds) {
     const auto pts = s.scan(o.cast<double>(), 2500, rng, -30, 52, 0.01);
     const auto r = m.insert(pts, o);
     skips += r.clamped_skips;
-    octomap::KeySet hits, carved;
-    octomap::KeyRay ray;
-    for (const auto& p : pts) {
-      const float range = (p - o).norm();
-      if (!p.allFinite() || range < cfg.min_range) continue;
-      octomap::OcTreeKey k;
-      if (range <= cfg.max_range && ref.coordToKeyChecked(p.x(), p.y(), p.z(), k)) hits.insert(k);
-      const float len = std::min(range - float(cfg.carve_end_margin),
-                                 float(std::min(cfg.carve_range, cfg.max_range)));
-      if (len <= cfg.resolution) continue;
-      const Eigen::Vector3f e = o + (p - o) * (len / range);
-      if (ref.computeRayKeys(octomap::point3d(o.x(), o.y(), o.z()),
-                             octomap::point3d(e.x(), e.y(), e.z()), ray))
-        for (const auto& rk : ray) carved.insert(rk);
-    }
-    for (const auto& k : hits) ref.updateNode(k, true, true);
-    for (const auto& k : carved)
-      if (!hits.count(k)) ref.updateNode(k, false, true);
+    const std::size_t hits = reference_insert(ref, cfg, pts, o);
     if (f % 4 == 3) {  // finish() (only the touched paths) = the full walks
       m.finish();
       ref.updateInnerOccupancy();
@@ -215,10 +226,83 @@ TEST(OccupancyMapper, FastPathBuildsTheTreeUpdateNodeBuilds) {
       ASSERT_TRUE(all_nodes(m.tree()) == all_nodes(ref)) << "frame " << f;
       EXPECT_EQ(m.memory_bytes(), ref.memoryUsage()) << "frame " << f;
     }
-    ASSERT_EQ(r.occupied_updates, hits.size()) << "frame " << f;
+    ASSERT_EQ(r.occupied_updates, hits) << "frame " << f;
     if (f % 3 == 2) {
       ASSERT_TRUE(leaves(m.tree()) == leaves(ref)) << "frame " << f;
     }
   }
   EXPECT_GT(skips, 5000u);  // the clamped-voxel shortcut was taken
+}
+
+// The same on pruned blocks of every size: a solid 16^3-voxel cube (one depth-12 node once it
+// is clamped and pruned) and the free space in front of it are filled until they collapse, then
+// random frames hit inside the pruned free blocks, carve through the pruned cube (both get
+// expanded down to the voxel), hit it again (clamped: skipped) and hit new voxels beside it,
+// with finish() at irregular intervals; the tree equals updateNode's after every frame, and its
+// counts, memory and inner nodes equal full walks'.
+TEST(OccupancyMapper, FastPathBuildsTheTreeUpdateNodeBuildsOnPrunedBlocks) {
+  MapperConfig cfg;
+  cfg.carve_rays = 0;
+  cfg.carve_range = 20;
+  OccupancyMapper m(cfg);
+  auto ref = reference_tree(cfg);
+  const Eigen::Vector3f o(-0.6f, -0.4f, -0.5f);
+  std::vector<Eigen::Vector3f> cube;  // voxel centres of [0.8, 1.6)^3: keys 16-aligned
+  for (int i = 0; i < 16; ++i)
+    for (int j = 0; j < 16; ++j)
+      for (int k = 0; k < 16; ++k)
+        cube.emplace_back(0.8f + (float(i) + 0.5f) * 0.05f, 0.8f + (float(j) + 0.5f) * 0.05f,
+                          0.8f + (float(k) + 0.5f) * 0.05f);
+  for (int f = 0; f < 6; ++f) {
+    m.insert(cube, o);
+    reference_insert(ref, cfg, cube, o);
+  }
+  m.finish();
+  ref.updateInnerOccupancy();
+  ref.prune();
+  ASSERT_TRUE(all_nodes(m.tree()) == all_nodes(ref));
+  unsigned shallowest = 16;
+  for (auto it = m.tree().begin_leafs(), end = m.tree().end_leafs(); it != end; ++it)
+    shallowest = std::min(shallowest, it.getDepth());
+  EXPECT_LE(shallowest, 12u);  // the cube (and free blocks) collapsed
+
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::size_t skips = 0;
+  for (int f = 0; f < 24; ++f) {
+    std::vector<Eigen::Vector3f> pts;
+    for (int n = 0; n < 400; ++n) {
+      const Eigen::Vector3f& c = cube[rng() % cube.size()];
+      switch (rng() % 4) {
+        case 0:  // inside the free space in front of the cube
+          pts.push_back(o + (c - o) * (0.3f + 0.5f * u(rng)));
+          break;
+        case 1:  // behind the cube: the ray carves through it
+          pts.push_back(c + (c - o).normalized() * (0.9f + 0.4f * u(rng)));
+          break;
+        case 2:  // the cube again
+          pts.push_back(c);
+          break;
+        default:  // beside it
+          pts.push_back(c + Eigen::Vector3f(0.85f, 0.1f * u(rng), 0.0f));
+      }
+    }
+    const auto r = m.insert(pts, o);
+    skips += r.clamped_skips;
+    const std::size_t hits = reference_insert(ref, cfg, pts, o);
+    ASSERT_EQ(r.occupied_updates, hits) << "frame " << f;
+    ASSERT_TRUE(leaves(m.tree()) == leaves(ref)) << "frame " << f;
+    ASSERT_EQ(m.tree().size(), ref.size()) << "frame " << f;
+    const auto walked = m.count_voxels(), kept = m.voxel_counts();
+    ASSERT_EQ(kept.occupied, walked.occupied) << "frame " << f;
+    ASSERT_EQ(kept.free, walked.free) << "frame " << f;
+    if (rng() % 3 == 0) {
+      m.finish();
+      ref.updateInnerOccupancy();
+      ref.prune();
+      ASSERT_TRUE(all_nodes(m.tree()) == all_nodes(ref)) << "frame " << f;
+      ASSERT_EQ(m.memory_bytes(), ref.memoryUsage()) << "frame " << f;
+    }
+  }
+  EXPECT_GT(skips, 1000u);
 }

@@ -18,6 +18,16 @@ VoxelState state_of(float log_odds, float occ_thres) {
                                : VoxelState::Free;  // as OcTree::isNodeOccupied
 }
 
+/// A node's children array, for prefetching (OcTreeDataNode keeps it protected).
+struct NodeAccess : octomap::OcTreeNode {
+  static const void* children(const octomap::OcTreeNode* n) {
+    return static_cast<const NodeAccess*>(n)->OcTreeNode::children;
+  }
+};
+const void* children_of(const octomap::OcTreeNode* n) {
+  return NodeAccess::children(n);
+}
+
 /// a -= b (both sorted, unique).
 void subtract(std::vector<std::uint64_t>& a, const std::vector<std::uint64_t>& b) {
   a.erase(std::set_difference(a.begin(), a.end(), b.begin(), b.end(), a.begin()), a.end());
@@ -161,12 +171,18 @@ InsertResult OccupancyMapper::insert_plain(const std::vector<Eigen::Vector3f>& p
   return r;
 }
 
-// OcTree::updateNode(key, hit/miss, lazy_eval = true) for Morton-sorted keys, with one descent
-// per key that resumes from the deepest ancestor shared with the previous key (updateNode
-// searches from the root and then descends again). Same node creation, pruned-leaf expansion,
-// clamping and early exit as updateNode, so the tree is the one updateNode would build; on the
-// way it records each voxel's state before and after (counts, journal) and new inner nodes.
-// The cached path stays valid: lazy updates only add nodes.
+// OcTree::updateNode(key, hit/miss, lazy_eval = true) for Morton-sorted keys: same node
+// creation, pruned-leaf expansion, clamping and early exit as updateNode, so the tree is the one
+// updateNode would build; on the way it records each voxel's state before and after (counts,
+// journal) and new inner nodes.
+//
+// The descent is level-synchronous instead of one key after the other: at each depth, the
+// distinct ancestors of the keys (runs of keys sharing a code prefix) become the next depth's
+// nodes in one pass. One key's descent is a chain of dependent cache misses (node, its children
+// array, the child: ~80 % of the per-key cost); within a pass the nodes are independent, so
+// their memory is prefetched a few groups ahead and the misses overlap. The tree is the same:
+// which nodes get created or expanded depends only on the set of keys, not on the order in
+// which their paths are walked, and the leaves are updated (and journaled) in key order.
 void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Update op,
                                     InsertResult& r) {
   const float miss = tree_.getProbMissLog();
@@ -178,9 +194,6 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
   auto clamped = [&](float v) {
     return op == Update::Hit ? v >= lmax : op == Update::Miss ? v <= lmin : v <= miss;
   };
-  octomap::OcTreeNode* path[17]{};
-  octomap::OcTreeKey prev(0, 0, 0);
-  int reached = -1;  // path[0..reached] valid for `prev`
   // Voxels known to be clamped in this update's direction are skipped without a descent (the
   // bits are exact: set and cleared below from every value this mapper writes).
   const OccupiedIndex* known = op == Update::Hit    ? &clamped_hit_
@@ -191,67 +204,8 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
     if ((was >= lmax) != (v >= lmax)) clamped_hit_.set(k, v >= lmax);
     if ((was <= lmin) != (v <= lmin)) clamped_miss_.set(k, v <= lmin);
   };
-  for (const auto m : keys) {
-    const auto k = morton::decode(m);
-    if (known && known->contains(k)) {
-      ++r.clamped_skips;
-      continue;
-    }
-    if (!tree_.getRoot()) {  // first voxel of the map: let OcTree create the root
-      auto* leaf = tree_.updateNode(k, delta, true);  // (SeenThrough never sees an empty tree)
-      inner_nodes_ = 16;
-      note(k, VoxelState::Unknown, state_of(leaf->getLogOdds(), thres), 1);
-      remember(k, 0.0f, leaf->getLogOdds());  // a new voxel starts at log-odds 0
-      touched_.push_back(m);
-      continue;
-    }
-    int d = 0;
-    if (reached >= 0) {
-      const unsigned diff =
-          unsigned(k[0] ^ prev[0]) | unsigned(k[1] ^ prev[1]) | unsigned(k[2] ^ prev[2]);
-      d = std::min(diff == 0 ? 16 : 15 - (31 - __builtin_clz(diff)), reached);
-    }
-    path[0] = tree_.getRoot();
-    prev = k;
-    octomap::OcTreeNode* node = path[d];
-    VoxelState before = VoxelState::Unknown;
-    bool created = false, expanded = false, skip = false;
-    for (int i = d; i < 16; ++i) {
-      const unsigned pos = octomap::computeChildIdx(k, 15 - i);
-      if (!tree_.nodeChildExists(node, pos)) {
-        if (!created && !expanded && !tree_.nodeHasChildren(node)) {  // pruned leaf covering k
-          if (clamped(node->getLogOdds())) {
-            reached = i;
-            skip = true;
-            break;
-          }
-          before = state_of(node->getLogOdds(), thres);
-          expanded = true;
-        }
-        if (!created && !tree_.nodeHasChildren(node)) {
-          tree_.expandNode(node);  // children copy the pruned value (OcTree does the same)
-          ++inner_nodes_;
-        } else {
-          if (!tree_.nodeHasChildren(node)) ++inner_nodes_;
-          tree_.createNodeChild(node, pos);
-          created = true;
-        }
-      }
-      node = tree_.getNodeChild(node, pos);
-      path[i + 1] = node;
-    }
-    if (skip) {
-      ++r.clamped_skips;
-      continue;
-    }
-    reached = 16;
-    if (!created && !expanded) {
-      if (clamped(node->getLogOdds())) {
-        ++r.clamped_skips;
-        continue;
-      }
-      before = state_of(node->getLogOdds(), thres);
-    }
+  auto apply = [&](octomap::OcTreeNode* node, std::uint64_t m, const octomap::OcTreeKey& k,
+                   VoxelState before) {
     const float was = node->getLogOdds();  // new: 0; expanded: the pruned value it copied
     if (op == Update::SeenThrough)
       node->setLogOdds(miss);
@@ -259,7 +213,103 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
       tree_.updateNodeLogOdds(node, delta);
     note(k, before, state_of(node->getLogOdds(), thres), 1);
     remember(k, was, node->getLogOdds());
-    touched_.push_back(m);
+    touch(m);
+  };
+  cand_.clear();
+  for (const auto m : keys) {
+    if (known && known->contains(morton::decode(m)))
+      ++r.clamped_skips;
+    else
+      cand_.push_back(m);
+  }
+  std::size_t first = 0;
+  if (!cand_.empty() && !tree_.getRoot()) {  // first voxel of the map: let OcTree create the root
+    const auto k = morton::decode(cand_[0]);
+    auto* leaf = tree_.updateNode(k, delta, true);  // (SeenThrough never sees an empty tree)
+    inner_nodes_ = 16;
+    note(k, VoxelState::Unknown, state_of(leaf->getLogOdds(), thres), 1);
+    remember(k, 0.0f, leaf->getLogOdds());  // a new voxel starts at log-odds 0
+    touch(cand_[0]);
+    first = 1;
+  }
+  if (first >= cand_.size()) return;
+  // Existing: the node was there; Created: made by this update (so was everything below it);
+  // Expanded: a copy of a pruned leaf's value (`before` = that value's state).
+  enum : std::uint8_t { Existing, Created, Expanded };
+  groups_.clear();
+  groups_.push_back({tree_.getRoot(), static_cast<std::uint32_t>(first),
+                     static_cast<std::uint32_t>(cand_.size()), Existing, VoxelState::Unknown});
+  constexpr std::size_t kAhead = 8;  // prefetch distance [groups]
+  auto prefetch_node = [](const octomap::OcTreeNode* n) { __builtin_prefetch(n); };
+  for (int d = 0; d < 16; ++d) {
+    const int shift = 3 * (15 - d);  // bits of the child index at this depth
+    next_groups_.clear();
+    const std::size_t n = groups_.size();
+    for (std::size_t g = 0; g < n; ++g) {
+      if (g + 2 * kAhead < n) prefetch_node(groups_[g + 2 * kAhead].node);
+      if (g + kAhead < n) {  // its children array: 8 pointers, not always in one cache line
+        if (const auto* c = children_of(groups_[g + kAhead].node))
+          __builtin_prefetch(c), __builtin_prefetch(reinterpret_cast<const char*>(c) + 63);
+      }
+      Group grp = groups_[g];
+      octomap::OcTreeNode* node = grp.node;
+      if (grp.state == Existing && !tree_.nodeHasChildren(node)) {  // pruned leaf covering them
+        const float v = node->getLogOdds();
+        if (clamped(v)) {
+          r.clamped_skips += grp.end - grp.begin;
+          continue;
+        }
+        grp.before = state_of(v, thres);
+        grp.state = Expanded;
+      }
+      if (grp.state == Expanded && !tree_.nodeHasChildren(node)) {
+        tree_.expandNode(node);  // children copy the pruned value (OcTree does the same)
+        ++inner_nodes_;
+      }
+      // Runs of keys with the same child index (sorted: contiguous, ascending).
+      for (std::uint32_t j = grp.begin; j < grp.end;) {
+        const std::uint64_t prefix = cand_[j] >> shift;
+        std::uint32_t e = j + 1;
+        if (e < grp.end && (cand_[e] >> shift) == prefix) {
+          const std::uint64_t last = prefix << shift | ((std::uint64_t{1} << shift) - 1);
+          e = static_cast<std::uint32_t>(
+              std::upper_bound(cand_.begin() + e, cand_.begin() + grp.end, last) - cand_.begin());
+        }
+        const unsigned pos = static_cast<unsigned>(prefix) & 7u;
+        std::uint8_t state = grp.state;
+        octomap::OcTreeNode* child;
+        if (tree_.nodeChildExists(node, pos)) {
+          child = tree_.getNodeChild(node, pos);
+        } else {
+          if (!tree_.nodeHasChildren(node)) ++inner_nodes_;
+          child = tree_.createNodeChild(node, pos);
+          state = Created;
+        }
+        next_groups_.push_back({child, j, e, state, grp.before});
+        j = e;
+      }
+    }
+    groups_.swap(next_groups_);
+  }
+  // Leaves (one group per key), in key order.
+  const std::size_t n = groups_.size();
+  for (std::size_t g = 0; g < n; ++g) {
+    if (g + kAhead < n) prefetch_node(groups_[g + kAhead].node);
+    const Group& grp = groups_[g];
+    octomap::OcTreeNode* node = grp.node;
+    const std::uint64_t m = cand_[grp.begin];
+    const auto k = morton::decode(m);
+    VoxelState before = grp.before;  // Expanded
+    if (grp.state == Created) {
+      before = VoxelState::Unknown;
+    } else if (grp.state == Existing) {
+      if (clamped(node->getLogOdds())) {
+        ++r.clamped_skips;
+        continue;
+      }
+      before = state_of(node->getLogOdds(), thres);
+    }
+    apply(node, m, k, before);
   }
 }
 
@@ -325,36 +375,69 @@ void OccupancyMapper::finish() {
 // current and it holds nothing collapsible (prune() leaves none). Bottom-up, level by level as
 // prune() goes: at each level a node's value becomes its children's maximum, then it is
 // collapsed if its 8 children are equal leaves. Same tree as the full walks (tested), at the
-// cost of the touched paths instead of the whole tree. Within a level the codes are sorted, so
-// each descent resumes from the ancestor it shares with the previous code (pruning a depth-d
-// node deletes only nodes below depth d, never one on the cached path).
+// cost of the touched paths instead of the whole tree. The ancestors are found first, top-down
+// in one pass per depth as update_sorted() does (prefetched, so the misses overlap); pruning a
+// depth-d node deletes only nodes below depth d, so the stored nodes of depths <= d stay valid.
 void OccupancyMapper::finish_touched() {
-  auto& codes = touched_;
+  auto& codes = touched_;  // Morton codes of the depth-15 ancestors (parents of the leaves)
   sort_unique(codes, sort_tmp_);
-  octomap::OcTreeNode* path[17]{};
-  for (int d = 15; d >= 0 && !codes.empty(); --d) {
-    for (auto& c : codes) c >>= 3;  // Morton code of the depth-d ancestor (order is kept)
-    codes.erase(std::unique(codes.begin(), codes.end()), codes.end());
-    path[0] = tree_.getRoot();
-    int valid = 0;  // path[0..valid] holds the ancestors of `prev`
-    std::uint64_t prev = 0;
-    for (const auto c : codes) {
-      if (valid > 0) {
-        // Shared ancestor depth: the leading 3-bit groups (of d) in which c and prev agree.
-        const std::uint64_t diff = c ^ prev;
-        const int differ = diff == 0 ? 0 : (63 - __builtin_clzll(diff)) / 3 + 1;
-        valid = std::min(valid, d - differ);
+  if (codes.empty() || !tree_.getRoot()) {
+    codes.clear();
+    return;
+  }
+  constexpr std::size_t kAhead = 8;  // prefetch distance [nodes]
+  // 1. The existing nodes on the codes' paths, per depth, in Morton order.
+  for (auto& l : levels_) l.clear();
+  groups_.clear();
+  groups_.push_back(
+      {tree_.getRoot(), 0, static_cast<std::uint32_t>(codes.size()), 0, VoxelState::Unknown});
+  for (int d = 0; d < 16; ++d) {
+    auto& level = levels_[static_cast<std::size_t>(d)];
+    const int shift = 3 * (14 - d);  // bits of the child index at this depth (codes of depth 15)
+    next_groups_.clear();
+    const std::size_t n = groups_.size();
+    for (std::size_t g = 0; g < n; ++g) {
+      if (g + 2 * kAhead < n) __builtin_prefetch(groups_[g + 2 * kAhead].node);
+      if (g + kAhead < n) {
+        if (const auto* c = children_of(groups_[g + kAhead].node))
+          __builtin_prefetch(c), __builtin_prefetch(reinterpret_cast<const char*>(c) + 63);
       }
-      prev = c;
-      octomap::OcTreeNode* node = path[valid];
-      int i = valid;
-      for (; node && i < d; ++i) {
-        const unsigned pos = static_cast<unsigned>(c >> (3 * (d - 1 - i))) & 7u;
-        node = tree_.nodeChildExists(node, pos) ? tree_.getNodeChild(node, pos) : nullptr;
-        path[i + 1] = node;
+      const Group& grp = groups_[g];
+      level.push_back(grp.node);
+      if (d == 15) continue;
+      for (std::uint32_t j = grp.begin; j < grp.end;) {
+        const std::uint64_t prefix = codes[j] >> shift;
+        std::uint32_t e = j + 1;
+        if (e < grp.end && (codes[e] >> shift) == prefix) {
+          const std::uint64_t last = prefix << shift | ((std::uint64_t{1} << shift) - 1);
+          e = static_cast<std::uint32_t>(
+              std::upper_bound(codes.begin() + e, codes.begin() + grp.end, last) - codes.begin());
+        }
+        const unsigned pos = static_cast<unsigned>(prefix) & 7u;
+        if (tree_.nodeChildExists(grp.node, pos))  // (a missing child: the path ends here)
+          next_groups_.push_back({tree_.getNodeChild(grp.node, pos), j, e, 0, VoxelState::Unknown});
+        j = e;
       }
-      valid = node ? d : std::max(0, i - 1);  // (a missing child: the path ends at its parent)
-      if (!node || !tree_.nodeHasChildren(node)) continue;
+    }
+    groups_.swap(next_groups_);
+  }
+  // 2. Bottom-up: inner values and pruning, the children of a node prefetched a few ahead.
+  for (int d = 15; d >= 0; --d) {
+    const auto& level = levels_[static_cast<std::size_t>(d)];
+    const std::size_t n = level.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i + 2 * kAhead < n) {
+        if (const auto* c = children_of(level[i + 2 * kAhead]))
+          __builtin_prefetch(c), __builtin_prefetch(reinterpret_cast<const char*>(c) + 63);
+      }
+      if (i + kAhead < n) {
+        if (const auto* c = static_cast<const octomap::AbstractOcTreeNode* const*>(
+                children_of(level[i + kAhead])))
+          for (int k = 0; k < 8; ++k)
+            if (c[k]) __builtin_prefetch(c[k]);
+      }
+      octomap::OcTreeNode* node = level[i];
+      if (!tree_.nodeHasChildren(node)) continue;
       node->updateOccupancyChildren();
       if (d > 0) tree_.pruneNode(node);  // prune() never collapses the root
     }

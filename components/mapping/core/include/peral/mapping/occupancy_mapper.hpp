@@ -8,6 +8,7 @@
 #include <octomap/OcTree.h>
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -109,13 +110,28 @@ class OccupancyMapper {
   std::uint64_t journal_base_{0};  ///< cursor of journal_[0]
   // Scratch buffers reused across frames (no per-frame allocation once warm).
   std::vector<std::uint64_t> occ_, free_, through_, sort_tmp_;
-  std::vector<std::uint64_t> touched_;  ///< Morton codes of voxels updated since the last finish()
+  /// Morton codes of the parents (depth 15) of the voxels updated since the last finish()
+  std::vector<std::uint64_t> touched_;
+  void touch(std::uint64_t m) {  // (keys come sorted: most repeats are the previous one)
+    if (touched_.empty() || touched_.back() != m >> 3) touched_.push_back(m >> 3);
+  }
   static constexpr std::size_t kMaxTouched = std::size_t{1} << 22;  ///< 32 MB
   bool finish_all_{false};  ///< touched_ overflowed: the next finish() walks the whole tree
   OccupiedIndex index_;     ///< occupied voxels (seen-through walk, detector box queries)
   /// Voxels whose log-odds sit at the upper / lower clamp: a hit / miss would change nothing.
   OccupiedIndex clamped_hit_, clamped_miss_;
   std::vector<std::uint32_t> valid_;
+  /// update_sorted(): keys left after the clamped-bit skip, and the nodes of one depth: node,
+  /// the keys below it [begin, end) in cand_, how it came to be (Existing/Created/Expanded).
+  struct Group {
+    octomap::OcTreeNode* node;
+    std::uint32_t begin, end;
+    std::uint8_t state;
+    VoxelState before;  ///< Expanded: state of the pruned value
+  };
+  std::vector<std::uint64_t> cand_;
+  std::vector<Group> groups_, next_groups_;
+  std::array<std::vector<octomap::OcTreeNode*>, 16> levels_;  ///< finish_touched(): per depth
   octomap::KeyRay ray_;
 };
 
