@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "harness.hpp"
 #include "latency_histogram.hpp"
@@ -53,6 +54,32 @@ TEST(Profiler, CountsCpuOfBusyCallbackNotOfSleep) {
   EXPECT_GE(r.components[0].cpu_s, 0.019);
   EXPECT_EQ(r.callbacks.front().callback, "timer 10ms");
   EXPECT_GE(r.process_cpu_s, r.callbacks_cpu_s * 0.99);
+}
+
+// Short callbacks are timed by the steady clock (the CPU clock every 64th call); a callback that
+// ran long gets the CPU clock on its next call, so a sleep then counts as no CPU.
+TEST(Profiler, CpuClockOnlyAfterALongCallAndEvery64thCall) {
+  Profiler p;
+  p.begin();
+  auto* quick = p.add("a", "sub imu");
+  for (int i = 0; i < 1000; ++i) peral::host::CallbackTimer t(quick, 0);
+  EXPECT_EQ(quick->calls, 1000u);
+  EXPECT_EQ(quick->cpu_clock_calls, 16u);  // calls 0, 64, ..., 960
+  auto* slow = p.add("a", "timer 1s");
+  {
+    peral::host::CallbackTimer t(slow, 0);  // first call: CPU clock
+    const auto end = Profiler::thread_cpu_ns() + 25'000'000;
+    volatile double x = 0;
+    while (Profiler::thread_cpu_ns() < end) x = x + 1.0;
+  }
+  {
+    peral::host::CallbackTimer t(slow, 0);  // after a long call: CPU clock, the sleep is no CPU
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  }
+  EXPECT_EQ(slow->cpu_clock_calls, 2u);
+  EXPECT_GE(slow->cpu_ns, 25'000'000);
+  EXPECT_LT(slow->cpu_ns, 25'000'000 + 40'000'000);  // the 60 ms sleep is not in it
+  EXPECT_GE(slow->wall_ns, 85'000'000);
 }
 
 TEST(Profiler, HostReportsCallbacksTopicsAndWritesFiles) {

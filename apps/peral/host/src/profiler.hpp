@@ -1,6 +1,7 @@
 #pragma once
-// `--profile`: per-callback CPU time (the thread's CPU clock around each callback), run-time and
-// mailbox-delay histograms. One CallbackStats per timer / subscription / start / stop, written
+// `--profile`: per-callback CPU time (the thread's CPU clock around each callback that can take
+// long, the steady clock around the short ones: see CallbackTimer), run-time and mailbox-delay
+// histograms. One CallbackStats per timer / subscription / start / stop, written
 // only by the thread running that component's callbacks, read after the run.
 #include <sys/resource.h>
 
@@ -20,6 +21,8 @@ struct CallbackStats {
   std::string component, callback;
   std::uint64_t calls{0};
   std::int64_t cpu_ns{0}, wall_ns{0};
+  std::int64_t last_wall_ns{0};     ///< the previous call's run time
+  std::uint64_t cpu_clock_calls{0};  ///< calls timed with the thread CPU clock
   LatencyHistogram run, delay;
 };
 
@@ -51,21 +54,35 @@ class Profiler {
 };
 
 /// Measures one callback into `stats` (null: nothing) from construction to destruction.
+///
+/// The thread CPU clock is a system call (~0.85 us on this VM, two per callback: ~0.2 s of CPU
+/// in a 60 s lockstep run's ~100k callbacks, most of them 1-5 us sim steps and IMU samples). So
+/// a callback whose previous call ran under kShortNs is timed by the steady clock alone (vDSO,
+/// ~30 ns) and its CPU is taken as its run time: for a few microseconds the thread is not
+/// preempted. Every 64th call uses the CPU clock regardless, and so does every call after one
+/// that ran kShortNs or longer. A short callback's occasional long call (the sim step that
+/// casts a LiDAR frame) is then timed by wall time, which over-counts only if the thread was
+/// preempted during it.
 class CallbackTimer {
  public:
+  static constexpr std::int64_t kShortNs = 20'000;
+
   CallbackTimer(CallbackStats* stats, std::int64_t posted_ns) : s_(stats) {
     if (!s_) return;
     wall0_ = Profiler::steady_ns();
-    cpu0_ = Profiler::thread_cpu_ns();
+    cpu_clock_ = s_->last_wall_ns >= kShortNs || (s_->calls & 63u) == 0;
+    if (cpu_clock_) cpu0_ = Profiler::thread_cpu_ns();
     if (posted_ns > 0) s_->delay.add(wall0_ - posted_ns);
   }
   ~CallbackTimer() {
     if (!s_) return;
-    const std::int64_t cpu = Profiler::thread_cpu_ns() - cpu0_,
+    const std::int64_t cpu = cpu_clock_ ? Profiler::thread_cpu_ns() - cpu0_ : 0,
                        wall = Profiler::steady_ns() - wall0_;
     ++s_->calls;
-    s_->cpu_ns += cpu;
+    s_->cpu_ns += cpu_clock_ ? cpu : wall;
+    s_->cpu_clock_calls += cpu_clock_;
     s_->wall_ns += wall;
+    s_->last_wall_ns = wall;
     s_->run.add(wall);
   }
   CallbackTimer(const CallbackTimer&) = delete;
@@ -74,6 +91,7 @@ class CallbackTimer {
  private:
   CallbackStats* s_;
   std::int64_t wall0_{0}, cpu0_{0};
+  bool cpu_clock_{false};
 };
 
 }  // namespace peral::host
