@@ -4,7 +4,7 @@
 #   fuzz.sh) and run each for a few seconds (fuzz.<target>). Skipped when clang's libFuzzer is absent.
 # - Configured on its own (`cmake -S tests/fuzz`, clang): the fuzz targets only, every source
 #   instrumented with -fsanitize=fuzzer-no-link,address,undefined.
-set(PERAL_FUZZ_TARGETS cloud_view pcd lzf octree livox serial)
+set(PERAL_FUZZ_TARGETS cloud_view pcd lzf octree livox serial mcap http mesh yaml)
 
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.22)
@@ -50,11 +50,42 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   # The serial decoder alone (the controller core would bring the whole controller along).
   target_sources(fuzz_serial PRIVATE ${PERAL_ROOT}/components/controller/core/src/serial_protocol.cpp)
   target_include_directories(fuzz_serial PRIVATE ${PERAL_ROOT}/components/controller/core/include)
+  # MCAP files through TopicReader: the reader core and the CDR decoding of the recording library
+  # (its CMakeLists embeds idl/ and builds the recorder plugins, which the fuzzer does not need).
+  set(rec ${PERAL_ROOT}/components/recording)
+  target_sources(fuzz_mcap PRIVATE ${rec}/core/src/mcap_reader.cpp ${rec}/core/src/crc32.cpp
+                 ${rec}/src/topic_reader.cpp ${rec}/src/recordable_types.cpp)
+  target_include_directories(fuzz_mcap PRIVATE ${rec}/core/include ${rec}/include)
+  target_link_libraries(fuzz_mcap PRIVATE peral::sdk)
+  # The station's HTTP request parser alone (the station core brings OctoMap and the web assets).
+  target_sources(fuzz_http PRIVATE ${PERAL_ROOT}/components/station/core/src/http_request.cpp)
+  target_include_directories(fuzz_http PRIVATE ${PERAL_ROOT}/components/station/core/include)
+  # World meshes: the OBJ/PLY loader and the materials it names (not the Embree ray caster).
+  set(sim ${PERAL_ROOT}/components/sim/core)
+  target_sources(fuzz_mesh PRIVATE ${sim}/src/triangle_mesh.cpp ${sim}/src/material.cpp)
+  target_include_directories(fuzz_mesh PRIVATE ${sim}/include)
+  target_link_libraries(fuzz_mesh PRIVATE Eigen3::Eigen)
+  # Host configs: the parser and the param binding of the host (not its DDS and plugin parts).
+  set(host ${PERAL_ROOT}/apps/peral/host)
+  target_sources(fuzz_yaml PRIVATE ${host}/src/host_config.cpp ${host}/src/param_binder.cpp
+                 ${host}/src/config_locator.cpp)
+  target_include_directories(fuzz_yaml PRIVATE ${host}/include ${host}/src)
+  target_link_libraries(fuzz_yaml PRIVATE peral::sdk)
   return()
 endif()
 
 peral_test(hostile_input_tests SOURCES test_hostile_input.cpp LIBS peral::test_support peral::util ${OCTOMAP_LIBRARIES})
 target_include_directories(hostile_input_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+# Cores of other areas (world meshes, odometry deskew): their cases when those areas are built.
+peral_test(hostile_core_tests SOURCES test_hostile_cores.cpp)
+if(TARGET peral::sim_core)
+  target_link_libraries(hostile_core_tests PRIVATE peral::sim_core)
+  target_compile_definitions(hostile_core_tests PRIVATE PERAL_HAVE_SIM)
+endif()
+if(TARGET peral::odometry_core)
+  target_link_libraries(hostile_core_tests PRIVATE peral::odometry_core)
+  target_compile_definitions(hostile_core_tests PRIVATE PERAL_HAVE_ODOMETRY)
+endif()
 
 # Short fuzz runs in ctest (PERAL_FUZZ_SECONDS each, default 5); `./dev fuzz [SECONDS]` runs longer.
 set(PERAL_FUZZ_SECONDS 5 CACHE STRING "Seconds per fuzz target in ctest (0: do not register the fuzz tests)")

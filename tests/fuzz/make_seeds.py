@@ -126,6 +126,57 @@ write("serial", "noise_then_frames", bytes([5, 0x00, 0xA5, 0x13, 0xA5, 0x5A, 200
 write("serial", "nan_speed", bytes([3]) + frame(0x81, 3, float("nan"), 1.0, 0))
 
 
+# --- MCAP (what `peral record` writes and other writers may) -------------------------------------
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+
+
+def mrec(op, body):
+    return bytes([op]) + struct.pack("<Q", len(body)) + body
+
+
+def mstr(s):
+    b = s.encode() if isinstance(s, str) else s
+    return struct.pack("<I", len(b)) + b
+
+
+def mmap(d):
+    body = b"".join(mstr(k) + mstr(v) for k, v in d.items())
+    return struct.pack("<I", len(body)) + body
+
+
+def mcap_file(records_, chunked=False, crc=True):
+    head = MCAP_MAGIC + mrec(0x01, mstr("ros2") + mstr("peral"))
+    data = b"".join(records_)
+    if chunked:
+        c = zlib.crc32(data) & 0xFFFFFFFF if crc else 0
+        data = mrec(0x06, struct.pack("<QQQI", 0, 10, len(data), c) + mstr("") + struct.pack("<Q", len(data)) + data)
+    body = head + data + mrec(0x0F, struct.pack("<I", 0))
+    summary_start = len(body)
+    n_msgs = sum(1 for r in records_ if r[0] == 0x05)
+    stats = mrec(0x0B, struct.pack("<QHIIIIQQI", n_msgs, 2, 2, 0, 0, 1 if chunked else 0, 0, 10, 0))
+    footer_head = bytes([0x02]) + struct.pack("<Q", 20) + struct.pack("<QQ", summary_start, 0)
+    rest = stats + footer_head
+    fcrc = zlib.crc32(rest) & 0xFFFFFFFF
+    return body + rest + struct.pack("<I", fcrc) + MCAP_MAGIC
+
+
+def twist(vx, wz):
+    return b"\x00\x01\x00\x00" + struct.pack("<6d", vx, 0, 0, 0, 0, wz)
+
+
+schema_pc = mrec(0x03, struct.pack("<H", 1) + mstr("sensor_msgs/msg/PointCloud2") + mstr("ros2msg") + mstr("uint32 height\n"))
+schema_tw = mrec(0x03, struct.pack("<H", 2) + mstr("geometry_msgs/msg/Twist") + mstr("ros2msg") + mstr("Vector3 linear\n"))
+chan_pc = mrec(0x04, struct.pack("<HH", 1, 1) + mstr("/lidar/raw") + mstr("cdr") + mmap({"offered_qos_profiles": ""}))
+chan_tw = mrec(0x04, struct.pack("<HH", 2, 2) + mstr("/cmd/manual") + mstr("cdr") + mmap({}))
+
+
+def mmsg(ch, seq, t, payload):
+    return mrec(0x05, struct.pack("<HIQQ", ch, seq, t, t) + payload)
+
+
+# PointCloud2 payloads come from cloud() below; the files are written at the end.
+
+
 # --- PointCloud2 as CDR (what a DDS participant sends) -------------------------------------------
 class Cdr:
     def __init__(self):
@@ -170,4 +221,38 @@ write("cloud_view", "empty", cloud([]))
 write("cloud_view", "offset_0x80000000", cloud(cp, offsets=(0x80000000, 4, 8, 12, 16)))
 write("cloud_view", "offset_0xFFFFFFF0", cloud(cp, offsets=(0, 0xFFFFFFF0, 8, 12, 16)))
 write("cloud_view", "strided", cloud(cp, offsets=(16, 12, 8, 4, 0)))
+# MCAP files (need cloud() above)
+recs = [schema_pc, schema_tw, chan_pc, chan_tw, mmsg(1, 0, 1, cloud(cp)), mmsg(2, 1, 2, twist(0.2, 0.1)),
+        mmsg(1, 2, 3, cloud(cp, offsets=(0x80000000, 4, 8, 12, 16)))]
+write("mcap", "plain.mcap", mcap_file(recs))
+write("mcap", "chunked.mcap", mcap_file(recs, chunked=True))
+write("mcap", "chunk_no_crc.mcap", mcap_file(recs, chunked=True, crc=False))
+write("mcap", "truncated.mcap", mcap_file(recs)[:400])
+write("mcap", "bad_cdr.mcap", mcap_file([schema_tw, chan_tw, mmsg(2, 0, 1, b"\x00\x01\x00\x00\x01")]))
+
+# --- Station HTTP requests (first byte: chunk size) ------------------------------------------------
+write("http", "get", b"\x07GET /api/state?token=abc HTTP/1.1\r\nHost: robot\r\nCookie: a=1; peral_token=xyz\r\n\r\n")
+write("http", "pipelined", b"\x05GET /a HTTP/1.1\r\n\r\nGET /b HTTP/1.0\r\nConnection: keep-alive\r\n\r\n")
+write("http", "teleop", b"\x10POST /api/teleop?v=0.25 HTTP/1.1\r\nContent-Length: 14\r\nAuthorization: Bearer secret-token\r\n\r\nv=0.5&w=-1.5e0")
+write("http", "bad", b"\x01\r\n\r\nGET /%zz/../x HTTP/1.1\r\nA: b\r\n folded\r\nTransfer-Encoding: chunked\r\n\r\n")
+
+# --- World meshes (first byte: bit 0 set = PLY, else OBJ) -----------------------------------------
+write("mesh", "quad.obj", b"\x00# quad\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\nf -4 -3 -2\n")
+write("mesh", "tex.obj", b"\x00v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1/1 2/1/1 3/1/1\n")
+write("mesh", "huge.obj", b"\x00v 3e38 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 99999999999 1 2\n")
+write("mesh", "tri.ply", b"\x01ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      b"element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+write("mesh", "hostile.ply", b"\x01ply\nformat ascii 1.0\nelement vertex -1\nelement face 2000000000\nend_header\n0 0 0\n2000000000 0 1 2\n")
+
+# --- Host configs ----------------------------------------------------------------------------------
+write("yaml", "host.yaml", "host: {name: r, domain_id: 3, clock: sim, pace: 1.5, clock_period: 0.1, seed: 7,\n"
+      "       on_failure: stop, dds: {enabled: false, localhost_only: true, peers: [10.0.0.2]}, profile: true}\n"
+      "components:\n  - name: a\n    type: fuzz\n    params: {rate: 20, count: 4, on: false, path: p, mode: b,\n"
+      "             list: [0.5, 2], big: 12345678901, map: {x: 1}, need: here}\n    remaps: {a: b}\n"
+      "  - {name: b, type: fuzz, enabled: false}\n")
+write("yaml", "bad_values.yaml", "host: {pace: -3, clock_period: .nan}\ncomponents:\n  - {name: a, type: fuzz, params: {rate: 1e12, need: x}}\n")
+write("yaml", "duplicates.yaml", "host: {name: a}\nhost: {name: b}\ncomponents:\n  - name: a\n    type: fuzz\n    params:\n      rate: 5\n      rate: 6\n")
+write("yaml", "anchors.yaml", "x: &a [1, 2, 3]\ncomponents:\n  - {name: a, type: fuzz, params: {list: *a, need: *a, mode: [a]}}\n")
+write("yaml", "keys.yaml", "components:\n  - name: a\n    type: fuzz\n    params:\n      ? [1, 2]\n      : 3\n      need: .inf\n      count: 1e3\n")
+
 print("seeds written to", os.path.join(HERE, "corpus"))

@@ -3,14 +3,17 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iterator>
+#include <regex>
 #include <utility>
 #include <vector>
-#include <fstream>
 
 #include "peral/host/host.hpp"
+#include "peral/host/plugin_loader.hpp"
 
 using peral::host::ConfigProblem;
 using peral::host::Host;
@@ -42,13 +45,45 @@ std::string error_of(const std::string& yaml) {
 
 const char* kHead = "host: {name: t, clock: sim, dds: false}\ncomponents:\n";
 
+// The component types a YAML text names (`type: X`) that are not on the plugin path: a build of
+// some areas only (PERAL_AREAS) has no plugins of the others, and those cases are skipped.
+std::vector<std::string> missing_plugins(const std::string& yaml) {
+  static const auto built =
+      peral::host::PluginLoader({PERAL_PLUGIN_DIR, PERAL_TEST_PLUGIN_DIR}).available();
+  std::vector<std::string> missing;
+  static const std::regex type_re("type: ([A-Za-z0-9_]+)");
+  for (std::sregex_iterator it(yaml.begin(), yaml.end(), type_re), end; it != end; ++it) {
+    const std::string t = (*it)[1];
+    if (std::find(built.begin(), built.end(), t) == built.end() &&
+        std::find(missing.begin(), missing.end(), t) == missing.end())
+      missing.push_back(t);
+  }
+  return missing;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+// Why a test of these component types cannot run here ("" when all are built).
+std::string not_built(std::initializer_list<const char*> types) {
+  std::string yaml;
+  for (const char* t : types) yaml += std::string("type: ") + t + "\n";
+  const auto m = missing_plugins(yaml);
+  return m.empty() ? "" : "component types not built (PERAL_AREAS): " + joined(m);
+}
+
 }  // namespace
 
 TEST(Config, ValidConfigPasses) {
+  if (const auto why = not_built({"talker"}); !why.empty()) GTEST_SKIP() << why;
   EXPECT_EQ(error_of(std::string(kHead) + "  - {name: a, type: talker}\n"), "");
 }
 
 TEST(Config, UnknownComponentTypeListsAvailable) {
+  if (const auto why = not_built({"talker", "listener"}); !why.empty()) GTEST_SKIP() << why;
   auto e = error_of(std::string(kHead) + "  - {name: a, type: talkr}\n");
   EXPECT_NE(e.find("c.yaml:3"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown component type 'talkr'"), std::string::npos) << e;
@@ -57,6 +92,7 @@ TEST(Config, UnknownComponentTypeListsAvailable) {
 }
 
 TEST(Config, UnknownParamSuggestsClosest) {
+  if (const auto why = not_built({"talker"}); !why.empty()) GTEST_SKIP() << why;
   auto e =
       error_of(std::string(kHead) + "  - name: a\n    type: talker\n    params:\n      rte: 5\n");
   EXPECT_NE(e.find("c.yaml:6"), std::string::npos) << e;
@@ -65,6 +101,7 @@ TEST(Config, UnknownParamSuggestsClosest) {
 }
 
 TEST(Config, WrongTypeNamesExpectedType) {
+  if (const auto why = not_built({"talker"}); !why.empty()) GTEST_SKIP() << why;
   auto e = error_of(std::string(kHead) +
                     "  - name: a\n    type: talker\n    params:\n      rate: fast\n");
   EXPECT_NE(e.find("c.yaml:6"), std::string::npos) << e;
@@ -73,6 +110,7 @@ TEST(Config, WrongTypeNamesExpectedType) {
 }
 
 TEST(Config, ComponentValidationErrorNamesKey) {
+  if (const auto why = not_built({"talker"}); !why.empty()) GTEST_SKIP() << why;
   auto e = error_of(std::string(kHead) + "  - name: a\n    type: talker\n    params: {rate: -1}\n");
   EXPECT_NE(e.find("params.rate"), std::string::npos) << e;
   EXPECT_NE(e.find("must be in [0.001, 10000] Hz, got -1"), std::string::npos) << e;
@@ -172,7 +210,13 @@ TEST(Config, CheckRefusesWhatRunRefusesWithFileLineKey) {
            "      baud: 12345\n",
        "c.yaml:7: components.a.params.baud", "unsupported baud rate 12345"},
   };
+  std::vector<std::string> skipped;
   for (const auto& c : cases) {
+    if (const auto m = missing_plugins(c.yaml); !m.empty()) {
+      for (const auto& t : m)
+        if (std::find(skipped.begin(), skipped.end(), t) == skipped.end()) skipped.push_back(t);
+      continue;
+    }
     const auto [run, check] = run_and_check_errors(c.yaml);
     EXPECT_EQ(run, check) << c.yaml;
     EXPECT_NE(check.find(c.where + ": "), std::string::npos) << check << "\n--- for ---\n"
@@ -180,18 +224,24 @@ TEST(Config, CheckRefusesWhatRunRefusesWithFileLineKey) {
     EXPECT_NE(check.find(c.what), std::string::npos) << check << "\n--- for ---\n" << c.yaml;
   }
   // Bounds include their documented edges; infinities only where a bound allows them.
-  EXPECT_EQ(run_and_check_errors(std::string(kHead) +
-                                 "  - {name: a, type: talker, params: {rate: 10000}}\n")
-                .second,
-            "");
-  EXPECT_NE(run_and_check_errors(std::string(kHead) +
-                                 "  - {name: a, type: talker, params: {rate: .inf}}\n")
-                .second,
-            "");
+  if (missing_plugins("type: talker").empty()) {
+    EXPECT_EQ(run_and_check_errors(std::string(kHead) +
+                                   "  - {name: a, type: talker, params: {rate: 10000}}\n")
+                  .second,
+              "");
+    EXPECT_NE(run_and_check_errors(std::string(kHead) +
+                                   "  - {name: a, type: talker, params: {rate: .inf}}\n")
+                  .second,
+              "");
+  }
+  // After the cases that ran: a test with a failure stays failed.
+  if (!skipped.empty())
+    GTEST_SKIP() << "cases of component types not built (PERAL_AREAS) skipped: " << joined(skipped);
 }
 
 // `peral check` itself: the message on stderr, exit code 2.
 TEST(Config, CheckCommandExitsTwoWithTheLocation) {
+  if (const auto why = not_built({"lidar_ingest"}); !why.empty()) GTEST_SKIP() << why;
   auto f = write_tmp(
       "bad.yaml",
       std::string(kHead) + "  - name: a\n    type: lidar_ingest\n    params:\n      blind: .nan\n");
@@ -285,4 +335,26 @@ TEST(Config, BrokenPluginIsAClearError) {
     EXPECT_NE(s.find("cannot load plugin"), std::string::npos) << s;
     EXPECT_NE(s.find(":7:"), std::string::npos) << s;
   }
+}
+
+// Issue 13 (fuzz_yaml): a key that is a list or a map made the host's key lookups throw yaml-cpp's
+// "bad conversion" (no file, no key); ten lists of ten aliases each (433 bytes) expanded to 10^9
+// nodes and hung `peral check`. Both are config problems with file:line:key now.
+TEST(Config, NonScalarKeysAndAliasBombsAreConfigProblems) {
+  auto e = error_of(std::string(kHead) +
+                    "  - name: a\n    type: talker\n    params:\n      ? [1, 2]\n      : 3\n");
+  EXPECT_NE(e.find("c.yaml:6: components[0].params.(key): a key must be a plain name"),
+            std::string::npos)
+      << e;
+  e = error_of("host: {? {a: 1}: 2}\ncomponents: []\n");
+  EXPECT_NE(e.find("c.yaml:1: host.(key): a key must be a plain name"), std::string::npos) << e;
+  std::string bomb = "a: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 8; ++i) {
+    bomb += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) bomb += (k ? ", *l" : "*l") + std::to_string(i - 1);
+    bomb += "]\n";
+  }
+  e = error_of(bomb + "components: []\n");
+  EXPECT_NE(e.find("c.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("more than 100000 YAML nodes with aliases expanded"), std::string::npos) << e;
 }

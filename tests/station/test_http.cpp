@@ -54,6 +54,23 @@ TEST(HttpRequest, PipelinedRequestsReportWhatTheyConsumed) {
   EXPECT_EQ(p.request().path, "/b");
 }
 
+// Issue 13 (fuzz_http): consumed() counted since reset(), so when a request spanned two reads the
+// server skipped that many bytes of the read that completed it, and the pipelined request after
+// it was lost (or became a 400).
+TEST(HttpRequest, RequestSpanningTwoReadsKeepsThePipelinedNext) {
+  const std::string first = "GET /a HTTP/1.1\r\n", second = "\r\nGET /b HTTP/1.1\r\n\r\n";
+  HttpRequestParser p;
+  ASSERT_EQ(p.feed(first), State::NeedMore);
+  EXPECT_EQ(p.consumed(), first.size());
+  ASSERT_EQ(p.feed(second), State::Complete);
+  EXPECT_EQ(p.request().path, "/a");
+  EXPECT_EQ(p.consumed(), 2u);  // of this input: the CRLF that ended the headers
+  auto rest = second.substr(p.consumed());
+  p.reset();
+  ASSERT_EQ(p.feed(rest), State::Complete);
+  EXPECT_EQ(p.request().path, "/b");
+}
+
 TEST(HttpRequest, EachBadInputGetsItsStatus) {
   EXPECT_EQ(status_of("GET / HTTP/1.1\r\n\r\n"), 200);
   EXPECT_EQ(status_of("GET /\r\n\r\n"), 400);

@@ -12,7 +12,7 @@ std::string ConfigLocator::param(const ComponentConfig& c, const std::string& ke
   };
   std::string at = loc(c.line - 1);
   for (auto it = c.params.begin(); it != c.params.end(); ++it)
-    if (it->first.as<std::string>() == key) {
+    if (it->first.IsScalar() && it->first.Scalar() == key) {  // never throws
       at = loc(it->first.Mark().line);
       break;
     }

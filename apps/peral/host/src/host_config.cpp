@@ -89,22 +89,36 @@ double number(const Source& src, const YAML::Node& n, const std::string& key, co
 }
 
 // yaml-cpp keeps both entries of a repeated key and answers lookups with the first, so a
-// repeated key would silently lose one of the two values: refuse it, anywhere in the file.
-void reject_duplicate_keys(const Source& src, const YAML::Node& n, const std::string& path) {
+// repeated key would silently lose one of the two values: refuse it, anywhere in the file. Keys
+// are plain scalars: a `? [1, 2]` key made every key lookup after it throw yaml-cpp's "bad
+// conversion" without file or key (found by fuzz_yaml).
+// The walk also bounds the tree: aliases share nodes, so a 433-byte file of ten lists of ten
+// aliases each expands to 10^9 nodes and hung `peral check` (and every later walk of the tree).
+constexpr std::size_t kMaxConfigNodes = 100000;  // the largest config in config/ has ~420
+
+void reject_duplicate_keys(const Source& src, const YAML::Node& n, const std::string& path,
+                           std::size_t& nodes) {
+  if (++nodes > kMaxConfigNodes)
+    problem(src, n, path.empty() ? "(root)" : path,
+            "more than " + std::to_string(kMaxConfigNodes) +
+                " YAML nodes with aliases expanded: refused");
   if (n.IsMap()) {
     std::map<std::string, int> first_line;
     for (auto it = n.begin(); it != n.end(); ++it) {
-      const std::string key = it->first.IsScalar() ? it->first.Scalar() : YAML::Dump(it->first);
+      if (!it->first.IsScalar())
+        problem(src, it->first, path.empty() ? "(key)" : path + ".(key)",
+                "a key must be a plain name, not a list, a map or empty");
+      const std::string key = it->first.Scalar();
       const std::string at = path.empty() ? key : path + "." + key;
       const auto [pos, fresh] = first_line.emplace(key, it->first.Mark().line + 1);
       if (!fresh)
         problem(src, it->first, at,
                 "duplicate key (first given at line " + std::to_string(pos->second) + ")");
-      reject_duplicate_keys(src, it->second, at);
+      reject_duplicate_keys(src, it->second, at, nodes);
     }
   } else if (n.IsSequence()) {
     for (std::size_t i = 0; i < n.size(); ++i)
-      reject_duplicate_keys(src, n[i], path + "[" + std::to_string(i) + "]");
+      reject_duplicate_keys(src, n[i], path + "[" + std::to_string(i) + "]", nodes);
   }
 }
 
@@ -297,7 +311,8 @@ void apply_host_set(YAML::Node root, const std::string& text, Source& src) {
   }
   node[parts.back()] = value;
   src.sets.emplace_back(text.substr(0, eq), text);
-  reject_duplicate_keys(src, value, text.substr(0, eq));
+  std::size_t nodes = 0;
+  reject_duplicate_keys(src, value, text.substr(0, eq), nodes);
 }
 
 }  // namespace
@@ -311,7 +326,8 @@ HostConfig parse_host_config(const YAML::Node& root, const std::string& source,
   Source src{source, {}};
   if (!root.IsMap())
     throw ConfigProblem(source + ":1: expected a map with 'host' and 'components'");
-  reject_duplicate_keys(src, root, "");
+  std::size_t nodes = 0;
+  reject_duplicate_keys(src, root, "", nodes);
   for (const auto& s : sets)
     if (is_host_set(s)) apply_host_set(root, s, src);
   check_keys(src, root, "", {"host", "components"});

@@ -52,7 +52,7 @@ void ParamBinder::reject_undeclared(const std::vector<ParamDecl>& declared,
   std::vector<std::string> keys;
   for (auto& p : declared) keys.push_back(p.key);
   for (auto it = params_.begin(); it != params_.end(); ++it) {
-    auto key = it->first.as<std::string>();
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : YAML::Dump(it->first);
     if (std::find(keys.begin(), keys.end(), key) != keys.end()) continue;
     auto hint = did_you_mean(key, keys);
     throw ConfigError(key, "unknown param of type '" + type + "'" +

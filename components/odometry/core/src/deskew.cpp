@@ -1,15 +1,32 @@
 #include "peral/odometry/deskew.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace peral::odometry {
+namespace {
+
+// A deskewed coordinate beyond this is no LiDAR return [m] (the MID360 reaches 70 m). Such a
+// point (a hostile ~3e38 m one, finite as a float) overflowed the double -> float conversion,
+// which is undefined behaviour; it becomes NaN instead, which the downsampler and the map refuse
+// and count (points_refused in the odometry diagnostics).
+constexpr double kMaxCoordinate = 1e6;
+
+Eigen::Vector3f to_float_or_nan(const Eigen::Vector3d& v) {
+  if (!(v.cwiseAbs().maxCoeff() <= kMaxCoordinate))  // NaN fails the comparison too
+    return Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  return v.cast<float>();
+}
+
+}  // namespace
 
 void deskew(const LidarFrame& frame, const std::vector<TrajSample>& traj, const NavState& end,
             const Eigen::Isometry3d& lidar_in_body, std::vector<Eigen::Vector3f>& out) {
   out.resize(frame.points.size());
   if (traj.empty()) {
     for (std::size_t i = 0; i < frame.points.size(); ++i)
-      out[i] = (lidar_in_body * frame.points[i].p.cast<double>()).cast<float>();
+      out[i] = to_float_or_nan(lidar_in_body * frame.points[i].p.cast<double>());
     return;
   }
   // Per IMU interval k, a point at tau after its start lands in the end frame at
@@ -49,7 +66,7 @@ void deskew(const LidarFrame& frame, const std::vector<TrajSample>& traj, const 
     const Eigen::Vector3d th = w * tau;
     const Eigen::Vector3d txp = th.cross(p);
     const Eigen::Vector3d q = p + txp + 0.5 * th.cross(txp);
-    out[i] = (M * q + o + (u + h * tau) * tau).cast<float>();
+    out[i] = to_float_or_nan(M * q + o + (u + h * tau) * tau);
   }
 }
 

@@ -1,7 +1,9 @@
 #include "peral/sim/triangle_mesh.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace peral::sim {
@@ -126,16 +128,39 @@ void fan(TriangleMesh& m, const std::vector<int>& poly) {
     m.triangles.emplace_back(poly[0], poly[k], poly[k + 1]);
 }
 
+// A vertex coordinate a world mesh can have [m]: beyond it (3e38 parses as a float) the world
+// transform overflows to inf and the ray caster's bounds turn into NaN.
+constexpr float kMaxCoordinate = 1e5f;
+
+bool vertex_in_bounds(float x, float y, float z) {
+  return std::abs(x) <= kMaxCoordinate && std::abs(y) <= kMaxCoordinate &&
+         std::abs(z) <= kMaxCoordinate;  // false for NaN too
+}
+
+// The vertex index of an OBJ face token ("i", "i/t", "i/t/n", "i//n"; negative: relative to
+// the vertices so far), 0-based; -1 when it is not an index (atoi read "abc" as 0 and 1e10
+// overflowed int). Positive indices are checked against the whole vertex list by finish().
+long long obj_index(const std::string& tok, std::size_t nv) {
+  const char* b = tok.c_str();
+  const char* e = b + tok.size();
+  long long idx = 0;
+  auto [p, ec] = std::from_chars(b, e, idx);
+  if (ec != std::errc() || (p != e && *p != '/')) return -1;
+  if (idx < 0) idx += static_cast<long long>(nv) + 1;  // |idx| < 2^63: no overflow
+  return idx >= 1 && idx <= std::numeric_limits<int>::max() ? idx - 1 : -1;
+}
+
 bool load_obj(std::ifstream& in, TriangleMesh& m, std::string* why, const std::string& path) {
   std::string line;
-  while (std::getline(in, line)) {
+  for (std::size_t no = 1; std::getline(in, line); ++no) {
     std::istringstream ss(line);
     std::string tag;
     ss >> tag;
     if (tag == "v") {
       float x, y, z;
-      if (!(ss >> x >> y >> z)) {
-        if (why) *why = path + ": bad vertex line '" + line + "'";
+      if (!(ss >> x >> y >> z) || !vertex_in_bounds(x, y, z)) {
+        if (why)
+          *why = path + ":" + std::to_string(no) + ": bad vertex line (coordinates within ±1e5 m)";
         return false;
       }
       m.vertices.emplace_back(x, y, z);
@@ -143,9 +168,12 @@ bool load_obj(std::ifstream& in, TriangleMesh& m, std::string* why, const std::s
       std::vector<int> poly;
       std::string tok;
       while (ss >> tok) {
-        int idx = std::atoi(tok.c_str());  // "i", "i/t", "i/t/n", "i//n"
-        if (idx < 0) idx = static_cast<int>(m.vertices.size()) + idx + 1;
-        poly.push_back(idx - 1);
+        const long long idx = obj_index(tok, m.vertices.size());
+        if (idx < 0) {
+          if (why) *why = path + ":" + std::to_string(no) + ": bad face index '" + tok + "'";
+          return false;
+        }
+        poly.push_back(static_cast<int>(idx));
       }
       fan(m, poly);
     }
@@ -167,10 +195,14 @@ bool load_ply(std::ifstream& in, TriangleMesh& m, std::string* why, const std::s
       ascii = (f == "ascii");
     } else if (tag == "element") {
       std::string e;
-      std::size_t n;
+      long long n = -1;  // a count that does not parse (or "-1", which size_t took as 2^64-1)
       ss >> e >> n;
-      if (e == "vertex") nv = n;
-      if (e == "face") nf = n;
+      if (n < 0) {
+        if (why) *why = path + ": bad element line '" + line + "'";
+        return false;
+      }
+      if (e == "vertex") nv = static_cast<std::size_t>(n);
+      if (e == "face") nf = static_cast<std::size_t>(n);
     } else if (tag == "end_header") {
       break;
     }
@@ -182,8 +214,9 @@ bool load_ply(std::ifstream& in, TriangleMesh& m, std::string* why, const std::s
   for (std::size_t i = 0; i < nv && std::getline(in, line); ++i) {
     std::istringstream ss(line);
     float x, y, z;
-    if (!(ss >> x >> y >> z)) {
-      if (why) *why = path + ": bad vertex line " + std::to_string(i);
+    if (!(ss >> x >> y >> z) || !vertex_in_bounds(x, y, z)) {
+      if (why)
+        *why = path + ": bad vertex line " + std::to_string(i) + " (coordinates within ±1e5 m)";
       return false;
     }
     m.vertices.emplace_back(x, y, z);
@@ -194,9 +227,15 @@ bool load_ply(std::ifstream& in, TriangleMesh& m, std::string* why, const std::s
   }
   for (std::size_t i = 0; i < nf && std::getline(in, line); ++i) {
     std::istringstream ss(line);
-    int n;
+    // A face of n vertices has n indices on its line: a count beyond what the line can hold
+    // (2e9 allocated 8 GB) is refused before anything is allocated.
+    int n = -1;
     ss >> n;
-    std::vector<int> poly(static_cast<std::size_t>(std::max(n, 0)));
+    if (n < 0 || static_cast<std::size_t>(n) > line.size() / 2) {
+      if (why) *why = path + ": bad face line " + std::to_string(i);
+      return false;
+    }
+    std::vector<int> poly(static_cast<std::size_t>(n));
     for (auto& p : poly) ss >> p;
     if (!ss) {
       if (why) *why = path + ": bad face line " + std::to_string(i);

@@ -79,7 +79,7 @@ void HttpRequestParser::reset() {
   state_ = State::NeedMore;
   phase_ = Phase::RequestLine;
   line_.clear();
-  header_bytes_ = body_left_ = consumed_ = 0;
+  header_bytes_ = body_left_ = consumed_ = total_ = 0;
   req_ = {};
   status_ = 0;
   reason_.clear();
@@ -167,15 +167,18 @@ HttpRequestParser::State HttpRequestParser::headers_done() {
 }
 
 HttpRequestParser::State HttpRequestParser::feed(std::string_view bytes) {
+  consumed_ = 0;  // of this input; total_ counts since reset()
   if (state_ != State::NeedMore) return state_;
   for (std::size_t i = 0; i < bytes.size(); ++i) {
     ++consumed_;
+    ++total_;
     char c = bytes[i];
     if (phase_ == Phase::Body) {
       std::size_t take = std::min(body_left_, bytes.size() - i);
       req_.body.append(bytes.data() + i, take);
       body_left_ -= take;
       consumed_ += take - 1;
+      total_ += take - 1;
       i += take - 1;
       if (body_left_ == 0) return state_ = State::Complete;
       continue;
@@ -194,7 +197,7 @@ HttpRequestParser::State HttpRequestParser::feed(std::string_view bytes) {
       return fail(400, "stray CR or NUL");
     if (phase_ == Phase::RequestLine) {
       if (line.empty() && req_.method.empty() &&
-          consumed_ <= 4) {  // tolerate leading CRLFs (RFC 9112 2.2)
+          total_ <= 4) {  // tolerate leading CRLFs (RFC 9112 2.2)
         line_.clear();
         continue;
       }

@@ -31,8 +31,10 @@ class HttpRequestParser {
   enum class State { NeedMore, Complete, Error };
 
   explicit HttpRequestParser(HttpLimits limits = {}) : limits_(limits) {}
-  /// Feed bytes; returns the state. After Complete, `consumed()` bytes of the input belong to
-  /// this request (the rest is the next one); call reset() before the next.
+  /// Feed bytes; returns the state. `consumed()`: how many bytes of this call's input were taken
+  /// (all of them for NeedMore); after Complete the rest is the next request: call reset(), then
+  /// feed the rest. (It counted since reset() before: a request that spanned two reads made the
+  /// server drop that many bytes of the next pipelined request.)
   State feed(std::string_view bytes);
   State state() const { return state_; }
   const HttpRequest& request() const { return req_; }
@@ -51,7 +53,7 @@ class HttpRequestParser {
   State state_{State::NeedMore};
   enum class Phase { RequestLine, Headers, Body } phase_{Phase::RequestLine};
   std::string line_;  // current partial line
-  std::size_t header_bytes_{0}, body_left_{0}, consumed_{0};
+  std::size_t header_bytes_{0}, body_left_{0}, consumed_{0}, total_{0};
   HttpRequest req_;
   int status_{0};
   std::string reason_;
