@@ -4,8 +4,11 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "lio_replay.hpp"
 #include "sim_recordings.hpp"
@@ -73,6 +76,99 @@ BENCHMARK(BM_LioFrameScaling)
     ->Arg(80000)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+
+// The map search alone, on what the odometry searches: the lab map after 30 s of driving (built
+// by the filter itself) queried with the downsampled, registered points of the next 5 s.
+// Counters nn_points / d2_sum are a checksum of the results (equal before / after a rewrite).
+struct KnnCase {
+  VoxelMap map;
+  std::vector<Eigen::Vector3f> queries;
+  std::vector<std::vector<Eigen::Vector3f>> bodies;  ///< deskewed frames (body), for downsampling
+};
+const KnnCase& knn_case() {
+  static const KnnCase c = [] {
+    const SimRun& rec = recording_with(20000);
+    LioConfig cfg;
+    cfg.initial_lidar_pose = rec.initial_lidar;
+    LidarInertialOdometry lio(cfg);
+    std::optional<VoxelMap> map;
+    std::vector<Eigen::Vector3f> queries;
+    std::vector<std::vector<Eigen::Vector3f>> bodies;
+    VoxelDownsample down(cfg.downsample);
+    std::vector<std::uint32_t> keep;
+    std::size_t i = 0, frame = 0;
+    for (const auto& f : rec.frames) {
+      float t_max = 0;
+      for (const auto& p : f.points) t_max = std::max(t_max, p.t);
+      while (i < rec.imu.size() && rec.imu[i].t <= f.stamp + t_max + 0.006)
+        lio.add_imu(rec.imu[i++]);
+      const FrameResult r = lio.add_frame(f);
+      if (++frame == 300) map = lio.map();
+      if (frame <= 300 || r.registered.empty()) continue;
+      down.apply(r.registered, keep);
+      for (auto k : keep) queries.push_back(r.registered[k]);
+      const Eigen::Matrix3f Rt = r.state.R.transpose().cast<float>();
+      const Eigen::Vector3f p = r.state.p.cast<float>();
+      std::vector<Eigen::Vector3f> body(r.registered.size());
+      for (std::size_t k = 0; k < body.size(); ++k) body[k] = Rt * (r.registered[k] - p);
+      bodies.push_back(std::move(body));
+      if (frame == 350) break;
+    }
+    return KnnCase{std::move(*map), std::move(queries), std::move(bodies)};
+  }();
+  return c;
+}
+
+void BM_VoxelMapKnn(benchmark::State& state) {
+  const KnnCase& c = knn_case();
+  VoxelMap::Knn nn;
+  double n_sum = 0;
+  std::uint64_t hash = 0;
+  for (auto _ : state) {
+    n_sum = 0, hash = 1469598103934665603ULL;  // FNV-1a over the bits of every result
+    for (const auto& q : c.queries) {
+      c.map.knn(q, 5, 1.0f, nn);
+      n_sum += nn.n;
+      for (int j = 0; j < nn.n; ++j) {
+        const auto r = static_cast<std::size_t>(j);
+        const float v[4] = {nn.d2[r], nn.pts[r].x(), nn.pts[r].y(), nn.pts[r].z()};
+        std::uint32_t bits[4];
+        std::memcpy(bits, v, sizeof bits);
+        for (auto b : bits) hash = (hash ^ b) * 1099511628211ULL;
+      }
+    }
+  }
+  static bool printed = false;
+  if (!printed) std::printf("knn result hash %016llx\n", static_cast<unsigned long long>(hash));
+  printed = true;
+  state.counters["queries"] = static_cast<double>(c.queries.size());
+  state.counters["s_per_query"] = benchmark::Counter(
+      static_cast<double>(c.queries.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["nn_points"] = n_sum;
+  state.counters["map_voxels"] = static_cast<double>(c.map.num_voxels());
+}
+BENCHMARK(BM_VoxelMapKnn)->Unit(benchmark::kMillisecond);
+
+// Downsampling of a 20k-point deskewed frame (0.4 m voxels), as the filter does every frame.
+void BM_VoxelDownsample20k(benchmark::State& state) {
+  const KnnCase& c = knn_case();
+  VoxelDownsample down(0.4);
+  std::vector<std::uint32_t> keep;
+  double kept = 0;
+  for (auto _ : state) {
+    kept = 0;
+    for (const auto& b : c.bodies) {
+      down.apply(b, keep);
+      kept += static_cast<double>(keep.size());
+    }
+  }
+  state.counters["s_per_frame"] = benchmark::Counter(
+      static_cast<double>(c.bodies.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["kept"] = kept;
+}
+BENCHMARK(BM_VoxelDownsample20k)->Unit(benchmark::kMillisecond);
 
 // Ten minutes of figure-8 driving in the lab, streamed from the simulator into the filter.
 void BM_MapMemoryLab10min(benchmark::State& state) {

@@ -11,19 +11,14 @@ void VoxelDownsample::apply(const std::vector<Eigen::Vector3f>& pts,
     for (std::uint32_t i = 0; i < pts.size(); ++i) keep.push_back(i);
     return;
   }
-  std::size_t buckets = 1024;
-  while (buckets < pts.size() * 2) buckets <<= 1;
-  if (keys_.size() < buckets) {
-    keys_.assign(buckets, 0);
-    stamp_.assign(buckets, 0);
-    gen_ = 0;
-  }
+  if (table_.empty()) table_.assign(std::size_t{1} << (64 - shift_), Slot{0, 0});
   if (++gen_ == 0) {  // wrapped: clear generations once
-    std::fill(stamp_.begin(), stamp_.end(), 0);
+    for (auto& t : table_) t.gen = 0;
     gen_ = 1;
   }
-  const std::size_t mask = keys_.size() - 1;
+  used_ = 0;
   const float inv = static_cast<float>(1.0 / res_);
+  std::uint64_t last = ~0ULL;  // consecutive points mostly share a voxel: no probe for those
   for (std::uint32_t i = 0; i < pts.size(); ++i) {
     std::array<int, 3> c;
     if (!VoxelMap::voxel_coords(pts[i], inv, c)) {  // not finite or 1e30 m: no voxel, dropped
@@ -31,20 +26,41 @@ void VoxelDownsample::apply(const std::vector<Eigen::Vector3f>& pts,
       continue;
     }
     const std::uint64_t key = VoxelMap::pack(c[0], c[1], c[2]);
-    std::uint64_t h = key * 0x9E3779B97F4A7C15ULL;
-    std::size_t s = static_cast<std::size_t>(h >> 20) & mask;
+    if (key == last) continue;  // the previous point's voxel: already kept
+    last = key;
+    const std::size_t mask = table_.size() - 1;
+    std::size_t s = slot_of(key);
     bool found = false;
-    while (stamp_[s] == gen_) {
-      if (keys_[s] == key) {
+    while (table_[s].gen == gen_) {
+      if (table_[s].key == key) {
         found = true;
         break;
       }
       s = (s + 1) & mask;
     }
     if (found) continue;
-    stamp_[s] = gen_;
-    keys_[s] = key;
+    table_[s] = {key, gen_};
     keep.push_back(i);
+    if (++used_ * 2 > table_.size()) grow();
+  }
+}
+
+// Fibonacci hashing: the top bits of the product depend on every bit of the key (the low ones
+// would ignore x entirely).
+std::size_t VoxelDownsample::slot_of(std::uint64_t key) const {
+  return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> shift_);
+}
+
+void VoxelDownsample::grow() {
+  std::vector<Slot> old(table_.size() * 2, Slot{0, 0});
+  --shift_;
+  old.swap(table_);
+  const std::size_t mask = table_.size() - 1;
+  for (const auto& t : old) {
+    if (t.gen != gen_) continue;
+    std::size_t s = slot_of(t.key);
+    while (table_[s].gen == gen_) s = (s + 1) & mask;
+    table_[s] = t;
   }
 }
 

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace peral::odometry {
 namespace {
@@ -20,6 +23,7 @@ std::size_t hash_key(std::uint64_t k) {
 VoxelMap::VoxelMap(VoxelMapConfig cfg)
     : cfg_(cfg), inv_res_(static_cast<float>(1.0 / cfg.resolution)) {
   cfg_.max_points_per_voxel = std::max(1, cfg_.max_points_per_voxel);
+  block_ = (std::min(cfg_.max_points_per_voxel, kBlock) + 3) / 4 * 4;  // whole SSE packets
   for (int x = -1; x <= 1; ++x)
     for (int y = -1; y <= 1; ++y)
       for (int z = -1; z <= 1; ++z) {
@@ -34,24 +38,12 @@ VoxelMap::VoxelMap(VoxelMapConfig cfg)
     return std::abs(a[0]) + std::abs(a[1]) + std::abs(a[2]) <
            std::abs(b[0]) + std::abs(b[1]) + std::abs(b[2]);
   });
+  // pack(c + o) = pack(c) + pack-delta(o): voxel_coords keeps |c| < 2^20 - 1, so no 21-bit field
+  // of a neighbour's key over- or underflows into the next (modular uint64 addition).
+  for (const auto& o : offsets_)
+    deltas_.push_back(static_cast<std::uint64_t>((static_cast<std::int64_t>(o[0]) << 42) +
+                                                 (static_cast<std::int64_t>(o[1]) << 21) + o[2]));
   rehash(1 << 14);
-}
-
-std::uint64_t VoxelMap::pack(int x, int y, int z) {
-  const auto u = [](int v) { return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1FFFFF; };
-  return (u(x) << 42) | (u(y) << 21) | u(z);
-}
-
-bool VoxelMap::voxel_coords(const Eigen::Vector3f& p, float inv_res, std::array<int, 3>& c) {
-  constexpr float lim = static_cast<float>(kKeyRange);  // exact in a float (< 2^24)
-  std::array<int, 3> v{};
-  for (int a = 0; a < 3; ++a) {
-    const float s = p[a] * inv_res;
-    if (!(s > -lim && s < lim)) return false;  // NaN fails both comparisons
-    v[static_cast<std::size_t>(a)] = static_cast<int>(std::floor(s));
-  }
-  c = v;
-  return true;
 }
 
 bool VoxelMap::key_of(const Eigen::Vector3f& p, std::uint64_t& key) const {
@@ -62,31 +54,43 @@ bool VoxelMap::key_of(const Eigen::Vector3f& p, std::uint64_t& key) const {
 }
 
 int VoxelMap::find(std::uint64_t key) const {
-  const std::size_t mask = tkeys_.size() - 1;
+  const std::size_t mask = table_.size() - 1;
   for (std::size_t i = hash_key(key) & mask;; i = (i + 1) & mask) {
-    if (tkeys_[i] == key) return tvals_[i];
-    if (tkeys_[i] == kEmpty) return -1;
+    if (table_[i].key == key) return table_[i].voxel;
+    if (table_[i].key == kEmpty) return -1;
   }
 }
 
 void VoxelMap::table_insert(std::uint64_t key, int idx) {
-  const std::size_t mask = tkeys_.size() - 1;
+  const std::size_t mask = table_.size() - 1;
   std::size_t i = hash_key(key) & mask;
-  while (tkeys_[i] != kEmpty) i = (i + 1) & mask;
-  tkeys_[i] = key;
-  tvals_[i] = idx;
+  while (table_[i].key != kEmpty) i = (i + 1) & mask;
+  table_[i] = {key, idx};
 }
 
 void VoxelMap::rehash(std::size_t buckets) {
-  tkeys_.assign(buckets, kEmpty);
-  tvals_.assign(buckets, -1);
+  table_.assign(buckets, Slot{kEmpty, -1});
   for (std::size_t i = 0; i < voxels_.size(); ++i)
     table_insert(voxels_[i].key, static_cast<int>(i));
+}
+
+int VoxelMap::new_block() {
+  if (!free_.empty()) {
+    const int b = free_.back();
+    free_.pop_back();
+    next_[static_cast<std::size_t>(b)] = -1;
+    return b;
+  }
+  const int b = static_cast<int>(next_.size());
+  next_.push_back(-1);
+  soa_.resize(soa_.size() + 3 * static_cast<std::size_t>(block_));
+  return b;
 }
 
 void VoxelMap::insert(const std::vector<Eigen::Vector3f>& world_points) {
   const float min_d2 = static_cast<float>(cfg_.min_point_dist * cfg_.min_point_dist);
   const float res = static_cast<float>(cfg_.resolution);
+  const auto B = static_cast<std::size_t>(block_);
   for (const auto& p : world_points) {
     std::uint64_t key;
     if (!key_of(p, key)) {
@@ -95,23 +99,41 @@ void VoxelMap::insert(const std::vector<Eigen::Vector3f>& world_points) {
     }
     int idx = find(key);
     if (idx < 0) {
-      if ((voxels_.size() + 1) * 2 > tkeys_.size()) rehash(tkeys_.size() * 2);  // load <= 0.5
+      if ((voxels_.size() + 1) * 2 > table_.size()) rehash(table_.size() * 2);  // load <= 0.5
       idx = static_cast<int>(voxels_.size());
       const Eigen::Vector3f c = ((p * inv_res_).array().floor() + 0.5f).matrix() * res;
-      voxels_.push_back({key, c, {}});
-      voxels_.back().pts.reserve(4);
+      const int b = new_block();
+      voxels_.push_back({key, c, 0, b, b});
       table_insert(key, idx);
     }
-    auto& v = voxels_[static_cast<std::size_t>(idx)];
-    if (static_cast<int>(v.pts.size()) >= cfg_.max_points_per_voxel) continue;
+    Voxel& v = voxels_[static_cast<std::size_t>(idx)];
+    if (v.n >= cfg_.max_points_per_voxel) continue;
     bool near = false;
-    for (const auto& q : v.pts)
-      if ((q - p).squaredNorm() < min_d2) {
-        near = true;
-        break;
+    int left = v.n;
+    for (int b = v.first; left > 0 && !near; b = next_[static_cast<std::size_t>(b)]) {
+      const float* X = &soa_[static_cast<std::size_t>(b) * 3 * B];
+      const float* Y = X + B;
+      const float* Z = Y + B;
+      const int m = std::min(left, block_);
+      for (int i = 0; i < m; ++i) {
+        const float dx = X[i] - p.x(), dy = Y[i] - p.y(), dz = Z[i] - p.z();
+        if (dx * dx + (dy * dy + dz * dz) < min_d2) {  // (q - p).squaredNorm()
+          near = true;
+          break;
+        }
       }
+      left -= m;
+    }
     if (near) continue;
-    v.pts.push_back(p);
+    if (v.n > 0 && v.n % block_ == 0) {  // last block full: chain a new one
+      const int b = new_block();
+      next_[static_cast<std::size_t>(v.last)] = b;
+      v.last = b;
+    }
+    float* X =
+        &soa_[static_cast<std::size_t>(v.last) * 3 * B + static_cast<std::size_t>(v.n % block_)];
+    X[0] = p.x(), X[B] = p.y(), X[2 * B] = p.z();
+    ++v.n;
     ++num_points_;
   }
 }
@@ -131,7 +153,27 @@ void VoxelMap::knn(const Eigen::Vector3f& q, int k, float max_d2, Knn& out) cons
     below[a] = std::max(0.0f, q[a] - static_cast<float>(c[a]) * res - slack);
     above[a] = std::max(0.0f, static_cast<float>(c[a] + 1) * res - q[a] - slack);
   }
-  for (const auto& o : offsets_) {
+  const std::uint64_t base = pack(c[0], c[1], c[2]);
+  const auto B = static_cast<std::size_t>(block_);
+  // The k best so far: squared distance and where the point is (offset of its x in soa_);
+  // candidates with d2 <= max_d2 enter, or with d2 < the k-th once k are held (so of equal
+  // distances the earlier point stays). Points are copied out once at the end.
+  std::array<float, kMaxK> d2s;
+  std::array<std::size_t, kMaxK> at;
+  int n = 0;
+  auto take = [&](float d2, std::size_t where) {
+    if (d2 > max_d2 || (n == k && d2 >= d2s[static_cast<std::size_t>(k - 1)])) return;
+    auto s = static_cast<std::size_t>(n < k ? n++ : k - 1);  // insertion into the sorted array
+    while (s > 0 && d2s[s - 1] > d2) {
+      d2s[s] = d2s[s - 1];
+      at[s] = at[s - 1];
+      --s;
+    }
+    d2s[s] = d2;
+    at[s] = where;
+  };
+  for (std::size_t j = 0; j < offsets_.size(); ++j) {
+    const auto& o = offsets_[j];
     // A voxel none of whose points could enter the result is skipped before its lookup: the
     // same points are inserted in the same order as without the bound, so the result is
     // identical.
@@ -140,22 +182,53 @@ void VoxelMap::knn(const Eigen::Vector3f& q, int k, float max_d2, Knn& out) cons
       const float g = o[a] < 0 ? below[a] : o[a] > 0 ? above[a] : 0.0f;
       lb2 += g * g;
     }
-    if (lb2 > max_d2 || (out.n == k && lb2 >= out.d2[k - 1])) continue;
-    const int idx = find(pack(c[0] + o[0], c[1] + o[1], c[2] + o[2]));
+    if (lb2 > max_d2 || (n == k && lb2 >= d2s[static_cast<std::size_t>(k - 1)])) continue;
+    const int idx = find(base + deltas_[j]);
     if (idx < 0) continue;
-    for (const auto& p : voxels_[static_cast<std::size_t>(idx)].pts) {
-      const float d2 = (p - q).squaredNorm();
-      if (d2 > max_d2 || (out.n == k && d2 >= out.d2[k - 1])) continue;
-      // Insertion into the small sorted array.
-      int j = out.n < k ? out.n++ : k - 1;
-      while (j > 0 && out.d2[j - 1] > d2) {
-        out.d2[j] = out.d2[j - 1];
-        out.pts[j] = out.pts[j - 1];
-        --j;
+    const Voxel& v = voxels_[static_cast<std::size_t>(idx)];
+    int left = v.n;
+    for (int b = v.first; left > 0; b = next_[static_cast<std::size_t>(b)]) {
+      const std::size_t x0 = static_cast<std::size_t>(b) * 3 * B;
+      const float* X = &soa_[x0];
+      const float* Y = X + B;
+      const float* Z = Y + B;
+      const int m = std::min(left, block_);
+      left -= m;
+#if defined(__SSE2__)
+      // Four distances at a time, each exactly the scalar dx dx + (dy dy + dz dz) that
+      // (p - q).squaredNorm() computes (Eigen's unrolled reduction splits 3 as 1 + 2); the lanes
+      // that can pass the test go through take() in point order, so the result is the scalar loop's
+      // bit for bit.
+      const __m128 qx = _mm_set1_ps(q.x()), qy = _mm_set1_ps(q.y()), qz = _mm_set1_ps(q.z());
+      for (int i = 0; i < m; i += 4) {
+        const __m128 dx = _mm_sub_ps(_mm_loadu_ps(X + i), qx);
+        const __m128 dy = _mm_sub_ps(_mm_loadu_ps(Y + i), qy);
+        const __m128 dz = _mm_sub_ps(_mm_loadu_ps(Z + i), qz);
+        const __m128 d2 =
+            _mm_add_ps(_mm_mul_ps(dx, dx), _mm_add_ps(_mm_mul_ps(dy, dy), _mm_mul_ps(dz, dz)));
+        const float thr = n == k ? d2s[static_cast<std::size_t>(k - 1)] : max_d2;
+        int mask = _mm_movemask_ps(_mm_cmple_ps(d2, _mm_set1_ps(thr)));
+        if (m - i < 4) mask &= (1 << (m - i)) - 1;  // lanes past the voxel's last point
+        if (!mask) continue;
+        alignas(16) float d[4];
+        _mm_store_ps(d, d2);
+        for (; mask; mask &= mask - 1) {
+          const int l = __builtin_ctz(static_cast<unsigned>(mask));
+          take(d[l], x0 + static_cast<std::size_t>(i + l));
+        }
       }
-      out.d2[j] = d2;
-      out.pts[j] = p;
+#else
+      for (int i = 0; i < m; ++i) {
+        const float dx = X[i] - q.x(), dy = Y[i] - q.y(), dz = Z[i] - q.z();
+        take(dx * dx + (dy * dy + dz * dz), x0 + static_cast<std::size_t>(i));
+      }
+#endif
     }
+  }
+  out.n = n;
+  for (std::size_t s = 0; s < static_cast<std::size_t>(n); ++s) {
+    out.d2[s] = d2s[s];
+    out.pts[s] = Eigen::Vector3f(soa_[at[s]], soa_[at[s] + B], soa_[at[s] + 2 * B]);
   }
 }
 
@@ -166,29 +239,33 @@ std::size_t VoxelMap::prune(const Eigen::Vector3d& centre) {
   std::size_t removed_pts = 0;
   auto keep_end = std::remove_if(voxels_.begin(), voxels_.end(), [&](const Voxel& v) {
     const bool far = (v.centre - c).squaredNorm() > r2;
-    if (far) removed_pts += v.pts.size();
+    if (far) {
+      removed_pts += static_cast<std::size_t>(v.n);
+      for (int b = v.first; b >= 0; b = next_[static_cast<std::size_t>(b)]) free_.push_back(b);
+    }
     return far;
   });
   voxels_.erase(keep_end, voxels_.end());
   const std::size_t removed = before - voxels_.size();
   if (removed > 0) {
     num_points_ -= removed_pts;
-    rehash(tkeys_.size());
+    rehash(table_.size());
   }
   return removed;
 }
 
 void VoxelMap::clear() {
   voxels_.clear();
+  soa_.clear();
+  next_.clear();
+  free_.clear();
   num_points_ = 0;
   rehash(1 << 14);
 }
 
 std::size_t VoxelMap::memory_bytes() const {
-  std::size_t b =
-      tkeys_.size() * (sizeof(std::uint64_t) + sizeof(int)) + voxels_.capacity() * sizeof(Voxel);
-  for (const auto& v : voxels_) b += v.pts.capacity() * sizeof(Eigen::Vector3f);
-  return b;
+  return table_.capacity() * sizeof(Slot) + voxels_.capacity() * sizeof(Voxel) +
+         soa_.capacity() * sizeof(float) + (next_.capacity() + free_.capacity()) * sizeof(int);
 }
 
 }  // namespace peral::odometry

@@ -19,9 +19,17 @@ class VoxelDownsample {
   std::size_t refused() const { return refused_; }  ///< points dropped since construction
 
  private:
+  struct Slot {
+    std::uint64_t key;
+    std::uint32_t gen;  ///< the slot is free when != gen_
+  };
+  void grow();  ///< doubles the table, keeping this frame's voxels
+  std::size_t slot_of(std::uint64_t key) const;
+
   double res_;
-  std::vector<std::uint64_t> keys_;
-  std::vector<std::uint32_t> stamp_;  ///< generation per slot: slot is free when != gen_
+  std::vector<Slot> table_;  ///< sized by the voxels of a frame (load <= 0.5), not its points
+  std::size_t used_{0};      ///< voxels of this frame in table_
+  int shift_{64 - 10};       ///< 64 - log2(table size)
   std::uint32_t gen_{0};
   std::size_t refused_{0};
 };

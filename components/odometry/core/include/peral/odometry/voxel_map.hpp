@@ -2,6 +2,7 @@
 // iVox-style local map: points bucketed in a hashed voxel grid, k-nearest-neighbour search over
 // the voxel and its neighbours, bounded to a radius around the robot.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -56,24 +57,58 @@ class VoxelMap {
   static std::uint64_t pack(int x, int y, int z);
 
  private:
+  // Flat storage: a voxel's points live in fixed-size blocks of one shared array (one block
+  // for the default cap of 20, chained beyond kBlock), so a search touches one table slot, one
+  // 32-byte voxel record and contiguous coordinates (x, y, z arrays: four distances per SSE
+  // instruction) instead of a heap vector per voxel.
+  static constexpr int kBlock = 32;  ///< [points] most points per block
   struct Voxel {
     std::uint64_t key;
     Eigen::Vector3f centre;
-    std::vector<Eigen::Vector3f> pts;
+    int n;      ///< points kept
+    int first;  ///< first block (index into next_)
+    int last;   ///< block the next point goes to
+  };
+  struct Slot {
+    std::uint64_t key;  ///< kEmpty = free
+    int voxel;          ///< index into voxels_
   };
   bool key_of(const Eigen::Vector3f& p, std::uint64_t& key) const;  ///< false: no key
   int find(std::uint64_t key) const;                                ///< voxel index or -1
   void table_insert(std::uint64_t key, int idx);
   void rehash(std::size_t buckets);
+  int new_block();
 
   VoxelMapConfig cfg_;
   float inv_res_;
+  int block_;  ///< points per block: min(max_points_per_voxel, kBlock) rounded up to 4
   std::vector<Voxel> voxels_;
-  std::vector<std::uint64_t> tkeys_;  ///< open-addressing table: keys (kEmpty = free)
-  std::vector<int> tvals_;            ///< voxel index per table slot
+  std::vector<Slot> table_;  ///< open addressing, linear probing, load <= 0.5
+  std::vector<float> soa_;   ///< block b: x[block_], y[block_], z[block_] from b * 3 * block_
+  std::vector<int> next_;    ///< next block of the same voxel (-1: none)
+  std::vector<int> free_;    ///< blocks of pruned voxels, reused first
+  std::vector<std::uint64_t> deltas_;  ///< key offset of each searched neighbour (pack is linear)
   std::vector<std::array<int, 3>> offsets_;
   std::size_t num_points_{0};
   std::size_t refused_{0};
 };
+
+// Inline: called per point by the downsampling, the map insert and every search.
+inline std::uint64_t VoxelMap::pack(int x, int y, int z) {
+  const auto u = [](int v) { return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1FFFFF; };
+  return (u(x) << 42) | (u(y) << 21) | u(z);
+}
+
+inline bool VoxelMap::voxel_coords(const Eigen::Vector3f& p, float inv_res, std::array<int, 3>& c) {
+  constexpr float lim = static_cast<float>(kKeyRange);  // exact in a float (< 2^24)
+  std::array<int, 3> v{};
+  for (int a = 0; a < 3; ++a) {
+    const float s = p[a] * inv_res;
+    if (!(s > -lim && s < lim)) return false;  // NaN fails both comparisons
+    v[static_cast<std::size_t>(a)] = static_cast<int>(std::floor(s));
+  }
+  c = v;
+  return true;
+}
 
 }  // namespace peral::odometry
