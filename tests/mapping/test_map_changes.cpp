@@ -145,7 +145,7 @@ TEST(MapChanges, TrackerEqualsTheFullEvaluatorAtMapAndCoarserResolution) {
 
 // The detector's input: occupied voxels in a box, from the index, must be exactly the occupied
 // voxels a tree walk finds in the box's key range, in the octree's depth-first (Morton) order,
-// and must not change when the tree is pruned.
+// and must not change when the tree is pruned; so must all occupied voxels (map saves).
 TEST(MapChanges, OccupiedCentresInABoxEqualATreeWalkWhetherPrunedOrNot) {
   Sequence seq;
   OccupancyMapper m(dense_carving());
@@ -184,6 +184,10 @@ TEST(MapChanges, OccupiedCentresInABoxEqualATreeWalkWhetherPrunedOrNot) {
     for (std::size_t j = 0; j < walked.size(); ++j)
       ASSERT_EQ(before[j], walked[j].second) << what << " voxel " << j;
     checked += walked.size();
+    // All of them (what map saves write), from the index: the tree walk's voxels, same order.
+    VoxelSet all;
+    ASSERT_TRUE(VoxelSet::from_octree(m.tree(), m.tree().getResolution(), all, nullptr));
+    EXPECT_EQ(m.occupied_centres(), all.centres()) << what;
   };
   for (int i = 0; i < 8; ++i) {
     auto [pts, o] = seq.frame(i);

@@ -216,7 +216,12 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
     touch(m);
   };
   cand_.clear();
-  for (const auto m : keys) {
+  constexpr std::size_t kMaskAhead = 16;  // [keys]; sorted keys change block every few keys
+  for (std::size_t j = 0; j < keys.size(); ++j) {
+    const auto m = keys[j];
+    if (known && j + kMaskAhead < keys.size() &&
+        (keys[j + kMaskAhead] >> 9) != (keys[j + kMaskAhead - 1] >> 9))
+      known->prefetch(morton::decode(keys[j + kMaskAhead]));
     if (known && known->contains(morton::decode(m)))
       ++r.clamped_skips;
     else
@@ -471,8 +476,15 @@ VoxelCounts OccupancyMapper::count_voxels() const {
 }
 
 std::vector<Eigen::Vector3f> OccupancyMapper::occupied_centres() const {
-  VoxelSet s;
-  VoxelSet::from_octree(tree_, tree_.getResolution(), s, nullptr);
+  VoxelSet s(tree_.getResolution());
+  if (cfg_.plain) {
+    VoxelSet::from_octree(tree_, tree_.getResolution(), s, nullptr);
+  } else {  // the occupied-voxel index holds the same voxels (no tree walk, no pruned expansion)
+    std::vector<std::uint64_t> keys;
+    keys.reserve(counts_.occupied);
+    index_.for_each([&](const octomap::OcTreeKey& k) { keys.push_back(VoxelSet::pack(k)); });
+    s.assign(std::move(keys));
+  }
   return s.centres();
 }
 

@@ -43,6 +43,15 @@ void OccupiedIndex::keys_in(const octomap::OcTreeKey& lo, const octomap::OcTreeK
     }
     return t;
   }();
+  // Mask bit (z * 64 + y * 8 + x) -> local Morton position.
+  static const auto morton_of = [] {
+    std::array<std::uint16_t, 512> t{};
+    for (std::uint32_t z = 0; z < 8; ++z)
+      for (std::uint32_t y = 0; y < 8; ++y)
+        for (std::uint32_t x = 0; x < 8; ++x)
+          t[z * 64 + y * 8 + x] = static_cast<std::uint16_t>(morton::encode(x, y, z));
+    return t;
+  }();
   if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]) return;
   // 1. Blocks the box spans that hold an occupied voxel, in Morton order of block coordinates
   //    (= Morton order of their voxels' codes >> 9).
@@ -57,7 +66,8 @@ void OccupiedIndex::keys_in(const octomap::OcTreeKey& lo, const octomap::OcTreeK
         blocks.emplace_back(morton::encode(bx, by, bz), b);
       }
   std::sort(blocks.begin(), blocks.end());
-  // 2. Their occupied voxels inside the box, in local Morton order.
+  // 2. Their occupied voxels inside the box, in local Morton order: the set bits are moved to
+  //    a Morton-ordered mask first, so the cost follows the voxels, not the 512 positions.
   for (const auto& [code, b] : blocks) {
     const auto base = morton::decode(code);
     const std::uint32_t x0 = std::uint32_t(base[0]) << kShift,
@@ -66,15 +76,22 @@ void OccupiedIndex::keys_in(const octomap::OcTreeKey& lo, const octomap::OcTreeK
     const bool inside = x0 >= lo[0] && x0 + 7 <= hi[0] && y0 >= lo[1] && y0 + 7 <= hi[1] &&
                         z0 >= lo[2] && z0 + 7 <= hi[2];
     const auto& m = masks_[b];
-    for (const auto& [x, y, z] : local) {
-      if (!test(m, x, y, z)) continue;
-      const octomap::OcTreeKey k(static_cast<octomap::key_type>(x0 + x),
-                                 static_cast<octomap::key_type>(y0 + y),
-                                 static_cast<octomap::key_type>(z0 + z));
-      if (inside || (k[0] >= lo[0] && k[0] <= hi[0] && k[1] >= lo[1] && k[1] <= hi[1] &&
-                     k[2] >= lo[2] && k[2] <= hi[2]))
-        out.push_back(k);
-    }
+    std::uint64_t ordered[8] = {};
+    for (std::uint32_t z = 0; z < 8; ++z)
+      for (std::uint64_t w = m[z]; w; w &= w - 1) {
+        const std::uint32_t l = morton_of[z * 64 + static_cast<std::uint32_t>(__builtin_ctzll(w))];
+        ordered[l >> 6] |= std::uint64_t{1} << (l & 63);
+      }
+    for (std::uint32_t i = 0; i < 8; ++i)
+      for (std::uint64_t w = ordered[i]; w; w &= w - 1) {
+        const auto& [x, y, z] = local[i * 64 + static_cast<std::uint32_t>(__builtin_ctzll(w))];
+        const octomap::OcTreeKey k(static_cast<octomap::key_type>(x0 + x),
+                                   static_cast<octomap::key_type>(y0 + y),
+                                   static_cast<octomap::key_type>(z0 + z));
+        if (inside || (k[0] >= lo[0] && k[0] <= hi[0] && k[1] >= lo[1] && k[1] <= hi[1] &&
+                       k[2] >= lo[2] && k[2] <= hi[2]))
+          out.push_back(k);
+      }
   }
 }
 

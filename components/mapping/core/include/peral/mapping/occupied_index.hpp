@@ -45,11 +45,38 @@ class OccupiedIndex {
     const auto b = find(k[0] >> kShift, k[1] >> kShift, k[2] >> kShift);
     return b != kNone && test(masks_[b], k[0], k[1], k[2]);
   }
+  /// Start loading the mask that holds k (a lookup of it soon will not wait for memory).
+  void prefetch(const octomap::OcTreeKey& k) const {
+    const auto b = find(k[0] >> kShift, k[1] >> kShift, k[2] >> kShift);
+    if (b != kNone) __builtin_prefetch(&masks_[b]);
+  }
   std::size_t blocks() const { return masks_.size(); }
   /// Occupied voxel keys with lo <= key <= hi on every axis, appended to `out` in Morton order
   /// (morton.hpp: the octree's depth-first leaf order). Cost ~ the blocks the box spans.
   void keys_in(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi,
                std::vector<octomap::OcTreeKey>& out) const;
+  /// f(key) for every voxel in the set, in no particular order.
+  template <class F>
+  void for_each(F&& f) const {
+    for (const auto& [ck, base] : chunks_) {
+      const std::uint32_t cx = (ck >> 18) << kChunkShift, cy = ((ck >> 9) & 511u) << kChunkShift,
+                          cz = (ck & 511u) << kChunkShift;
+      for (std::uint32_t cell = 0; cell < kChunkCells; ++cell) {
+        const std::uint32_t b = cells_[base + cell];
+        if (b == kNone) continue;
+        const std::uint32_t x0 = (cx + (cell & kChunkMask)) << kShift,
+                            y0 = (cy + ((cell >> kChunkShift) & kChunkMask)) << kShift,
+                            z0 = (cz + (cell >> (2 * kChunkShift))) << kShift;
+        for (std::uint32_t z = 0; z < 8; ++z)
+          for (std::uint64_t w = masks_[b][z]; w; w &= w - 1) {
+            const auto bit = static_cast<std::uint32_t>(__builtin_ctzll(w));
+            f(octomap::OcTreeKey(static_cast<octomap::key_type>(x0 + (bit & 7u)),
+                                 static_cast<octomap::key_type>(y0 + (bit >> 3)),
+                                 static_cast<octomap::key_type>(z0 + z)));
+          }
+      }
+    }
+  }
   void clear();
 
  private:
