@@ -14,6 +14,8 @@
 namespace peral::cli {
 namespace {
 
+constexpr double kDiscovery = 5.0;  ///< [s] echo without --timeout: how long to find a publisher
+
 struct DdsArgs {
   int domain{-1};
   double wait{2.0};
@@ -80,18 +82,24 @@ int echo(const DdsArgs& a) {
     host::Host h(station_config(a));
     h.configure();
     h.start();
+    // --timeout is one deadline for discovery and samples (it used to cover the samples only,
+    // after a fixed 5 s of discovery); without it, discovery gives up after kDiscovery.
+    const auto t0 = std::chrono::steady_clock::now();
+    const double discover_for = a.timeout > 0 ? a.timeout : kDiscovery;
+    const auto since_start = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    std::cerr << "peral echo: waiting for a publisher of '" << a.topic << "' on domain "
+              << h.config().domain_id << " (up to " << discover_for << " s)" << std::endl;
     const MessageType* mt = nullptr;
-    auto t0 = std::chrono::steady_clock::now();
-    while (!mt && !host::Host::signal_received() &&
-           std::chrono::steady_clock::now() - t0 <
-               std::chrono::duration<double>(std::max(a.wait, 5.0))) {
+    while (!mt && !host::Host::signal_received() && since_start() < discover_for) {
       for (auto& t : h.dds()->discovered())
         if (t.name == a.topic && t.writers > 0) mt = find_message_type(t.dds_type);
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (!mt) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     if (!mt) {
       std::cerr << "error: no publisher of topic '" << a.topic << "' with a known type on domain "
-                << h.config().domain_id << "\n";
+                << h.config().domain_id << " within " << discover_for << " s\n";
       return 1;
     }
     std::atomic<int> n{0};
@@ -103,10 +111,8 @@ int echo(const DdsArgs& a) {
                            std::cout << mt->print(m.get()) << "---" << std::endl;
                            ++n;
                          });
-    auto t1 = std::chrono::steady_clock::now();
     while (!host::Host::signal_received() && (a.count <= 0 || n < a.count)) {
-      if (a.timeout > 0 &&
-          std::chrono::steady_clock::now() - t1 > std::chrono::duration<double>(a.timeout)) {
+      if (a.timeout > 0 && since_start() > a.timeout) {
         std::cerr << "error: timeout after " << a.timeout << " s with " << n << " samples\n";
         return 1;
       }
@@ -136,7 +142,9 @@ void add_dds_commands(CLI::App& app, Exit& exit) {
   e->add_option("--count", ea.count, "Exit after N samples (0: until Ctrl-C)");
   e->add_flag("--latched", ea.latched,
               "Subscribe as a late joiner of a latched topic (gets the stored sample)");
-  e->add_option("--timeout", ea.timeout, "Give up after SECONDS without enough samples (exit 1)");
+  e->add_option("--timeout", ea.timeout,
+                "Give up after SECONDS (discovery included) without enough samples (exit 1); "
+                "default: 5 s to find a publisher, then until Ctrl-C or --count");
   e->add_option("--peer", ea.peers,
                 "Unicast discovery peer besides multicast, e.g. the robot's address (repeatable)");
   e->add_flag("--localhost", ea.localhost,

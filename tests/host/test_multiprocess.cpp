@@ -190,8 +190,8 @@ TEST(MultiProcess, TopicsAndEchoSeeALiveSimClockHost) {
   EXPECT_NE(topics.find("chatter"), std::string::npos) << topics;
   EXPECT_NE(topics.find("peral::msg::dds_::Blob_"), std::string::npos) << topics;
   EXPECT_NE(topics.find("clock"), std::string::npos) << topics;  // sim time for other processes
-  // echo looks for a publisher for 5 s: under TSan its own start-up and discovery took longer,
-  // so try again (each returns as soon as its samples arrived) for at most 60 s.
+  // --timeout 30 bounds discovery and samples together; under TSan start-up and discovery have
+  // taken long, so try again (each returns as soon as its samples arrived) for at most 60 s.
   const auto echo_until = [&](const std::string& args, const std::string& want) {
     std::string out;
     const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -207,6 +207,38 @@ TEST(MultiProcess, TopicsAndEchoSeeALiveSimClockHost) {
   EXPECT_NE(clock.find("clock: "), std::string::npos) << clock;
   ::kill(a.pid, SIGTERM);
   EXPECT_EQ(wait_exit(a), 0) << peral::testing::slurp(a.log);
+}
+
+// Issue 13: `peral echo` looked for a publisher for a fixed 5 s whatever --timeout said. A
+// publisher that appears after those 5 s (a robot still booting) is found within --timeout, and
+// without a publisher echo gives up when --timeout says.
+TEST(MultiProcess, EchoDiscoveryHonoursTimeout) {
+  const int d = domain_for(6);
+  const std::string peral = std::string(PERAL_BIN_DIR) + "/peral";
+  const auto log = tmp_dir() / "echo_late.log";
+  Proc echo{peral::testing::spawn({peral, "echo", "chatter", "--count", "1", "--timeout", "120",
+                                   "--domain", std::to_string(d)},
+                                  log),
+            log};
+  ASSERT_TRUE(wait_for_line(echo, "waiting for a publisher of 'chatter'"))
+      << peral::testing::slurp(log);
+  EXPECT_NE(peral::testing::slurp(log).find("up to 120 s"), std::string::npos);
+  // The scenario itself, not a wait for a condition: no publisher for longer than the old 5 s.
+  std::this_thread::sleep_for(std::chrono::seconds(6));
+  EXPECT_FALSE(exited(echo.pid)) << peral::testing::slurp(log);
+  auto talker = spawn(
+      write_config("echo_talker", d, "  - {name: tx, type: talker, params: {rate: 20}}\n"), 0);
+  EXPECT_EQ(wait_exit(echo), 0) << peral::testing::slurp(log);
+  EXPECT_NE(peral::testing::slurp(log).find("seq: "), std::string::npos)
+      << peral::testing::slurp(log);
+  ::kill(talker.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(talker), 0) << peral::testing::slurp(talker.log);
+
+  const std::string out = run_capture("(" + peral + " echo nobody --timeout 1 --domain " +
+                                      std::to_string(domain_for(7)) + " 2>&1; echo rc=$?)");
+  EXPECT_NE(out.find("no publisher of topic 'nobody'"), std::string::npos) << out;
+  EXPECT_NE(out.find("within 1 s"), std::string::npos) << out;
+  EXPECT_NE(out.find("rc=1"), std::string::npos) << out;
 }
 
 TEST(MultiProcess, SharedMemoryOnlyTransportDelivers) {

@@ -21,7 +21,7 @@ struct CallbackStats {
   std::string component, callback;
   std::uint64_t calls{0};
   std::int64_t cpu_ns{0}, wall_ns{0};
-  std::int64_t last_wall_ns{0};     ///< the previous call's run time
+  std::int64_t last_wall_ns{0};      ///< the previous call's run time
   std::uint64_t cpu_clock_calls{0};  ///< calls timed with the thread CPU clock
   LatencyHistogram run, delay;
 };
