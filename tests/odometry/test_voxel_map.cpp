@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <set>
 
 #include "peral/odometry/voxel_downsample.hpp"
 #include "peral/odometry/voxel_map.hpp"
@@ -169,4 +170,131 @@ TEST(VoxelDownsample, PointsWithoutAVoxelAreDroppedAndCounted) {
   EXPECT_EQ(ds.refused(), 4u);
   ds.apply(pts, keep);
   EXPECT_EQ(ds.refused(), 8u);
+}
+
+namespace {
+
+// The search as first written: the 7 voxels in their fixed order (centre, then faces), each
+// voxel's points in insertion order, an insertion sort that keeps the earlier of equal distances.
+VoxelMap::Knn reference_knn(const std::vector<Eigen::Vector3f>& inserted, float res,
+                            const Eigen::Vector3f& q, int k, float max_d2) {
+  const auto cell = [&](const Eigen::Vector3f& p) {
+    std::array<int, 3> c{};
+    VoxelMap::voxel_coords(p, 1.0f / res, c);
+    return c;
+  };
+  const std::array<int, 3> cq = cell(q);
+  const int order[7][3] = {{0, 0, 0}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1},
+                           {0, 0, 1}, {0, 1, 0},  {1, 0, 0}};
+  VoxelMap::Knn out;
+  for (const auto& o : order)
+    for (const auto& p : inserted) {
+      const std::array<int, 3> cp = cell(p);
+      if (cp[0] != cq[0] + o[0] || cp[1] != cq[1] + o[1] || cp[2] != cq[2] + o[2]) continue;
+      const float d2 = (p - q).squaredNorm();
+      if (d2 > max_d2 || (out.n == k && d2 >= out.d2[k - 1])) continue;
+      int j = out.n < k ? out.n++ : k - 1;
+      while (j > 0 && out.d2[j - 1] > d2) {
+        out.d2[j] = out.d2[j - 1];
+        out.pts[j] = out.pts[j - 1];
+        --j;
+      }
+      out.d2[j] = d2;
+      out.pts[j] = p;
+    }
+  return out;
+}
+
+}  // namespace
+
+// On a lattice of 1/8 m (exact in floats) queried at lattice and half-lattice points, many
+// neighbours are at exactly equal distances: the search must return the same points in the same
+// order as the plain scan (the plane fit sums them in that order).
+TEST(VoxelMap, KnnKeepsTheScanOrderOfEqualDistances) {
+  std::vector<Eigen::Vector3f> pts;
+  for (int x = -8; x < 8; ++x)
+    for (int y = -8; y < 8; ++y)
+      for (int z = -4; z < 4; ++z) pts.push_back(Eigen::Vector3i(x, y, z).cast<float>() * 0.125f);
+  std::mt19937 rng(11);
+  std::shuffle(pts.begin(), pts.end(), rng);
+  VoxelMapConfig cfg;
+  cfg.max_points_per_voxel = 1000;  // 64 per voxel: two chained blocks
+  cfg.min_point_dist = 0.0;
+  VoxelMap map(cfg);
+  map.insert(pts);
+  ASSERT_EQ(map.num_points(), pts.size());
+  std::uniform_int_distribution<int> u(-14, 14), uz(-6, 6);
+  VoxelMap::Knn nn;
+  int ties = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::Vector3f q = Eigen::Vector3i(u(rng), u(rng), uz(rng)).cast<float>() * 0.0625f;
+    for (int k : {1, 3, 5, 8})
+      for (float max_d2 : {0.05f, 0.3f, 1.0f}) {
+        map.knn(q, k, max_d2, nn);
+        const VoxelMap::Knn ref = reference_knn(pts, 0.5f, q, k, max_d2);
+        ASSERT_EQ(nn.n, ref.n) << q.transpose() << " k " << k;
+        for (int j = 0; j < nn.n; ++j) {
+          ASSERT_EQ(nn.d2[j], ref.d2[j]) << q.transpose() << " k " << k << " rank " << j;
+          ASSERT_EQ(nn.pts[j], ref.pts[j]) << q.transpose() << " k " << k << " rank " << j;
+          if (j > 0 && nn.d2[j] == nn.d2[j - 1]) ++ties;
+        }
+      }
+  }
+  EXPECT_GT(ties, 1000) << "the lattice should produce equal distances";
+}
+
+// Blocks of pruned voxels are reused: after pruning one region and filling another, every
+// search equals that of a map that only ever held what is left (chained blocks: cap 40 > 32).
+TEST(VoxelMap, PrunedBlocksAreReusedWithoutChangingResults) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-2, 2);
+  auto cloud = [&](float cx, int n) {
+    std::vector<Eigen::Vector3f> v(static_cast<std::size_t>(n));
+    for (auto& p : v) p = {cx + u(rng), u(rng), 0.5f * u(rng)};
+    return v;
+  };
+  const auto far = cloud(100.f, 20000), near = cloud(0.f, 20000), later = cloud(3.f, 20000);
+  VoxelMapConfig cfg;
+  cfg.max_points_per_voxel = 40;
+  cfg.min_point_dist = 0.02;
+  cfg.radius = 20.0;
+  VoxelMap a(cfg), b(cfg);
+  a.insert(far);
+  a.insert(near);
+  EXPECT_GT(a.prune({0, 0, 0}), 0u);
+  a.insert(later);
+  b.insert(near);
+  b.insert(later);
+  EXPECT_EQ(a.num_voxels(), b.num_voxels());
+  EXPECT_EQ(a.num_points(), b.num_points());
+  EXPECT_LE(a.memory_bytes(), 2 * b.memory_bytes()) << "pruned blocks reused, not leaked";
+  VoxelMap::Knn na, nb;
+  for (const auto& q : cloud(1.5f, 2000)) {
+    a.knn(q, 5, 1.0f, na);
+    b.knn(q, 5, 1.0f, nb);
+    ASSERT_EQ(na.n, nb.n);
+    for (int j = 0; j < na.n; ++j) ASSERT_EQ(na.pts[j], nb.pts[j]);
+  }
+}
+
+// The table starts small and grows with the voxels of a frame: the kept points are still the
+// first of each voxel, in input order.
+TEST(VoxelDownsample, KeepsTheFirstPointPerVoxelAcrossTableGrowth) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-20, 20);
+  VoxelDownsample ds(0.4);
+  std::vector<std::uint32_t> keep;
+  for (int n : {100000, 500, 30000}) {
+    std::vector<Eigen::Vector3f> pts(static_cast<std::size_t>(n));
+    for (auto& p : pts) p = {u(rng), u(rng), 0.1f * u(rng)};
+    ds.apply(pts, keep);
+    std::set<std::array<int, 3>> seen;
+    std::vector<std::uint32_t> expect;
+    for (std::uint32_t i = 0; i < pts.size(); ++i) {
+      std::array<int, 3> c{};
+      ASSERT_TRUE(VoxelMap::voxel_coords(pts[i], 1.0f / 0.4f, c));
+      if (seen.insert(c).second) expect.push_back(i);
+    }
+    EXPECT_EQ(keep, expect) << n << " points";
+  }
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <limits>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -17,6 +19,87 @@ std::size_t hash_key(std::uint64_t k) {
   k ^= k >> 33;
   return static_cast<std::size_t>(k);
 }
+
+// The k (<= VoxelMap::kMaxK) best candidates so far, sorted by d2: a candidate enters when
+// d2 < the k-th (always while fewer are held) and goes after equal ones, so of equal distances
+// the one scanned first stays first, as in an insertion sort.
+class Best {
+ public:
+  explicit Best(int k) : k_(k) {}
+  float kth() const { return kth_; }  ///< +inf until k are held
+  int size() const { return n_; }
+#if defined(__SSE2__)
+  // Branch-free insertion into 8 lanes (two registers): lane s keeps A[s] if A[s] <= d, takes
+  // d if A[s] > d >= A[s-1], else A[s-1] (shift up); the same for the offsets.
+  void offer(float d2, std::uint32_t where) {
+    const __m128 d = _mm_set1_ps(d2);
+    const __m128 g0 = _mm_cmpgt_ps(a0_, d), g1 = _mm_cmpgt_ps(a1_, d);
+    if (!(((_mm_movemask_ps(g1) << 4) | _mm_movemask_ps(g0)) & (1 << (k_ - 1)))) return;
+    // Shifted up one lane; lane 0 gets +0, and 0 > d2 never holds (d2 >= 0).
+    const __m128 s0 = shift(a0_), s1 = shift(a1_, a0_);
+    const __m128 p0 = _mm_cmpgt_ps(s0, d), p1 = _mm_cmpgt_ps(s1, d);
+    a0_ = blend(p0, s0, blend(g0, d, a0_));
+    a1_ = blend(p1, s1, blend(g1, d, a1_));
+    const __m128 w = _mm_castsi128_ps(_mm_set1_epi32(static_cast<int>(where)));
+    const __m128 i0 = _mm_castsi128_ps(i0_), i1 = _mm_castsi128_ps(i1_);
+    i0_ = _mm_castps_si128(blend(p0, shift(i0), blend(g0, w, i0)));
+    i1_ = _mm_castps_si128(blend(p1, shift(i1, i0), blend(g1, w, i1)));
+    if (n_ < k_) ++n_;
+    if (n_ == k_) {
+      alignas(16) float a[8];
+      _mm_store_ps(a, a0_);
+      _mm_store_ps(a + 4, a1_);
+      kth_ = a[k_ - 1];
+    }
+  }
+  void get(float* d2, std::uint32_t* where) const {
+    alignas(16) float a[8];
+    alignas(16) std::uint32_t w[8];
+    _mm_store_ps(a, a0_);
+    _mm_store_ps(a + 4, a1_);
+    _mm_store_si128(reinterpret_cast<__m128i*>(w), i0_);
+    _mm_store_si128(reinterpret_cast<__m128i*>(w + 4), i1_);
+    for (int s = 0; s < n_; ++s) d2[s] = a[s], where[s] = w[s];
+  }
+
+ private:
+  static __m128 blend(__m128 m, __m128 a, __m128 b) {
+    return _mm_or_ps(_mm_and_ps(m, a), _mm_andnot_ps(m, b));
+  }
+  static __m128 shift(__m128 lo) {
+    return _mm_castsi128_ps(_mm_slli_si128(_mm_castps_si128(lo), 4));
+  }
+  static __m128 shift(__m128 hi, __m128 lo) {
+    return _mm_castsi128_ps(_mm_or_si128(_mm_slli_si128(_mm_castps_si128(hi), 4),
+                                         _mm_srli_si128(_mm_castps_si128(lo), 12)));
+  }
+  __m128 a0_{_mm_set1_ps(std::numeric_limits<float>::infinity())}, a1_{a0_};
+  __m128i i0_{_mm_setzero_si128()}, i1_{i0_};
+#else
+  void offer(float d2, std::uint32_t where) {
+    if (!(d2 < kth_)) return;
+    int s = n_ < k_ ? n_++ : k_ - 1;
+    while (s > 0 && a_[s - 1] > d2) {
+      a_[s] = a_[s - 1];
+      w_[s] = w_[s - 1];
+      --s;
+    }
+    a_[s] = d2;
+    w_[s] = where;
+    if (n_ == k_) kth_ = a_[k_ - 1];
+  }
+  void get(float* d2, std::uint32_t* where) const {
+    for (int s = 0; s < n_; ++s) d2[s] = a_[s], where[s] = w_[s];
+  }
+
+ private:
+  float a_[VoxelMap::kMaxK];
+  std::uint32_t w_[VoxelMap::kMaxK];
+#endif
+  int k_;
+  int n_{0};
+  float kth_{std::numeric_limits<float>::infinity()};
+};
 
 }  // namespace
 
@@ -46,14 +129,14 @@ VoxelMap::VoxelMap(VoxelMapConfig cfg)
   rehash(1 << 14);
 }
 
-bool VoxelMap::key_of(const Eigen::Vector3f& p, std::uint64_t& key) const {
+inline bool VoxelMap::key_of(const Eigen::Vector3f& p, std::uint64_t& key) const {
   std::array<int, 3> c;
   if (!voxel_coords(p, inv_res_, c)) return false;
   key = pack(c[0], c[1], c[2]);
   return true;
 }
 
-int VoxelMap::find(std::uint64_t key) const {
+inline int VoxelMap::find(std::uint64_t key) const {
   const std::size_t mask = table_.size() - 1;
   for (std::size_t i = hash_key(key) & mask;; i = (i + 1) & mask) {
     if (table_[i].key == key) return table_[i].voxel;
@@ -82,6 +165,8 @@ int VoxelMap::new_block() {
     return b;
   }
   const int b = static_cast<int>(next_.size());
+  if ((next_.size() + 1) * 3 * static_cast<std::size_t>(block_) > 0xFFFFFFFFu)
+    throw std::length_error("VoxelMap: more points than 32-bit offsets address");
   next_.push_back(-1);
   soa_.resize(soa_.size() + 3 * static_cast<std::size_t>(block_));
   return b;
@@ -155,23 +240,10 @@ void VoxelMap::knn(const Eigen::Vector3f& q, int k, float max_d2, Knn& out) cons
   }
   const std::uint64_t base = pack(c[0], c[1], c[2]);
   const auto B = static_cast<std::size_t>(block_);
-  // The k best so far: squared distance and where the point is (offset of its x in soa_);
-  // candidates with d2 <= max_d2 enter, or with d2 < the k-th once k are held (so of equal
-  // distances the earlier point stays). Points are copied out once at the end.
-  std::array<float, kMaxK> d2s;
-  std::array<std::size_t, kMaxK> at;
-  int n = 0;
-  auto take = [&](float d2, std::size_t where) {
-    if (d2 > max_d2 || (n == k && d2 >= d2s[static_cast<std::size_t>(k - 1)])) return;
-    auto s = static_cast<std::size_t>(n < k ? n++ : k - 1);  // insertion into the sorted array
-    while (s > 0 && d2s[s - 1] > d2) {
-      d2s[s] = d2s[s - 1];
-      at[s] = at[s - 1];
-      --s;
-    }
-    d2s[s] = d2;
-    at[s] = where;
-  };
+  if (std::isnan(max_d2)) max_d2 = std::numeric_limits<float>::infinity();  // compares as never
+  // Candidates: d2 <= max_d2 and < the k-th best so far (Best); points are found by their
+  // offset in soa_ and copied out at the end.
+  Best best(k);
   for (std::size_t j = 0; j < offsets_.size(); ++j) {
     const auto& o = offsets_[j];
     // A voxel none of whose points could enter the result is skipped before its lookup: the
@@ -182,7 +254,7 @@ void VoxelMap::knn(const Eigen::Vector3f& q, int k, float max_d2, Knn& out) cons
       const float g = o[a] < 0 ? below[a] : o[a] > 0 ? above[a] : 0.0f;
       lb2 += g * g;
     }
-    if (lb2 > max_d2 || (n == k && lb2 >= d2s[static_cast<std::size_t>(k - 1)])) continue;
+    if (lb2 > max_d2 || lb2 >= best.kth()) continue;
     const int idx = find(base + deltas_[j]);
     if (idx < 0) continue;
     const Voxel& v = voxels_[static_cast<std::size_t>(idx)];
@@ -194,11 +266,11 @@ void VoxelMap::knn(const Eigen::Vector3f& q, int k, float max_d2, Knn& out) cons
       const float* Z = Y + B;
       const int m = std::min(left, block_);
       left -= m;
+      const auto w0 = static_cast<std::uint32_t>(x0);
 #if defined(__SSE2__)
       // Four distances at a time, each exactly the scalar dx dx + (dy dy + dz dz) that
-      // (p - q).squaredNorm() computes (Eigen's unrolled reduction splits 3 as 1 + 2); the lanes
-      // that can pass the test go through take() in point order, so the result is the scalar loop's
-      // bit for bit.
+      // (p - q).squaredNorm() computes (Eigen's unrolled reduction splits 3 as 1 + 2); the
+      // lanes that can pass go to Best in point order, so the result is the scalar loop's.
       const __m128 qx = _mm_set1_ps(q.x()), qy = _mm_set1_ps(q.y()), qz = _mm_set1_ps(q.z());
       for (int i = 0; i < m; i += 4) {
         const __m128 dx = _mm_sub_ps(_mm_loadu_ps(X + i), qx);
@@ -206,30 +278,30 @@ void VoxelMap::knn(const Eigen::Vector3f& q, int k, float max_d2, Knn& out) cons
         const __m128 dz = _mm_sub_ps(_mm_loadu_ps(Z + i), qz);
         const __m128 d2 =
             _mm_add_ps(_mm_mul_ps(dx, dx), _mm_add_ps(_mm_mul_ps(dy, dy), _mm_mul_ps(dz, dz)));
-        const float thr = n == k ? d2s[static_cast<std::size_t>(k - 1)] : max_d2;
-        int mask = _mm_movemask_ps(_mm_cmple_ps(d2, _mm_set1_ps(thr)));
+        int mask = _mm_movemask_ps(_mm_cmple_ps(d2, _mm_set1_ps(std::min(max_d2, best.kth()))));
         if (m - i < 4) mask &= (1 << (m - i)) - 1;  // lanes past the voxel's last point
         if (!mask) continue;
         alignas(16) float d[4];
         _mm_store_ps(d, d2);
         for (; mask; mask &= mask - 1) {
           const int l = __builtin_ctz(static_cast<unsigned>(mask));
-          take(d[l], x0 + static_cast<std::size_t>(i + l));
+          best.offer(d[l], w0 + static_cast<std::uint32_t>(i + l));
         }
       }
 #else
       for (int i = 0; i < m; ++i) {
         const float dx = X[i] - q.x(), dy = Y[i] - q.y(), dz = Z[i] - q.z();
-        take(dx * dx + (dy * dy + dz * dz), x0 + static_cast<std::size_t>(i));
+        const float d2 = dx * dx + (dy * dy + dz * dz);
+        if (d2 <= max_d2) best.offer(d2, w0 + static_cast<std::uint32_t>(i));
       }
 #endif
     }
   }
-  out.n = n;
-  for (std::size_t s = 0; s < static_cast<std::size_t>(n); ++s) {
-    out.d2[s] = d2s[s];
+  std::array<std::uint32_t, kMaxK> at;
+  best.get(out.d2.data(), at.data());
+  out.n = best.size();
+  for (std::size_t s = 0; s < static_cast<std::size_t>(out.n); ++s)
     out.pts[s] = Eigen::Vector3f(soa_[at[s]], soa_[at[s] + B], soa_[at[s] + 2 * B]);
-  }
 }
 
 std::size_t VoxelMap::prune(const Eigen::Vector3d& centre) {
