@@ -56,18 +56,19 @@ TEST(Profiler, CountsCpuOfBusyCallbackNotOfSleep) {
   EXPECT_GE(r.process_cpu_s, r.callbacks_cpu_s * 0.99);
 }
 
-// Short callbacks are timed by the steady clock (the CPU clock every 64th call); a callback that
-// ran long gets the CPU clock on its next call, so a sleep then counts as no CPU.
-TEST(Profiler, CpuClockOnlyAfterALongCallAndEvery64thCall) {
+// Always-short callbacks are timed by the steady clock (the CPU clock for the first 128 calls and
+// every 64th); a callback that ran long gets the CPU clock for the next 128 calls, so a sleep
+// then counts as no CPU.
+TEST(Profiler, CpuClockOnlyNearLongCallsAndEvery64thCall) {
   Profiler p;
   p.begin();
   auto* quick = p.add("a", "sub imu");
   for (int i = 0; i < 1000; ++i) peral::host::CallbackTimer t(quick, 0);
   EXPECT_EQ(quick->calls, 1000u);
-  EXPECT_EQ(quick->cpu_clock_calls, 16u);  // calls 0, 64, ..., 960
+  EXPECT_EQ(quick->cpu_clock_calls, 128u + 14u);  // 0..127, then 128, 192, ..., 960
   auto* slow = p.add("a", "timer 1s");
   {
-    peral::host::CallbackTimer t(slow, 0);  // first call: CPU clock
+    peral::host::CallbackTimer t(slow, 0);  // first calls: CPU clock
     const auto end = Profiler::thread_cpu_ns() + 25'000'000;
     volatile double x = 0;
     while (Profiler::thread_cpu_ns() < end) x = x + 1.0;
@@ -77,6 +78,7 @@ TEST(Profiler, CpuClockOnlyAfterALongCallAndEvery64thCall) {
     std::this_thread::sleep_for(std::chrono::milliseconds(60));
   }
   EXPECT_EQ(slow->cpu_clock_calls, 2u);
+  EXPECT_EQ(slow->since_long, 0u);
   EXPECT_GE(slow->cpu_ns, 25'000'000);
   EXPECT_LT(slow->cpu_ns, 25'000'000 + 40'000'000);  // the 60 ms sleep is not in it
   EXPECT_GE(slow->wall_ns, 85'000'000);

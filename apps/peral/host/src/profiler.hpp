@@ -21,7 +21,7 @@ struct CallbackStats {
   std::string component, callback;
   std::uint64_t calls{0};
   std::int64_t cpu_ns{0}, wall_ns{0};
-  std::int64_t last_wall_ns{0};      ///< the previous call's run time
+  std::uint64_t since_long{0};       ///< calls since the last one that ran >= kShortNs
   std::uint64_t cpu_clock_calls{0};  ///< calls timed with the thread CPU clock
   LatencyHistogram run, delay;
 };
@@ -56,21 +56,22 @@ class Profiler {
 /// Measures one callback into `stats` (null: nothing) from construction to destruction.
 ///
 /// The thread CPU clock is a system call (~0.85 us on this VM, two per callback: ~0.2 s of CPU
-/// in a 60 s lockstep run's ~100k callbacks, most of them 1-5 us sim steps and IMU samples). So
-/// a callback whose previous call ran under kShortNs is timed by the steady clock alone (vDSO,
-/// ~30 ns) and its CPU is taken as its run time: for a few microseconds the thread is not
-/// preempted. Every 64th call uses the CPU clock regardless, and so does every call after one
-/// that ran kShortNs or longer. A short callback's occasional long call (the sim step that
-/// casts a LiDAR frame) is then timed by wall time, which over-counts only if the thread was
-/// preempted during it.
+/// in a 60 s lockstep run's ~100k callbacks). A callback none of whose last kWindow calls ran
+/// kShortNs or longer (an IMU sample, a 100 Hz control step: 1-5 us) is timed by the steady
+/// clock alone (vDSO, ~30 ns) and its run time counted as CPU: for a few microseconds the thread
+/// is not preempted. Every other call, and every 64th call of such a callback, uses the CPU
+/// clock, so a callback that is ever long (the 1 kHz sim step that casts a LiDAR frame every
+/// 100th step) is always CPU-timed, and wall time never stands in for a preempted long call
+/// except for the first long call after kWindow short ones.
 class CallbackTimer {
  public:
   static constexpr std::int64_t kShortNs = 20'000;
+  static constexpr std::uint64_t kWindow = 128;
 
   CallbackTimer(CallbackStats* stats, std::int64_t posted_ns) : s_(stats) {
     if (!s_) return;
     wall0_ = Profiler::steady_ns();
-    cpu_clock_ = s_->last_wall_ns >= kShortNs || (s_->calls & 63u) == 0;
+    cpu_clock_ = s_->since_long < kWindow || (s_->calls & 63u) == 0;
     if (cpu_clock_) cpu0_ = Profiler::thread_cpu_ns();
     if (posted_ns > 0) s_->delay.add(wall0_ - posted_ns);
   }
@@ -82,7 +83,7 @@ class CallbackTimer {
     s_->cpu_ns += cpu_clock_ ? cpu : wall;
     s_->cpu_clock_calls += cpu_clock_;
     s_->wall_ns += wall;
-    s_->last_wall_ns = wall;
+    s_->since_long = wall >= kShortNs ? 0 : s_->since_long + 1;
     s_->run.add(wall);
   }
   CallbackTimer(const CallbackTimer&) = delete;
