@@ -7,7 +7,6 @@
 #include <limits>
 #include <set>
 #include <span>
-#include <tuple>
 #include <unordered_map>
 
 #include "peral/mapping/euclidean_clusters.hpp"
@@ -22,10 +21,6 @@ constexpr std::size_t kMaxCells = 4'000'000;  // 400 m x 400 m at 0.2 m; larger 
 struct Cell {
   float zmin{std::numeric_limits<float>::infinity()};  ///< centre of the lowest voxel [m]
   float ground{kNaN};  ///< local ground height (voxel centres), NaN = unknown
-  /// Surface heights from the returns (ReturnHeights): mean return height in the lowest voxels
-  /// (a floor scatters its returns about its height), and the local ground from those [m].
-  float zsurf{kNaN}, ground_surf{kNaN};
-  int zsurf_n{0};
   bool is_ground{false};
   int tall{0};  ///< voxels between band_max and clearance_max
 };
@@ -77,8 +72,11 @@ std::size_t grow_ground(Grid& g, const DetectorConfig& cfg) {
 }
 
 /// Ground height under a non-ground cell: least-squares plane through ground cells nearby, of
-/// their lowest voxel centres and (second value) of their surface heights.
-std::pair<float, float> fit_ground(const Grid& g, int i, double radius) {
+/// their lowest voxel centres and (second value) of their surface heights, `zsurf(cell)` (NaN:
+/// none, the voxel centre stands for it). The two are solved together but independently: the
+/// first value does not depend on the second's inputs.
+template <class Zsurf>
+std::pair<float, float> fit_ground(const Grid& g, int i, double radius, Zsurf&& zsurf) {
   const Eigen::Vector2d c = g.centre(i);
   const int r = static_cast<int>(std::ceil(radius / g.cell));
   const int ix = i % g.nx, iy = i / g.nx;
@@ -93,7 +91,8 @@ std::pair<float, float> fit_ground(const Grid& g, int i, double radius) {
       const Eigen::Vector2d p = g.centre(jy * g.nx + jx) - c;
       if (p.norm() > radius) continue;
       const Eigen::Vector3d row(1.0, p.x(), p.y());
-      const Eigen::Vector2d z(nb.zmin, std::isnan(nb.zsurf) ? nb.zmin : nb.zsurf);
+      const float zs = zsurf(jy * g.nx + jx);
+      const Eigen::Vector2d z(nb.zmin, std::isnan(zs) ? nb.zmin : zs);
       A += row * row.transpose();
       b += row * z.transpose();
       zsum += z;
@@ -111,13 +110,80 @@ std::pair<float, float> fit_ground(const Grid& g, int i, double radius) {
   return {static_cast<float>(zsum[0] / n), static_cast<float>(zsum[1] / n)};
 }
 
+/// The ground's surface heights from the returns (ReturnHeights), per cell: the mean return height
+/// in the cell's lowest voxels (a floor scatters its returns about its height) and the local
+/// ground from those. Only the cells under a candidate that passed the box test read them, so they
+/// are computed on first use (same values, same order of the running mean, as computed eagerly).
+class GroundSurface {
+ public:
+  GroundSurface(const Grid& g, const std::vector<Eigen::Vector3f>& occupied,
+                const std::vector<int>& cell_of, const ReturnHeights* heights, double fit_radius)
+      : g_(g), pts_(occupied), heights_(heights), radius_(fit_radius) {
+    const std::size_t n = g.cells.size();
+    zsurf_.assign(n, kNaN);
+    ground_.assign(n, kNaN);
+    state_.assign(n, 0);
+    if (!heights) return;
+    // The cells' lowest voxels in input order (the running mean's order).
+    start_.assign(n + 1, 0);
+    for (std::size_t k = 0; k < occupied.size(); ++k)
+      if (occupied[k].z() == g.cells[static_cast<std::size_t>(cell_of[k])].zmin)
+        ++start_[static_cast<std::size_t>(cell_of[k]) + 1];
+    for (std::size_t c = 0; c < n; ++c) start_[c + 1] += start_[c];
+    lowest_.resize(start_[n]);
+    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t k = 0; k < occupied.size(); ++k) {
+      const auto c = static_cast<std::size_t>(cell_of[k]);
+      if (occupied[k].z() == g.cells[c].zmin) lowest_[fill[c]++] = static_cast<std::uint32_t>(k);
+    }
+  }
+  /// Mean return height in the cell's lowest voxels; NaN: no returns kept there (or no heights).
+  float zsurf(int cell) {
+    const auto c = static_cast<std::size_t>(cell);
+    if (state_[c] & 1u) return zsurf_[c];
+    state_[c] |= 1u;
+    if (!heights_) return zsurf_[c];
+    float z = kNaN;
+    int n = 0;
+    for (std::uint32_t j = start_[c]; j < start_[c + 1]; ++j) {
+      const float m = heights_->mean(pts_[lowest_[j]]);
+      if (std::isnan(m)) continue;
+      z = n == 0 ? m : z + (m - z) / float(n + 1);
+      ++n;
+    }
+    return zsurf_[c] = z;
+  }
+  /// Local ground of the cell from the surface heights [m] (NaN: the cell holds no voxel).
+  float ground(int cell) {
+    const auto c = static_cast<std::size_t>(cell);
+    if (state_[c] & 2u) return ground_[c];
+    state_[c] |= 2u;
+    const auto& gc = g_.cells[c];
+    if (gc.is_ground) {
+      const float z = zsurf(cell);
+      ground_[c] = std::isnan(z) ? gc.zmin : z;
+    } else if (std::isfinite(gc.zmin)) {
+      ground_[c] = fit_ground(g_, cell, radius_, [this](int j) { return zsurf(j); }).second;
+    }
+    return ground_[c];
+  }
+
+ private:
+  const Grid& g_;
+  const std::vector<Eigen::Vector3f>& pts_;
+  const ReturnHeights* heights_;
+  double radius_;
+  std::vector<float> zsurf_, ground_;
+  std::vector<std::uint8_t> state_;            ///< bit 0: zsurf_ known, bit 1: ground_ known
+  std::vector<std::uint32_t> start_, lowest_;  ///< per cell: its lowest voxels (CSR)
+};
+
 /// Band voxels (step 2) with what every later step needs per voxel.
 struct Band {
   std::vector<Eigen::Vector3f> pts;
-  std::vector<float> height;       ///< above the local ground [m]
-  std::vector<float> ground;       ///< local ground under it [m]
-  std::vector<float> ground_surf;  ///< local ground from the returns' heights [m] (NaN: none)
-  std::vector<int> cell;           ///< ground-grid cell
+  std::vector<float> height;  ///< above the local ground [m]
+  std::vector<float> ground;  ///< local ground under it [m]
+  std::vector<int> cell;      ///< ground-grid cell
 };
 
 enum class Reject { None, Size, Extent, Height, Fill, Tall, Shape, Under };
@@ -141,7 +207,7 @@ float surface_height(const Column& c, float ground_surf, const ReturnHeights& he
 /// Step 5 for one candidate: the box test (extent, height, fill, clearance), then body evidence.
 Reject classify(const Band& band, std::span<const int> idx, const Grid& g,
                 const DetectorConfig& cfg, const VoxelQuery& query, const ReturnHeights* heights,
-                Detection& d) {
+                GroundSurface& surface, Detection& d) {
   if (static_cast<int>(idx.size()) < cfg.min_cluster_voxels) return Reject::Size;
   const auto& pts = band.pts;
   const double v = cfg.voxel;
@@ -159,25 +225,11 @@ Reject classify(const Band& band, std::span<const int> idx, const Grid& g,
   std::vector<double> as, bs;
   as.reserve(idx.size());
   bs.reserve(idx.size());
-  std::unordered_map<std::int64_t, Column> columns;
-  std::unordered_map<std::int64_t, float> ground_surf;  // per column (only with `heights`)
-  std::set<int> cells;
   for (int i : idx) {
     const Eigen::Vector2d dd = pts[i].head<2>().cast<double>() - mean.head<2>();
     as.push_back(dd.dot(major));
     bs.push_back(dd.dot(minor));
     hmax = std::max(hmax, double(band.height[i]));
-    auto [it, fresh] = columns.try_emplace(column_key(pts[i].x(), pts[i].y(), v));
-    auto& c = it->second;
-    if (fresh) {
-      c.xy = {(std::floor(pts[i].x() / v) + 0.5) * v, (std::floor(pts[i].y() / v) + 0.5) * v};
-      c.ground = band.ground[i];
-      c.top = c.bottom = band.height[i];
-      if (heights) ground_surf[it->first] = band.ground_surf[i];
-    }
-    c.top = std::max(c.top, band.height[i]);
-    c.bottom = std::min(c.bottom, band.height[i]);
-    cells.insert(band.cell[i]);
   }
   // Extent between the trim_fraction and 1 - trim_fraction quantiles of the voxels along each
   // axis: a LiDAR's mixed returns at an edge (a beam footprint on both the object and what lies
@@ -195,11 +247,28 @@ Reject classify(const Band& band, std::span<const int> idx, const Grid& g,
   d.yaw = std::atan2(major.y(), major.x());
   d.position = mean;
   d.voxels = idx.size();
-  d.fill = double(columns.size()) * v * v / (d.extent.x() * d.extent.y());
   if (d.extent.x() < cfg.length_min || d.extent.x() > cfg.length_max ||
       d.extent.y() < cfg.width_min || d.extent.y() > cfg.width_max)
     return Reject::Extent;
   if (d.extent.z() < cfg.height_min || d.extent.z() > cfg.height_max) return Reject::Height;
+  // Columns and ground cells: only for what passed extent and height (most clusters do not).
+  std::unordered_map<std::int64_t, Column> columns;
+  std::unordered_map<std::int64_t, int> column_cell;  // ground cell of the column's first voxel
+  std::set<int> cells;
+  for (int i : idx) {
+    auto [it, fresh] = columns.try_emplace(column_key(pts[i].x(), pts[i].y(), v));
+    auto& c = it->second;
+    if (fresh) {
+      c.xy = {(std::floor(pts[i].x() / v) + 0.5) * v, (std::floor(pts[i].y() / v) + 0.5) * v};
+      c.ground = band.ground[i];
+      c.top = c.bottom = band.height[i];
+      if (heights) column_cell[it->first] = band.cell[i];
+    }
+    c.top = std::max(c.top, band.height[i]);
+    c.bottom = std::min(c.bottom, band.height[i]);
+    cells.insert(band.cell[i]);
+  }
+  d.fill = double(columns.size()) * v * v / (d.extent.x() * d.extent.y());
   if (d.fill < cfg.min_fill) return Reject::Fill;
   std::size_t tall = 0;
   for (int c : cells) tall += g.cells[c].tall >= 2 ? 1 : 0;
@@ -209,7 +278,8 @@ Reject classify(const Band& band, std::span<const int> idx, const Grid& g,
     cols.reserve(columns.size());
     for (const auto& [key, col] : columns) {
       cols.push_back(col);
-      if (heights) cols.back().surface = surface_height(col, ground_surf[key], *heights);
+      if (heights)
+        cols.back().surface = surface_height(col, surface.ground(column_cell[key]), *heights);
     }
     // Hash order must not decide anything: sort the columns by position.
     std::sort(cols.begin(), cols.end(), [](const Column& x, const Column& y) {
@@ -225,51 +295,104 @@ Reject classify(const Band& band, std::span<const int> idx, const Grid& g,
   return Reject::None;
 }
 
-/// Step 4: drop the columns whose top is above `level` (a taller object touching the body) and
-/// split what is left into connected column groups (neighbours up to 3 columns apart: the map of
-/// a low body seen from 0.3 m is sparse, and what touched it has just been cut away).
-std::vector<std::vector<int>> peel(const Band& band, std::span<const int> idx, double level,
-                                   double v) {
-  std::unordered_map<std::int64_t, float> top;
-  for (int i : idx) {
-    auto [it, fresh] =
-        top.try_emplace(column_key(band.pts[i].x(), band.pts[i].y(), v), band.height[i]);
-    if (!fresh) it->second = std::max(it->second, band.height[i]);
-  }
-  std::unordered_map<std::int64_t, std::vector<int>> kept;
-  std::vector<std::int64_t> order;  // first-seen order keeps the result deterministic
-  for (int i : idx) {
-    const auto k = column_key(band.pts[i].x(), band.pts[i].y(), v);
-    if (top[k] > level) continue;
-    auto [it, fresh] = kept.try_emplace(k);
-    if (fresh) order.push_back(k);
-    it->second.push_back(i);
-  }
-  std::unordered_map<std::int64_t, int> group;
-  std::vector<std::vector<int>> out;
-  for (auto seed : order) {
-    if (group.count(seed)) continue;
-    const int gi = static_cast<int>(out.size());
-    out.emplace_back();
-    std::deque<std::int64_t> q{seed};
-    group[seed] = gi;
-    while (!q.empty()) {
-      const auto k = q.front();
-      q.pop_front();
-      const auto& members = kept[k];
-      out[gi].insert(out[gi].end(), members.begin(), members.end());
-      const std::int64_t ix = k >> 32, iy = static_cast<std::int32_t>(k & 0xffffffffLL);
-      for (std::int64_t dy = -3; dy <= 3; ++dy)
-        for (std::int64_t dx = -3; dx <= 3; ++dx) {
-          const std::int64_t nk = ((ix + dx) << 32) ^ ((iy + dy) & 0xffffffffLL);
-          if (!kept.count(nk) || group.count(nk)) continue;
-          group[nk] = gi;
-          q.push_back(nk);
-        }
+/// Step 4's input, built once per cluster (its levels reuse it): the cluster's voxel columns in
+/// first-seen order with their top height and their voxels (in cluster order), and a lookup from
+/// column coordinates to column.
+class ClusterColumns {
+ public:
+  ClusterColumns(const Band& band, std::span<const int> idx, double v) {
+    std::vector<std::int64_t> kx(idx.size()), ky(idx.size());
+    for (std::size_t j = 0; j < idx.size(); ++j) {
+      const auto& p = band.pts[static_cast<std::size_t>(idx[j])];
+      kx[j] = static_cast<std::int64_t>(std::floor(p.x() / v));
+      ky[j] = static_cast<std::int64_t>(std::floor(p.y() / v));
     }
+    x0_ = *std::min_element(kx.begin(), kx.end()) - kReach;
+    y0_ = *std::min_element(ky.begin(), ky.end()) - kReach;
+    nx_ = *std::max_element(kx.begin(), kx.end()) + kReach + 1 - x0_;
+    ny_ = *std::max_element(ky.begin(), ky.end()) + kReach + 1 - y0_;
+    dense_ = nx_ <= kMaxDense / ny_;
+    if (dense_) grid_.assign(static_cast<std::size_t>(nx_ * ny_), -1);
+    std::vector<int> col(idx.size());
+    for (std::size_t j = 0; j < idx.size(); ++j) {
+      int c = at(kx[j], ky[j]);
+      if (c < 0) {
+        c = static_cast<int>(x_.size());
+        x_.push_back(kx[j]);
+        y_.push_back(ky[j]);
+        top_.push_back(band.height[static_cast<std::size_t>(idx[j])]);
+        if (dense_)
+          grid_[static_cast<std::size_t>((ky[j] - y0_) * nx_ + (kx[j] - x0_))] = c;
+        else
+          map_[key(kx[j], ky[j])] = c;
+      }
+      auto& t = top_[static_cast<std::size_t>(c)];
+      t = std::max(t, band.height[static_cast<std::size_t>(idx[j])]);
+      col[j] = c;
+    }
+    start_.assign(x_.size() + 1, 0);
+    for (const int c : col) ++start_[static_cast<std::size_t>(c) + 1];
+    for (std::size_t c = 0; c < x_.size(); ++c) start_[c + 1] += start_[c];
+    members_.resize(idx.size());
+    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t j = 0; j < idx.size(); ++j)
+      members_[fill[static_cast<std::size_t>(col[j])]++] = idx[j];
   }
-  return out;
-}
+
+  /// Drop the columns whose top is above `level` (a taller object touching the body) and split
+  /// what is left into connected column groups (neighbours up to kReach columns apart: the map of
+  /// a low body seen from 0.3 m is sparse, and what touched it has just been cut away). Groups in
+  /// the order of their first-seen column, grown breadth first; a column's voxels in cluster order.
+  std::vector<std::vector<int>> peel(double level) const {
+    const std::size_t n = x_.size();
+    std::vector<int> group(n, -1);
+    std::vector<int> queue;
+    queue.reserve(n);
+    std::vector<std::vector<int>> out;
+    for (std::size_t seed = 0; seed < n; ++seed) {
+      if (top_[seed] > level || group[seed] >= 0) continue;
+      const int gi = static_cast<int>(out.size());
+      out.emplace_back();
+      queue.clear();
+      queue.push_back(static_cast<int>(seed));
+      group[seed] = gi;
+      for (std::size_t head = 0; head < queue.size(); ++head) {
+        const auto k = static_cast<std::size_t>(queue[head]);
+        out.back().insert(out.back().end(), members_.begin() + start_[k],
+                          members_.begin() + start_[k + 1]);
+        for (std::int64_t dy = -kReach; dy <= kReach; ++dy)
+          for (std::int64_t dx = -kReach; dx <= kReach; ++dx) {
+            const int nb = at(x_[k] + dx, y_[k] + dy);
+            if (nb < 0) continue;
+            const auto b = static_cast<std::size_t>(nb);
+            if (top_[b] > level || group[b] >= 0) continue;
+            group[b] = gi;
+            queue.push_back(nb);
+          }
+      }
+    }
+    return out;
+  }
+
+ private:
+  static constexpr std::int64_t kReach = 3;
+  static constexpr std::int64_t kMaxDense = 1 << 22;
+  static std::int64_t key(std::int64_t x, std::int64_t y) { return (x << 32) ^ (y & 0xffffffffLL); }
+  int at(std::int64_t x, std::int64_t y) const {
+    if (dense_) return grid_[static_cast<std::size_t>((y - y0_) * nx_ + (x - x0_))];
+    const auto it = map_.find(key(x, y));
+    return it == map_.end() ? -1 : it->second;
+  }
+
+  std::vector<std::int64_t> x_, y_;  ///< column coordinates [voxels]
+  std::vector<float> top_;           ///< highest voxel above the ground [m]
+  std::vector<std::uint32_t> start_;
+  std::vector<int> members_;                    ///< column c: members_[start_[c] .. start_[c + 1])
+  std::int64_t x0_{0}, y0_{0}, nx_{0}, ny_{0};  ///< lookup box, kReach beyond the columns
+  bool dense_{true};
+  std::vector<int> grid_;                      ///< dense lookup: column or -1
+  std::unordered_map<std::int64_t, int> map_;  ///< lookup when the box is too large
+};
 
 void count(DetectorResult& r, Reject why) {
   switch (why) {
@@ -327,42 +450,35 @@ DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& 
   g.ny = static_cast<int>(std::ceil((hi.y() - g.y0) / cfg_.cell)) + 2;
   if (static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny) > kMaxCells) return r;
   g.cells.assign(static_cast<std::size_t>(g.nx) * g.ny, Cell{});
-  for (const auto& p : occupied) {
-    auto& c = g.cells[g.index(p.x(), p.y())];
+  std::vector<int> cell_of(occupied.size());
+  for (std::size_t k = 0; k < occupied.size(); ++k) {
+    const auto& p = occupied[k];
+    cell_of[k] = g.index(p.x(), p.y());
+    auto& c = g.cells[static_cast<std::size_t>(cell_of[k])];
     c.zmin = std::min(c.zmin, p.z());
   }
-  if (heights)  // surface height of each cell's lowest voxels: the mean of their returns
-    for (const auto& p : occupied) {
-      auto& c = g.cells[g.index(p.x(), p.y())];
-      if (p.z() != c.zmin) continue;
-      const float m = heights->mean(p);
-      if (std::isnan(m)) continue;
-      c.zsurf = c.zsurf_n == 0 ? m : c.zsurf + (m - c.zsurf) / float(c.zsurf_n + 1);
-      ++c.zsurf_n;
-    }
   r.ground_cells = grow_ground(g, cfg_);
   for (int i = 0; i < static_cast<int>(g.cells.size()); ++i) {
     auto& c = g.cells[i];
-    if (c.is_ground) {
+    if (c.is_ground)
       c.ground = c.zmin;
-      c.ground_surf = std::isnan(c.zsurf) ? c.zmin : c.zsurf;
-    } else if (std::isfinite(c.zmin)) {
-      std::tie(c.ground, c.ground_surf) = fit_ground(g, i, cfg_.fit_radius);
-    }
+    else if (std::isfinite(c.zmin))  // the surface heights' plane is solved when asked for
+      c.ground = fit_ground(g, i, cfg_.fit_radius, [](int) { return kNaN; }).first;
   }
+  GroundSurface surface(g, occupied, cell_of, heights, cfg_.fit_radius);
 
   // 2. Height band above the local ground; voxels above it mark furniture-like cells.
   Band band;
-  for (const auto& p : occupied) {
-    const int ci = g.index(p.x(), p.y());
-    auto& c = g.cells[ci];
+  for (std::size_t k = 0; k < occupied.size(); ++k) {
+    const auto& p = occupied[k];
+    const int ci = cell_of[k];
+    auto& c = g.cells[static_cast<std::size_t>(ci)];
     if (!std::isfinite(c.ground)) continue;
     const float h = p.z() - c.ground;
     if (h >= cfg_.band_min && h <= cfg_.band_max) {
       band.pts.push_back(p);
       band.height.push_back(h);
       band.ground.push_back(c.ground);
-      band.ground_surf.push_back(c.ground_surf);
       band.cell.push_back(ci);
     } else if (h > cfg_.band_max && h <= cfg_.clearance_max) {
       ++c.tall;
@@ -381,19 +497,20 @@ DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& 
   for (std::size_t ci = 0; ci < clusters.size(); ++ci) {
     const auto cl = clusters[ci];
     Detection d;
-    const Reject why = classify(band, cl, g, cfg_, query, heights, d);
+    const Reject why = classify(band, cl, g, cfg_, query, heights, surface, d);
     if (why == Reject::None) {
       r.detections.push_back(std::move(d));
       continue;
     }
     bool found = false;
     if (why == Reject::Extent || why == Reject::Height || why == Reject::Tall) {
+      const ClusterColumns columns(band, cl, cfg_.voxel);
       for (double level = cfg_.height_max; level >= cfg_.peel_min - 1e-9 && !found;
            level -= cfg_.voxel) {
-        for (const auto& piece : peel(band, cl, level, cfg_.voxel)) {
+        for (const auto& piece : columns.peel(level)) {
           if (piece.size() == cl.size()) continue;  // nothing peeled at this level
           Detection p;
-          if (classify(band, piece, g, cfg_, query, heights, p) != Reject::None) continue;
+          if (classify(band, piece, g, cfg_, query, heights, surface, p) != Reject::None) continue;
           p.split = true;
           r.detections.push_back(std::move(p));
           found = true;
