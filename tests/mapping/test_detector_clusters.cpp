@@ -35,13 +35,17 @@ std::vector<pcl::Indices> pcl_clusters(const Points& pts, double tolerance) {
   return r;
 }
 
-/// Asserts equality with PCL; returns the number of clusters.
+/// Asserts equality with PCL (and, when given, which path was taken: voxel lattice or any
+/// points); returns the number of clusters.
 std::size_t expect_same(const Points& pts, double tolerance, double cell,
-                        EuclideanClusters* reuse = nullptr) {
+                        EuclideanClusters* reuse = nullptr, int lattice = -1) {
   const auto want = pcl_clusters(pts, tolerance);
   EuclideanClusters local(tolerance, cell);
   EuclideanClusters& ec = reuse ? *reuse : local;
   EXPECT_EQ(ec.extract(pts), want.size());
+  if (lattice >= 0) {
+    EXPECT_EQ(ec.lattice(), lattice == 1);
+  }
   if (ec.size() != want.size()) return 0;
   for (std::size_t i = 0; i < want.size(); ++i) {
     const auto got = ec[i];
@@ -99,9 +103,11 @@ TEST(EuclideanClusters, RandomPointsEqualPcl) {
 TEST(EuclideanClusters, VoxelCentresEqualPclInOrder) {
   for (const unsigned seed : {1u, 2u, 3u}) {
     const auto pts = voxel_points(seed);
-    EXPECT_GT(expect_same(pts, 0.11, 0.05), 100u);
-    expect_same(pts, 0.1, 0.05);   // at exactly two voxels: 0.1 is a lattice distance
-    expect_same(pts, 0.16, 0.05);  // wider: more column offsets
+    EXPECT_GT(expect_same(pts, 0.11, 0.05, nullptr, 1), 100u);
+    expect_same(pts, 0.1, 0.05, nullptr, 0);   // 0.1 is a lattice distance: point pairs decide
+    expect_same(pts, 0.16, 0.05, nullptr, 1);  // wider: more column offsets
+    expect_same(pts, 0.04, 0.05, nullptr, 1);  // below one voxel: duplicates only
+    expect_same(pts, 0.22, 0.05, nullptr, 1);  // four voxels reach
   }
 }
 
@@ -116,22 +122,33 @@ TEST(EuclideanClusters, MappedSceneBandEqualsPcl) {
   for (const auto& p : m.occupied_centres(Eigen::Vector3f(-8, -8, -1), Eigen::Vector3f(8, 8, 2.5)))
     if (p.z() > 0.05f && p.z() < 0.65f) band.push_back(p);
   ASSERT_GT(band.size(), 5000u);
-  EXPECT_GT(expect_same(band, 0.11, 0.05), 20u);
+  EXPECT_GT(expect_same(band, 0.11, 0.05, nullptr, 1), 20u);
+  // The band voxels with a voxel left out of every column (a sparse, split map).
+  Points sparse;
+  for (std::size_t i = 0; i < band.size(); ++i)
+    if (i % 3 != 0) sparse.push_back(band[i]);
+  EXPECT_GT(expect_same(sparse, 0.11, 0.05, nullptr, 1), 20u);
+  // A z span beyond one 64-level column mask: any-points path.
+  band.emplace_back(band[0].x(), band[0].y(), band[0].z() + 4.0f);
+  expect_same(band, 0.11, 0.05, nullptr, 0);
 }
 
 TEST(EuclideanClusters, DuplicatesFarPointsAndNonFinite) {
   auto pts = voxel_points(5);
   pts.resize(2000);
   for (std::size_t i = 0; i < 300; ++i) pts.push_back(pts[i * 5]);  // duplicates join
-  pts.emplace_back(4000.f, -3000.f, 900.f);  // too wide for a dense column grid: the map
-  pts.emplace_back(4000.05f, -3000.f, 900.f);
-  EXPECT_GT(expect_same(pts, 0.11, 0.05), 10u);
+  EXPECT_GT(expect_same(pts, 0.11, 0.05, nullptr, 1), 10u);
+  pts.emplace_back(400.025f, -300.025f, 0.025f);  // too wide for a dense column grid: the map
+  pts.emplace_back(400.075f, -300.025f, 0.025f);
+  EXPECT_GT(expect_same(pts, 0.11, 0.05, nullptr, 1), 10u);
+  pts.emplace_back(4000.05f, -3000.f, 900.f);  // off the lattice
+  EXPECT_GT(expect_same(pts, 0.11, 0.05, nullptr, 0), 10u);
   // Off the lattice by up to half a voxel: the searched column offsets widen.
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> jitter(-0.025f, 0.025f);
   auto off = voxel_points(6);
   for (auto& p : off) p += Eigen::Vector3f(jitter(rng), jitter(rng), jitter(rng));
-  EXPECT_GT(expect_same(off, 0.11, 0.05), 10u);
+  EXPECT_GT(expect_same(off, 0.11, 0.05, nullptr, 0), 10u);
   // A non-finite point is a cluster of its own and joins nothing.
   EuclideanClusters ec(0.11, 0.05);
   Points nan{{0, 0, 0}, {std::numeric_limits<float>::quiet_NaN(), 0, 0}, {0.05f, 0, 0}};
