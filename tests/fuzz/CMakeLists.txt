@@ -4,7 +4,7 @@
 #   fuzz.sh) and run each for a few seconds (fuzz.<target>). Skipped when clang's libFuzzer is absent.
 # - Configured on its own (`cmake -S tests/fuzz`, clang): the fuzz targets only, every source
 #   instrumented with -fsanitize=fuzzer-no-link,address,undefined.
-set(PERAL_FUZZ_TARGETS cloud_view pcd lzf octree livox serial mcap http mesh yaml)
+set(PERAL_FUZZ_TARGETS cloud_view pcd lzf octree livox serial mcap http mesh yaml world)
 
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.22)
@@ -65,6 +65,13 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   target_sources(fuzz_mesh PRIVATE ${sim}/src/triangle_mesh.cpp ${sim}/src/material.cpp)
   target_include_directories(fuzz_mesh PRIVATE ${sim}/include)
   target_link_libraries(fuzz_mesh PRIVATE Eigen3::Eigen)
+  # World files: the YAML world loader with the mesh loader (no ray caster).
+  target_sources(fuzz_world PRIVATE ${sim}/src/world.cpp ${sim}/src/triangle_mesh.cpp
+                 ${sim}/src/material.cpp)
+  target_include_directories(fuzz_world PRIVATE ${sim}/include)
+  target_link_libraries(fuzz_world PRIVATE Eigen3::Eigen yaml-cpp)
+  target_compile_definitions(fuzz_world PRIVATE PERAL_SOURCE_DIR="${PERAL_ROOT}"
+                             PERAL_WORLDS_DIR="${PERAL_ROOT}/config/worlds")
   # Host configs: the parser and the param binding of the host (not its DDS and plugin parts).
   set(host ${PERAL_ROOT}/apps/peral/host)
   target_sources(fuzz_yaml PRIVATE ${host}/src/host_config.cpp ${host}/src/param_binder.cpp

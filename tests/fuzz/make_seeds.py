@@ -255,4 +255,22 @@ write("yaml", "duplicates.yaml", "host: {name: a}\nhost: {name: b}\ncomponents:\
 write("yaml", "anchors.yaml", "x: &a [1, 2, 3]\ncomponents:\n  - {name: a, type: fuzz, params: {list: *a, need: *a, mode: [a]}}\n")
 write("yaml", "keys.yaml", "components:\n  - name: a\n    type: fuzz\n    params:\n      ? [1, 2]\n      : 3\n      need: .inf\n      count: 1e3\n")
 
+bomb = "a: &l0 [x, x, x, x, x, x, x, x, x, x]\n"
+for i in range(1, 9):
+    bomb += "l%d: &l%d [%s]\n" % (i, i, ", ".join(["*l%d" % (i - 1)] * 10))
+write("yaml", "alias_bomb.yaml", bomb + "components: []\n")
+
+# --- World files: the shipped worlds, plus the values fuzz_world found -----------------------------
+import glob
+import shutil
+for f in sorted(glob.glob(os.path.join(HERE, "..", "..", "config", "worlds", "*.yaml"))):
+    os.makedirs(os.path.join(HERE, "corpus", "world"), exist_ok=True)
+    shutil.copy(f, os.path.join(HERE, "corpus", "world", os.path.basename(f)))
+room = "name: x\nfloor: {x: [-4.0, 4.0], y: [-3.0, 3.0]}\nobjects:\n"
+write("world", "huge_center.yaml", room + "  - box: {center: [1e300, 0, 0], size: [1, 1, 1]}\n")
+write("world", "nan_center.yaml", room + "  - box: {center: [.nan, 0, 0], size: [1, 1, 1]}\n")
+write("world", "segments.yaml", room + "  - cylinder: {center: [0, 0], radius: 1, height: 1, segments: 1e12}\n"
+      "  - cylinder: {center: [0, 0], radius: 1, height: 1, segments: 50000000}\n")
+write("world", "mesh.yaml", room + "  - mesh: {file: meshes/trolley.obj, position: [1, 1, 0], yaw_deg: 15, scale: 2}\n")
+
 print("seeds written to", os.path.join(HERE, "corpus"))

@@ -10,6 +10,7 @@
 
 #ifdef PERAL_HAVE_SIM
 #include "peral/sim/triangle_mesh.hpp"
+#include "peral/sim/world.hpp"
 #endif
 #ifdef PERAL_HAVE_ODOMETRY
 #include "peral/odometry/deskew.hpp"
@@ -82,6 +83,39 @@ TEST(HostileMesh, HugeVerticesAreRefused) {
                        "0 0 0\n1 -3e38 0\n0 1 0\n3 0 1 2\n")
                 .find("bad vertex line 1"),
             std::string::npos);
+}
+
+namespace {
+std::string world_error(const std::string& objects) {
+  try {
+    peral::sim::World::parse(
+        "name: x\nfloor: {x: [-4.0, 4.0], y: [-3.0, 3.0]}\nobjects:\n" + objects, "w.yaml", ".");
+  } catch (const peral::sim::WorldError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+// fuzz_world: 1e300 passed the world loader's finiteness check and became an inf vertex, a NaN in
+// a list was not checked at all, segments 1e12 overflowed int (UB) and 5e7 allocated gigabytes.
+TEST(HostileWorld, NumbersAreFiniteAndBounded) {
+  EXPECT_EQ(world_error("  - box: {center: [1, 0, 0.5], size: [1, 1, 1]}\n"), "");
+  EXPECT_NE(world_error("  - box: {center: [1e300, 0, 0], size: [1, 1, 1]}\n")
+                .find("w.yaml:4: key 'center': expected a finite number within ±1e5"),
+            std::string::npos);
+  EXPECT_NE(world_error("  - box: {center: [.nan, 0, 0], size: [1, 1, 1]}\n").find("'center'"),
+            std::string::npos);
+  EXPECT_NE(world_error("  - box: {center: [0, 0, 0], size: [1, 1, 1], yaw_deg: 1e200}\n")
+                .find("must be within ±1e5"),
+            std::string::npos);
+  for (const char* seg : {"1e12", "50000000", "2"})
+    EXPECT_NE(world_error(std::string("  - cylinder: {center: [0, 0], radius: 1, height: 1, "
+                                      "segments: ") +
+                          seg + "}\n")
+                  .find("'segments'"),
+              std::string::npos)
+        << seg;
 }
 #endif
 

@@ -14,6 +14,11 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kDeg = M_PI / 180.0;
+// Every number of a world file (metres, degrees, counts) is within ±kMaxValue: 1e300 passed the
+// finiteness check and became an inf vertex (float(1e300)), 1e12 segments overflowed int, 5e7
+// segments allocated gigabytes (found by fuzz_world).
+constexpr double kMaxValue = 1e5;
+constexpr int kMaxSegments = 1024;
 
 /// Parses one world document; every error carries source:line and the key.
 class Parser {
@@ -57,6 +62,7 @@ class Parser {
       fail(n, key, "expected a number, got '" + n.as<std::string>("?") + "'");
     }
     if (!std::isfinite(v)) fail(n, key, "must be finite");
+    if (std::abs(v) > kMaxValue) fail(n, key, "must be within ±1e5, got " + std::to_string(v));
     if (positive && v <= 0) fail(n, key, "must be > 0, got " + std::to_string(v));
     if (nonneg && v < 0) fail(n, key, "must be >= 0, got " + std::to_string(v));
     return v;
@@ -81,6 +87,8 @@ class Parser {
       } catch (const YAML::Exception&) {
         fail(e, key, "expected a number");
       }
+      if (!(std::abs(out.back()) <= kMaxValue))
+        fail(e, key, "expected a finite number within ±1e5");
     }
     return out;
   }
@@ -164,8 +172,9 @@ class Parser {
         {"center", "radius", "height", "segments", "material", "reflectivity", "category", "name"});
     const Surface sf = begin(w, n, "cylinder", SurfaceKind::Object, Material::Metal, std::nullopt);
     const auto c = vec(n, "center", 2, 3);
-    const int seg = static_cast<int>(num(n, "segments", 16.0, true));
-    if (seg < 3) fail(n["segments"], "segments", "need at least 3");
+    const int seg = static_cast<int>(num(n, "segments", 16.0, true));  // |v| <= 1e5: fits
+    if (seg < 3 || seg > kMaxSegments)
+      fail(n["segments"], "segments", "need 3.." + std::to_string(kMaxSegments));
     w.mesh.add_cylinder(pose(c[0], c[1], c.size() > 2 ? c[2] : 0.0, 0),
                         float(num(n, "radius", {}, true)), float(num(n, "height", {}, true)), seg,
                         sf);
