@@ -1,5 +1,7 @@
 #include "peral/mapping/euclidean_clusters.hpp"
 
+#include "floor_int.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -102,14 +104,15 @@ std::size_t EuclideanClusters::extract(const std::vector<Eigen::Vector3f>& pts) 
   for (std::size_t i = 0; i < n; ++i) {
     const auto& p = pts[i];
     if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) continue;
-    const double fx = std::floor(double(p.x()) / cell_), fy = std::floor(double(p.y()) / cell_),
-                 fz = std::floor(double(p.z()) / cell_);
+    const auto ix = floor_int(double(p.x()) / cell_), iy = floor_int(double(p.y()) / cell_),
+               iz = floor_int(double(p.z()) / cell_);
+    const double fx = double(ix), fy = double(iy), fz = double(iz);
     dev = std::max({dev, std::abs(double(p.x()) - (fx + 0.5) * cell_),
                     std::abs(double(p.y()) - (fy + 0.5) * cell_)});
     dev_z = std::max(dev_z, std::abs(double(p.z()) - (fz + 0.5) * cell_));
-    cx_[i] = static_cast<std::int64_t>(fx);
-    cy_[i] = static_cast<std::int64_t>(fy);
-    cz_[i] = static_cast<std::int64_t>(fz);
+    cx_[i] = ix;
+    cy_[i] = iy;
+    cz_[i] = iz;
     if (!any) x0_ = hi_x = cx_[i], y0_ = hi_y = cy_[i], z0 = hi_z = cz_[i], any = true;
     x0_ = std::min(x0_, cx_[i]), hi_x = std::max(hi_x, cx_[i]);
     y0_ = std::min(y0_, cy_[i]), hi_y = std::max(hi_y, cy_[i]);

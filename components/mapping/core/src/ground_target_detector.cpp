@@ -9,6 +9,7 @@
 #include <span>
 #include <unordered_map>
 
+#include "floor_int.hpp"
 #include "peral/mapping/euclidean_clusters.hpp"
 
 namespace peral::mapping {
@@ -30,9 +31,8 @@ struct Grid {
   int nx{0}, ny{0};
   std::vector<Cell> cells;
   int index(float x, float y) const {
-    const int ix = static_cast<int>(std::floor((x - x0) / cell)),
-              iy = static_cast<int>(std::floor((y - y0) / cell));
-    return (ix < 0 || iy < 0 || ix >= nx || iy >= ny) ? -1 : iy * nx + ix;
+    const auto ix = floor_int((x - x0) / cell), iy = floor_int((y - y0) / cell);
+    return (ix < 0 || iy < 0 || ix >= nx || iy >= ny) ? -1 : static_cast<int>(iy * nx + ix);
   }
   Eigen::Vector2d centre(int i) const {
     return {x0 + (i % nx + 0.5) * cell, y0 + (i / nx + 0.5) * cell};
@@ -118,31 +118,14 @@ class GroundSurface {
  public:
   GroundSurface(const Grid& g, const std::vector<Eigen::Vector3f>& occupied,
                 const std::vector<int>& cell_of, const ReturnHeights* heights, double fit_radius)
-      : g_(g), pts_(occupied), heights_(heights), radius_(fit_radius) {
-    const std::size_t n = g.cells.size();
-    zsurf_.assign(n, kNaN);
-    ground_.assign(n, kNaN);
-    state_.assign(n, 0);
-    if (!heights) return;
-    // The cells' lowest voxels in input order (the running mean's order).
-    start_.assign(n + 1, 0);
-    for (std::size_t k = 0; k < occupied.size(); ++k)
-      if (occupied[k].z() == g.cells[static_cast<std::size_t>(cell_of[k])].zmin)
-        ++start_[static_cast<std::size_t>(cell_of[k]) + 1];
-    for (std::size_t c = 0; c < n; ++c) start_[c + 1] += start_[c];
-    lowest_.resize(start_[n]);
-    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-    for (std::size_t k = 0; k < occupied.size(); ++k) {
-      const auto c = static_cast<std::size_t>(cell_of[k]);
-      if (occupied[k].z() == g.cells[c].zmin) lowest_[fill[c]++] = static_cast<std::uint32_t>(k);
-    }
-  }
+      : g_(g), pts_(occupied), cell_of_(cell_of), heights_(heights), radius_(fit_radius) {}
   /// Mean return height in the cell's lowest voxels; NaN: no returns kept there (or no heights).
   float zsurf(int cell) {
+    if (!heights_) return kNaN;
+    if (state_.empty()) index();
     const auto c = static_cast<std::size_t>(cell);
     if (state_[c] & 1u) return zsurf_[c];
     state_[c] |= 1u;
-    if (!heights_) return zsurf_[c];
     float z = kNaN;
     int n = 0;
     for (std::uint32_t j = start_[c]; j < start_[c + 1]; ++j) {
@@ -155,6 +138,7 @@ class GroundSurface {
   }
   /// Local ground of the cell from the surface heights [m] (NaN: the cell holds no voxel).
   float ground(int cell) {
+    if (state_.empty()) index();
     const auto c = static_cast<std::size_t>(cell);
     if (state_[c] & 2u) return ground_[c];
     state_[c] |= 2u;
@@ -169,8 +153,28 @@ class GroundSurface {
   }
 
  private:
+  /// On first use: the cells' lowest voxels in input order (the running mean's order).
+  void index() {
+    const std::size_t n = g_.cells.size();
+    zsurf_.assign(n, kNaN);
+    ground_.assign(n, kNaN);
+    state_.assign(n, 0);
+    start_.assign(n + 1, 0);
+    for (std::size_t k = 0; k < pts_.size(); ++k)
+      if (pts_[k].z() == g_.cells[static_cast<std::size_t>(cell_of_[k])].zmin)
+        ++start_[static_cast<std::size_t>(cell_of_[k]) + 1];
+    for (std::size_t c = 0; c < n; ++c) start_[c + 1] += start_[c];
+    lowest_.resize(start_[n]);
+    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t k = 0; k < pts_.size(); ++k) {
+      const auto c = static_cast<std::size_t>(cell_of_[k]);
+      if (pts_[k].z() == g_.cells[c].zmin) lowest_[fill[c]++] = static_cast<std::uint32_t>(k);
+    }
+  }
+
   const Grid& g_;
   const std::vector<Eigen::Vector3f>& pts_;
+  const std::vector<int>& cell_of_;
   const ReturnHeights* heights_;
   double radius_;
   std::vector<float> zsurf_, ground_;
@@ -189,8 +193,7 @@ struct Band {
 enum class Reject { None, Size, Extent, Height, Fill, Tall, Shape, Under };
 
 std::int64_t column_key(float x, float y, double v) {
-  const auto ix = static_cast<std::int64_t>(std::floor(x / v)),
-             iy = static_cast<std::int64_t>(std::floor(y / v));
+  const auto ix = floor_int(x / v), iy = floor_int(y / v);
   return (ix << 32) ^ (iy & 0xffffffffLL);
 }
 
@@ -304,8 +307,8 @@ class ClusterColumns {
     std::vector<std::int64_t> kx(idx.size()), ky(idx.size());
     for (std::size_t j = 0; j < idx.size(); ++j) {
       const auto& p = band.pts[static_cast<std::size_t>(idx[j])];
-      kx[j] = static_cast<std::int64_t>(std::floor(p.x() / v));
-      ky[j] = static_cast<std::int64_t>(std::floor(p.y() / v));
+      kx[j] = floor_int(p.x() / v);
+      ky[j] = floor_int(p.y() / v);
     }
     x0_ = *std::min_element(kx.begin(), kx.end()) - kReach;
     y0_ = *std::min_element(ky.begin(), ky.end()) - kReach;
