@@ -12,7 +12,8 @@ add_library(peral_mapping_core STATIC
   core/src/ground_target_detector.cpp
   core/src/return_heights.cpp
   core/src/euclidean_clusters.cpp
-  core/src/target_tracker.cpp)
+  core/src/target_tracker.cpp
+  core/src/octree_binary.cpp)
 add_library(peral::mapping_core ALIAS peral_mapping_core)
 target_include_directories(peral_mapping_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_include_directories(peral_mapping_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})

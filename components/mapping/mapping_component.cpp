@@ -20,6 +20,7 @@
 #include "peral/mapping/completeness_tracker.hpp"
 #include "peral/mapping/ground_target_detector.hpp"
 #include "peral/mapping/map_files.hpp"
+#include "peral/mapping/octree_binary.hpp"
 #include "peral/mapping/occupancy_mapper.hpp"
 #include "peral/mapping/target_tracker.hpp"
 #include "peral/msgs.hpp"
@@ -314,13 +315,10 @@ class MappingComponent : public Component {
     // Serialising the tree costs ~1 s of a 60 s run; with no reader it stays dirty instead, so
     // a reader that joins later (a station over DDS) gets the map within one period.
     if (octomap_pub_.subscribers() == 0) return;
-    std::ostringstream os;
-    mapper_->tree().writeBinaryData(os);
-    const std::string bytes = os.str();
     peral::msg::Octomap m;
     m.header(make_header(ctx_->now(), "world"));
     m.resolution(mapper_->config().resolution);
-    m.data().assign(bytes.begin(), bytes.end());
+    append_octree_binary_data(mapper_->tree(), m.data());  // = OcTree::writeBinaryData's bytes
     octomap_pub_.publish(std::move(m));
     octomap_dirty_ = false;
   }

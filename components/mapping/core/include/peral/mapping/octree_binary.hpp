@@ -1,0 +1,20 @@
+#pragma once
+// OcTree::writeBinaryData's bytes (the map/octomap message), written straight into a byte vector.
+// Why: OctoMap writes two single bytes per inner node through std::ostream (a virtual call and
+// a sentry each), and the message then copies the stream's string twice; the adaptive
+// controller reads map/octomap every 5 s, and in the tactical centre that cost ~50 ms per
+// sample. Same bytes (tested against writeBinaryData).
+#include <cstdint>
+#include <vector>
+
+namespace octomap {
+class OcTree;
+}
+
+namespace peral::mapping {
+
+/// Appends the tree's binary data (no header: what OcTree::readBinaryData reads) to `out`.
+/// Nothing for an empty tree, as writeBinaryData.
+void append_octree_binary_data(const octomap::OcTree& tree, std::vector<std::uint8_t>& out);
+
+}  // namespace peral::mapping
