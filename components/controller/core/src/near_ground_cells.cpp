@@ -1,5 +1,6 @@
 #include "peral/controller/near_ground_cells.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace peral::controller {
@@ -56,7 +57,7 @@ struct NearGroundDecoder {
       return;
     }
     for (std::uint32_t x = kx; x < kx + side; ++x)
-      for (std::uint32_t y = ky; y < ky + side; ++y) out.columns_.insert(x << 16 | y);
+      for (std::uint32_t y = ky; y < ky + side; ++y) out.columns_.push_back(x << 16 | y);
   }
 
   bool fail(std::string w) {
@@ -98,13 +99,17 @@ std::optional<NearGroundCells> NearGroundCells::from_binary(const std::uint8_t* 
   if (dec.pos != n)
     return refuse(std::to_string(n - dec.pos) + " bytes after the tree's end (byte " +
                   std::to_string(dec.pos) + ")");
+  // A sorted vector, not a hash set: ~10^5 inserts per map sample, ~2000 lookups per query.
+  std::sort(c.columns_.begin(), c.columns_.end());
+  c.columns_.erase(std::unique(c.columns_.begin(), c.columns_.end()), c.columns_.end());
   return c;
 }
 
 bool NearGroundCells::covered(double x, double y) const {
   std::uint16_t kx, ky;
   if (!key(x, kx) || !key(y, ky)) return false;
-  if (columns_.count(std::uint32_t(kx) << 16 | ky)) return true;
+  if (std::binary_search(columns_.begin(), columns_.end(), std::uint32_t(kx) << 16 | ky))
+    return true;
   for (const Box& b : boxes_)
     if (kx >= b.x0 && kx <= b.x1 && ky >= b.y0 && ky <= b.y1) return true;
   return false;

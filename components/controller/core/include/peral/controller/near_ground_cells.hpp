@@ -8,7 +8,6 @@
 #include <cstdint>
 #include <optional>
 #include <string>
-#include <unordered_set>
 #include <vector>
 
 #include "peral/controller/ground_coverage.hpp"
@@ -38,8 +37,8 @@ class NearGroundCells {
   static constexpr std::uint32_t kMaxExpand = 16;  // voxels per side expanded into columns_
   bool key(double c, std::uint16_t& k) const;      // OcTreeBaseImpl::coordToKeyChecked
 
-  double resolution_{0.05}, factor_{20.0};     // factor_ = 1 / resolution, as OctoMap keeps it
-  std::unordered_set<std::uint32_t> columns_;  // x key << 16 | y key
+  double resolution_{0.05}, factor_{20.0};  // factor_ = 1 / resolution, as OctoMap keeps it
+  std::vector<std::uint32_t> columns_;      // x key << 16 | y key, sorted, unique
   std::vector<Box> boxes_;
   friend struct NearGroundDecoder;
 };
