@@ -147,6 +147,32 @@ void BM_ReturnHeightsAddFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_ReturnHeightsAddFrame)->Unit(benchmark::kMicrosecond)->Iterations(20);
 
+// The same frame into a store that already holds ~600k voxels (a long run's table, ~48 MB: its
+// lookups miss the cache, as in the component after a minute of driving).
+void BM_ReturnHeightsAddFrameLargeStore(benchmark::State& state) {
+  Scene s;
+  s.lab();
+  std::mt19937 rng(2);
+  const Eigen::Vector3d v(0.0, 0.0, 0.3);
+  const auto frame = s.scan(v, 20000, rng, -7, 52, 0.02);
+  ReturnHeights h;
+  std::uniform_real_distribution<float> xy(-8.f, 8.f), z(-0.9f, 2.4f);
+  std::vector<Eigen::Vector3f> fill(600000);
+  for (auto& p : fill) p = {xy(rng), xy(rng), z(rng)};
+  h.add(fill, v.cast<float>());
+  h.add(frame, v.cast<float>());
+  std::vector<double> ms;
+  for (auto _ : state) {
+    const double c0 = cpu_ms();
+    h.add(frame, v.cast<float>());
+    ms.push_back(cpu_ms() - c0);
+  }
+  state.counters["median_cpu_ms"] = median(ms);
+  state.counters["points"] = double(frame.size());
+  state.counters["voxels"] = double(h.voxels());
+}
+BENCHMARK(BM_ReturnHeightsAddFrameLargeStore)->Unit(benchmark::kMicrosecond)->Iterations(20);
+
 // How much of the map a pass could skip if it ran only where the map changed since the last
 // pass (issue 12's dirty regions): the sphere drives the ground_target loop through the touching
 // world (test_detector_sim.cpp's drive, true poses) and, once per simulated second, the 0.2 m

@@ -3,6 +3,8 @@
 #include <bit>
 #include <cmath>
 
+#include "floor_int.hpp"
+
 namespace peral::mapping {
 
 namespace {
@@ -72,11 +74,12 @@ void ReturnHeights::erase(std::uint64_t k) {
 bool ReturnHeights::key(const Eigen::Vector3f& p, std::uint64_t& k) const {
   // OctoMap's coordToKey: floor(coordinate / resolution), in double, so that a return lands in
   // the voxel the map put it in even right at a boundary.
+  // (floor(t) is in [-kHalf, kHalf) exactly when t is: the bounds are integers.)
   std::int64_t i[3];
   for (int a = 0; a < 3; ++a) {
-    const double s = std::floor(factor_ * double(p[a]));
-    if (!(s >= double(-kHalf) && s < double(kHalf))) return false;  // also NaN
-    i[a] = static_cast<std::int64_t>(s);
+    const double t = factor_ * double(p[a]);
+    if (!(t >= double(-kHalf) && t < double(kHalf))) return false;  // also NaN
+    i[a] = floor_int(t);
   }
   k = pack(i[0], i[1], i[2]);
   return true;
@@ -85,12 +88,26 @@ bool ReturnHeights::key(const Eigen::Vector3f& p, std::uint64_t& k) const {
 void ReturnHeights::add(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& origin) {
   const float rmin = float(cfg_.min_range), rmax = float(cfg_.max_range);
   const float zmin = float(cfg_.z_min), zmax = float(cfg_.z_max);
+  // 1. The kept returns' keys, in frame order.
+  frame_keys_.clear();
+  frame_z_.clear();
   for (const auto& p : points) {
     if (!(p.z() >= zmin && p.z() <= zmax)) continue;  // also drops NaN
     const float r = (p - origin).norm();
     if (!(r >= rmin && r <= rmax)) continue;
     std::uint64_t k;
     if (!key(p, k)) continue;
+    frame_keys_.push_back(k);
+    frame_z_.push_back(p.z());
+  }
+  // 2. Into their cells, in the same order (a cell's running mean depends on it), each key's
+  //    home slot fetched a few returns ahead: a large table's lookups are cache misses.
+  constexpr std::size_t kAhead = 12;
+  const std::size_t n = frame_keys_.size();
+  for (std::size_t j = 0; j < n; ++j) {
+    if (j + kAhead < n) __builtin_prefetch(&slots_[home(frame_keys_[j + kAhead])]);
+    const std::uint64_t k = frame_keys_[j];
+    const float z = frame_z_[j];
     const std::size_t i = slot_of(k);
     Cell* cell = i == kAbsent ? nullptr : &slots_[i].cell;
     if (!cell) {
@@ -101,9 +118,9 @@ void ReturnHeights::add(const std::vector<Eigen::Vector3f>& points, const Eigen:
       cell = insert(k);
     }
     auto& c = *cell;
-    c.highest = std::max(c.highest, p.z());
+    c.highest = std::max(c.highest, z);
     ++c.count;
-    c.mean += (p.z() - c.mean) / float(c.count);  // running mean: no large float sums
+    c.mean += (z - c.mean) / float(c.count);  // running mean: no large float sums
   }
 }
 

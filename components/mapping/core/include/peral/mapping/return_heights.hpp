@@ -75,6 +75,8 @@ class ReturnHeights {
   std::size_t size_{0};
   int shift_{64};
   std::size_t dropped_{0};
+  std::vector<std::uint64_t> frame_keys_;  ///< add(): the frame's kept returns (buffers reused)
+  std::vector<float> frame_z_;
 };
 
 }  // namespace peral::mapping
