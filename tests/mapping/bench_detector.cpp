@@ -93,17 +93,20 @@ void run_pass(benchmark::State& state, const Mapped& mp, bool shape) {
   const GroundTargetDetector det(cfg);
   const auto& m = mp.m;
   const auto q = query_of(m);
-  std::vector<double> ms;
+  std::vector<double> ms, detect_ms;
   std::size_t n = 0, voxels = 0;
   for (auto _ : state) {
     const double c0 = cpu_ms();
     const auto occ = m.occupied_centres(Eigen::Vector3f(-8, -8, -1), Eigen::Vector3f(8, 8, 2.5));
+    const double c1 = cpu_ms();
     const auto r = det.detect(occ, q, shape ? &mp.h : nullptr);
     ms.push_back(cpu_ms() - c0);
+    detect_ms.push_back(cpu_ms() - c1);
     n = r.detections.size();
     voxels = occ.size();
   }
   state.counters["median_cpu_ms"] = median(ms);
+  state.counters["detect_cpu_ms"] = median(detect_ms);  // detect() alone, without the box query
   state.counters["voxels"] = double(voxels);
   state.counters["detections"] = double(n);
 }
