@@ -85,15 +85,17 @@ TEST(SummaryCpu, ComponentTableFromTheRunsProfiles) {
     std::ofstream o(file);
     o << "kind,component,name,calls,cpu_s,wall_s\n"
          "process,,,,8.5,20\n"
-         "component,mapping,mapping,10,5.0,\n"
+         "component,mapping,mapping,10,5.0,\n"  // instance name, type
          "component,odometry,odometry,10,2.0,\n"
-         "component,odometry,odom_b,10,bad,\n"  // unparsable: skipped
+         "component,ingest,lidar_ingest,10,0.5,\n"
+         "component,odom_b,odometry,10,bad,\n"  // unparsable: skipped
          "callback,mapping,sub cloud,10,4.0,\n";
   }
   const auto cpu = read_profile_cpu(file);
-  ASSERT_EQ(cpu.size(), 2u);
+  ASSERT_EQ(cpu.size(), 3u);
   EXPECT_DOUBLE_EQ(cpu.at("mapping"), 5.0);
   EXPECT_DOUBLE_EQ(cpu.at("odometry"), 2.0);
+  EXPECT_DOUBLE_EQ(cpu.at("ingest"), 0.5);  // by instance name, not type
   EXPECT_TRUE(read_profile_cpu((dir / "missing.csv").string()).empty());
   std::filesystem::remove_all(dir);
 

@@ -200,12 +200,13 @@ std::map<std::string, double> read_profile_cpu(const std::string& path) {
   ss << in.rdbuf();
   const auto rows = parse_csv(ss.str());
   if (rows.empty()) return cpu;
-  // Columns by name (kind, name, cpu_s), so a profile with more columns still reads.
+  // Columns by name, so a profile with more columns still reads. A component row's `component`
+  // cell is its instance name (`name` holds its type).
   const auto col = [&](const char* n) {
     const auto it = std::find(rows[0].begin(), rows[0].end(), n);
     return it == rows[0].end() ? std::size_t(-1) : std::size_t(it - rows[0].begin());
   };
-  const std::size_t kind = col("kind"), name = col("name"), cpu_s = col("cpu_s");
+  const std::size_t kind = col("kind"), name = col("component"), cpu_s = col("cpu_s");
   if (kind == std::size_t(-1) || name == std::size_t(-1) || cpu_s == std::size_t(-1)) return cpu;
   const std::size_t need = std::max({kind, name, cpu_s});
   for (std::size_t r = 1; r < rows.size(); ++r) {

@@ -268,20 +268,25 @@ std::string cost_table(const ExperimentSpec& spec, const std::vector<RunResult>&
 
 // Where the CPU goes, per world: medians over the runs of the process's CPU, its sim seconds per
 // CPU second, and each component's CPU from the runs' profile.csv (components by total, largest
-// first; "rest" = process minus the components: start-up, DDS and executor threads, shutdown).
+// first; those under 1 % of all components' CPU are left to "rest" = process minus the columns:
+// start-up, DDS and executor threads, shutdown, small components).
 std::string component_cpu_table(const ExperimentSpec& spec, const std::vector<RunResult>& results) {
   std::map<std::string, double> total;
+  double all = 0.0;
   for (const auto& r : results)
-    for (const auto& [name, cpu] : r.component_cpu_s) total[name] += cpu;
+    for (const auto& [name, cpu] : r.component_cpu_s) total[name] += cpu, all += cpu;
   if (total.empty()) return "";
   std::vector<std::string> names;
-  for (const auto& kv : total) names.push_back(kv.first);
+  for (const auto& kv : total)
+    if (kv.second >= 0.01 * all) names.push_back(kv.first);
   std::stable_sort(names.begin(), names.end(),
                    [&](const auto& a, const auto& b) { return total[a] > total[b]; });
   // Appended piecewise: GCC 12 warns a false -Wrestrict on `"literal" + std::string&&`.
   std::string s =
       "\n## CPU per component\n\nMedian over the runs of each world (profile.csv in each run "
-      "directory; CPU seconds per run).\n\n| world | runs | sim s per CPU s | process CPU s |";
+      "directory; CPU seconds per run; rest = process minus the columns: start-up, DDS and "
+      "executor threads, shutdown, components under 1 % of the total).\n\n"
+      "| world | runs | sim s per CPU s | process CPU s |";
   const auto cell = [&s](const std::string& v) { s.append(" ").append(v).append(" |"); };
   for (const auto& n : names) cell(n);
   cell("rest");
@@ -307,9 +312,10 @@ std::string component_cpu_table(const ExperimentSpec& spec, const std::vector<Ru
         auto it = r.component_cpu_s.find(n);
         return it == r.component_cpu_s.end() ? 0.0 : it->second;
       }));
-    cell(med([](auto& r) {
+    cell(med([&](auto& r) {
       double c = 0;
-      for (const auto& kv : r.component_cpu_s) c += kv.second;
+      for (const auto& n : names)
+        if (auto it = r.component_cpu_s.find(n); it != r.component_cpu_s.end()) c += it->second;
       return r.cpu_s - c;
     }));
     s += "\n";

@@ -32,7 +32,7 @@ std::string runs_csv(const std::vector<RunResult>& results);
 /// False with `why` on a malformed file.
 bool read_runs_csv(const std::string& text, std::vector<RunResult>& out, std::string* why);
 /// The `component` rows of a `peral run --profile` CSV (profile.csv in a run directory): CPU
-/// seconds per component name. Empty when the file is missing or has no such rows.
+/// seconds per component instance name. Empty when the file is missing or has no such rows.
 std::map<std::string, double> read_profile_cpu(const std::string& path);
 /// Parse runs.csv back (for tests and `summary` regeneration): rows as column->text maps.
 std::vector<std::vector<std::string>> parse_csv(const std::string& text);
