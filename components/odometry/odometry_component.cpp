@@ -1,6 +1,7 @@
 // odometry: LiDAR-inertial odometry. imu + lidar/points -> odom (frame rate), odom/fast (IMU
 // rate), cloud/registered (deskewed, world frame), diagnostics per frame.
 #include <cmath>
+#include <cstring>
 #include <memory>
 
 #include "peral/component.hpp"
@@ -194,10 +195,18 @@ class OdometryComponent : public Component {
     }
     LidarFrame f;
     f.stamp = from_msg(m.header().stamp()).sec();
+    f.points = std::move(spare_points_);  // the last processed frame's buffer: no allocation
     f.points.resize(v->size());
-    for (std::size_t i = 0; i < v->size(); ++i) {
-      const PointXYZIT q = v->packed() ? v->packed()[i] : v->point(i);
-      f.points[i] = {Eigen::Vector3f(q.x, q.y, q.z), q.t, q.intensity};
+    if (const PointXYZIT* packed = v->packed()) {
+      for (std::size_t i = 0; i < v->size(); ++i) {
+        const PointXYZIT& q = packed[i];
+        f.points[i] = {Eigen::Vector3f(q.x, q.y, q.z), q.t, q.intensity};
+      }
+    } else {
+      for (std::size_t i = 0; i < v->size(); ++i) {
+        const PointXYZIT q = v->point(i);
+        f.points[i] = {Eigen::Vector3f(q.x, q.y, q.z), q.t, q.intensity};
+      }
     }
     sync_.push(std::move(f), ctx_->now().ns);
     process_ready(false);
@@ -226,8 +235,10 @@ class OdometryComponent : public Component {
   /// Process frames whose end the IMU has reached; with `timeout`, also frames waited on too long.
   void process_ready(bool timeout) {
     while (auto p = sync_.pop(lio_->last_imu_time(), ctx_->now().ns, timeout)) {
-      const FrameResult r = lio_->add_frame(p->frame, Time{p->arrived_ns}.sec());
+      FrameResult r = lio_->add_frame(p->frame, Time{p->arrived_ns}.sec());
       publish(r, p->frame);
+      lio_->recycle(std::move(r.registered));
+      spare_points_ = std::move(p->frame.points);
     }
   }
 
@@ -239,13 +250,21 @@ class OdometryComponent : public Component {
       odom_pub_.publish(make_odom(r.state, r.P, last_gyro_ - r.state.bg, lio_->degraded()));
     }
     if (publish_registered_ && !r.registered.empty()) {
-      std::vector<PointXYZIT> pts(r.registered.size());
+      // make_cloud's layout, written straight into the message (no intermediate point vector).
       // Same order as the input frame: keep intensity; t = 0 (points are at the frame end now).
-      for (std::size_t i = 0; i < pts.size(); ++i)
-        pts[i] = {r.registered[i].x(), r.registered[i].y(), r.registered[i].z(),
-                  f.points[i].intensity, 0.f};
       const auto st = to_msg(Time::from_sec(r.state.t));
-      cloud_pub_.publish(make_cloud(pts, "world", st.sec(), st.nanosec()));
+      sensor_msgs::msg::PointCloud2 cloud = make_cloud({}, "world", st.sec(), st.nanosec());
+      const std::size_t n = r.registered.size();
+      cloud.width(static_cast<std::uint32_t>(n));
+      cloud.row_step(static_cast<std::uint32_t>(n * sizeof(PointXYZIT)));
+      std::vector<std::uint8_t> data(n * sizeof(PointXYZIT));
+      for (std::size_t i = 0; i < n; ++i) {
+        const PointXYZIT q{r.registered[i].x(), r.registered[i].y(), r.registered[i].z(),
+                           f.points[i].intensity, 0.f};
+        std::memcpy(data.data() + i * sizeof(PointXYZIT), &q, sizeof q);
+      }
+      cloud.data(std::move(data));
+      cloud_pub_.publish(std::move(cloud));
     }
     report_frame(&r);
   }
@@ -378,6 +397,7 @@ class OdometryComponent : public Component {
   bool publish_registered_{true};
   std::string child_frame_{"base"};
   Eigen::Vector3d last_gyro_{Eigen::Vector3d::Zero()};
+  std::vector<LidarPoint> spare_points_;  ///< buffer of the last processed frame, reused
   unsigned imu_count_{0};
   long rejected_malformed_{0}, uninitialised_frames_{0};
   static constexpr double kNeverStillWarn = 2.0;  ///< [s] of frames without initialisation

@@ -67,6 +67,12 @@ void BM_LioFrameLab20k(benchmark::State& state) {
 }
 BENCHMARK(BM_LioFrameLab20k)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// The paper experiment's figure-8 in the tactical world (30 s): a larger map, more matches.
+void BM_LioFrameTactical(benchmark::State& state) {
+  run_frames(state, cached_recording("tactical_fig8"));
+}
+BENCHMARK(BM_LioFrameTactical)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 void BM_LioFrameScaling(benchmark::State& state) {
   run_frames(state, recording_with(static_cast<int>(state.range(0))));
 }
@@ -77,17 +83,17 @@ BENCHMARK(BM_LioFrameScaling)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
-// The map search alone, on what the odometry searches: the lab map after 30 s of driving (built
-// by the filter itself) queried with the downsampled, registered points of the next 5 s.
+// The map search alone, on what the odometry searches: the map after 30 s of driving (built by
+// the filter itself) queried with the downsampled, registered points of the next 5 s; lab and
+// tactical (tactical_fig8: 20 s of map, the next 5 s of queries).
 // Counters nn_points / d2_sum are a checksum of the results (equal before / after a rewrite).
 struct KnnCase {
   VoxelMap map;
   std::vector<Eigen::Vector3f> queries;
   std::vector<std::vector<Eigen::Vector3f>> bodies;  ///< deskewed frames (body), for downsampling
 };
-const KnnCase& knn_case() {
-  static const KnnCase c = [] {
-    const SimRun& rec = recording_with(20000);
+KnnCase make_knn_case(const SimRun& rec, std::size_t map_frame) {
+  {
     LioConfig cfg;
     cfg.initial_lidar_pose = rec.initial_lidar;
     LidarInertialOdometry lio(cfg);
@@ -103,8 +109,8 @@ const KnnCase& knn_case() {
       while (i < rec.imu.size() && rec.imu[i].t <= f.stamp + t_max + 0.006)
         lio.add_imu(rec.imu[i++]);
       const FrameResult r = lio.add_frame(f);
-      if (++frame == 300) map = lio.map();
-      if (frame <= 300 || r.registered.empty()) continue;
+      if (++frame == map_frame) map = lio.map();
+      if (frame <= map_frame || r.registered.empty()) continue;
       down.apply(r.registered, keep);
       for (auto k : keep) queries.push_back(r.registered[k]);
       const Eigen::Matrix3f Rt = r.state.R.transpose().cast<float>();
@@ -112,15 +118,21 @@ const KnnCase& knn_case() {
       std::vector<Eigen::Vector3f> body(r.registered.size());
       for (std::size_t k = 0; k < body.size(); ++k) body[k] = Rt * (r.registered[k] - p);
       bodies.push_back(std::move(body));
-      if (frame == 350) break;
+      if (frame == map_frame + 50) break;
     }
     return KnnCase{std::move(*map), std::move(queries), std::move(bodies)};
-  }();
-  return c;
+  }
+}
+/// 0: lab (lab_fig8_exc_on), 1: tactical (tactical_fig8).
+const KnnCase& knn_case(std::int64_t world) {
+  static const KnnCase lab = make_knn_case(recording_with(20000), 300);
+  if (world == 0) return lab;
+  static const KnnCase tactical = make_knn_case(cached_recording("tactical_fig8"), 200);
+  return tactical;
 }
 
 void BM_VoxelMapKnn(benchmark::State& state) {
-  const KnnCase& c = knn_case();
+  const KnnCase& c = knn_case(state.range(0));
   VoxelMap::Knn nn;
   double n_sum = 0;
   std::uint64_t hash = 0;
@@ -138,9 +150,11 @@ void BM_VoxelMapKnn(benchmark::State& state) {
       }
     }
   }
-  static bool printed = false;
-  if (!printed) std::printf("knn result hash %016llx\n", static_cast<unsigned long long>(hash));
-  printed = true;
+  static bool printed[2] = {false, false};
+  if (!printed[state.range(0)])
+    std::printf("knn result hash (%s) %016llx\n", state.range(0) ? "tactical" : "lab",
+                static_cast<unsigned long long>(hash));
+  printed[state.range(0)] = true;
   state.counters["queries"] = static_cast<double>(c.queries.size());
   state.counters["s_per_query"] = benchmark::Counter(
       static_cast<double>(c.queries.size()),
@@ -148,11 +162,11 @@ void BM_VoxelMapKnn(benchmark::State& state) {
   state.counters["nn_points"] = n_sum;
   state.counters["map_voxels"] = static_cast<double>(c.map.num_voxels());
 }
-BENCHMARK(BM_VoxelMapKnn)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoxelMapKnn)->ArgName("tactical")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // Downsampling of a 20k-point deskewed frame (0.4 m voxels), as the filter does every frame.
 void BM_VoxelDownsample20k(benchmark::State& state) {
-  const KnnCase& c = knn_case();
+  const KnnCase& c = knn_case(state.range(0));
   VoxelDownsample down(0.4);
   std::vector<std::uint32_t> keep;
   double kept = 0;
@@ -168,7 +182,11 @@ void BM_VoxelDownsample20k(benchmark::State& state) {
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["kept"] = kept;
 }
-BENCHMARK(BM_VoxelDownsample20k)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoxelDownsample20k)
+    ->ArgName("tactical")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 // Ten minutes of figure-8 driving in the lab, streamed from the simulator into the filter.
 void BM_MapMemoryLab10min(benchmark::State& state) {

@@ -222,6 +222,15 @@ Scenario scenario(const std::string& name) {
     s.duration = name == "lab_10min" ? 600 : 60;
     s.excitation = name != "lab_fig8_exc_off";
     s.start_x = -2.2, s.start_y = -1.0, s.start_yaw = M_PI / 2;
+  } else if (name == "tactical_fig8") {
+    // The paper experiment's figure-8 in the tactical world (1 m circles tangent at (0, -1.5),
+    // heading +x, as config/experiments/paper.yaml drives it), 30 s: the benchmarks' large map.
+    s.world = "tactical";
+    s.path = "figure8";
+    s.radius = 1.0;
+    s.duration = 30;
+    s.excitation = true;
+    s.start_x = 0.0, s.start_y = -1.5, s.start_yaw = 0;
   } else if (name == "corridor_40m") {
     s.world = "corridor";
     s.path = "out_and_back";
@@ -232,7 +241,7 @@ Scenario scenario(const std::string& name) {
   } else {
     throw std::runtime_error("unknown odometry scenario '" + name +
                              "' (known: lab_fig8_exc_on, lab_fig8_exc_off, lab_10min, "
-                             "corridor_40m, lab_fig8_imu_mounted)");
+                             "corridor_40m, lab_fig8_imu_mounted, tactical_fig8)");
   }
   return s;
 }

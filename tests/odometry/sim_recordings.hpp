@@ -31,7 +31,7 @@ struct Scenario {
 
 /// Known scenarios: lab_fig8_exc_on, lab_fig8_exc_off (60 s), corridor_40m (out and back),
 /// lab_fig8_imu_mounted (30 s, IMU at the MID360's lever arm, rotated 10 deg pitch / 90 deg yaw, 3
-/// ms late).
+/// ms late), tactical_fig8 (30 s, the paper experiment's figure-8 in the tactical world).
 Scenario scenario(const std::string& name);
 
 /// Run the simulator; `sink` receives each 10 ms step (IMU, truth, frames) as produced; the

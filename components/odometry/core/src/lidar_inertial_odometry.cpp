@@ -519,6 +519,7 @@ FrameResult LidarInertialOdometry::add_frame(const LidarFrame& f, double arrival
         frames_since_prune_ = 0;
       }
     }
+    res.registered.swap(spare_registered_);  // empty when nothing was recycled
     res.registered.resize(body_.size());
     for (std::size_t i = 0; i < body_.size(); ++i) res.registered[i] = R * body_[i] + p;
     res.ms_update = ms_since(t0);

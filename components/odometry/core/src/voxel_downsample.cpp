@@ -4,6 +4,12 @@
 
 namespace peral::odometry {
 
+// Fibonacci hashing: the top bits of the product depend on every bit of the key (the low ones
+// would ignore x entirely).
+inline std::size_t VoxelDownsample::slot_of(std::uint64_t key) const {
+  return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> shift_);
+}
+
 void VoxelDownsample::apply(const std::vector<Eigen::Vector3f>& pts,
                             std::vector<std::uint32_t>& keep) {
   keep.clear();
@@ -43,12 +49,6 @@ void VoxelDownsample::apply(const std::vector<Eigen::Vector3f>& pts,
     keep.push_back(i);
     if (++used_ * 2 > table_.size()) grow();
   }
-}
-
-// Fibonacci hashing: the top bits of the product depend on every bit of the key (the low ones
-// would ignore x entirely).
-std::size_t VoxelDownsample::slot_of(std::uint64_t key) const {
-  return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> shift_);
 }
 
 void VoxelDownsample::grow() {

@@ -106,6 +106,11 @@ class LidarInertialOdometry {
   /// outages). Returns the IMU-rate propagated state once initialised (nullopt before, or if held).
   std::optional<NavState> add_imu(const ImuSample& s, double arrival = NAN);
   FrameResult add_frame(const LidarFrame& f, double arrival = NAN);
+  /// Hands a FrameResult::registered buffer back, so the next frame fills it instead of
+  /// allocating (optional).
+  void recycle(std::vector<Eigen::Vector3f>&& registered) {
+    spare_registered_ = std::move(registered);
+  }
   /// Receive-clock time `now` [s] without data: notices an IMU outage while nothing arrives.
   void tick(double now);
 
@@ -172,6 +177,7 @@ class LidarInertialOdometry {
   // per-frame scratch, kept to avoid reallocation
   std::vector<TrajSample> traj_;
   std::vector<Eigen::Vector3f> body_, sub_;
+  std::vector<Eigen::Vector3f> spare_registered_;  ///< recycle()d buffer for the next frame
   std::vector<std::uint32_t> keep_;
   std::vector<PointToPlane::Plane> planes_;
 };
