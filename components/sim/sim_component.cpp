@@ -361,10 +361,16 @@ class SimComponent : public Component {
 
   void publish_frame(const sim::LidarFrame& f) {
     static_assert(sizeof(sim::LidarPoint) == sizeof(PointXYZIT));
-    std::vector<PointXYZIT> pts(f.points.size());
-    if (!pts.empty()) std::memcpy(pts.data(), f.points.data(), pts.size() * sizeof(PointXYZIT));
+    // make_cloud's layout with the points copied once, straight into the message.
     const auto st = to_msg(stamp(f.stamp));
-    cloud_pub_.publish(make_cloud(pts, cfg_.lidar_frame, st.sec(), st.nanosec()));
+    sensor_msgs::msg::PointCloud2 m = make_cloud({}, cfg_.lidar_frame, st.sec(), st.nanosec());
+    const std::size_t n = f.points.size();
+    m.width(static_cast<std::uint32_t>(n));
+    m.row_step(static_cast<std::uint32_t>(n * sizeof(PointXYZIT)));
+    std::vector<std::uint8_t> data(n * sizeof(PointXYZIT));
+    if (n) std::memcpy(data.data(), f.points.data(), data.size());
+    m.data(std::move(data));
+    cloud_pub_.publish(std::move(m));
     ++frames_;
     points_ += f.points.size();
   }
