@@ -20,7 +20,6 @@
 #include "peral/mapping/completeness_tracker.hpp"
 #include "peral/mapping/ground_target_detector.hpp"
 #include "peral/mapping/map_files.hpp"
-#include "peral/mapping/octree_binary.hpp"
 #include "peral/mapping/occupancy_mapper.hpp"
 #include "peral/mapping/target_tracker.hpp"
 #include "peral/msgs.hpp"
@@ -313,12 +312,13 @@ class MappingComponent : public Component {
     if (!mapper_ || !octomap_dirty_) return;
     mapper_->finish();
     // Serialising the tree costs ~1 s of a 60 s run; with no reader it stays dirty instead, so
-    // a reader that joins later (a station over DDS) gets the map within one period.
+    // a reader that joins later (a station over DDS) gets the map within one period. The mapper
+    // writes again only the parts of the stream that changed (write_binary_data()).
     if (octomap_pub_.subscribers() == 0) return;
     peral::msg::Octomap m;
     m.header(make_header(ctx_->now(), "world"));
     m.resolution(mapper_->config().resolution);
-    append_octree_binary_data(mapper_->tree(), m.data());  // = OcTree::writeBinaryData's bytes
+    m.data() = mapper_->write_binary_data();  // = OcTree::writeBinaryData's bytes
     octomap_pub_.publish(std::move(m));
     octomap_dirty_ = false;
   }

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <sstream>
 #include <tuple>
 
 #include "peral/mapping/occupancy_mapper.hpp"
@@ -196,6 +197,12 @@ std::size_t reference_insert(octomap::OcTree& ref, const MapperConfig& cfg,
     if (!hits.count(k)) ref.updateNode(k, false, true);
   return hits.size();
 }
+std::vector<std::uint8_t> binary_data(const octomap::OcTree& t) {
+  std::ostringstream os;
+  t.writeBinaryData(os);
+  const std::string s = os.str();
+  return {s.begin(), s.end()};
+}
 }  // namespace
 
 // The fast path (a level-synchronous descent to the distinct voxels, skipping voxels known to be
@@ -302,7 +309,41 @@ TEST(OccupancyMapper, FastPathBuildsTheTreeUpdateNodeBuildsOnPrunedBlocks) {
       ref.prune();
       ASSERT_TRUE(all_nodes(m.tree()) == all_nodes(ref)) << "frame " << f;
       ASSERT_EQ(m.memory_bytes(), ref.memoryUsage()) << "frame " << f;
+      ASSERT_EQ(m.write_binary_data(), binary_data(ref)) << "frame " << f;
     }
   }
   EXPECT_GT(skips, 1000u);
+}
+
+// write_binary_data() (the map/octomap payload, unchanged subtrees copied from the previous
+// call) gives writeBinaryData's bytes whenever it is called: after every frame, after several
+// frames and finish() calls without it, with seen-through clearing (voxels set free) and the
+// budgeted carving, on an empty map and in plain mode.
+TEST(OccupancyMapper, BinaryDataEqualsWriteBinaryDataWheneverAsked) {
+  Scene s;
+  s.lab();
+  std::mt19937 rng(11);
+  for (const bool plain : {false, true}) {
+    MapperConfig cfg;
+    cfg.plain = plain;
+    cfg.see_through = !plain;
+    cfg.max_range = plain ? 4.0 : cfg.max_range;  // (insertPointCloud is slow at long range)
+    OccupancyMapper m(cfg);
+    EXPECT_EQ(m.write_binary_data(), binary_data(m.tree()));  // empty map: no bytes
+    std::size_t asked = 0, bytes = 0;
+    for (int f = 0; f < (plain ? 4 : 40); ++f) {
+      const Eigen::Vector3f o(-1.5f + 0.1f * float(f % 12), 0.3f * float(f % 3), 0.3f);
+      m.insert(s.scan(o.cast<double>(), plain ? 500 : 3000, rng, -30, 52, 0.01), o);
+      if (rng() % 4 == 0) m.finish();  // a finish without a reader
+      if (f < 6 || rng() % 3 == 0) {
+        const auto& got = m.write_binary_data();
+        m.finish();  // (write_binary_data() finished the tree already: nothing changes)
+        ASSERT_EQ(got, binary_data(m.tree())) << (plain ? "plain, " : "") << "frame " << f;
+        ++asked;
+        bytes = got.size();
+      }
+    }
+    EXPECT_GE(asked, 4u);
+    EXPECT_GT(bytes, 1000u);
+  }
 }

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "peral/mapping/morton.hpp"
+#include "peral/mapping/octree_binary.hpp"
 #include "peral/mapping/see_through_walker.hpp"
 #include "sort_unique.hpp"
 #include "peral/mapping/voxel_set.hpp"
@@ -137,6 +138,10 @@ InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points,
     sort_unique(touched_, sort_tmp_);
     if (touched_.size() > kMaxTouched / 2) touched_.clear(), finish_all_ = true;
   }
+  if (serial_dirty_.size() > kMaxTouched) {  // (nobody asked for the stream for long)
+    sort_unique(serial_dirty_, sort_tmp_);
+    if (serial_dirty_.size() > kMaxTouched / 2) serial_dirty_.clear(), serial_all_dirty_ = true;
+  }
   r.seen_through = through_.size();
   r.free_updates = free_.size();
   r.occupied_updates = occ_.size();
@@ -204,16 +209,20 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
     if ((was >= lmax) != (v >= lmax)) clamped_hit_.set(k, v >= lmax);
     if ((was <= lmin) != (v <= lmin)) clamped_miss_.set(k, v <= lmin);
   };
+  // `shaped`: the update created or expanded nodes on the voxel's path.
   auto apply = [&](octomap::OcTreeNode* node, std::uint64_t m, const octomap::OcTreeKey& k,
-                   VoxelState before) {
+                   VoxelState before, bool shaped) {
     const float was = node->getLogOdds();  // new: 0; expanded: the pruned value it copied
     if (op == Update::SeenThrough)
       node->setLogOdds(miss);
     else
       tree_.updateNodeLogOdds(node, delta);
-    note(k, before, state_of(node->getLogOdds(), thres), 1);
+    const VoxelState after = state_of(node->getLogOdds(), thres);
+    note(k, before, after, 1);
     remember(k, was, node->getLogOdds());
     touch(m);
+    // The serialized stream holds the tree's shape and each leaf's occupied/free state only.
+    if (shaped || before != after) serial_mark(m >> (3 * (16 - kSerialDepth)));
   };
   cand_.clear();
   constexpr std::size_t kMaskAhead = 16;  // [keys]; sorted keys change block every few keys
@@ -235,6 +244,7 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
     note(k, VoxelState::Unknown, state_of(leaf->getLogOdds(), thres), 1);
     remember(k, 0.0f, leaf->getLogOdds());  // a new voxel starts at log-odds 0
     touch(cand_[0]);
+    serial_all_dirty_ = true;
     first = 1;
   }
   if (first >= cand_.size()) return;
@@ -314,7 +324,7 @@ void OccupancyMapper::update_sorted(const std::vector<std::uint64_t>& keys, Upda
       }
       before = state_of(node->getLogOdds(), thres);
     }
-    apply(node, m, k, before);
+    apply(node, m, k, before, grp.state != Existing);
   }
 }
 
@@ -367,6 +377,7 @@ void OccupancyMapper::finish() {
     tree_.prune();
     touched_.clear();
     finish_all_ = false;
+    serial_all_dirty_ = true;
   } else {
     finish_touched();
   }
@@ -408,7 +419,7 @@ void OccupancyMapper::finish_touched() {
           __builtin_prefetch(c), __builtin_prefetch(reinterpret_cast<const char*>(c) + 63);
       }
       const Group& grp = groups_[g];
-      level.push_back(grp.node);
+      level.push_back({grp.node, codes[grp.begin] >> (3 * (15 - d))});
       if (d == 15) continue;
       for (std::uint32_t j = grp.begin; j < grp.end;) {
         const std::uint64_t prefix = codes[j] >> shift;
@@ -432,22 +443,76 @@ void OccupancyMapper::finish_touched() {
     const std::size_t n = level.size();
     for (std::size_t i = 0; i < n; ++i) {
       if (i + 2 * kAhead < n) {
-        if (const auto* c = children_of(level[i + 2 * kAhead]))
+        if (const auto* c = children_of(level[i + 2 * kAhead].node))
           __builtin_prefetch(c), __builtin_prefetch(reinterpret_cast<const char*>(c) + 63);
       }
       if (i + kAhead < n) {
         if (const auto* c = static_cast<const octomap::AbstractOcTreeNode* const*>(
-                children_of(level[i + kAhead])))
+                children_of(level[i + kAhead].node)))
           for (int k = 0; k < 8; ++k)
             if (c[k]) __builtin_prefetch(c[k]);
       }
-      octomap::OcTreeNode* node = level[i];
+      octomap::OcTreeNode* node = level[i].node;
       if (!tree_.nodeHasChildren(node)) continue;
       node->updateOccupancyChildren();
-      if (d > 0) tree_.pruneNode(node);  // prune() never collapses the root
+      // (prune() never collapses the root; a collapse above kSerialDepth changes no piece: the
+      // pieces below it were marked when their own nodes collapsed)
+      if (d > 0 && tree_.pruneNode(node) && d >= kSerialDepth)
+        serial_mark(level[i].code >> (3 * (d - kSerialDepth)));
     }
   }
   codes.clear();
+}
+
+const std::vector<std::uint8_t>& OccupancyMapper::write_binary_data() {
+  finish();
+  auto& out = serial_bytes_[serial_cur_ ^= 1];
+  out.clear();
+  auto& next = serial_index_[serial_cur_];
+  next.clear();
+  if (cfg_.plain || !tree_.getRoot()) {
+    append_octree_binary_data(tree_, out);
+    return out;
+  }
+  auto& prev = serial_index_[serial_cur_ ^ 1];
+  if (serial_all_dirty_) prev.clear();
+  serial_all_dirty_ = false;
+  sort_unique(serial_dirty_, sort_tmp_);
+  SerialCursor cur{prev, serial_bytes_[serial_cur_ ^ 1], 0, 0};
+  write_node(tree_.getRoot(), 0, 0, out, cur);
+  serial_dirty_.clear();
+  return out;
+}
+
+// octree_binary.hpp's stream above kSerialDepth; the depth-kSerialDepth subtrees come in
+// ascending code order, and each one not marked since the last call is copied from that call's
+// bytes (both lists sorted: cursors, no lookups), the others written again.
+void OccupancyMapper::write_node(const octomap::OcTreeNode* node, int depth, std::uint64_t code,
+                                 std::vector<std::uint8_t>& out, SerialCursor& cur) {
+  const unsigned bits = octree_binary_record(tree_, node);
+  out.push_back(static_cast<std::uint8_t>(bits & 0xffu));
+  out.push_back(static_cast<std::uint8_t>(bits >> 8));
+  for (unsigned i = 0; i < 8; ++i) {
+    if (((bits >> (2 * i)) & 3u) != 3u) continue;  // (not a child with children)
+    const auto* child = tree_.getNodeChild(node, i);
+    const std::uint64_t c = code << 3 | i;
+    if (depth + 1 < kSerialDepth) {
+      write_node(child, depth + 1, c, out, cur);
+      continue;
+    }
+    while (cur.piece < cur.pieces.size() && cur.pieces[cur.piece].code < c) ++cur.piece;
+    while (cur.dirty < serial_dirty_.size() && serial_dirty_[cur.dirty] < c) ++cur.dirty;
+    const std::size_t start = out.size();
+    if (cur.piece < cur.pieces.size() && cur.pieces[cur.piece].code == c &&
+        !(cur.dirty < serial_dirty_.size() && serial_dirty_[cur.dirty] == c)) {
+      const auto& p = cur.pieces[cur.piece];
+      out.insert(out.end(), cur.bytes.begin() + p.offset, cur.bytes.begin() + p.offset + p.size);
+    } else {
+      append_octree_binary_node(tree_, child, out);
+    }
+    serial_index_[serial_cur_].push_back(
+        {c, static_cast<std::uint32_t>(start), static_cast<std::uint32_t>(out.size() - start)});
+  }
 }
 
 std::size_t OccupancyMapper::memory_bytes() const {

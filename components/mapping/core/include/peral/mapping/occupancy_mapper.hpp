@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "peral/mapping/occupied_index.hpp"
@@ -67,9 +68,16 @@ class OccupancyMapper {
   InsertResult insert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& origin);
   /// Refresh inner nodes and prune (call before serializing or iterating inner nodes).
   void finish();
+  /// finish(), then the bytes OcTree::writeBinaryData writes (the map/octomap payload), valid
+  /// until the next call. The stream holds the tree's shape and its leaves' occupied/free states,
+  /// a pre-order record per inner node, so a subtree's bytes are one contiguous piece: a
+  /// depth-kSerialDepth subtree's piece is copied from the previous call's bytes unless the
+  /// subtree changed shape or a voxel in it changed state since (then it is written again).
+  const std::vector<std::uint8_t>& write_binary_data();
 
   const octomap::OcTree& tree() const { return tree_; }
-  /// Writing voxels through this bypasses the counts, the journal and the voxel indices.
+  /// Writing voxels through this bypasses the counts, the journal, the voxel indices and the
+  /// pieces write_binary_data() reuses.
   octomap::OcTree& tree() { return tree_; }
   const MapperConfig& config() const { return cfg_; }
   std::size_t frames() const { return frames_; }
@@ -99,6 +107,17 @@ class OccupancyMapper {
   void note(const octomap::OcTreeKey& k, VoxelState from, VoxelState to, std::size_t voxels);
   void trim_journal();
   void finish_touched();
+  struct SerialPiece {
+    std::uint64_t code;  ///< Morton code of a depth-kSerialDepth node
+    std::uint32_t offset, size;
+  };
+  struct SerialCursor {
+    const std::vector<SerialPiece>& pieces;  ///< of the previous call, ascending codes
+    const std::vector<std::uint8_t>& bytes;  ///< of the previous call
+    std::size_t piece, dirty;
+  };
+  void write_node(const octomap::OcTreeNode* node, int depth, std::uint64_t code,
+                  std::vector<std::uint8_t>& out, SerialCursor& cur);
 
   MapperConfig cfg_;
   octomap::OcTree tree_;
@@ -117,7 +136,18 @@ class OccupancyMapper {
   }
   static constexpr std::size_t kMaxTouched = std::size_t{1} << 22;  ///< 32 MB
   bool finish_all_{false};  ///< touched_ overflowed: the next finish() walks the whole tree
-  OccupiedIndex index_;     ///< occupied voxels (seen-through walk, detector box queries)
+  /// write_binary_data(): the last two streams and where their depth-kSerialDepth subtrees
+  /// (8^3 voxels) lie in them, and the codes of the subtrees marked since (all: everything).
+  static constexpr int kSerialDepth = 13;
+  std::array<std::vector<std::uint8_t>, 2> serial_bytes_;  ///< this call's and the last one's
+  std::array<std::vector<SerialPiece>, 2> serial_index_;
+  unsigned serial_cur_{0};
+  std::vector<std::uint64_t> serial_dirty_;
+  bool serial_all_dirty_{true};
+  void serial_mark(std::uint64_t code) {  // (updates come sorted: most repeats are adjacent)
+    if (serial_dirty_.empty() || serial_dirty_.back() != code) serial_dirty_.push_back(code);
+  }
+  OccupiedIndex index_;  ///< occupied voxels (seen-through walk, detector box queries)
   /// Voxels whose log-odds sit at the upper / lower clamp: a hit / miss would change nothing.
   OccupiedIndex clamped_hit_, clamped_miss_;
   std::vector<std::uint32_t> valid_;
@@ -131,7 +161,11 @@ class OccupancyMapper {
   };
   std::vector<std::uint64_t> cand_;
   std::vector<Group> groups_, next_groups_;
-  std::array<std::vector<octomap::OcTreeNode*>, 16> levels_;  ///< finish_touched(): per depth
+  struct LevelNode {
+    octomap::OcTreeNode* node;
+    std::uint64_t code;  ///< Morton code at its depth
+  };
+  std::array<std::vector<LevelNode>, 16> levels_;  ///< finish_touched(): nodes per depth
   octomap::KeyRay ray_;
 };
 
