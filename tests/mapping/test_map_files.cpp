@@ -2,6 +2,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <random>
 
 #include "peral/mapping/atomic_file.hpp"
 #include "peral/mapping/completeness_evaluator.hpp"
@@ -152,6 +154,36 @@ TEST(MapFiles, OctreeSaveIsAtomicAndReadable) {
   // Unwritable location: clear error.
   EXPECT_FALSE(write_octree(m.tree(), t("no/such/dir/m.bt"), &why));
   EXPECT_NE(why.find("cannot open"), std::string::npos) << why;
+}
+
+// write_octree writes exactly OcTree::writeBinaryConst's file: header and data, empty and
+// pruned trees, resolutions that print with many digits.
+TEST(MapFiles, OctreeFileHasWriteBinaryConstsBytes) {
+  TempDir t;
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> c(-3.0, 3.0), u(0, 1);
+  for (const double res : {0.05, 0.1, 0.0123456789}) {
+    for (const int n : {0, 2000}) {
+      octomap::OcTree tree(res);
+      for (int i = 0; i < n; ++i)
+        tree.updateNode(octomap::point3d(float(c(rng)), float(c(rng)), float(0.3 * c(rng))),
+                        u(rng) < 0.6);
+      for (int i = 0; i < 8; ++i)  // a block that prunes
+        for (int j = 0; j < 8 && n > 0; ++j)
+          for (int k = 0; k < 8; ++k)
+            tree.updateNode(octomap::OcTreeKey(std::uint16_t(32768 + i), std::uint16_t(32768 + j),
+                                               std::uint16_t(32768 + k)),
+                            true);
+      tree.prune();
+      ASSERT_TRUE(write_octree(tree, t("ours.bt")));
+      ASSERT_TRUE(tree.writeBinaryConst(t("octomap.bt")));
+      std::ifstream a(t("ours.bt"), std::ios::binary), b(t("octomap.bt"), std::ios::binary);
+      const std::string x((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>()),
+          y((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+      EXPECT_GT(y.size(), 60u);
+      EXPECT_EQ(x, y) << "res " << res << ", " << n << " random updates";
+    }
+  }
 }
 
 // Real data nobody on the project made: two consecutive outdoor scans with a known relative pose.

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "peral/mapping/atomic_file.hpp"
+#include "peral/mapping/octree_binary.hpp"
 #include "peral/util/octree_bytes.hpp"
 
 namespace peral::mapping {
@@ -62,8 +63,24 @@ std::unique_ptr<octomap::OcTree> read_octree(const std::string& path, std::strin
 }
 
 bool write_octree(const octomap::OcTree& tree, const std::string& path, std::string* why) {
+  // OcTree::writeBinaryConst's header and data, the data in one write instead of two ostream
+  // byte writes per inner node (same bytes: MapFiles.OctreeFileHasWriteBinaryConstsBytes).
   return write_atomically(
-      path, [&](std::ostream& out) { return tree.writeBinaryConst(out); }, why);
+      path,
+      [&](std::ostream& out) {
+        out << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave "
+               "the first line as it is!)\n#\n";
+        out << "id " << tree.getTreeType() << std::endl;
+        out << "size " << tree.size() << std::endl;
+        out << "res " << tree.getResolution() << std::endl;
+        out << "data" << std::endl;
+        std::vector<std::uint8_t> data;
+        append_octree_binary_data(tree, data);
+        out.write(reinterpret_cast<const char*>(data.data()),
+                  static_cast<std::streamsize>(data.size()));
+        return static_cast<bool>(out);
+      },
+      why);
 }
 
 VoxelSetLoad load_voxel_set(const std::string& path, double resolution) {
