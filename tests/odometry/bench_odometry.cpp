@@ -167,25 +167,34 @@ BENCHMARK(BM_VoxelMapKnn)->ArgName("tactical")->Arg(0)->Arg(1)->Unit(benchmark::
 // Downsampling of a 20k-point deskewed frame (0.4 m voxels), as the filter does every frame.
 void BM_VoxelDownsample20k(benchmark::State& state) {
   const KnnCase& c = knn_case(state.range(0));
+  const bool cold = state.range(1) != 0;
+  std::vector<unsigned char> other(16 << 20);  // what the rest of the stack touches in between
   VoxelDownsample down(0.4);
   std::vector<std::uint32_t> keep;
   double kept = 0;
   for (auto _ : state) {
     kept = 0;
     for (const auto& b : c.bodies) {
+      if (cold) {  // caches as in the stack: the mapping ran since the last frame (not timed)
+        state.PauseTiming();
+        for (std::size_t i = 0; i < other.size(); i += 64) ++other[i];
+        state.ResumeTiming();
+      }
       down.apply(b, keep);
       kept += static_cast<double>(keep.size());
     }
   }
+  benchmark::DoNotOptimize(other.data());
   state.counters["s_per_frame"] = benchmark::Counter(
       static_cast<double>(c.bodies.size()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["kept"] = kept;
 }
 BENCHMARK(BM_VoxelDownsample20k)
-    ->ArgName("tactical")
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgNames({"tactical", "cold"})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 1})
     ->Unit(benchmark::kMillisecond);
 
 // Ten minutes of figure-8 driving in the lab, streamed from the simulator into the filter.
