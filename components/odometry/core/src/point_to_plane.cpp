@@ -47,6 +47,11 @@ PlaneSystem PointToPlane::build(const VoxelMap& map, const std::vector<Eigen::Ve
     const Eigen::Vector3f pw = Rf * pb + pf;
     Plane* pl = planes ? &(*planes)[i] : &local;
     if (!reuse || !planes) {
+      // The map's table is cold (the mapping ran since the last frame): ask for the slots of
+      // a search a few points ahead while this one runs.
+      constexpr std::size_t kAhead = 8;
+      if (i + kAhead < pts.size()) map.prefetch(Rf * pts[i + kAhead] + pf);
+      if (i + kAhead / 2 < pts.size()) map.prefetch(Rf * pts[i + kAhead / 2] + pf, true);
       map.knn(pw, cfg_.knn, max_d2, nn);
       fit(nn, *pl);
     }

@@ -304,6 +304,27 @@ void VoxelMap::knn(const Eigen::Vector3f& q, int k, float max_d2, Knn& out) cons
     out.pts[s] = Eigen::Vector3f(soa_[at[s]], soa_[at[s] + B], soa_[at[s] + 2 * B]);
 }
 
+void VoxelMap::prefetch(const Eigen::Vector3f& q, bool records) const {
+#if defined(__SSE2__)
+  std::array<int, 3> c;
+  if (!voxel_coords(q, inv_res_, c)) return;
+  const std::uint64_t base = pack(c[0], c[1], c[2]);
+  const std::size_t mask = table_.size() - 1;
+  for (const std::uint64_t d : deltas_) {
+    if (!records) {
+      _mm_prefetch(reinterpret_cast<const char*>(&table_[hash_key(base + d) & mask]), _MM_HINT_T0);
+      continue;
+    }
+    const int idx = find(base + d);  // its slot was prefetched earlier
+    if (idx < 0) continue;
+    const Voxel& v = voxels_[static_cast<std::size_t>(idx)];
+    _mm_prefetch(reinterpret_cast<const char*>(&v), _MM_HINT_T0);
+  }
+#else
+  (void)q, (void)records;
+#endif
+}
+
 std::size_t VoxelMap::prune(const Eigen::Vector3d& centre) {
   const Eigen::Vector3f c = centre.cast<float>();
   const float r2 = static_cast<float>(cfg_.radius * cfg_.radius);
