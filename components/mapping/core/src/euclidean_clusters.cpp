@@ -246,56 +246,60 @@ void EuclideanClusters::join_lattice(std::size_t columns, std::int64_t z0) {
     for (std::int64_t j = 1; j <= k; ++j) d |= (m << j) | (m >> j);
     return d;
   };
-  // Segments per column.
+  // Segments per non-empty column (the points are grouped by column, in column order): a
+  // column's segments are contiguous from seg_first_[c], each tagged with its column.
   const std::int64_t own = zreach(0, 0);
-  seg_start_.assign(columns + 1, 0);
+  seg_first_.assign(columns, ~0u);
   seg_mask_.clear();
-  for (std::size_t c = 0; c < columns; ++c) {
-    seg_start_[c] = static_cast<std::uint32_t>(seg_mask_.size());
+  seg_col_.clear();
+  for (std::size_t j = 0; j < order_.size();) {
+    const std::uint32_t c = col_of_[order_[j]];
     std::uint64_t m = 0;
-    for (std::uint32_t j = start_[c]; j < start_[c + 1]; ++j) m |= 1ull << (cz_[order_[j]] - z0);
+    for (; j < order_.size() && col_of_[order_[j]] == c; ++j) m |= 1ull << (cz_[order_[j]] - z0);
+    seg_first_[c] = static_cast<std::uint32_t>(seg_mask_.size());
     std::int64_t last = -1000;
     while (m) {
       const int b = __builtin_ctzll(m);
       m &= m - 1;
-      if (b - last > own) seg_mask_.push_back(0);
+      if (b - last > own) seg_mask_.push_back(0), seg_col_.push_back(c);
       seg_mask_.back() |= 1ull << b;
       last = b;
     }
   }
-  seg_start_[columns] = static_cast<std::uint32_t>(seg_mask_.size());
-  parent_.resize(seg_mask_.size() + n);  // + n: non-finite points, each its own
+  const auto segments = static_cast<std::uint32_t>(seg_mask_.size());
+  parent_.resize(segments + n);  // + n: non-finite points, each its own
   std::iota(parent_.begin(), parent_.end(), 0);
   std::vector<std::tuple<std::int64_t, std::int64_t, std::int64_t>> offsets;
   const auto reach = static_cast<std::int64_t>(std::floor(std::sqrt(double(reach2_))));
   for (std::int64_t dy = 0; dy <= reach; ++dy)
     for (std::int64_t dx = -reach; dx <= reach; ++dx)
       if ((dy > 0 || dx > 0) && zreach(dx, dy) >= 0) offsets.emplace_back(dx, dy, zreach(dx, dy));
-  for (std::size_t c = 0; c < columns; ++c) {
-    const std::uint32_t s0 = seg_start_[c], s1 = seg_start_[c + 1];
-    if (s0 == s1) continue;
+  for (std::uint32_t s0 = 0; s0 < segments;) {
+    const std::uint32_t c = seg_col_[s0];
+    std::uint32_t s1 = s0 + 1;
+    while (s1 < segments && seg_col_[s1] == c) ++s1;
     const std::int64_t x = column_x(c), y = column_y(c);
     for (const auto& [dx, dy, k] : offsets) {
       const int nb = column_at(x + dx, y + dy);
-      if (nb < 0) continue;
-      const std::uint32_t t0 = seg_start_[static_cast<std::size_t>(nb)],
-                          t1 = seg_start_[static_cast<std::size_t>(nb) + 1];
+      if (nb < 0 || seg_first_[static_cast<std::size_t>(nb)] == ~0u) continue;
+      const auto b_col = static_cast<std::uint32_t>(nb);
       for (std::uint32_t a = s0; a < s1; ++a) {
         const std::uint64_t d = dilate(seg_mask_[a], k);
-        for (std::uint32_t b = t0; b < t1; ++b)
+        for (std::uint32_t b = seg_first_[b_col]; b < segments && seg_col_[b] == b_col; ++b)
           if (d & seg_mask_[b]) join(static_cast<int>(a), static_cast<int>(b));
       }
     }
+    s0 = s1;
   }
   root_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t c = col_of_[i];
     if (c == ~0u) {
-      root_[i] = find(static_cast<int>(seg_mask_.size() + i));
+      root_[i] = find(static_cast<int>(segments + i));
       continue;
     }
     const std::uint64_t bit = 1ull << (cz_[i] - z0);
-    std::uint32_t s = seg_start_[c];
+    std::uint32_t s = seg_first_[c];
     while (!(seg_mask_[s] & bit)) ++s;
     root_[i] = find(static_cast<int>(s));
   }

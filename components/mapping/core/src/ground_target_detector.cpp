@@ -342,6 +342,8 @@ class ClusterColumns {
       members_[fill[static_cast<std::size_t>(col[j])]++] = idx[j];
   }
 
+  /// Highest column top [m].
+  float top() const { return *std::max_element(top_.begin(), top_.end()); }
   /// Drop the columns whose top is above `level` (a taller object touching the body) and split
   /// what is left into connected column groups (neighbours up to kReach columns apart: the map of
   /// a low body seen from 0.3 m is sparse, and what touched it has just been cut away). Groups in
@@ -377,8 +379,9 @@ class ClusterColumns {
     return out;
   }
 
+  static constexpr std::int64_t kReach = 3;  ///< [columns] peeled pieces join this far apart
+
  private:
-  static constexpr std::int64_t kReach = 3;
   static constexpr std::int64_t kMaxDense = 1 << 22;
   static std::int64_t key(std::int64_t x, std::int64_t y) { return (x << 32) ^ (y & 0xffffffffLL); }
   int at(std::int64_t x, std::int64_t y) const {
@@ -508,8 +511,12 @@ DetectorResult GroundTargetDetector::detect(const std::vector<Eigen::Vector3f>& 
     bool found = false;
     if (why == Reject::Extent || why == Reject::Height || why == Reject::Tall) {
       const ClusterColumns columns(band, cl, cfg_.voxel);
+      const bool unpeeled_is_whole = cfg_.cluster_tolerance < ClusterColumns::kReach * cfg_.voxel;
       for (double level = cfg_.height_max; level >= cfg_.peel_min - 1e-9 && !found;
            level -= cfg_.voxel) {
+        // Nothing above the level: one piece, the whole cluster (points closer than the
+        // tolerance are fewer than kReach columns apart), skipped below anyway.
+        if (unpeeled_is_whole && columns.top() <= level) continue;
         for (const auto& piece : columns.peel(level)) {
           if (piece.size() == cl.size()) continue;  // nothing peeled at this level
           Detection p;

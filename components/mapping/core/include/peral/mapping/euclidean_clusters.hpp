@@ -66,8 +66,9 @@ class EuclideanClusters {
   // over the points' XY box (c = (y - y0) * nx + (x - x0)) when it is small enough, else a map.
   std::vector<std::uint32_t> start_, order_, fill_, col_of_;
   std::vector<std::int64_t> cx_, cy_, cz_;
-  std::vector<std::uint32_t> seg_start_;  ///< lattice: column c's segments [seg_start_[c], [c+1])
-  std::vector<std::uint64_t> seg_mask_;   ///< lattice: a segment's z levels (bit = level - z0)
+  std::vector<std::uint32_t> seg_first_;  ///< lattice: column c's first segment (~0u: none)
+  std::vector<std::uint32_t> seg_col_;  ///< lattice: a segment's column (a column's are contiguous)
+  std::vector<std::uint64_t> seg_mask_;  ///< lattice: a segment's z levels (bit = level - z0)
   std::int64_t x0_{0}, y0_{0}, nx_{0}, ny_{0};
   bool dense_{true};
   std::unordered_map<std::int64_t, std::uint32_t> sparse_;  ///< column key -> column (not dense)
