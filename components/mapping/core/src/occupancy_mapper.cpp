@@ -19,14 +19,13 @@ VoxelState state_of(float log_odds, float occ_thres) {
                                : VoxelState::Free;  // as OcTree::isNodeOccupied
 }
 
-/// A node's children array, for prefetching (OcTreeDataNode keeps it protected).
-struct NodeAccess : octomap::OcTreeNode {
-  static const void* children(const octomap::OcTreeNode* n) {
-    return static_cast<const NodeAccess*>(n)->OcTreeNode::children;
-  }
+/// A node's children array, for prefetching (OcTreeDataNode keeps it protected: a derived class
+/// may name it, and the pointer to member it forms applies to any node).
+struct ChildrenMember : octomap::OcTreeNode {
+  static auto get() { return &ChildrenMember::children; }
 };
 const void* children_of(const octomap::OcTreeNode* n) {
-  return NodeAccess::children(n);
+  return n->*ChildrenMember::get();
 }
 
 /// a -= b (both sorted, unique).
