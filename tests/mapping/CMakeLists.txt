@@ -15,4 +15,5 @@ peral_test(detector_clusters_test SOURCES test_detector_clusters.cpp
   LIBS peral::mapping_core ${PCL_COMMON_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES} ${PCL_KDTREE_LIBRARIES})
 target_include_directories(detector_clusters_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(detector_clusters_test PRIVATE ${PCL_DEFINITIONS})
+target_include_directories(detector_clusters_test PRIVATE ${CMAKE_SOURCE_DIR}/components/mapping/core/src)
 peral_test(octree_binary_test SOURCES test_octree_binary.cpp LIBS peral::mapping_core)

@@ -10,6 +10,7 @@
 #include <limits>
 #include <random>
 
+#include "floor_int.hpp"
 #include "peral/mapping/euclidean_clusters.hpp"
 #include "peral/mapping/occupancy_mapper.hpp"
 #include "synthetic_scene.hpp"
@@ -157,6 +158,20 @@ TEST(EuclideanClusters, DuplicatesFarPointsAndNonFinite) {
   EXPECT_EQ(ec[1].size(), 1u);
   EXPECT_EQ(ec[1][0], 1);
   EXPECT_EQ(ec.extract({}), 0u);
+}
+
+// The detector's floor without the libm call: std::floor's value everywhere it is used.
+TEST(FloorInt, EqualsStdFloor) {
+  for (const double t :
+       {0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 1.0 - 1e-16, -1.0 + 1e-16, 2.999999, -3.000001, 12345.5,
+        -12345.5, 1e15 + 0.5, -1e15 - 0.5, 4.9e-324, -4.9e-324})
+    EXPECT_EQ(peral::mapping::floor_int(t), static_cast<std::int64_t>(std::floor(t))) << t;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1e6, 1e6);
+  for (int i = 0; i < 100000; ++i) {
+    const double t = u(rng) / 0.05;
+    ASSERT_EQ(peral::mapping::floor_int(t), static_cast<std::int64_t>(std::floor(t))) << t;
+  }
 }
 
 }  // namespace
