@@ -1,5 +1,7 @@
 // run / check / components: the runtime host from the command line.
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -19,6 +21,7 @@ struct RunArgs {
   int domain{-1};            ///< --domain (-1: the config's)
   bool profile{false};       ///< --profile given
   std::string profile_file;  ///< its optional FILE
+  bool fast_exit{false};     ///< --fast-exit: no teardown after a clean stop
   SecureArgs secure;  ///< --secure DIR [--identity NAME] (DDS Security; default identity robot)
 };
 
@@ -58,7 +61,17 @@ int run(const RunArgs& a) {
       if (!cfg.profile.path.empty())
         std::cout << "\nprofile written to " << cfg.profile.path << "\n";
     }
-    return r.failed.empty() || cfg.on_failure == "continue" ? 0 : 1;
+    const int code = r.failed.empty() || cfg.on_failure == "continue" ? 0 : 1;
+    if (a.fast_exit) {
+      // Everything is written (stop() saved maps and metrics atomically, logs go to stderr);
+      // destroying the components only frees memory the OS frees anyway: an octree of ~10^6
+      // nodes, node by node, is a few percent of a 60 s lockstep run's CPU.
+      std::cout.flush();
+      std::cerr.flush();
+      std::fflush(nullptr);
+      std::_Exit(code);
+    }
+    return code;
   } catch (const host::ConfigProblem& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
@@ -160,6 +173,9 @@ void add_host_commands(CLI::App& app, Exit& exit) {
               "Print CPU time and latency per component and callback, messages per topic; "
               "also write them to FILE (JSON for *.json, else CSV). Put it after the config file")
           ->expected(0, 1);
+  run_cmd->add_flag("--fast-exit", ra.fast_exit,
+                    "After a clean stop, exit without destroying the components (the experiment "
+                    "runner's children: everything is written by then)");
   run_cmd->callback([&exit, prof] {
     ra.profile = prof->count() > 0;
     exit.code = run(ra);

@@ -263,7 +263,8 @@ class Runner {
         std::snprintf(dur, sizeof dur, "%g", j.duration_s);
         const std::string dir = run_dir(j);
         const pid_t pid =
-            spawn({o_.peral_exe, "run", dir + "/host.yaml", "--for", dur}, dir + "/log.txt");
+            spawn({o_.peral_exe, "run", dir + "/host.yaml", "--for", dur, "--fast-exit"},
+                  dir + "/log.txt");
         const double timeout = spec_.timeout_s > 0 ? spec_.timeout_s : 60.0 + 10.0 * j.duration_s;
         running.push_back({j, pid, Clock::now(), timeout});
       }
