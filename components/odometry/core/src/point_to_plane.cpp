@@ -49,9 +49,10 @@ PlaneSystem PointToPlane::build(const VoxelMap& map, const std::vector<Eigen::Ve
     if (!reuse || !planes) {
       // The map's table is cold (the mapping ran since the last frame): ask for the slots of
       // a search a few points ahead while this one runs.
-      constexpr std::size_t kAhead = 8;
-      if (i + kAhead < pts.size()) map.prefetch(Rf * pts[i + kAhead] + pf);
-      if (i + kAhead / 2 < pts.size()) map.prefetch(Rf * pts[i + kAhead / 2] + pf, true);
+      constexpr std::size_t kAhead = 12;
+      if (i + kAhead < pts.size()) map.prefetch(Rf * pts[i + kAhead] + pf, 0);
+      if (i + 8 < pts.size()) map.prefetch(Rf * pts[i + 8] + pf, 1);
+      if (i + 4 < pts.size()) map.prefetch(Rf * pts[i + 4] + pf, 2);
       map.knn(pw, cfg_.knn, max_d2, nn);
       fit(nn, *pl);
     }

@@ -304,24 +304,32 @@ void VoxelMap::knn(const Eigen::Vector3f& q, int k, float max_d2, Knn& out) cons
     out.pts[s] = Eigen::Vector3f(soa_[at[s]], soa_[at[s] + B], soa_[at[s] + 2 * B]);
 }
 
-void VoxelMap::prefetch(const Eigen::Vector3f& q, bool records) const {
+void VoxelMap::prefetch(const Eigen::Vector3f& q, int stage) const {
 #if defined(__SSE2__)
   std::array<int, 3> c;
   if (!voxel_coords(q, inv_res_, c)) return;
   const std::uint64_t base = pack(c[0], c[1], c[2]);
   const std::size_t mask = table_.size() - 1;
+  const auto B = static_cast<std::size_t>(block_);
   for (const std::uint64_t d : deltas_) {
-    if (!records) {
+    if (stage == 0) {
       _mm_prefetch(reinterpret_cast<const char*>(&table_[hash_key(base + d) & mask]), _MM_HINT_T0);
       continue;
     }
     const int idx = find(base + d);  // its slot was prefetched earlier
     if (idx < 0) continue;
     const Voxel& v = voxels_[static_cast<std::size_t>(idx)];
-    _mm_prefetch(reinterpret_cast<const char*>(&v), _MM_HINT_T0);
+    if (stage == 1) {
+      _mm_prefetch(reinterpret_cast<const char*>(&v), _MM_HINT_T0);
+      continue;
+    }
+    const char* blk =
+        reinterpret_cast<const char*>(&soa_[static_cast<std::size_t>(v.first) * 3 * B]);
+    for (std::size_t off = 0; off < 3 * B * sizeof(float); off += 64)
+      _mm_prefetch(blk + off, _MM_HINT_T0);
   }
 #else
-  (void)q, (void)records;
+  (void)q, (void)stage;
 #endif
 }
 

@@ -36,9 +36,10 @@ class VoxelMap {
   /// Up to k (<= kMaxK) nearest map points within sqrt(max_d2) of q, sorted by distance (none
   /// when q has no key).
   void knn(const Eigen::Vector3f& q, int k, float max_d2, Knn& out) const;
-  /// Hint: a knn(q) follows soon; loads the table slots it will read, or with `records` (once
-  /// the slots are in) the voxel records (no effect on results).
-  void prefetch(const Eigen::Vector3f& q, bool records = false) const;
+  /// Hint: a knn(q) follows soon; loads what it will read, in dependent stages called for the
+  /// same q some searches apart: 0 the table slots, 1 (slots in) the voxel records, 2 (records
+  /// in) the first point blocks. No effect on results.
+  void prefetch(const Eigen::Vector3f& q, int stage = 0) const;
   /// Drop voxels farther than `radius` from `centre`; returns how many.
   std::size_t prune(const Eigen::Vector3d& centre);
   void clear();
