@@ -23,15 +23,26 @@ void VoxelDownsample::apply(const std::vector<Eigen::Vector3f>& pts,
     gen_ = 1;
   }
   used_ = 0;
+  // Keys first (no key: ~0, never a packed key), then the probes, each asking for the slot of
+  // the probe kAhead points later: the table is cold at every frame in the stack.
   const float inv = static_cast<float>(1.0 / res_);
-  std::uint64_t last = ~0ULL;  // consecutive points mostly share a voxel: no probe for those
-  for (std::uint32_t i = 0; i < pts.size(); ++i) {
+  keys_.resize(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
     std::array<int, 3> c;
     if (!VoxelMap::voxel_coords(pts[i], inv, c)) {  // not finite or 1e30 m: no voxel, dropped
       ++refused_;
-      continue;
+      keys_[i] = ~0ULL;
+    } else {
+      keys_[i] = VoxelMap::pack(c[0], c[1], c[2]);
     }
-    const std::uint64_t key = VoxelMap::pack(c[0], c[1], c[2]);
+  }
+  constexpr std::size_t kAhead = 8;
+  std::uint64_t last = ~0ULL;  // consecutive points mostly share a voxel: no probe for those
+  for (std::uint32_t i = 0; i < pts.size(); ++i) {
+    if (i + kAhead < pts.size() && keys_[i + kAhead] != ~0ULL)
+      __builtin_prefetch(&table_[slot_of(keys_[i + kAhead])]);
+    const std::uint64_t key = keys_[i];
+    if (key == ~0ULL) continue;
     if (key == last) continue;  // the previous point's voxel: already kept
     last = key;
     const std::size_t mask = table_.size() - 1;

@@ -29,7 +29,8 @@ class VoxelDownsample {
   double res_;
   std::vector<Slot> table_;  ///< sized by the voxels of a frame (load <= 0.5), not its points
   std::size_t used_{0};      ///< voxels of this frame in table_
-  int shift_{64 - 10};       ///< 64 - log2(table size)
+  std::vector<std::uint64_t> keys_;  ///< voxel key per point of the frame (~0: none)
+  int shift_{64 - 10};               ///< 64 - log2(table size)
   std::uint32_t gen_{0};
   std::size_t refused_{0};
 };
