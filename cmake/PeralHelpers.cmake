@@ -1,3 +1,6 @@
+# Per-test ctest timeout [s] of peral_test's tests: 300 in the default build; ./dev test --sanitize
+# and --tsan raise it (TSan runs the odometry's closed-loop sims 10-20x slower: 149-240 s each).
+set(PERAL_TEST_TIMEOUT 300 CACHE STRING "ctest TIMEOUT of each peral_test test [s]")
 # Shared CMake helpers: one warnings function, one way to declare a component plugin,
 # a test, a benchmark.
 
@@ -49,7 +52,7 @@ function(peral_test name)
   file(RELATIVE_PATH rel ${CMAKE_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
   string(REGEX REPLACE "/.*" "" area "${rel}")
   gtest_discover_tests(${name} TEST_PREFIX "${area}." DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 300 RUN_SERIAL ${serial} ENVIRONMENT PERAL_LOCALHOST_ONLY=1)
+                       PROPERTIES TIMEOUT ${PERAL_TEST_TIMEOUT} RUN_SERIAL ${serial} ENVIRONMENT PERAL_LOCALHOST_ONLY=1)
 endfunction()
 
 # peral_pin_tests_to_loopback(): the tests this directory made with add_test() so far get

@@ -58,14 +58,27 @@ TEST(Profiler, CountsCpuOfBusyCallbackNotOfSleep) {
 
 // Always-short callbacks are timed by the steady clock (the CPU clock for the first 128 calls and
 // every 64th); a callback that ran long gets the CPU clock for the next 128 calls, so a sleep
-// then counts as no CPU.
+// then counts as no CPU. Each call's choice is made from the stats before it runs, so the rule is
+// tested on set states (a preempted call would otherwise arm 128 more CPU-clock calls).
 TEST(Profiler, CpuClockOnlyNearLongCallsAndEvery64thCall) {
+  using peral::host::CallbackTimer;
   Profiler p;
   p.begin();
   auto* quick = p.add("a", "sub imu");
-  for (int i = 0; i < 1000; ++i) peral::host::CallbackTimer t(quick, 0);
+  for (int i = 0; i < 1000; ++i) CallbackTimer t(quick, 0);
   EXPECT_EQ(quick->calls, 1000u);
-  EXPECT_EQ(quick->cpu_clock_calls, 128u + 14u);  // 0..127, then 128, 192, ..., 960
+  EXPECT_GE(quick->cpu_clock_calls, 128u + 14u);  // 0..127, then 128, 192, ..., 960 at least
+  EXPECT_LE(quick->cpu_clock_calls, 1000u);
+  const auto one_call = [&](std::uint64_t calls, std::uint64_t since_long) {
+    quick->calls = calls;
+    quick->since_long = since_long;
+    const auto before = quick->cpu_clock_calls;
+    { CallbackTimer t(quick, 0); }
+    return quick->cpu_clock_calls - before;
+  };
+  EXPECT_EQ(one_call(1001, CallbackTimer::kWindow), 0u);      // long ago, not a 64th call
+  EXPECT_EQ(one_call(1024, CallbackTimer::kWindow), 1u);      // every 64th call
+  EXPECT_EQ(one_call(1001, CallbackTimer::kWindow - 1), 1u);  // a long call within the window
   auto* slow = p.add("a", "timer 1s");
   {
     peral::host::CallbackTimer t(slow, 0);  // first calls: CPU clock

@@ -9,7 +9,7 @@ function(sim_core_test name)
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main peral::sim_core)
   target_compile_definitions(${name} PRIVATE PERAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   peral_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT PERAL_LOCALHOST_ONLY=1)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${PERAL_TEST_TIMEOUT} ENVIRONMENT PERAL_LOCALHOST_ONLY=1)
 endfunction()
 
 sim_core_test(test_sim_dynamics test_sphere_dynamics.cpp test_platform.cpp test_drive_effects.cpp)
