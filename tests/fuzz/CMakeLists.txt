@@ -4,7 +4,7 @@
 #   fuzz.sh) and run each for a few seconds (fuzz.<target>). Skipped when clang's libFuzzer is absent.
 # - Configured on its own (`cmake -S tests/fuzz`, clang): the fuzz targets only, every source
 #   instrumented with -fsanitize=fuzzer-no-link,address,undefined.
-set(PERAL_FUZZ_TARGETS cloud_view pcd lzf octree livox serial mcap http mesh yaml world)
+set(PERAL_FUZZ_TARGETS cloud_view pcd lzf octree livox serial mcap http mesh yaml world near_ground)
 
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.22)
@@ -60,6 +60,13 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   # The station's HTTP request parser alone (the station core brings OctoMap and the web assets).
   target_sources(fuzz_http PRIVATE ${PERAL_ROOT}/components/station/core/src/http_request.cpp)
   target_include_directories(fuzz_http PRIVATE ${PERAL_ROOT}/components/station/core/include)
+  # The adaptive controller's map/octomap decoder alone (NearGroundCells: no OcTree built), checked
+  # against the structural octree check.
+  target_sources(fuzz_near_ground PRIVATE ${PERAL_ROOT}/components/controller/core/src/near_ground_cells.cpp
+                 ${PERAL_ROOT}/components/controller/core/src/ground_coverage.cpp)
+  target_include_directories(fuzz_near_ground PRIVATE ${PERAL_ROOT}/components/controller/core/include)
+  target_include_directories(fuzz_near_ground SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  target_link_libraries(fuzz_near_ground PRIVATE peral::util ${OCTOMAP_LIBRARIES})
   # World meshes: the OBJ/PLY loader and the materials it names (not the Embree ray caster).
   set(sim ${PERAL_ROOT}/components/sim/core)
   target_sources(fuzz_mesh PRIVATE ${sim}/src/triangle_mesh.cpp ${sim}/src/material.cpp)

@@ -71,6 +71,13 @@ write("octree", "chain15.bt", bt(0.05, chain(15), 17))
 write("octree", "mixed.bt", bt(0.2, bytes([0x0B, 0x00]) + bytes([0x06, 0x00]), 5))  # root: 0 inner, 1 free; inner: 0 free, 1 occ
 write("octree", "garbage_body.bt", bt(0.1, bytes((i * 37 + 11) & 0xFF for i in range(256)), 100))
 write("octree", "data_only.bin", bytes([0x03, 0x00, 0x09, 0x00]))
+# map/octomap payloads for the adaptive controller's near-ground decoder (no header): a chain to
+# one occupied + one free voxel at key (32768, 32768, 32768) = the band's origin, a pruned
+# occupied leaf at depth 1 (a box), and the octree target's mixed body.
+write("near_ground", "band_voxel.bin",
+      bytes([0x00, 0xC0]) + bytes([0x03, 0x00]) * 14 + bytes([0x06, 0x00]))
+write("near_ground", "pruned_box.bin", bytes([0x00, 0x80]))
+write("near_ground", "mixed.bin", bytes([0x0B, 0x00]) + bytes([0x06, 0x00]))
 ot = ("# Octomap OcTree file\n# (feel free to add / change comments, but leave the first line as it is!)\n"
       "#\nid OcTree\nsize 2\nres 0.1\ndata\n").encode() + struct.pack("<fB", 0.4, 0x01) + struct.pack("<fB", 0.85, 0)
 write("octree", "full.ot", ot)

@@ -357,4 +357,13 @@ TEST(Config, NonScalarKeysAndAliasBombsAreConfigProblems) {
   e = error_of(bomb + "components: []\n");
   EXPECT_NE(e.find("c.yaml:"), std::string::npos) << e;
   EXPECT_NE(e.find("more than 100000 YAML nodes with aliases expanded"), std::string::npos) << e;
+  // An anchor used inside itself is a cycle (fuzz_yaml found it: a stack overflow).
+  e = error_of("a: &l1 [x, *l1]\ncomponents: []\n");
+  EXPECT_NE(e.find("c.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("nested deeper than 64 levels"), std::string::npos) << e;
+  std::string deep = "a: ";
+  for (int i = 0; i < 100; ++i) deep += "[";
+  for (int i = 0; i < 100; ++i) deep += "]";
+  e = error_of(deep + "\ncomponents: []\n");
+  EXPECT_NE(e.find("nested deeper than 64 levels"), std::string::npos) << e;
 }

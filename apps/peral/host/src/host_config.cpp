@@ -95,13 +95,20 @@ double number(const Source& src, const YAML::Node& n, const std::string& key, co
 // The walk also bounds the tree: aliases share nodes, so a 433-byte file of ten lists of ten
 // aliases each expands to 10^9 nodes and hung `peral check` (and every later walk of the tree).
 constexpr std::size_t kMaxConfigNodes = 100000;  // the largest config in config/ has ~420
+// Nesting bound: yaml-cpp accepts an anchor used inside itself (`&l [*l]`), a cycle this walk
+// would follow until the stack overflowed (fuzz_yaml, CI 03:15); configs nest < 10 levels.
+constexpr std::size_t kMaxConfigDepth = 64;
 
 void reject_duplicate_keys(const Source& src, const YAML::Node& n, const std::string& path,
-                           std::size_t& nodes) {
+                           std::size_t& nodes, std::size_t depth = 0) {
   if (++nodes > kMaxConfigNodes)
     problem(src, n, path.empty() ? "(root)" : path,
             "more than " + std::to_string(kMaxConfigNodes) +
                 " YAML nodes with aliases expanded: refused");
+  if (depth > kMaxConfigDepth)
+    problem(src, n, path.empty() ? "(root)" : path.substr(0, 200),
+            "nested deeper than " + std::to_string(kMaxConfigDepth) +
+                " levels (or an alias used inside its own anchor): refused");
   if (n.IsMap()) {
     std::map<std::string, int> first_line;
     for (auto it = n.begin(); it != n.end(); ++it) {
@@ -114,11 +121,11 @@ void reject_duplicate_keys(const Source& src, const YAML::Node& n, const std::st
       if (!fresh)
         problem(src, it->first, at,
                 "duplicate key (first given at line " + std::to_string(pos->second) + ")");
-      reject_duplicate_keys(src, it->second, at, nodes);
+      reject_duplicate_keys(src, it->second, at, nodes, depth + 1);
     }
   } else if (n.IsSequence()) {
     for (std::size_t i = 0; i < n.size(); ++i)
-      reject_duplicate_keys(src, n[i], path + "[" + std::to_string(i) + "]", nodes);
+      reject_duplicate_keys(src, n[i], path + "[" + std::to_string(i) + "]", nodes, depth + 1);
   }
 }
 
