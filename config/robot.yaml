@@ -12,7 +12,7 @@ host:
 components:
   - name: mid360
     type: mid360
-    params: {bind_ip: 0.0.0.0}
+    params: {bind_ip: 0.0.0.0}   # sensor_ip: the Mid-360's address, to hear no one else
   - name: ingest
     type: lidar_ingest
   - name: odometry

@@ -5,7 +5,8 @@ add_library(peral_lidar_ingest_core STATIC
   core/src/mount_derotator.cpp
   core/src/livox_packet.cpp
   core/src/livox_frame_assembler.cpp
-  core/src/packet_sequence.cpp)
+  core/src/packet_sequence.cpp
+  core/src/source_lock.cpp)
 add_library(peral::lidar_ingest_core ALIAS peral_lidar_ingest_core)
 target_include_directories(peral_lidar_ingest_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 peral_warnings(peral_lidar_ingest_core)

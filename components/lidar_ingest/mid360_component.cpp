@@ -10,6 +10,7 @@
 #include "peral/convert.hpp"
 #include "peral/lidar_ingest/livox_frame_assembler.hpp"
 #include "peral/lidar_ingest/livox_packet.hpp"
+#include "peral/lidar_ingest/source_lock.hpp"
 #include "peral/lidar_ingest/udp_socket.hpp"
 #include "peral/msgs.hpp"
 #include "peral/pointcloud.hpp"
@@ -21,6 +22,13 @@ class Mid360Component : public Component {
   void configure(Context& ctx) override {
     ctx_ = &ctx;
     ctx.param("bind_ip", bind_ip_, "Local IPv4 address to receive on (0.0.0.0: all)");
+    ctx.param("sensor_ip", sensor_ip_,
+              "IPv4 address the sensor sends from; datagrams from other senders are refused "
+              "(counted). Empty: lock onto the first sender of each stream");
+    ctx.param("relock_after", relock_after_,
+              "Silence of the locked sender after which another sender may take the stream over "
+              "(sensor replaced or rebooted onto a new port)",
+              "s", Range::closed(0.01, 3600));
     ctx.param("point_port", point_port_, "Host port of the point-cloud stream", "UDP port",
               Range::closed(0, 65535));
     ctx.param("imu_port", imu_port_, "Host port of the IMU stream (0: no IMU)", "UDP port",
@@ -50,6 +58,14 @@ class Mid360Component : public Component {
     ctx.param("imu_topic", imu_topic_, "Output IMU topic");
     if (!(max_clock_jump_ > frame_period_ && max_clock_jump_ <= 3600))
       ctx.fail_param("max_clock_jump", "must be in (frame_period, 3600] s");
+    SourceLockConfig lock;
+    lock.relock_after = relock_after_;
+    if (!sensor_ip_.empty()) {
+      lock.sensor_ip = parse_ipv4(sensor_ip_);
+      if (!lock.sensor_ip) ctx.fail_param("sensor_ip", "not a dotted IPv4 address");
+    }
+    points_src_ = SourceLock(lock);
+    imu_src_ = SourceLock(lock);
     assembler_ = LivoxFrameAssembler({frame_period_, static_cast<std::size_t>(max_frame_points_),
                                       max_frame_open_, max_clock_jump_});
     cloud_pub_ = ctx.publish<sensor_msgs::msg::PointCloud2>(points_topic_, Qos::sensor());
@@ -85,7 +101,12 @@ class Mid360Component : public Component {
 
   void poll() {
     const std::int64_t now = ctx_->now().ns;
-    for (int i = 0; i < 4096 && points_sock_.receive(buf_); ++i) {
+    for (int i = 0; i < 4096 && points_sock_.receive(buf_, &from_.ip, &from_.port); ++i) {
+      if (!points_src_.accept(from_, now)) continue;
+      if (points_src_.stats().changes > points_changes_) {
+        points_changes_ = points_src_.stats().changes;
+        assembler_.new_sender();
+      }
       const LivoxPacket p = livox::parse(buf_.data(), buf_.size(), check_crc_);
       if (!p.ok) {
         ++count_["bad_packet_" + p.why];
@@ -98,7 +119,8 @@ class Mid360Component : public Component {
       for (auto& f : assembler_.add(p, now)) publish_frame(f);
     }
     if (auto f = assembler_.tick(now)) publish_frame(*f);
-    for (int i = 0; i < 1024 && imu_sock_.receive(buf_); ++i) {
+    for (int i = 0; i < 1024 && imu_sock_.receive(buf_, &from_.ip, &from_.port); ++i) {
+      if (!imu_src_.accept(from_, now)) continue;
       const LivoxPacket p = livox::parse(buf_.data(), buf_.size(), check_crc_);
       if (!p.ok || p.header.data_type != livox::kImu) {
         ++count_[p.ok ? "bad_packet_not_imu" : "bad_packet_" + p.why];
@@ -156,7 +178,9 @@ class Mid360Component : public Component {
         {"clock_jumps", double(a.clock_jumps)},
         {"outlier_packets", double(a.outlier_packets)},
         {"time_type_changes", double(a.time_type_changes)},
-        {"stale_frames", double(a.stale_frames)}};
+        {"stale_frames", double(a.stale_frames)},
+        {"foreign_packets", double(points_src_.stats().refused + imu_src_.stats().refused)},
+        {"source_changes", double(points_src_.stats().changes + imu_src_.stats().changes)}};
     // Warn on anything outside bytes did to us; say which, so "ok" means ok.
     std::vector<std::string> why;
     if (q.lost > last_.lost) why.push_back("packets lost");
@@ -172,6 +196,16 @@ class Mid360Component : public Component {
       if (k.rfind("bad_packet", 0) == 0 || k == "imu_time_outliers") bad += v;
     }
     if (bad > last_bad_) why.push_back("bad packets");
+    for (auto* l : {&points_src_, &imu_src_}) {
+      auto& last = l == &points_src_ ? last_refused_points_ : last_refused_imu_;
+      if (l->stats().refused > last) {
+        std::string m = "packets from another sender refused (";
+        m += l->last_refused()->str();
+        if (l->locked()) m.append(", stream locked on ").append(l->locked()->str());
+        why.push_back(m + ")");
+      }
+      last = l->stats().refused;
+    }
     last_ = q, last_late_ = a.late_points, last_overflow_ = a.overflow_points, last_bad_ = bad;
     last_clock_ = a.clock_jumps + a.outlier_packets + a.time_type_changes;
     last_packets_ = a.packets, last_frames_ = a.frames;
@@ -185,7 +219,11 @@ class Mid360Component : public Component {
 
   Context* ctx_{nullptr};
   std::string bind_ip_{"0.0.0.0"}, frame_id_{"lidar"}, time_source_{"host"};
-  std::string points_topic_{"lidar/raw"}, imu_topic_{"imu"};
+  std::string points_topic_{"lidar/raw"}, imu_topic_{"imu"}, sensor_ip_;
+  double relock_after_{2.0};
+  SourceLock points_src_, imu_src_;  ///< one sender per stream (source_lock.hpp)
+  UdpSource from_;
+  std::uint64_t last_refused_points_{0}, last_refused_imu_{0}, points_changes_{0};
   int point_port_{56301}, imu_port_{56401};
   double frame_period_{0.1}, poll_period_{0.002}, acc_scale_{9.80665};
   bool check_crc_{true};

@@ -34,7 +34,7 @@ void pump(peral::testing::Harness& h, Pred done, double max_wall_s = 20.0) {
 }
 
 int test_port(int slot) {
-  return 42000 + static_cast<int>(::getpid() % 1000) * 8 + slot * 2;
+  return 42000 + static_cast<int>(::getpid() % 1000) * 12 + slot * 2;  // slots 0..5
 }
 
 std::vector<std::uint8_t> point_packet(std::uint64_t t_ns, std::uint16_t cnt,
@@ -139,6 +139,61 @@ TEST(Mid360Hostile, FloodWithOneTimestampKeepsFramesBounded) {
   EXPECT_GT(d.last("overflow_points"), 250000);
   EXPECT_NE(d.diag.front().msg->text().find("points dropped"), std::string::npos)
       << d.diag.front().msg->text();
+}
+
+// A second sender on the same port (another sensor, a replay tool, a second soak on this
+// machine) would interleave its udp_cnt and stamps with the sensor's: 100k "lost" packets and
+// late points. The stream locks onto the first sender and refuses the rest, counted and named.
+TEST(Mid360Hostile, ASecondSenderIsRefusedAndDoesNotCorruptTheStream) {
+  Driver d(4, "relock_after: 0.5");
+  lidar_ingest::UdpSocket other;
+  std::string why;
+  ASSERT_TRUE(other.bind("127.0.0.1", 0, &why)) << why;
+  for (std::uint16_t k = 0; k < 60; ++k) {
+    d.send(point_packet(3'000'000'000ULL + k * 5'000'000ULL, k));
+    ASSERT_TRUE(other.send_to("127.0.0.1", static_cast<std::uint16_t>(d.port),
+                              point_packet(900'000'000'000ULL + k * 5'000'000ULL,
+                                           static_cast<std::uint16_t>(30'000 + 7 * k))));
+  }
+  pump(d.h, [&] { return d.last("foreign_packets") >= 60 && d.clouds.size() >= 2; });
+  EXPECT_EQ(d.last("foreign_packets"), 60);
+  EXPECT_EQ(d.last("packets"), 60);
+  EXPECT_EQ(d.last("lost_packets"), 0);
+  EXPECT_EQ(d.last("reordered_packets"), 0);
+  EXPECT_EQ(d.last("late_points"), 0);
+  EXPECT_EQ(d.last("clock_jumps") + d.last("outlier_packets"), 0);
+  ASSERT_GE(d.clouds.size(), 2u);
+  EXPECT_EQ(CloudView::make(*d.clouds[0].msg)->size(), 20u * 96u);  // 3.0..3.1 s: 20 packets
+  bool named = false;
+  for (const auto& m : d.diag)
+    named |= m.msg->text().find("another sender refused (127.0.0.1:" +
+                                std::to_string(other.port())) != std::string::npos;
+  EXPECT_TRUE(named) << d.diag.back().msg->text();
+  // The first sender goes quiet for longer than relock_after: the other one takes over.
+  d.h.run_for(0.8);
+  for (std::uint16_t k = 0; k < 30; ++k)
+    ASSERT_TRUE(other.send_to("127.0.0.1", static_cast<std::uint16_t>(d.port),
+                              point_packet(900'000'000'000ULL + k * 5'000'000ULL, k)));
+  pump(d.h, [&] { return d.last("packets") >= 90; });
+  EXPECT_EQ(d.last("packets"), 90);
+  EXPECT_EQ(d.last("source_changes"), 1);
+  EXPECT_EQ(d.last("sequence_restarts"), 1);  // its udp_cnt 0.. is a new counter, not 30 late
+  EXPECT_EQ(d.last("duplicate_packets") + d.last("lost_packets"), 0);
+}
+
+TEST(Mid360Hostile, OnlyTheConfiguredSensorIpIsHeardAndABadOneIsAParamError) {
+  {
+    Driver d(5, "sensor_ip: 127.0.0.2");  // the test sends from 127.0.0.1
+    for (std::uint16_t k = 0; k < 40; ++k)
+      d.send(point_packet(1'000'000'000ULL + k * 5'000'000ULL, k));
+    pump(d.h, [&] { return d.last("foreign_packets") >= 40; });
+    EXPECT_EQ(d.last("foreign_packets"), 40);
+    EXPECT_EQ(d.last("packets"), 0);
+    EXPECT_TRUE(d.clouds.empty());
+  }
+  peral::testing::Harness h;
+  EXPECT_THROW(h.add("mid360", "lidar", "bind_ip: 127.0.0.1\npoint_port: 0\nsensor_ip: 192.168.1"),
+               std::exception);
 }
 
 TEST(LidarIngestComponent, CleansFramesAndCountsMalformedOnes) {

@@ -11,6 +11,7 @@
 
 #include "peral/lidar_ingest/livox_frame_assembler.hpp"
 #include "peral/lidar_ingest/livox_packet.hpp"
+#include "peral/lidar_ingest/source_lock.hpp"
 #include "peral/lidar_ingest/packet_sequence.hpp"
 #include "peral/lidar_ingest/udp_socket.hpp"
 
@@ -251,4 +252,56 @@ TEST(UdpSocket, CraftedPacketsOverLoopback) {
   UdpSocket bad;
   EXPECT_FALSE(bad.bind("not-an-ip", 0, &why));
   EXPECT_NE(why.find("not-an-ip"), std::string::npos);
+}
+
+TEST(UdpSocket, ASecondBindOfTheSamePortFailsAndTheSenderIsReported) {
+  UdpSocket rx, tx, thief;
+  std::string why;
+  ASSERT_TRUE(rx.bind("127.0.0.1", 0, &why)) << why;
+  // With SO_REUSEADDR the second bind succeeded and took every datagram from the first.
+  EXPECT_FALSE(thief.bind("127.0.0.1", rx.port(), &why));
+  EXPECT_NE(why.find("in use"), std::string::npos) << why;
+  ASSERT_TRUE(tx.bind("127.0.0.1", 0, &why)) << why;
+  ASSERT_TRUE(tx.send_to("127.0.0.1", rx.port(), {1, 2, 3}));
+  std::vector<std::uint8_t> buf;
+  std::uint32_t ip = 0;
+  std::uint16_t port = 0;
+  for (int spin = 0; spin < 400 && !rx.receive(buf, &ip, &port); ++spin)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(buf.size(), 3u);
+  EXPECT_EQ(ip, 0x7f000001u);
+  EXPECT_EQ(port, tx.port());
+}
+
+TEST(SourceLock, LocksOntoTheFirstSenderAndRelocksOnlyAfterSilence) {
+  SourceLock l({std::nullopt, 2.0});
+  const UdpSource a{0x7f000001, 4000}, b{0x7f000001, 4001};
+  EXPECT_TRUE(l.accept(a, 0));
+  EXPECT_FALSE(l.accept(b, 1'000'000'000));  // same host, other port: another sender
+  EXPECT_TRUE(l.accept(a, 1'500'000'000));
+  EXPECT_FALSE(l.accept(b, 3'400'000'000));  // a silent for 1.9 s: not yet
+  EXPECT_TRUE(l.accept(b, 3'600'000'000));   // 2.1 s: b takes over
+  EXPECT_FALSE(l.accept(a, 3'700'000'000));
+  EXPECT_EQ(l.stats().accepted, 3u);
+  EXPECT_EQ(l.stats().refused, 3u);
+  EXPECT_EQ(l.stats().changes, 1u);
+  ASSERT_TRUE(l.locked() && l.last_refused());
+  EXPECT_EQ(l.locked()->str(), "127.0.0.1:4001");
+  EXPECT_EQ(l.last_refused()->str(), "127.0.0.1:4000");
+}
+
+TEST(SourceLock, AConfiguredSensorIpIsTheOnlyOneEverAccepted) {
+  const auto ip = parse_ipv4("192.168.1.157");
+  ASSERT_TRUE(ip);
+  EXPECT_EQ(*ip, 0xc0a8019du);
+  SourceLock l({ip, 2.0});
+  EXPECT_FALSE(l.accept({0x7f000001, 56300}, 0));  // nothing locked yet, still refused
+  EXPECT_TRUE(l.accept({*ip, 56300}, 1));
+  EXPECT_FALSE(l.accept({0xc0a8019e, 56300}, 10'000'000'000));  // silence does not let it in
+  EXPECT_TRUE(l.accept({*ip, 56301}, 10'000'000'001));          // the sensor on a new port does
+  EXPECT_EQ(l.stats().changes, 1u);
+  for (const char* bad :
+       {"", "1.2.3", "1.2.3.4.5", "256.1.1.1", "1.2.3.x", "01234.1.1.1", " 1.2.3.4", "1..2.3"})
+    EXPECT_FALSE(parse_ipv4(bad)) << bad;
+  EXPECT_EQ(parse_ipv4("0.0.0.0"), 0u);
 }

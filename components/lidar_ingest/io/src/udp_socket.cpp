@@ -39,8 +39,8 @@ bool UdpSocket::bind(const std::string& ip, std::uint16_t port, std::string* why
     if (why) *why = std::string("socket: ") + std::strerror(errno);
     return false;
   }
-  int one = 1;
-  ::setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
+  // No SO_REUSEADDR: on a UDP socket it lets a second process bind the same port and share
+  // (or take) the datagrams, which on one machine silently mixed two soaks' sensor streams.
   int rcvbuf = 8 << 20;  // a 10 Hz Mid-360 bursts ~2 MB/s; keep a few frames of slack
   ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof(rcvbuf));
   ::fcntl(fd_, F_SETFL, ::fcntl(fd_, F_GETFL, 0) | O_NONBLOCK);
@@ -63,14 +63,20 @@ bool UdpSocket::bind(const std::string& ip, std::uint16_t port, std::string* why
   return true;
 }
 
-bool UdpSocket::receive(std::vector<std::uint8_t>& buf) {
+bool UdpSocket::receive(std::vector<std::uint8_t>& buf, std::uint32_t* from_ip,
+                        std::uint16_t* from_port) {
   if (fd_ < 0) return false;
   buf.resize(65536);
-  const ssize_t n = ::recv(fd_, buf.data(), buf.size(), MSG_DONTWAIT);
+  sockaddr_in src{};
+  socklen_t len = sizeof(src);
+  const ssize_t n = ::recvfrom(fd_, buf.data(), buf.size(), MSG_DONTWAIT,
+                               reinterpret_cast<sockaddr*>(&src), &len);
   if (n < 0) {
     buf.clear();
     return false;
   }
+  if (from_ip) *from_ip = ntohl(src.sin_addr.s_addr);
+  if (from_port) *from_port = ntohs(src.sin_port);
   buf.resize(static_cast<std::size_t>(n));
   return true;
 }

@@ -49,6 +49,8 @@ class LivoxFrameAssembler {
   explicit LivoxFrameAssembler(double period_s) : LivoxFrameAssembler(AssemblerConfig{period_s}) {}
   /// Add a parsed point packet received at host time `host_ns`; returns the frames it completes.
   std::vector<AssembledFrame> add(const LivoxPacket& p, std::int64_t host_ns = 0);
+  /// Another sender took the stream over (source_lock.hpp): its udp_cnt starts afresh.
+  void new_sender() { seq_.restart(); }
   /// Emit the open frame when it has outlived its window by max_open at host time `host_ns`.
   std::optional<AssembledFrame> tick(std::int64_t host_ns);
   /// Emit the partial frame (on shutdown).

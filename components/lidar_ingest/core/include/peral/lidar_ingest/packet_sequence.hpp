@@ -19,6 +19,11 @@ class PacketSequence {
   static constexpr int kWindow = 1024;
   enum class Kind { First, InOrder, Gap, Late, Duplicate, Restart };
   Kind add(std::uint16_t seq);
+  /// A new sender took the stream over: its counter is unrelated to the last one (a restart).
+  void restart() {
+    ++st_.restarts;
+    last_.reset();
+  }
   const SequenceStats& stats() const { return st_; }
 
  private:
