@@ -1,11 +1,13 @@
 // record / play: MCAP recordings of a live system (over DDS) and their playback into a host.
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "commands.hpp"
@@ -41,6 +43,16 @@ struct PlayArgs {
   SecureArgs secure;
 };
 
+// A number for a table cell: fixed with `decimals` below 1e6, else 3 significant digits (1.00e+09).
+std::string compact(double v, int decimals) {
+  std::ostringstream o;
+  if (std::abs(v) < 1e6)
+    o << std::fixed << std::setprecision(decimals) << v;
+  else
+    o << std::scientific << std::setprecision(2) << v;
+  return o.str();
+}
+
 // `peral play FILE --info`: per topic the messages, megabytes and rate over the recording's span
 // (log_time), and the file's size per minute; read front to back like a stream reader, so a
 // killed recorder's file is summarised up to its last whole chunk.
@@ -73,29 +85,45 @@ int info(const std::string& file) {
   const auto& st = r.status();
   std::cout << file << ": " << std::fixed << std::setprecision(2) << mb << " MB, " << total
             << " messages over " << span << " s";
-  if (span > 0) std::cout << " (" << mb / span * 60.0 << " MB per minute)";
+  if (span > 0) std::cout << " (" << compact(mb / span * 60.0, 2) << " MB per minute)";
   std::cout << "; "
             << (st.state == recording::McapReadStatus::State::Complete    ? "complete"
                 : st.state == recording::McapReadStatus::State::Truncated ? "truncated: " + st.error
                                                                           : "error: " + st.error)
             << "\n";
-  std::cout << std::left << std::setw(24) << "topic" << std::setw(34) << "type" << std::right
-            << std::setw(10) << "messages" << std::setw(10) << "MB" << std::setw(10) << "kB/msg"
-            << std::setw(11) << "rate [Hz]"
-            << "\n";
+  // Columns as wide as their widest cell: a file's names and rates come from outside (a
+  // recording stamped 1 ns apart reads 1e9 Hz), and a cell wider than its column would run into
+  // the next one.
+  struct Row {
+    std::string topic, type, messages, mb, kb, rate;
+  };
+  std::vector<Row> rows{{"topic", "type", "messages", "MB", "kB/msg", "rate [Hz]"}};
   for (const auto& [id, t] : per) {
     auto ch = r.channels().find(id);
-    std::string topic = ch != r.channels().end() ? ch->second.topic : "?";
-    std::string type = "?";
+    Row row;
+    row.topic = ch != r.channels().end() ? ch->second.topic : "?";
+    row.type = "?";
     if (ch != r.channels().end())
       if (auto s = r.schemas().find(ch->second.schema_id); s != r.schemas().end())
-        type = s->second.name;
+        row.type = s->second.name;
     const double tspan = 1e-9 * double(t.last - t.first);
-    std::cout << std::left << std::setw(24) << topic << std::setw(34) << type << std::right
-              << std::setw(10) << t.messages << std::setw(10) << std::setprecision(2)
-              << 1e-6 * double(t.bytes) << std::setw(10) << std::setprecision(1)
-              << 1e-3 * double(t.bytes) / double(t.messages) << std::setw(11)
-              << std::setprecision(2) << (tspan > 0 ? double(t.messages - 1) / tspan : 0.0) << "\n";
+    row.messages = std::to_string(t.messages);
+    row.mb = compact(1e-6 * double(t.bytes), 2);
+    row.kb = compact(1e-3 * double(t.bytes) / double(t.messages), 1);
+    row.rate = compact(tspan > 0 ? double(t.messages - 1) / tspan : 0.0, 2);
+    rows.push_back(std::move(row));
+  }
+  std::size_t w[6] = {0, 0, 0, 0, 0, 0};
+  for (const auto& row : rows) {
+    const std::string* c[6] = {&row.topic, &row.type, &row.messages, &row.mb, &row.kb, &row.rate};
+    for (int i = 0; i < 6; ++i) w[i] = std::max(w[i], c[i]->size());
+  }
+  for (const auto& row : rows) {
+    const auto col = [](std::size_t n) { return static_cast<int>(n); };
+    std::cout << std::left << std::setw(col(w[0] + 2)) << row.topic << std::setw(col(w[1] + 2))
+              << row.type << std::right << std::setw(col(w[2])) << row.messages
+              << std::setw(col(w[3] + 2)) << row.mb << std::setw(col(w[4] + 2)) << row.kb
+              << std::setw(col(w[5] + 2)) << row.rate << "\n";
   }
   return st.state == recording::McapReadStatus::State::Error ? 1 : 0;
 }

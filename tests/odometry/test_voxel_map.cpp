@@ -170,6 +170,10 @@ TEST(VoxelDownsample, PointsWithoutAVoxelAreDroppedAndCounted) {
   EXPECT_EQ(ds.refused(), 4u);
   ds.apply(pts, keep);
   EXPECT_EQ(ds.refused(), 8u);
+  VoxelDownsample off(0.0);  // no downsampling: every finite point, even 1e30 m, but no NaN/inf
+  off.apply(pts, keep);
+  EXPECT_EQ(keep, (std::vector<std::uint32_t>{0, 2, 3, 5}));
+  EXPECT_EQ(off.refused(), 2u);
 }
 
 namespace {

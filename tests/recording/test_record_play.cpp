@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "peral/recording/mcap_reader.hpp"
@@ -359,4 +360,40 @@ TEST_F(Recording, WallClockRecordingReplaysIntoLockstepOdometryAndMapping) {
                           "stationary IMU interval"),
             std::string::npos)
       << late_log;
+}
+
+// A file's topic names and stamps come from outside: 1 ns apart the rate is 1e9 Hz and a topic
+// name can be longer than any fixed column. `--info` keeps every row aligned with its header.
+TEST_F(Recording, InfoKeepsColumnsAlignedForExtremeRatesAndLongNames) {
+  const fs::path f = kDir / "extreme.mcap";
+  McapWriter w;
+  std::string err;
+  ASSERT_TRUE(w.open(f.string(), {}, &err)) << err;
+  const auto s = w.add_schema("std_msgs/msg/String", "ros2msg", "string data");
+  const std::string long_topic = "/" + std::string(60, 'x');
+  const auto a = w.add_channel(s, long_topic, "cdr"), b = w.add_channel(s, "/slow", "cdr");
+  const std::uint8_t payload[8] = {0, 1, 0, 0, 0, 0, 0, 0};
+  for (std::uint32_t i = 0; i < 1000; ++i) w.write(a, i, 1'000'000'000ULL + i, 0, payload, 8);
+  w.write(b, 0, 1'000'000'000ULL, 0, payload, 8);
+  w.write(b, 1, 3'000'000'000ULL, 0, payload, 8);
+  ASSERT_TRUE(w.close());
+  ASSERT_EQ(run({kPeral, "play", f.string(), "--info"}, "extreme.log"), 0);
+  std::istringstream in(slurp(kDir / "extreme.log"));
+  std::string line, header;
+  std::getline(in, line);  // the file summary
+  EXPECT_NE(line.find("1002 messages over 2.00 s"), std::string::npos) << line;
+  std::getline(in, header);
+  EXPECT_EQ(header.find("topic"), 0u) << header;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    EXPECT_EQ(line.size(), header.size()) << "\n" << header << "\n" << line;
+    if (line.find(long_topic) == 0) {
+      EXPECT_NE(line.find("1.00e+09"), std::string::npos) << line;  // 999 gaps of 1 ns
+    } else {
+      EXPECT_EQ(line.find("/slow"), 0u) << line;
+      EXPECT_NE(line.find(" 0.50"), std::string::npos) << line;
+    }
+  }
+  EXPECT_EQ(rows, 2);
 }

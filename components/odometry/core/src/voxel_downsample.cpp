@@ -13,8 +13,13 @@ inline std::size_t VoxelDownsample::slot_of(std::uint64_t key) const {
 void VoxelDownsample::apply(const std::vector<Eigen::Vector3f>& pts,
                             std::vector<std::uint32_t>& keep) {
   keep.clear();
-  if (res_ <= 0) {
-    for (std::uint32_t i = 0; i < pts.size(); ++i) keep.push_back(i);
+  if (res_ <= 0) {  // no downsampling, but a NaN is still no point
+    for (std::uint32_t i = 0; i < pts.size(); ++i) {
+      if (pts[i].allFinite())
+        keep.push_back(i);
+      else
+        ++refused_;
+    }
     return;
   }
   if (table_.empty()) table_.assign(std::size_t{1} << (64 - shift_), Slot{0, 0});

@@ -11,9 +11,9 @@ namespace peral::odometry {
 class VoxelDownsample {
  public:
   explicit VoxelDownsample(double resolution = 0.4) : res_(resolution) {}
-  /// Indices of the kept points of `pts` (in input order). resolution <= 0 keeps all; else a
-  /// point without a voxel (VoxelMap::voxel_coords: not finite, or too far) is dropped and
-  /// counted in refused().
+  /// Indices of the kept points of `pts` (in input order). resolution <= 0 keeps every finite
+  /// point; else a point without a voxel (VoxelMap::voxel_coords: not finite, or too far) is
+  /// dropped. Dropped points are counted in refused().
   void apply(const std::vector<Eigen::Vector3f>& pts, std::vector<std::uint32_t>& keep);
   double resolution() const { return res_; }
   std::size_t refused() const { return refused_; }  ///< points dropped since construction
