@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include "peral/mapping/occupancy_mapper.hpp"
+#include "peral/mapping/see_through_walker.hpp"
 #include "peral/sim/mid360_model.hpp"
 #include "synthetic_scene.hpp"
+#include "trajectory_frames.hpp"
 
 using namespace peral::mapping;
 using peral::mapping::testing::Scene;
@@ -172,4 +174,71 @@ TEST(SeeThrough, WithoutItTheBudgetedCarvingLeavesThePersonBehind) {
   EXPECT_EQ(far.person_after, far.person_before);
   EXPECT_EQ(far.late, far.seen_through);  // what the walk clears, returns did see through
   EXPECT_GT(far.seen_through, far.person_before / 2);
+}
+
+namespace {
+
+// Every ray of `pts` walked through the map's occupied voxels by the fast walk and by stepping
+// every voxel: the same seen-through keys, in the same order. Returns the rays that saw
+// something through.
+std::size_t expect_walks_equal(const OccupancyMapper& m, const std::vector<Eigen::Vector3f>& pts,
+                               const Eigen::Vector3f& o, const char* what, int frame) {
+  const auto& cfg = m.config();
+  SeeThroughWalker fast(m.occupied_index(), cfg.resolution),
+      full(m.occupied_index(), cfg.resolution, true);
+  const float margin = static_cast<float>(cfg.carve_end_margin);
+  std::vector<std::uint64_t> a, b;
+  std::size_t productive = 0, differ = 0;
+  for (const auto& p : pts) {
+    const float range = (p - o).norm();
+    const Eigen::Vector3f e = range > 12.0f ? Eigen::Vector3f(o + (p - o) * (12.0f / range)) : p;
+    a.clear(), b.clear();
+    fast.walk(o, e, margin, a);
+    full.walk(o, e, margin, b);
+    if (a != b) ++differ;
+    if (!b.empty()) ++productive;
+  }
+  EXPECT_EQ(differ, 0u) << what << " frame " << frame << ": rays whose walks differ";
+  return productive;
+}
+
+}  // namespace
+
+// The block skips of the walk are exact: on a real drive through the tactical hall (the map as
+// it is built, with seen-through clearing on) and on the person scenes, every ray reports what
+// stepping every voxel reports.
+TEST(SeeThrough, FastWalkEqualsSteppingEveryVoxelOnARealDrive) {
+  peral::mapping::testing::TrajectoryFrames drive("tactical", 1);
+  MapperConfig cfg;
+  cfg.see_through = true;
+  OccupancyMapper m(cfg);
+  std::size_t productive = 0, rays = 0;
+  for (int i = 0; i < 200; ++i) {
+    const auto& f = drive.next();
+    if (i % 20 == 19) {  // the next frame's rays against the map so far
+      productive += expect_walks_equal(m, f.pts, f.origin, "tactical", i);
+      rays += f.pts.size();
+    }
+    m.insert(f.pts, f.origin);
+  }
+  EXPECT_GT(rays, 100000u);
+  EXPECT_GT(productive, 100u);  // (the comparison saw rays that do clear something)
+}
+
+TEST(SeeThrough, FastWalkEqualsSteppingEveryVoxelOnThePersonScenes) {
+  for (const double distance : {2.0, 6.0}) {
+    Hall hall(distance);
+    Sensor sensor;
+    MapperConfig cfg;
+    cfg.see_through = true;
+    OccupancyMapper m(cfg);
+    const Eigen::Vector3f o = Sensor::origin().cast<float>();
+    std::size_t productive = 0;
+    for (int i = 0; i < 40; ++i) {
+      const auto pts = sensor.frame(i < 30 ? hall.with_person : hall.empty);
+      if (i >= 28) productive += expect_walks_equal(m, pts, o, "person", i);
+      m.insert(pts, o);
+    }
+    EXPECT_GT(productive, 50u) << distance << " m";
+  }
 }

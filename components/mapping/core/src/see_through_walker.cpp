@@ -9,57 +9,38 @@ namespace peral::mapping {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMaxVal = 32768.0;  // octomap tree_max_val: key = floor(coord / res) + 2^15
-
-// Amanatides-Woo set-up for cells of size `cell` along p(t) = o + t d, t in [t0, 1].
-struct Dda {
-  int c[3], step[3];
-  double t_max[3], t_delta[3];
-  Dda(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t0, double cell, const int lo[3],
-      const int hi[3]) {
-    for (int a = 0; a < 3; ++a) {
-      const double p = o[a] + d[a] * t0;
-      c[a] = std::clamp(static_cast<int>(std::floor(p / cell)), lo[a], hi[a]);
-      if (d[a] > 0) {
-        step[a] = 1;
-        t_max[a] = ((c[a] + 1) * cell - o[a]) / d[a];
-        t_delta[a] = cell / d[a];
-      } else if (d[a] < 0) {
-        step[a] = -1;
-        t_max[a] = (c[a] * cell - o[a]) / d[a];
-        t_delta[a] = -cell / d[a];
-      } else {
-        step[a] = 0;
-        t_max[a] = kInf;
-        t_delta[a] = kInf;
-      }
-    }
-  }
-  int axis() const {
-    return t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-  }
-};
+constexpr int B = 1 << OccupiedIndex::kShift;
+/// Widening of a segment's voxel box [voxels]: far above the rounding of the walk's t values
+/// (~1e-12 voxel), far below a voxel.
+constexpr double kEps = 1e-6;
 
 std::uint64_t pack(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
   return (std::uint64_t{x} << 32) | (std::uint64_t{y} << 16) | std::uint64_t{z};
 }
 }  // namespace
 
+/// The ray in key space: u = coord / res + 2^15 (voxel = floor(u), block = floor(u / 8)),
+/// p(t) = o + t d, t in [0, 1]; its endpoint voxel.
+struct SeeThroughWalker::Ray {
+  Eigen::Vector3d o, d;
+  std::uint32_t ex, ey, ez;
+  double at(int a, double t) const { return o[a] + d[a] * t; }
+};
+
 // Could the segment p(t0..t1) of the ray cross an occupied voxel of block `c`? Tests the block's
-// voxels inside the segment's bounding box, widened by a voxel against rounding: no bit there
-// means every voxel the ray crosses in the block is free (a ray over a floor block, above its
-// floor voxels, costs this test instead of ~8 voxel steps).
-bool SeeThroughWalker::crosses_occupied(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                                        double t0, double t1, const int c[3],
-                                        std::uint32_t block) const {
-  constexpr int B = 1 << OccupiedIndex::kShift;
+// voxels inside the segment's box (widened by kEps): every voxel the single-voxel walk visits in
+// the block over [t0, t1] lies in it, so no bit there means all of them are free (a ray over a
+// floor block, above its floor voxels, costs this test instead of ~8 voxel steps).
+bool SeeThroughWalker::crosses_occupied(const Ray& r, double t0, double t1, const int c[3],
+                                        const OccupiedIndex::Mask& m) {
   int lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
-    const double p0 = o[a] + d[a] * t0 - c[a] * B, p1 = o[a] + d[a] * t1 - c[a] * B;
-    lo[a] = std::max(0, static_cast<int>(std::floor(std::min(p0, p1))) - 1);
-    hi[a] = std::min(B - 1, static_cast<int>(std::floor(std::max(p0, p1))) + 1);
+    const double p0 = r.at(a, t0) - c[a] * B, p1 = r.at(a, t1) - c[a] * B;
+    lo[a] = std::max(0, static_cast<int>(std::floor(std::min(p0, p1) - kEps)));
+    hi[a] = std::min(B - 1, static_cast<int>(std::floor(std::max(p0, p1) + kEps)));
     if (lo[a] > hi[a]) return true;  // (rounding at a block face: walk it)
   }
-  return OccupiedIndex::any_in(index_.mask(block), lo, hi);
+  return OccupiedIndex::any_in(m, lo, hi);
 }
 
 void SeeThroughWalker::confirm() {
@@ -68,72 +49,137 @@ void SeeThroughWalker::confirm() {
   run_.clear();
 }
 
-void SeeThroughWalker::voxel(std::uint32_t x, std::uint32_t y, std::uint32_t z, bool occupied,
-                             double t_out) {
-  if (occupied)
-    run_.push_back({pack(x, y, z), t_out});
-  else if (!run_.empty())
-    confirm();  // free space behind the run: it was seen through
+// Single voxels of block `c` over [t, t_exit] (Amanatides-Woo). True when the endpoint voxel
+// was reached: what precedes it without a gap is its surface, and the walk is over.
+bool SeeThroughWalker::block_voxels(const Ray& r, double t, double t_exit, const int c[3],
+                                    const OccupiedIndex::Mask& m, std::size_t& steps) {
+  int v[3], step[3];
+  double t_max[3], t_delta[3];
+  for (int a = 0; a < 3; ++a) {
+    const int lo = c[a] * B;
+    v[a] = std::clamp(static_cast<int>(std::floor(r.at(a, t))), lo, lo + B - 1);
+    if (r.d[a] > 0) {
+      step[a] = 1;
+      t_max[a] = (v[a] + 1 - r.o[a]) / r.d[a];
+      t_delta[a] = 1 / r.d[a];
+    } else if (r.d[a] < 0) {
+      step[a] = -1;
+      t_max[a] = (v[a] - r.o[a]) / r.d[a];
+      t_delta[a] = -1 / r.d[a];
+    } else {
+      step[a] = 0;
+      t_max[a] = kInf;
+      t_delta[a] = kInf;
+    }
+  }
+  while (true) {
+    const int a =
+        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    const std::uint32_t x = static_cast<std::uint32_t>(v[0]), y = static_cast<std::uint32_t>(v[1]),
+                        z = static_cast<std::uint32_t>(v[2]);
+    ++steps;
+    if (x == r.ex && y == r.ey && z == r.ez) {
+      run_.clear();
+      return true;
+    }
+    if (OccupiedIndex::test(m, x, y, z))
+      run_.push_back({pack(x, y, z), std::min(t_max[a], t_exit)});
+    else if (!run_.empty())
+      confirm();  // free space behind the run: it was seen through
+    if (t_max[a] >= t_exit) return false;
+    v[a] += step[a];
+    if (v[a] < c[a] * B || v[a] >= (c[a] + 1) * B) return false;
+    t_max[a] += t_delta[a];
+  }
 }
 
 std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::Vector3f& end,
                                    float margin, std::vector<std::uint64_t>& out) {
-  // Key space: u = coord / res + 2^15, voxel = floor(u), block = floor(u / 8).
-  const Eigen::Vector3d o = origin.cast<double>() * inv_res_ + Eigen::Vector3d::Constant(kMaxVal);
+  Ray r;
+  r.o = origin.cast<double>() * inv_res_ + Eigen::Vector3d::Constant(kMaxVal);
   const Eigen::Vector3d e = end.cast<double>() * inv_res_ + Eigen::Vector3d::Constant(kMaxVal);
-  const Eigen::Vector3d d = e - o;
-  const double len_vox = d.norm();
-  if (!(len_vox > 0) || (o.array() < 1).any() || (o.array() > 65534).any() ||
+  r.d = e - r.o;
+  const double len_vox = r.d.norm();
+  if (!(len_vox > 0) || (r.o.array() < 1).any() || (r.o.array() > 65534).any() ||
       (e.array() < 1).any() || (e.array() > 65534).any())
     return 0;
   out_ = &out;
   run_.clear();
   t_limit_ = 1.0 - margin * inv_res_ / len_vox;
-  const std::uint32_t ex = static_cast<std::uint32_t>(std::floor(e.x())),
-                      ey = static_cast<std::uint32_t>(std::floor(e.y())),
-                      ez = static_cast<std::uint32_t>(std::floor(e.z()));
-  constexpr int B = 1 << OccupiedIndex::kShift;
-  const int blo[3] = {0, 0, 0}, bhi[3] = {65535 / B, 65535 / B, 65535 / B};
-  Dda blk(o, d, 0.0, B, blo, bhi);
+  r.ex = static_cast<std::uint32_t>(std::floor(e.x()));
+  r.ey = static_cast<std::uint32_t>(std::floor(e.y()));
+  r.ez = static_cast<std::uint32_t>(std::floor(e.z()));
+  const int ebx = static_cast<int>(r.ex) / B, eby = static_cast<int>(r.ey) / B,
+            ebz = static_cast<int>(r.ez) / B;
+  // Block walk (Amanatides-Woo over 8^3 blocks).
+  int c[3], step[3];
+  double t_max[3], t_delta[3];
+  for (int a = 0; a < 3; ++a) {
+    c[a] = std::clamp(static_cast<int>(std::floor(r.o[a] / B)), 0, 65535 / B);
+    if (r.d[a] > 0) {
+      step[a] = 1;
+      t_max[a] = ((c[a] + 1) * B - r.o[a]) / r.d[a];
+      t_delta[a] = B / r.d[a];
+    } else if (r.d[a] < 0) {
+      step[a] = -1;
+      t_max[a] = (c[a] * B - r.o[a]) / r.d[a];
+      t_delta[a] = -B / r.d[a];
+    } else {
+      step[a] = 0;
+      t_max[a] = kInf;
+      t_delta[a] = kInf;
+    }
+  }
+  static const OccupiedIndex::Mask kEmpty{};
   std::size_t steps = 0;
+  std::uint32_t chunk = ~0u, base = OccupiedIndex::kNone;
   double t = 0.0;
   while (true) {
-    const int a = blk.axis();
-    const double t_exit = std::min(blk.t_max[a], 1.0);
+    const int a =
+        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    const bool last = t_max[a] >= 1.0;
+    const double t_exit = last ? 1.0 : t_max[a];
     ++blocks_;
-    const std::uint32_t b = index_.find(blk.c[0], blk.c[1], blk.c[2]);
-    const bool holds_end =
-        int(ex) / B == blk.c[0] && int(ey) / B == blk.c[1] && int(ez) / B == blk.c[2];
-    if (!holds_end && (b == OccupiedIndex::kNone || !crosses_occupied(o, d, t, t_exit, blk.c, b))) {
-      if (!run_.empty()) confirm();  // every voxel the ray crosses in this block is free
-    } else {
-      // Single voxels inside this block, over [t, t_exit].
-      const int vlo[3] = {blk.c[0] * B, blk.c[1] * B, blk.c[2] * B};
-      const int vhi[3] = {vlo[0] + B - 1, vlo[1] + B - 1, vlo[2] + B - 1};
-      static const OccupiedIndex::Mask kEmpty{};
-      const auto& m = b == OccupiedIndex::kNone ? kEmpty : index_.mask(b);
-      Dda v(o, d, t, 1.0, vlo, vhi);
-      while (true) {
-        const int va = v.axis();
-        const double tv = std::min(v.t_max[va], t_exit);
-        const std::uint32_t x = v.c[0], y = v.c[1], z = v.c[2];
-        const bool at_end = x == ex && y == ey && z == ez;
-        ++steps;
-        if (at_end) {  // the endpoint voxel: what precedes it without a gap is its surface
-          run_.clear();
-          return steps;
-        }
-        voxel(x, y, z, OccupiedIndex::test(m, x, y, z), tv);
-        if (v.t_max[va] >= t_exit) break;
-        v.c[va] += v.step[va];
-        if (v.c[va] < vlo[va] || v.c[va] > vhi[va]) break;
-        v.t_max[va] += v.t_delta[va];
+    const auto bx = static_cast<std::uint32_t>(c[0]), by = static_cast<std::uint32_t>(c[1]),
+               bz = static_cast<std::uint32_t>(c[2]);
+    // Blocks are looked up in their 16^3-block chunk, found once per chunk the ray enters.
+    const std::uint32_t id = OccupiedIndex::chunk_id(bx, by, bz);
+    if (id != chunk) chunk = id, base = index_.chunk_base(id);
+    const std::uint32_t b =
+        base == OccupiedIndex::kNone ? OccupiedIndex::kNone : index_.block_in(base, bx, by, bz);
+    const auto& m = b == OccupiedIndex::kNone ? kEmpty : index_.mask(b);
+    const bool holds_end = c[0] == ebx && c[1] == eby && c[2] == ebz;
+    if (exhaustive_) {
+      if (block_voxels(r, t, t_exit, c, m, steps)) return steps;
+    } else if (!holds_end) {
+      if (b == OccupiedIndex::kNone || !crosses_occupied(r, t, t_exit, c, m)) {
+        if (!run_.empty()) confirm();  // every voxel the ray crosses in this block is free
+      } else if (block_voxels(r, t, t_exit, c, m, steps)) {
+        return steps;
       }
+    } else if (last && t < t_limit_ &&
+               (b == OccupiedIndex::kNone || !crosses_occupied(r, t, t_limit_, c, m))) {
+      // The endpoint's block, nothing occupied in it before t_limit: no voxel of it can be
+      // reported; a run from earlier blocks is confirmed by its first voxel (free) unless that
+      // is the endpoint voxel.
+      if (!run_.empty()) {
+        bool first_is_end = true;
+        const std::uint32_t ev[3] = {r.ex, r.ey, r.ez};
+        for (int k = 0; k < 3; ++k)
+          first_is_end = first_is_end && static_cast<std::uint32_t>(
+                                             std::clamp(static_cast<int>(std::floor(r.at(k, t))),
+                                                        c[k] * B, c[k] * B + B - 1)) == ev[k];
+        if (!first_is_end) confirm();
+      }
+      run_.clear();
+      return steps;
+    } else if (block_voxels(r, t, t_exit, c, m, steps)) {
+      return steps;
     }
-    if (blk.t_max[a] >= 1.0) break;
-    t = blk.t_max[a];
-    blk.c[a] += blk.step[a];
-    blk.t_max[a] += blk.t_delta[a];
+    if (last) break;
+    t = t_max[a];
+    c[a] += step[a];
+    t_max[a] += t_delta[a];
   }
   run_.clear();  // never reached the endpoint voxel (rounding): report nothing unconfirmed
   return steps;

@@ -76,6 +76,8 @@ class OccupancyMapper {
   const std::vector<std::uint8_t>& write_binary_data();
 
   const octomap::OcTree& tree() const { return tree_; }
+  /// The occupied voxels as the seen-through walk sees them (tests, benchmarks).
+  const OccupiedIndex& occupied_index() const { return index_; }
   /// Writing voxels through this bypasses the counts, the journal, the voxel indices and the
   /// pieces write_binary_data() reuses.
   octomap::OcTree& tree() { return tree_; }

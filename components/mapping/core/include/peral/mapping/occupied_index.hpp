@@ -29,6 +29,16 @@ class OccupiedIndex {
     return base == kNone ? kNone : cells_[base + cell_of(bx, by, bz)];
   }
   const Mask& mask(std::uint32_t block) const { return masks_[block]; }
+  /// find() in two steps, for callers that visit many blocks of one chunk (a ray): the chunk's
+  /// first cell (kNone: no block of it ever held a voxel), then the block within it.
+  static std::uint32_t chunk_id(std::uint32_t bx, std::uint32_t by, std::uint32_t bz) {
+    return chunk_key(bx, by, bz);
+  }
+  std::uint32_t chunk_base(std::uint32_t id) const { return chunk(id); }
+  std::uint32_t block_in(std::uint32_t base, std::uint32_t bx, std::uint32_t by,
+                         std::uint32_t bz) const {
+    return cells_[base + cell_of(bx, by, bz)];
+  }
   static bool test(const Mask& m, std::uint32_t x, std::uint32_t y, std::uint32_t z) {
     return (m[z & 7] >> ((y & 7) * 8 + (x & 7))) & 1u;
   }
