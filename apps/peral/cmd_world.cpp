@@ -125,8 +125,18 @@ int info(const WorldArgs& a) {
     std::cout << w.ceiling_height << " m\n";
   else
     std::cout << "open\n";
-  std::cout << "  triangles " << w.mesh.size() << ", stations " << w.stations.size() << "\n"
-            << "  start [" << w.start.x << ", " << w.start.y << ", " << w.start.yaw * 180 / M_PI
+  std::cout << "  triangles " << w.mesh.size() << ", stations " << w.stations.size() << "\n";
+  try {  // what `peral world reference` would do at its defaults, and whether the budget allows it
+    const sim::ReferenceScanConfig cfg;
+    const auto p = sim::plan_reference_scan(w, cfg);
+    std::cout << "  reference scan at " << cfg.resolution << " m: " << p.stations.size()
+              << " stations, " << p.rays << " rays (budget " << cfg.max_rays << "), ~"
+              << p.survey_points_est << " survey points (budget " << cfg.max_survey_points
+              << "), " << p.surface_m2 << " m^2 of surface\n";
+  } catch (const std::exception& e) {
+    std::cout << "  reference scan at the defaults: refused: " << e.what() << "\n";
+  }
+  std::cout << "  start [" << w.start.x << ", " << w.start.y << ", " << w.start.yaw * 180 / M_PI
             << " deg]\n";
   for (const auto& r : w.ramps)
     std::cout << "  ramp at [" << r.foot.x << ", " << r.foot.y << "] " << r.angle * 180 / M_PI

@@ -57,6 +57,47 @@ TEST(ReferenceScan, WorldWithoutStationsIsAnErrorUnlessATripodFits) {
   EXPECT_EQ(make_reference_scan(w, cfg, 1).stations.size(), 1u);  // one grid station in the open
 }
 
+// A world file is outside input: its size must not decide whether the machine survives. Over a
+// budget the scan stops before casting, naming the file, the numbers and what to change.
+TEST(ReferenceScan, AWorldTooLargeForTheBudgetIsRefusedBeforeAnyRayIsCast) {
+  const auto world = [](const std::string& half) {
+    return World::parse("name: big\nfloor: {x: [-" + half + ", " + half + "], y: [-" + half + ", " +
+                            half + "]}\nceiling: 3\nboundary_walls: {height: 3, thickness: 0.15}\n",
+                        "big.yaml", ".");
+  };
+  const ReferenceScanConfig cfg;  // resolution 0.05, 4 m station grid
+  const auto refused_with = [](const World& w, const ReferenceScanConfig& c,
+                               const std::string& what) {
+    try {
+      (void)plan_reference_scan(w, c);
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("big.yaml"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      return true;
+    }
+    return false;
+  };
+  const auto refused = [&](const World& w, const std::string& what) {
+    return refused_with(w, cfg, what);
+  };
+  // 100 x 100 km: 6.25e8 grid places (this cast station candidates for minutes).
+  EXPECT_TRUE(refused(world("50000"), "max_grid_stations"));
+  // 100 x 100 m (this ran out of 4 GB after 55 s): 676 stations, 4.6e9 rays; with a coarse
+  // angular step, still 2e4 m^2 of floor and ceiling at 0.0125 m.
+  EXPECT_TRUE(refused(world("50"), "max_rays"));
+  EXPECT_THROW((void)make_reference_scan(world("50"), cfg, 1), std::runtime_error);
+  auto coarse = cfg;
+  coarse.angular_step_deg = 1.0;
+  EXPECT_TRUE(refused_with(world("50"), coarse, "max_survey_points"));
+  // The shipped worlds at the default resolution are at least 3x inside every budget.
+  for (const char* name : {"lab", "corridor", "tactical"}) {
+    const auto p = plan_reference_scan(World::load(World::resolve(name)), cfg);
+    EXPECT_LT(p.rays * 3, cfg.max_rays) << name << " " << p.rays;
+    EXPECT_LT(p.survey_points_est * 3, cfg.max_survey_points) << name << " " << p.survey_points_est;
+    EXPECT_GT(p.survey_points_est, 1e5) << name;  // the estimate is of the right kind
+  }
+}
+
 TEST(ReferenceScan, LabelsHeightsAndWhatTheSurveyCannotSee) {
   // Floor points have height ~0 above the local floor, the ramp's top surface too (it is ground);
   // the floor under the lab's desks is only seen obliquely, so the survey misses some surface.

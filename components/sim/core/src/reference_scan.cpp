@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <cmath>
 #include <stdexcept>
 #include <tuple>
@@ -29,6 +30,12 @@ std::uint8_t label_of(const RayHit& h) {
   return static_cast<std::uint8_t>(h.category);
 }
 
+std::string sci(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
 bool is_ground(SurfaceKind k) {
   return k == SurfaceKind::Floor || k == SurfaceKind::Ramp;
 }
@@ -43,8 +50,15 @@ std::vector<Eigen::Vector3d> grid_stations(const World& w, RayCaster& caster,
   const double inset = 1.0;  // a surveyor keeps off the walls
   const double x0 = f.min().x() + inset, x1 = f.max().x() - inset, y0 = f.min().y() + inset,
                y1 = f.max().y() - inset;
-  const int nx = std::max(1, static_cast<int>(std::ceil((x1 - x0) / cfg.station_spacing)) + 1);
-  const int ny = std::max(1, static_cast<int>(std::ceil((y1 - y0) / cfg.station_spacing)) + 1);
+  const double gx = std::max(1.0, std::ceil((x1 - x0) / cfg.station_spacing) + 1);
+  const double gy = std::max(1.0, std::ceil((y1 - y0) / cfg.station_spacing) + 1);
+  if (gx * gy > cfg.max_grid_stations)
+    throw std::runtime_error(
+        w.source + ": the reference scan's " + sci(cfg.station_spacing) +
+        " m station grid over the floor (" + sci(f.sizes().x()) + " x " + sci(f.sizes().y()) +
+        " m) has " + sci(gx * gy) + " places, over the budget max_grid_stations " +
+        sci(cfg.max_grid_stations) + ": use a larger station spacing or a smaller world");
+  const int nx = static_cast<int>(gx), ny = static_cast<int>(gy);
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < ny; ++j) {
       const double x = nx == 1 ? 0.5 * (x0 + x1) : x0 + (x1 - x0) * i / (nx - 1);
@@ -66,6 +80,15 @@ std::vector<Eigen::Vector3d> grid_stations(const World& w, RayCaster& caster,
       if (clear) out.emplace_back(x, y, cfg.tripod_height);
     }
   return out;
+}
+
+double surface_area(const World& w) {
+  double a = 0;
+  for (const auto& t : w.mesh.triangles)
+    a += 0.5 * double((w.mesh.vertices[t[1]] - w.mesh.vertices[t[0]])
+                          .cross(w.mesh.vertices[t[2]] - w.mesh.vertices[t[0]])
+                          .norm());
+  return a;
 }
 
 struct Acc {
@@ -114,28 +137,63 @@ double surface_surveyed(const World& w, const std::vector<Eigen::Vector3f>& pts,
   return total ? static_cast<double>(covered) / static_cast<double>(total) : -1.0;
 }
 
+// 1. Stations (the world's own, plus a grid over the free floor) and the angular steps; then,
+// before a ray is cast, the scan's rays and an estimate of its survey points against the
+// budget, saying what to change. Estimate: 2 points per point_resolution^2 of surface (a
+// surface crosses more voxels than its area: tactical's reference at 0.1 holds 2,295,507 points
+// for 1085 m^2 at 0.025 m, 1.3 per voxel area, having seen 88 % of it).
+ReferenceScanPlan plan(const World& world, const ReferenceScanConfig& cfg, RayCaster& caster) {
+  if (!(cfg.resolution > 0)) throw std::runtime_error("reference scan: resolution must be > 0");
+  ReferenceScanPlan p;
+  p.point_resolution = cfg.point_resolution > 0 ? cfg.point_resolution : cfg.resolution / 4;
+  p.stations = world.stations;
+  if (cfg.auto_stations)
+    for (const auto& s : grid_stations(world, caster, cfg)) p.stations.push_back(s);
+  if (p.stations.empty())
+    throw std::runtime_error(
+        world.source + ": no 'stations' listed and no free floor for a tripod (reference scan)");
+  p.step =
+      cfg.angular_step_deg > 0 ? cfg.angular_step_deg * M_PI / 180.0 : p.point_resolution / 8.0;
+  p.n_az = static_cast<int>(std::ceil(2 * M_PI / p.step));
+  const double el0 = cfg.elev_min_deg * M_PI / 180.0, el1 = cfg.elev_max_deg * M_PI / 180.0;
+  p.n_el = static_cast<int>(std::ceil((el1 - el0) / p.step)) + 1;
+  p.rays = double(p.stations.size()) * double(p.n_az) * double(p.n_el);
+  p.surface_m2 = surface_area(world);
+  p.survey_points_est = 2 * p.surface_m2 / (p.point_resolution * p.point_resolution);
+  if (p.rays > cfg.max_rays)
+    throw std::runtime_error(world.source + ": the reference scan would cast " + sci(p.rays) +
+                             " rays from " + std::to_string(p.stations.size()) +
+                             " stations, over the budget max_rays " + sci(cfg.max_rays) +
+                             ": use a coarser resolution or angular step, fewer stations "
+                             "(larger station spacing) or a smaller world");
+  if (p.survey_points_est > cfg.max_survey_points)
+    throw std::runtime_error(
+        world.source + ": the reference scan would keep about " + sci(p.survey_points_est) +
+        " survey points (" + sci(p.surface_m2) + " m^2 of surface at " + sci(p.point_resolution) +
+        " m), over the budget max_survey_points " + sci(cfg.max_survey_points) +
+        ": use a coarser resolution or a smaller world");
+  return p;
+}
+
 }  // namespace
+
+ReferenceScanPlan plan_reference_scan(const World& world, const ReferenceScanConfig& cfg) {
+  RayCaster caster(world.mesh);
+  return plan(world, cfg, caster);
+}
 
 ReferenceScanResult make_reference_scan(const World& world, const ReferenceScanConfig& cfg,
                                         std::uint64_t seed) {
-  if (!(cfg.resolution > 0)) throw std::runtime_error("reference scan: resolution must be > 0");
   RayCaster caster(world.mesh);
+  const ReferenceScanPlan pl = plan(world, cfg, caster);
   Rng rng(seed);
   ReferenceScanResult res;
   res.resolution = cfg.resolution;
-  res.point_resolution = cfg.point_resolution > 0 ? cfg.point_resolution : cfg.resolution / 4;
-  // 1. Stations: the world's own, plus a grid over the free floor.
-  res.stations = world.stations;
-  if (cfg.auto_stations)
-    for (const auto& s : grid_stations(world, caster, cfg)) res.stations.push_back(s);
-  if (res.stations.empty())
-    throw std::runtime_error(
-        world.source + ": no 'stations' listed and no free floor for a tripod (reference scan)");
-  const double step =
-      cfg.angular_step_deg > 0 ? cfg.angular_step_deg * M_PI / 180.0 : res.point_resolution / 8.0;
-  const int n_az = static_cast<int>(std::ceil(2 * M_PI / step));
+  res.point_resolution = pl.point_resolution;
+  res.stations = pl.stations;
+  const double step = pl.step;
+  const int n_az = pl.n_az, n_el = pl.n_el;
   const double el0 = cfg.elev_min_deg * M_PI / 180.0, el1 = cfg.elev_max_deg * M_PI / 180.0;
-  const int n_el = static_cast<int>(std::ceil((el1 - el0) / step)) + 1;
   const double threshold =
       0.1 / (cfg.range_at_10pct * cfg.range_at_10pct);  // rho cos / r^2 at the limit
 

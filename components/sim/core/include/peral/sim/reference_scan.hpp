@@ -37,6 +37,12 @@ struct ReferenceScanConfig {
   double tripod_height{1.5};      ///< [m] scanner head above the floor at grid stations
   double station_clearance{0.4};  ///< [m] free radius a tripod needs around it
   bool surface_coverage{true};    ///< sample the world's surfaces and report the share surveyed
+  // Size budget, checked before the scan starts (a world file is outside input: a 100 x 100 m
+  // floor at resolution 0.05 ran out of 4 GB after 55 s, a 100 x 100 km one cast grid stations
+  // for minutes). Defaults: >= 3x what the shipped worlds need at resolution 0.05.
+  double max_grid_stations{1e5};  ///< [stations] grid candidates (floor area / spacing^2)
+  double max_rays{2e9};           ///< [rays] stations x azimuth steps x elevation steps
+  double max_survey_points{5e7};  ///< [points] surface area / point_resolution^2 (~90 B each)
 };
 
 struct ReferenceScanResult {
@@ -54,7 +60,23 @@ struct ReferenceScanResult {
       -1.0};  ///< share of the world's surface area within one voxel of a survey point
 };
 
-/// Throws std::runtime_error when there is no station (none listed and none placeable).
+/// What a scan would do, found without casting a survey ray: its stations and steps, the rays,
+/// and an estimate of the survey points (2 x surface area / point_resolution^2).
+struct ReferenceScanPlan {
+  std::vector<Eigen::Vector3d> stations;
+  double point_resolution{0};  ///< [m]
+  double step{0};              ///< [rad] azimuth and elevation step
+  int n_az{0}, n_el{0};
+  double rays{0};               ///< stations x n_az x n_el
+  double surface_m2{0};         ///< [m^2] the world's triangle area
+  double survey_points_est{0};  ///< 2 x surface_m2 / point_resolution^2
+};
+/// Throws std::runtime_error (naming the world file, the numbers and what to change) when there
+/// is no station or the scan is over a budget of `cfg`.
+ReferenceScanPlan plan_reference_scan(const World& world, const ReferenceScanConfig& cfg);
+
+/// Throws std::runtime_error when there is no station (none listed and none placeable) or the
+/// scan is over a budget (plan_reference_scan).
 ReferenceScanResult make_reference_scan(const World& world, const ReferenceScanConfig& cfg,
                                         std::uint64_t seed);
 /// Binary PCD (FIELDS x y z, float32), peral::util's one writer (atomic). False with `why` on I/O
