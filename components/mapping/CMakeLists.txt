@@ -7,6 +7,7 @@ add_library(peral_mapping_core STATIC
   core/src/completeness_tracker.cpp
   core/src/occupied_index.cpp
   core/src/see_through_walker.cpp
+  core/src/see_through_bound.cpp
   core/src/map_files.cpp
   core/src/body_shape.cpp
   core/src/ground_target_detector.cpp

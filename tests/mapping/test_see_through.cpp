@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "peral/mapping/occupancy_mapper.hpp"
+#include "peral/mapping/see_through_bound.hpp"
 #include "peral/mapping/see_through_walker.hpp"
 #include "peral/sim/mid360_model.hpp"
 #include "synthetic_scene.hpp"
@@ -241,4 +242,126 @@ TEST(SeeThrough, FastWalkEqualsSteppingEveryVoxelOnThePersonScenes) {
     }
     EXPECT_GT(productive, 50u) << distance << " m";
   }
+}
+
+// The walk started at the bound, rays skipped where it says nothing can be seen through: the
+// same voxels cleared in every frame (same journal of flips) and the same map at the end as
+// walking every ray from the sensor, on a real drive (the bound rebuilt as the robot moves,
+// this frame's hits added from the journal) and on the person scenes.
+TEST(SeeThrough, BoundedWalkClearsExactlyWhatTheFullWalkClears) {
+  auto same = [](OccupancyMapper& a, OccupancyMapper& b, const std::vector<Eigen::Vector3f>& pts,
+                 const Eigen::Vector3f& o, int i, std::size_t& cleared) {
+    const auto ca = a.change_cursor(), cb = b.change_cursor();
+    const auto ra = a.insert(pts, o), rb = b.insert(pts, o);
+    ASSERT_EQ(ra.seen_through, rb.seen_through) << "frame " << i;
+    const auto ja = a.changes_since(ca), jb = b.changes_since(cb);
+    ASSERT_EQ(ja.changes.size(), jb.changes.size()) << "frame " << i;
+    for (std::size_t k = 0; k < ja.changes.size(); ++k) {
+      ASSERT_EQ(ja.changes[k].key, jb.changes[k].key) << "frame " << i;
+      ASSERT_EQ(ja.changes[k].to, jb.changes[k].to) << "frame " << i;
+    }
+    cleared += ra.seen_through;
+  };
+  MapperConfig cfg;
+  cfg.see_through = true;
+  MapperConfig ref = cfg;
+  ref.see_through_bound = false;
+  {
+    OccupancyMapper a(cfg), b(ref);
+    peral::mapping::testing::TrajectoryFrames drive("tactical", 1);
+    std::size_t cleared = 0;
+    for (int i = 0; i < 150; ++i) {
+      const auto& f = drive.next();
+      same(a, b, f.pts, f.origin, i, cleared);
+      if (HasFatalFailure()) return;
+    }
+    EXPECT_GT(cleared, 1000u);
+    EXPECT_GT(drive.distance(), 5.0);
+    EXPECT_EQ(a.write_binary_data(), b.write_binary_data());
+  }
+  for (const double distance : {2.0, 6.0}) {
+    Hall hall(distance);
+    Sensor sa;
+    OccupancyMapper a(cfg), b(ref);
+    const Eigen::Vector3f o = Sensor::origin().cast<float>();
+    std::size_t cleared = 0;
+    for (int i = 0; i < 40; ++i) {
+      const auto pts = sa.frame(i < 30 ? hall.with_person : hall.empty);
+      same(a, b, pts, o, i, cleared);
+      if (HasFatalFailure()) return;
+    }
+    EXPECT_GT(cleared, 300u) << distance << " m";
+    EXPECT_EQ(a.write_binary_data(), b.write_binary_data()) << distance << " m";
+  }
+}
+
+// The bound itself: for voxels all around the reference (across cube faces and edges, near and
+// far), rays from anywhere in the slack box through any point of a voxel enter it no closer
+// than the bound says, for the voxels of the rebuild and for those added after it.
+TEST(SeeThroughBound, NoVoxelIsEnteredBeforeTheBound) {
+  const double res = 0.05;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  const Eigen::Vector3d ref(0.31, -0.27, 0.17);
+  auto key_of = [&](const Eigen::Vector3d& p) {
+    return octomap::OcTreeKey(static_cast<octomap::key_type>(std::floor(p.x() / res) + 32768),
+                              static_cast<octomap::key_type>(std::floor(p.y() / res) + 32768),
+                              static_cast<octomap::key_type>(std::floor(p.z() / res) + 32768));
+  };
+  auto centre = [&](const octomap::OcTreeKey& k) {
+    return Eigen::Vector3d((k[0] - 32768 + 0.5) * res, (k[1] - 32768 + 0.5) * res,
+                           (k[2] - 32768 + 0.5) * res);
+  };
+  std::vector<octomap::OcTreeKey> before, after;
+  for (int i = 0; i < 3000; ++i) {
+    Eigen::Vector3d dir(uni(rng), uni(rng), uni(rng));
+    if (i % 3 == 0) dir[i % 2] = std::copysign(std::abs(dir[2]), dir[i % 2]);  // face edges
+    if (i % 7 == 0)
+      dir = Eigen::Vector3d(std::copysign(1.0, dir.x()), std::copysign(1.0, dir.y()),
+                            std::copysign(1.0, dir.z()));  // cube corners
+    const double r = 0.25 + 8.0 * std::abs(uni(rng));
+    (i % 4 == 0 ? after : before).push_back(key_of(ref + dir.normalized() * r));
+  }
+  OccupiedIndex index;
+  for (const auto& k : before) index.set(k, true);
+  SeeThroughBound::Config bc;
+  bc.resolution = res;
+  SeeThroughBound bound(bc);
+  bound.rebuild(index, ref);
+  for (const auto& k : after) bound.add(k);
+  std::size_t rays = 0, tight = 0;
+  for (int j = 0; j < 20; ++j) {
+    const Eigen::Vector3d o =
+        ref + Eigen::Vector3d(bc.slack * uni(rng), bc.slack * uni(rng), bc.slack_z * uni(rng));
+    ASSERT_TRUE(bound.covers(o));
+    for (const auto* keys : {&before, &after})
+      for (const auto& k : *keys) {
+        const Eigen::Vector3d c = centre(k);
+        const Eigen::Vector3d x = c + 0.5 * res * Eigen::Vector3d(uni(rng), uni(rng), uni(rng));
+        const Eigen::Vector3d u = (x - o).normalized();
+        double t0, t1;  // where the ray o + t u enters the voxel (slab test, t in metres)
+        if (!slab(o, u * 100.0, c, Eigen::Vector3d::Constant(0.5 * res), t0, t1)) continue;
+        const double entry = t0 * 100.0, lb = bound.lower_bound(o, u);
+        ++rays;
+        ASSERT_LE(lb, entry) << "voxel at " << c.transpose() << " from " << o.transpose();
+      }
+  }
+  EXPECT_GT(rays, 50000u);
+  EXPECT_FALSE(bound.covers(ref + Eigen::Vector3d(0, 0, 2 * bc.slack_z)));
+  // Not just 0: a wall 3 m away, seen head-on from within the slack box, is bounded within
+  // 10 cm of where the rays reach it.
+  OccupiedIndex wall;
+  for (double y = -1.0; y < 1.0; y += res)
+    for (double z = -1.0; z < 1.0; z += res) wall.set(key_of(Eigen::Vector3d(3.01, y, z)), true);
+  bound.rebuild(wall, ref);
+  for (int j = 0; j < 200; ++j) {
+    const Eigen::Vector3d o =
+        ref + Eigen::Vector3d(bc.slack * uni(rng), bc.slack * uni(rng), bc.slack_z * uni(rng));
+    const Eigen::Vector3d u =
+        (Eigen::Vector3d(3.0, 0.3 * uni(rng), 0.3 * uni(rng)) - o).normalized();
+    const double lb = bound.lower_bound(o, u), reach = (3.0 - o.x()) / u.x();
+    EXPECT_LE(lb, reach);
+    if (lb > reach - 0.1) ++tight;
+  }
+  EXPECT_GT(tight, 190u);
 }

@@ -35,7 +35,17 @@ void subtract(std::vector<std::uint64_t>& a, const std::vector<std::uint64_t>& b
 
 }  // namespace
 
-OccupancyMapper::OccupancyMapper(const MapperConfig& cfg) : cfg_(cfg), tree_(cfg.resolution) {
+namespace {
+SeeThroughBound::Config bound_config(const MapperConfig& cfg) {
+  SeeThroughBound::Config b;
+  b.resolution = cfg.resolution;
+  b.range = std::min(cfg.see_through_range, cfg.max_range);
+  return b;
+}
+}  // namespace
+
+OccupancyMapper::OccupancyMapper(const MapperConfig& cfg)
+    : cfg_(cfg), tree_(cfg.resolution), bound_(bound_config(cfg)) {
   tree_.setProbHit(cfg.prob_hit);
   tree_.setProbMiss(cfg.prob_miss);
   tree_.setClampingThresMin(cfg.clamp_min);
@@ -116,12 +126,25 @@ InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points,
   if (cfg_.carve && cfg_.see_through && !valid_.empty()) {
     SeeThroughWalker walker(index_, cfg_.resolution);
     const float st_r = static_cast<float>(std::min(cfg_.see_through_range, cfg_.max_range));
+    const Eigen::Vector3d od = origin.cast<double>();
+    const bool bounded = cfg_.see_through_bound;
+    if (bounded) {  // the bound must hold every voxel occupied now (this frame's hits too)
+      if (!bound_.covers(od) || bound_cursor_ < journal_base_) {
+        bound_.rebuild(index_, od);
+      } else {
+        for (std::size_t j = bound_cursor_ - journal_base_; j < journal_.size(); ++j)
+          if (journal_[j].occupied()) bound_.add(journal_[j].key);
+      }
+      bound_cursor_ = change_cursor();
+    }
     for (const auto i : valid_) {
       const Eigen::Vector3f d = points[i] - origin;
       const float range = d.norm();
       const Eigen::Vector3f e =
           range > st_r ? Eigen::Vector3f(origin + d * (st_r / range)) : points[i];
-      r.see_through_steps += walker.walk(origin, e, margin, through_);
+      const double from =
+          bounded ? bound_.lower_bound(od, (e.cast<double>() - od).normalized()) : 0.0;
+      r.see_through_steps += walker.walk(origin, e, margin, through_, from);
     }
     r.see_through_blocks = walker.blocks_visited();
     for (auto& k : through_) k = morton::encode(VoxelSet::unpack(k));

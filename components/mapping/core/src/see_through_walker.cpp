@@ -94,7 +94,7 @@ bool SeeThroughWalker::block_voxels(const Ray& r, double t, double t_exit, const
 }
 
 std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::Vector3f& end,
-                                   float margin, std::vector<std::uint64_t>& out) {
+                                   float margin, std::vector<std::uint64_t>& out, double from) {
   Ray r;
   r.o = origin.cast<double>() * inv_res_ + Eigen::Vector3d::Constant(kMaxVal);
   const Eigen::Vector3d e = end.cast<double>() * inv_res_ + Eigen::Vector3d::Constant(kMaxVal);
@@ -103,37 +103,48 @@ std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::V
   if (!(len_vox > 0) || (r.o.array() < 1).any() || (r.o.array() > 65534).any() ||
       (e.array() < 1).any() || (e.array() > 65534).any())
     return 0;
+  t_limit_ = 1.0 - margin * inv_res_ / len_vox;
+  const double t_from = exhaustive_ ? 0.0 : from * inv_res_ / len_vox;
+  if (t_from > t_limit_) return 0;  // every occupied voxel it enters is within the margin
   out_ = &out;
   run_.clear();
-  t_limit_ = 1.0 - margin * inv_res_ / len_vox;
   r.ex = static_cast<std::uint32_t>(std::floor(e.x()));
   r.ey = static_cast<std::uint32_t>(std::floor(e.y()));
   r.ez = static_cast<std::uint32_t>(std::floor(e.z()));
   const int ebx = static_cast<int>(r.ex) / B, eby = static_cast<int>(r.ey) / B,
             ebz = static_cast<int>(r.ez) / B;
-  // Block walk (Amanatides-Woo over 8^3 blocks).
-  int c[3], step[3];
-  double t_max[3], t_delta[3];
+  // Block walk (Amanatides-Woo over 8^3 blocks). The t at which the ray leaves block c on axis
+  // a is a function of c alone (not accumulated), so the state the walk is in at any t can be
+  // computed directly: that is how it starts at t_from.
+  int c[3], c0[3], step[3];
+  double t_max[3], inv_d[3];
+  auto leave = [&](int a, int ca) {
+    return step[a] == 0 ? kInf : ((ca + (step[a] > 0 ? 1 : 0)) * B - r.o[a]) * inv_d[a];
+  };
   for (int a = 0; a < 3; ++a) {
-    c[a] = std::clamp(static_cast<int>(std::floor(r.o[a] / B)), 0, 65535 / B);
-    if (r.d[a] > 0) {
-      step[a] = 1;
-      t_max[a] = ((c[a] + 1) * B - r.o[a]) / r.d[a];
-      t_delta[a] = B / r.d[a];
-    } else if (r.d[a] < 0) {
-      step[a] = -1;
-      t_max[a] = (c[a] * B - r.o[a]) / r.d[a];
-      t_delta[a] = -B / r.d[a];
-    } else {
-      step[a] = 0;
-      t_max[a] = kInf;
-      t_delta[a] = kInf;
+    c0[a] = c[a] = std::clamp(static_cast<int>(std::floor(r.o[a] / B)), 0, 65535 / B);
+    step[a] = r.d[a] > 0 ? 1 : r.d[a] < 0 ? -1 : 0;
+    inv_d[a] = step[a] == 0 ? 0.0 : 1.0 / r.d[a];
+    t_max[a] = leave(a, c[a]);
+  }
+  double t = 0.0;
+  if (t_from > 0) {
+    // The walk from the origin is, at t_from, in the block whose faces crossed so far are
+    // exactly those with leave() <= t_from on each axis; it entered it at the latest of them.
+    for (int a = 0; a < 3; ++a) {
+      if (step[a] == 0) continue;
+      int ca = std::clamp(static_cast<int>(std::floor(r.at(a, t_from) / B)), 0, 65535 / B);
+      ca = step[a] > 0 ? std::max(ca, c0[a]) : std::min(ca, c0[a]);
+      while (leave(a, ca) <= t_from) ca += step[a];
+      while (ca != c0[a] && leave(a, ca - step[a]) > t_from) ca -= step[a];
+      c[a] = ca;
+      t_max[a] = leave(a, ca);
+      if (ca != c0[a]) t = std::max(t, leave(a, ca - step[a]));
     }
   }
   static const OccupiedIndex::Mask kEmpty{};
   std::size_t steps = 0;
   std::uint32_t chunk = ~0u, base = OccupiedIndex::kNone;
-  double t = 0.0;
   while (true) {
     const int a =
         t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
@@ -179,7 +190,7 @@ std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::V
     if (last) break;
     t = t_max[a];
     c[a] += step[a];
-    t_max[a] += t_delta[a];
+    t_max[a] = leave(a, c[a]);
   }
   run_.clear();  // never reached the endpoint voxel (rounding): report nothing unconfirmed
   return steps;

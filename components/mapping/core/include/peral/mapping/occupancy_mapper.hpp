@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "peral/mapping/occupied_index.hpp"
+#include "peral/mapping/see_through_bound.hpp"
 #include "peral/mapping/voxel_change.hpp"
 
 namespace peral::mapping {
@@ -31,6 +32,10 @@ struct MapperConfig {
   /// crosses with free space between it and the ray's surface is set to one miss (free).
   bool see_through{false};
   double see_through_range{12.0};  ///< [m] rays are walked this far at most (<= max_range)
+  /// Start each walk where a per-direction lower bound says the map can first be hit
+  /// (see_through_bound.hpp) and skip the rays that cannot see anything through: the same
+  /// result as walking every ray from the sensor (tested), several times cheaper. Off: reference.
+  bool see_through_bound{true};
   double prob_hit{0.7};
   double prob_miss{0.4};
   double clamp_min{0.12};
@@ -149,7 +154,9 @@ class OccupancyMapper {
   void serial_mark(std::uint64_t code) {  // (updates come sorted: most repeats are adjacent)
     if (serial_dirty_.empty() || serial_dirty_.back() != code) serial_dirty_.push_back(code);
   }
-  OccupiedIndex index_;  ///< occupied voxels (seen-through walk, detector box queries)
+  OccupiedIndex index_;            ///< occupied voxels (seen-through walk, detector box queries)
+  SeeThroughBound bound_;          ///< where rays can first meet index_ (see_through_bound)
+  std::uint64_t bound_cursor_{0};  ///< journal cursor bound_ holds the changes up to
   /// Voxels whose log-odds sit at the upper / lower clamp: a hit / miss would change nothing.
   OccupiedIndex clamped_hit_, clamped_miss_;
   std::vector<std::uint32_t> valid_;

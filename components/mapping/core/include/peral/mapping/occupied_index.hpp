@@ -87,6 +87,20 @@ class OccupiedIndex {
       }
     }
   }
+  /// f(bx, by, bz, mask) for every block that ever held a voxel (its mask may be empty now).
+  template <class F>
+  void for_each_block(F&& f) const {
+    for (const auto& [ck, base] : chunks_) {
+      const std::uint32_t cx = (ck >> 18) << kChunkShift, cy = ((ck >> 9) & 511u) << kChunkShift,
+                          cz = (ck & 511u) << kChunkShift;
+      for (std::uint32_t cell = 0; cell < kChunkCells; ++cell) {
+        const std::uint32_t b = cells_[base + cell];
+        if (b == kNone) continue;
+        f(cx + (cell & kChunkMask), cy + ((cell >> kChunkShift) & kChunkMask),
+          cz + (cell >> (2 * kChunkShift)), masks_[b]);
+      }
+    }
+  }
   void clear();
 
  private:

@@ -29,8 +29,12 @@ class SeeThroughWalker {
   /// Append the packed keys (OcTreeKey x << 32 | y << 16 | z) of the seen-through voxels of the
   /// ray origin -> end (world coordinates) to `out`. `margin` [m] before `end` is never reported.
   /// Returns the number of single-voxel steps taken (cost).
+  /// `from` [m]: no occupied voxel is entered closer than this to the origin
+  /// (see_through_bound.hpp); the walk starts in the block the ray is in there, exactly as the
+  /// walk from the origin would be when it got there (the result is the same), and a ray that
+  /// cannot report anything (`from` past the margin) is not walked.
   std::size_t walk(const Eigen::Vector3f& origin, const Eigen::Vector3f& end, float margin,
-                   std::vector<std::uint64_t>& out);
+                   std::vector<std::uint64_t>& out, double from = 0.0);
   std::size_t blocks_visited() const { return blocks_; }  ///< 8^3 blocks entered (all walks)
 
  private:
