@@ -70,31 +70,42 @@ void SeeThroughBound::rebuild(const OccupiedIndex& index, const Eigen::Vector3d&
   ++rebuilds_;
   std::fill(depth_.begin(), depth_.end(), std::numeric_limits<float>::infinity());
   const double res = cfg_.resolution, reach = cfg_.range + cfg_.slack + 14 * res;
-  index.for_each_block(
-      [&](std::uint32_t bx, std::uint32_t by, std::uint32_t bz, const OccupiedIndex::Mask& mk) {
-        // The box of the block's occupied voxels (block-local voxel ranges from the mask bits).
-        std::uint64_t any = 0;
-        int z0 = 8, z1 = -1;
-        for (int z = 0; z < 8; ++z)
-          if (mk[std::size_t(z)]) any |= mk[std::size_t(z)], z0 = std::min(z0, z), z1 = z;
-        if (!any) return;
-        std::uint64_t cols = any;  // bit x of byte 0: some voxel with this x
-        cols |= cols >> 32, cols |= cols >> 16, cols |= cols >> 8;
-        const unsigned xs = static_cast<unsigned>(cols & 0xffu);
-        unsigned ys = 0;
-        for (int y = 0; y < 8; ++y)
-          if ((any >> (8 * y)) & 0xffu) ys |= 1u << y;
-        const int x0 = __builtin_ctz(xs), x1 = 31 - __builtin_clz(xs), y0 = __builtin_ctz(ys),
-                  y1 = 31 - __builtin_clz(ys);
-        const Eigen::Vector3d lo((double(bx * 8 + unsigned(x0)) - kMaxVal) * res,
-                                 (double(by * 8 + unsigned(y0)) - kMaxVal) * res,
-                                 (double(bz * 8 + unsigned(z0)) - kMaxVal) * res);
-        const Eigen::Vector3d hi((double(bx * 8 + unsigned(x1) + 1) - kMaxVal) * res,
-                                 (double(by * 8 + unsigned(y1) + 1) - kMaxVal) * res,
-                                 (double(bz * 8 + unsigned(z1) + 1) - kMaxVal) * res);
-        if (((lo - ref_).cwiseMax(ref_ - hi).cwiseMax(0.0)).norm() > reach) return;
-        splat(lo, hi);
-      });
+  // Each block's occupied voxels as boxes of at most box_voxels^3 voxels: the box of the
+  // occupied voxels of each part (block-local voxel ranges from the mask bits).
+  const int n = std::clamp(cfg_.box_voxels, 1, 8), parts = (8 + n - 1) / n;
+  index.for_each_block([&](std::uint32_t bx, std::uint32_t by, std::uint32_t bz,
+                           const OccupiedIndex::Mask& mk) {
+    for (int pz = 0; pz < parts; ++pz)
+      for (int py = 0; py < parts; ++py)
+        for (int px = 0; px < parts; ++px) {
+          const int xa = px * n, xb = std::min(8, xa + n), ya = py * n, yb = std::min(8, ya + n);
+          const std::uint64_t row = ((1ull << (xb - xa)) - 1) << xa;  // x bits of one y
+          std::uint64_t sel = 0;
+          for (int y = ya; y < yb; ++y) sel |= row << (8 * y);
+          std::uint64_t any = 0;
+          int z0 = 8, z1 = -1;
+          for (int z = pz * n; z < std::min(8, pz * n + n); ++z)
+            if (const std::uint64_t w = mk[std::size_t(z)] & sel)
+              any |= w, z0 = std::min(z0, z), z1 = z;
+          if (!any) continue;
+          std::uint64_t cols = any;  // bit x of byte 0: some voxel with this x
+          cols |= cols >> 32, cols |= cols >> 16, cols |= cols >> 8;
+          const unsigned xs = static_cast<unsigned>(cols & 0xffu);
+          unsigned ys = 0;
+          for (int y = ya; y < yb; ++y)
+            if ((any >> (8 * y)) & 0xffu) ys |= 1u << y;
+          const int x0 = __builtin_ctz(xs), x1 = 31 - __builtin_clz(xs), y0 = __builtin_ctz(ys),
+                    y1 = 31 - __builtin_clz(ys);
+          const Eigen::Vector3d lo((double(bx * 8 + unsigned(x0)) - kMaxVal) * res,
+                                   (double(by * 8 + unsigned(y0)) - kMaxVal) * res,
+                                   (double(bz * 8 + unsigned(z0)) - kMaxVal) * res);
+          const Eigen::Vector3d hi((double(bx * 8 + unsigned(x1) + 1) - kMaxVal) * res,
+                                   (double(by * 8 + unsigned(y1) + 1) - kMaxVal) * res,
+                                   (double(bz * 8 + unsigned(z1) + 1) - kMaxVal) * res);
+          if (((lo - ref_).cwiseMax(ref_ - hi).cwiseMax(0.0)).norm() > reach) continue;
+          splat(lo, hi);
+        }
+  });
 }
 
 void SeeThroughBound::add(const octomap::OcTreeKey& k) {

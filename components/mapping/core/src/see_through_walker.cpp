@@ -23,6 +23,8 @@ std::uint64_t pack(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
 /// p(t) = o + t d, t in [0, 1]; its endpoint voxel.
 struct SeeThroughWalker::Ray {
   Eigen::Vector3d o, d;
+  int step[3];
+  double inv_d[3];
   std::uint32_t ex, ey, ez;
   double at(int a, double t) const { return o[a] + d[a] * t; }
 };
@@ -49,28 +51,27 @@ void SeeThroughWalker::confirm() {
   run_.clear();
 }
 
-// Single voxels of block `c` over [t, t_exit] (Amanatides-Woo). True when the endpoint voxel
-// was reached: what precedes it without a gap is its surface, and the walk is over.
-bool SeeThroughWalker::block_voxels(const Ray& r, double t, double t_exit, const int c[3],
-                                    const OccupiedIndex::Mask& m, std::size_t& steps) {
-  int v[3], step[3];
-  double t_max[3], t_delta[3];
+// Single voxels of block `c` over [t, t_exit] (Amanatides-Woo), from the voxel the walk is in at
+// t_in >= t (every voxel entered before t_in is free: the bound). The t at which the ray leaves
+// voxel v on axis a is a function of v alone, so that state is computed, not walked. True when
+// the endpoint voxel was reached: what precedes it without a gap is its surface, and the walk is
+// over.
+bool SeeThroughWalker::block_voxels(const Ray& r, double t, double t_in, double t_exit,
+                                    const int c[3], const OccupiedIndex::Mask& m,
+                                    std::size_t& steps) {
+  int v[3];
+  double t_max[3];
+  auto leave = [&](int a, int va) {
+    return r.step[a] == 0 ? kInf : ((va + (r.step[a] > 0 ? 1 : 0)) - r.o[a]) * r.inv_d[a];
+  };
   for (int a = 0; a < 3; ++a) {
-    const int lo = c[a] * B;
-    v[a] = std::clamp(static_cast<int>(std::floor(r.at(a, t))), lo, lo + B - 1);
-    if (r.d[a] > 0) {
-      step[a] = 1;
-      t_max[a] = (v[a] + 1 - r.o[a]) / r.d[a];
-      t_delta[a] = 1 / r.d[a];
-    } else if (r.d[a] < 0) {
-      step[a] = -1;
-      t_max[a] = (v[a] - r.o[a]) / r.d[a];
-      t_delta[a] = -1 / r.d[a];
-    } else {
-      step[a] = 0;
-      t_max[a] = kInf;
-      t_delta[a] = kInf;
+    const int lo = c[a] * B, hi = lo + B - 1;
+    v[a] = std::clamp(static_cast<int>(std::floor(r.at(a, t))), lo, hi);
+    if (t_in > t && r.step[a] != 0) {
+      const int last = r.step[a] > 0 ? hi : lo;
+      while (v[a] != last && leave(a, v[a]) <= t_in) v[a] += r.step[a];
     }
+    t_max[a] = leave(a, v[a]);
   }
   while (true) {
     const int a =
@@ -87,9 +88,9 @@ bool SeeThroughWalker::block_voxels(const Ray& r, double t, double t_exit, const
     else if (!run_.empty())
       confirm();  // free space behind the run: it was seen through
     if (t_max[a] >= t_exit) return false;
-    v[a] += step[a];
+    v[a] += r.step[a];
     if (v[a] < c[a] * B || v[a] >= (c[a] + 1) * B) return false;
-    t_max[a] += t_delta[a];
+    t_max[a] = leave(a, v[a]);
   }
 }
 
@@ -116,15 +117,18 @@ std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::V
   // Block walk (Amanatides-Woo over 8^3 blocks). The t at which the ray leaves block c on axis
   // a is a function of c alone (not accumulated), so the state the walk is in at any t can be
   // computed directly: that is how it starts at t_from.
-  int c[3], c0[3], step[3];
-  double t_max[3], inv_d[3];
+  int c[3], c0[3];
+  const int* step = r.step;
+  double t_max[3];
   auto leave = [&](int a, int ca) {
-    return step[a] == 0 ? kInf : ((ca + (step[a] > 0 ? 1 : 0)) * B - r.o[a]) * inv_d[a];
+    return step[a] == 0 ? kInf : ((ca + (step[a] > 0 ? 1 : 0)) * B - r.o[a]) * r.inv_d[a];
   };
   for (int a = 0; a < 3; ++a) {
+    r.step[a] = r.d[a] > 0 ? 1 : r.d[a] < 0 ? -1 : 0;
+    r.inv_d[a] = r.step[a] == 0 ? 0.0 : 1.0 / r.d[a];
+  }
+  for (int a = 0; a < 3; ++a) {
     c0[a] = c[a] = std::clamp(static_cast<int>(std::floor(r.o[a] / B)), 0, 65535 / B);
-    step[a] = r.d[a] > 0 ? 1 : r.d[a] < 0 ? -1 : 0;
-    inv_d[a] = step[a] == 0 ? 0.0 : 1.0 / r.d[a];
     t_max[a] = leave(a, c[a]);
   }
   double t = 0.0;
@@ -160,19 +164,20 @@ std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::V
         base == OccupiedIndex::kNone ? OccupiedIndex::kNone : index_.block_in(base, bx, by, bz);
     const auto& m = b == OccupiedIndex::kNone ? kEmpty : index_.mask(b);
     const bool holds_end = c[0] == ebx && c[1] == eby && c[2] == ebz;
+    const double t_in = std::max(t, t_from);  // (voxels entered before t_from are free)
     if (exhaustive_) {
-      if (block_voxels(r, t, t_exit, c, m, steps)) return steps;
+      if (block_voxels(r, t, t_in, t_exit, c, m, steps)) return steps;
     } else if (!holds_end) {
-      if (b == OccupiedIndex::kNone || !crosses_occupied(r, t, t_exit, c, m)) {
+      if (b == OccupiedIndex::kNone || !crosses_occupied(r, t_in, t_exit, c, m)) {
         if (!run_.empty()) confirm();  // every voxel the ray crosses in this block is free
-      } else if (block_voxels(r, t, t_exit, c, m, steps)) {
+      } else if (block_voxels(r, t, t_in, t_exit, c, m, steps)) {
         return steps;
       }
-    } else if (last && t < t_limit_ &&
-               (b == OccupiedIndex::kNone || !crosses_occupied(r, t, t_limit_, c, m))) {
+    } else if (last && t_in < t_limit_ &&
+               (b == OccupiedIndex::kNone || !crosses_occupied(r, t_in, t_limit_, c, m))) {
       // The endpoint's block, nothing occupied in it before t_limit: no voxel of it can be
       // reported; a run from earlier blocks is confirmed by its first voxel (free) unless that
-      // is the endpoint voxel.
+      // is the endpoint voxel (a run is never pending where the walk started at the bound).
       if (!run_.empty()) {
         bool first_is_end = true;
         const std::uint32_t ev[3] = {r.ex, r.ey, r.ez};
@@ -184,7 +189,7 @@ std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::V
       }
       run_.clear();
       return steps;
-    } else if (block_voxels(r, t, t_exit, c, m, steps)) {
+    } else if (block_voxels(r, t, t_in, t_exit, c, m, steps)) {
       return steps;
     }
     if (last) break;

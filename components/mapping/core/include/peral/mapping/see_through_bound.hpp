@@ -30,10 +30,15 @@ class SeeThroughBound {
  public:
   struct Config {
     double resolution{0.05};  ///< [m] voxel size of the index
-    double slack{0.15};       ///< [m] the sensor may move this far from R in x and y ...
+    double slack{0.1};        ///< [m] the sensor may move this far from R in x and y ...
     double slack_z{0.04};     ///< [m] ... and this far in z before a rebuild (the floor is near)
     double range{12.0};       ///< [m] rays are at most this long: farther blocks are left out
     int bins{128};            ///< per cube face edge (0.9 deg at a face's centre)
+    /// Voxels are splatted as boxes of up to this many per axis (the box of a block's occupied
+    /// voxels in each 4^3 part). Measured on the tactical drive (BM_TrajectoryRun/2/60): 8 / 4 /
+    /// 2 -> rebuilds of 0.6 / 2.2 / 7.1 ms, slack 0.06-0.25 m and 64-128 bins all within 7.5-8.5
+    /// ms per frame; 4, 0.1 m, 128 the best.
+    int box_voxels{4};
   };
   explicit SeeThroughBound(const Config& cfg);
 

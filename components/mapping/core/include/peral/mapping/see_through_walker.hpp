@@ -44,7 +44,7 @@ class SeeThroughWalker {
   };
   struct Ray;
   void confirm();
-  bool block_voxels(const Ray& r, double t, double t_exit, const int c[3],
+  bool block_voxels(const Ray& r, double t, double t_in, double t_exit, const int c[3],
                     const OccupiedIndex::Mask& m, std::size_t& steps);
   static bool crosses_occupied(const Ray& r, double t0, double t1, const int c[3],
                                const OccupiedIndex::Mask& m);
