@@ -20,11 +20,6 @@ constexpr int kU[3] = {1, 0, 0}, kV[3] = {2, 2, 1};
 SeeThroughBound::SeeThroughBound(const Config& cfg)
     : cfg_(cfg), depth_(std::size_t{6} * std::size_t(cfg.bins) * std::size_t(cfg.bins), 0.0f) {}
 
-int SeeThroughBound::bin(double c) const {
-  const double b = std::floor((c + 1.0) * 0.5 * cfg_.bins);
-  return static_cast<int>(std::clamp(b, 0.0, double(cfg_.bins - 1)));
-}
-
 void SeeThroughBound::splat(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   // Distance from R to the box itself; the directions, of the box grown by the slack.
   const Eigen::Vector3d l = lo - ref_, h = hi - ref_;

@@ -13,6 +13,11 @@ constexpr int B = 1 << OccupiedIndex::kShift;
 /// Widening of a segment's voxel box [voxels]: far above the rounding of the walk's t values
 /// (~1e-12 voxel), far below a voxel.
 constexpr double kEps = 1e-6;
+/// floor() of a coordinate in key space, where coordinates are >= 1 (checked per ray): the
+/// truncation is the floor, and far cheaper than std::floor without SSE4.1.
+int floor_pos(double x) {
+  return static_cast<int>(x);
+}
 
 std::uint64_t pack(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
   return (std::uint64_t{x} << 32) | (std::uint64_t{y} << 16) | std::uint64_t{z};
@@ -38,8 +43,10 @@ bool SeeThroughWalker::crosses_occupied(const Ray& r, double t0, double t1, cons
   int lo[3], hi[3];
   for (int a = 0; a < 3; ++a) {
     const double p0 = r.at(a, t0) - c[a] * B, p1 = r.at(a, t1) - c[a] * B;
-    lo[a] = std::max(0, static_cast<int>(std::floor(std::min(p0, p1) - kEps)));
-    hi[a] = std::min(B - 1, static_cast<int>(std::floor(std::max(p0, p1) + kEps)));
+    // (Block-local: may be a rounding below 0, where truncation rounds up to 0: the box only
+    // grows, and the voxels the walk visits are clamped into the block.)
+    lo[a] = std::max(0, static_cast<int>(std::min(p0, p1) - kEps));
+    hi[a] = std::min(B - 1, static_cast<int>(std::max(p0, p1) + kEps));
     if (lo[a] > hi[a]) return true;  // (rounding at a block face: walk it)
   }
   return OccupiedIndex::any_in(m, lo, hi);
@@ -66,31 +73,49 @@ bool SeeThroughWalker::block_voxels(const Ray& r, double t, double t_in, double 
   };
   for (int a = 0; a < 3; ++a) {
     const int lo = c[a] * B, hi = lo + B - 1;
-    v[a] = std::clamp(static_cast<int>(std::floor(r.at(a, t))), lo, hi);
+    v[a] = std::clamp(floor_pos(r.at(a, t)), lo, hi);
     if (t_in > t && r.step[a] != 0) {
       const int last = r.step[a] > 0 ? hi : lo;
       while (v[a] != last && leave(a, v[a]) <= t_in) v[a] += r.step[a];
     }
     t_max[a] = leave(a, v[a]);
   }
+  // The loop in scalars (an axis-indexed array would go through memory every step).
+  int vx = v[0], vy = v[1], vz = v[2];
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  const int sx = r.step[0], sy = r.step[1], sz = r.step[2];
   while (true) {
-    const int a =
-        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-    const std::uint32_t x = static_cast<std::uint32_t>(v[0]), y = static_cast<std::uint32_t>(v[1]),
-                        z = static_cast<std::uint32_t>(v[2]);
     ++steps;
+    const auto x = static_cast<std::uint32_t>(vx), y = static_cast<std::uint32_t>(vy),
+               z = static_cast<std::uint32_t>(vz);
     if (x == r.ex && y == r.ey && z == r.ez) {
       run_.clear();
       return true;
     }
+    int a;
+    double tm;  // where the ray leaves this voxel (ties: as axis() of the block walk)
+    if (tx < ty)
+      a = tx < tz ? 0 : 2, tm = tx < tz ? tx : tz;
+    else
+      a = ty < tz ? 1 : 2, tm = ty < tz ? ty : tz;
     if (OccupiedIndex::test(m, x, y, z))
-      run_.push_back({pack(x, y, z), std::min(t_max[a], t_exit)});
+      run_.push_back({pack(x, y, z), std::min(tm, t_exit)});
     else if (!run_.empty())
       confirm();  // free space behind the run: it was seen through
-    if (t_max[a] >= t_exit) return false;
-    v[a] += r.step[a];
-    if (v[a] < c[a] * B || v[a] >= (c[a] + 1) * B) return false;
-    t_max[a] = leave(a, v[a]);
+    if (tm >= t_exit) return false;
+    if (a == 0) {
+      vx += sx;
+      if (vx < c[0] * B || vx >= (c[0] + 1) * B) return false;
+      tx = leave(0, vx);
+    } else if (a == 1) {
+      vy += sy;
+      if (vy < c[1] * B || vy >= (c[1] + 1) * B) return false;
+      ty = leave(1, vy);
+    } else {
+      vz += sz;
+      if (vz < c[2] * B || vz >= (c[2] + 1) * B) return false;
+      tz = leave(2, vz);
+    }
   }
 }
 
@@ -109,9 +134,9 @@ std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::V
   if (t_from > t_limit_) return 0;  // every occupied voxel it enters is within the margin
   out_ = &out;
   run_.clear();
-  r.ex = static_cast<std::uint32_t>(std::floor(e.x()));
-  r.ey = static_cast<std::uint32_t>(std::floor(e.y()));
-  r.ez = static_cast<std::uint32_t>(std::floor(e.z()));
+  r.ex = static_cast<std::uint32_t>(floor_pos(e.x()));
+  r.ey = static_cast<std::uint32_t>(floor_pos(e.y()));
+  r.ez = static_cast<std::uint32_t>(floor_pos(e.z()));
   const int ebx = static_cast<int>(r.ex) / B, eby = static_cast<int>(r.ey) / B,
             ebz = static_cast<int>(r.ez) / B;
   // Block walk (Amanatides-Woo over 8^3 blocks). The t at which the ray leaves block c on axis
@@ -128,7 +153,7 @@ std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::V
     r.inv_d[a] = r.step[a] == 0 ? 0.0 : 1.0 / r.d[a];
   }
   for (int a = 0; a < 3; ++a) {
-    c0[a] = c[a] = std::clamp(static_cast<int>(std::floor(r.o[a] / B)), 0, 65535 / B);
+    c0[a] = c[a] = std::clamp(floor_pos(r.o[a] / B), 0, 65535 / B);
     t_max[a] = leave(a, c[a]);
   }
   double t = 0.0;
@@ -137,7 +162,7 @@ std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::V
     // exactly those with leave() <= t_from on each axis; it entered it at the latest of them.
     for (int a = 0; a < 3; ++a) {
       if (step[a] == 0) continue;
-      int ca = std::clamp(static_cast<int>(std::floor(r.at(a, t_from) / B)), 0, 65535 / B);
+      int ca = std::clamp(floor_pos(r.at(a, t_from) / B), 0, 65535 / B);
       ca = step[a] > 0 ? std::max(ca, c0[a]) : std::min(ca, c0[a]);
       while (leave(a, ca) <= t_from) ca += step[a];
       while (ca != c0[a] && leave(a, ca - step[a]) > t_from) ca -= step[a];
@@ -182,9 +207,9 @@ std::size_t SeeThroughWalker::walk(const Eigen::Vector3f& origin, const Eigen::V
         bool first_is_end = true;
         const std::uint32_t ev[3] = {r.ex, r.ey, r.ez};
         for (int k = 0; k < 3; ++k)
-          first_is_end = first_is_end && static_cast<std::uint32_t>(
-                                             std::clamp(static_cast<int>(std::floor(r.at(k, t))),
-                                                        c[k] * B, c[k] * B + B - 1)) == ev[k];
+          first_is_end =
+              first_is_end && static_cast<std::uint32_t>(std::clamp(floor_pos(r.at(k, t)), c[k] * B,
+                                                                    c[k] * B + B - 1)) == ev[k];
         if (!first_is_end) confirm();
       }
       run_.clear();

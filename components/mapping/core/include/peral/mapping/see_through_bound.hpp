@@ -19,6 +19,7 @@
 // distance >= lower_bound(O, u) from O. With X = O + s u and |X - R| >= D (the bin's bound):
 // s >= sqrt(D^2 - q^2) - p, p = u . (O - R), q^2 = |O - R|^2 - p^2 (exact, not |O - R| off).
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -59,7 +60,10 @@ class SeeThroughBound {
  private:
   /// Splat the box [lo, hi] (world [m]) at its distance from ref_.
   void splat(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
-  int bin(double c) const;
+  int bin(double c) const {  // face coordinate [-1, 1] -> bin (clamped first: c may be inf)
+    const int b = static_cast<int>((std::clamp(c, -1.0, 1.0) + 1.0) * 0.5 * cfg_.bins);
+    return b < cfg_.bins ? b : cfg_.bins - 1;
+  }
 
   Config cfg_;
   Eigen::Vector3d ref_{0, 0, 0};
