@@ -225,13 +225,14 @@ void BM_TrajectoryRun(benchmark::State& state) {
 }
 // /0/600: the 10-minute run (/0/120: its first 2 minutes, steady = the second). /0/6 vs /1/6: fast
 // path vs insertPointCloud on the same first 6 s (insertPointCloud takes ~2 s per frame at 0.05 m
-// and 12 m range). /2/60: with see_through.
+// and 12 m range). /2/60: with see_through (its first minute; /2/120: steady = the second).
 BENCHMARK(BM_TrajectoryRun)
     ->Args({0, 600})
     ->Args({0, 120})
     ->Args({0, 6})
     ->Args({1, 6})
     ->Args({2, 60})
+    ->Args({2, 120})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 
