@@ -177,7 +177,7 @@ void BM_TrajectoryRun(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(1)) * 10;  // range(1) [s] at 10 Hz
   std::vector<double> first, steady;
   std::vector<double> mb_at_minute;
-  double points = 0, driven = 0, end_mb = 0, updates = 0, skips = 0, st_steps = 0, st_blocks = 0;
+  double points = 0, driven = 0, end_mb = 0, updates = 0, skips = 0, st_steps = 0, st_blocks = 0, st_voxels = 0;
   for (auto _ : state) {
     state.PauseTiming();
     peral::mapping::testing::TrajectoryFrames drive("tactical", 1);
@@ -197,6 +197,7 @@ void BM_TrajectoryRun(benchmark::State& state) {
       skips += double(r.clamped_skips);
       st_steps += double(r.see_through_steps);
       st_blocks += double(r.see_through_blocks);
+      st_voxels += double(r.seen_through);
       points += double(f.pts.size());
       if ((i + 1) % 600 == 0) mb_at_minute.push_back(double(m.memory_bytes()) / 1e6);
     }
@@ -216,6 +217,7 @@ void BM_TrajectoryRun(benchmark::State& state) {
   if (see_through) {
     state.counters["see_through_voxel_steps_per_frame"] = st_steps / frames;
     state.counters["see_through_blocks_per_frame"] = st_blocks / frames;
+    state.counters["seen_through_per_frame"] = st_voxels / frames;  // voxels cleared
   }
   state.counters["octree_MB_1min"] = mb_at_minute.empty() ? 0 : mb_at_minute.front();
   state.counters["octree_MB_end"] = end_mb;
