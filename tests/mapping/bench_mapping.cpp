@@ -177,7 +177,8 @@ void BM_TrajectoryRun(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(1)) * 10;  // range(1) [s] at 10 Hz
   std::vector<double> first, steady;
   std::vector<double> mb_at_minute;
-  double points = 0, driven = 0, end_mb = 0, updates = 0, skips = 0, st_steps = 0, st_blocks = 0, st_voxels = 0;
+  double points = 0, driven = 0, end_mb = 0, updates = 0, skips = 0, st_steps = 0, st_blocks = 0,
+         st_voxels = 0;
   for (auto _ : state) {
     state.PauseTiming();
     peral::mapping::testing::TrajectoryFrames drive("tactical", 1);
