@@ -131,8 +131,8 @@ int info(const WorldArgs& a) {
     const auto p = sim::plan_reference_scan(w, cfg);
     std::cout << "  reference scan at " << cfg.resolution << " m: " << p.stations.size()
               << " stations, " << p.rays << " rays (budget " << cfg.max_rays << "), ~"
-              << p.survey_points_est << " survey points (budget " << cfg.max_survey_points
-              << "), " << p.surface_m2 << " m^2 of surface\n";
+              << p.survey_points_est << " survey points (budget " << cfg.max_survey_points << "), "
+              << p.surface_m2 << " m^2 of surface\n";
   } catch (const std::exception& e) {
     std::cout << "  reference scan at the defaults: refused: " << e.what() << "\n";
   }
