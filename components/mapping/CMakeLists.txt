@@ -8,6 +8,7 @@ add_library(peral_mapping_core STATIC
   core/src/occupied_index.cpp
   core/src/see_through_walker.cpp
   core/src/see_through_bound.cpp
+  core/src/last_hit_index.cpp
   core/src/map_files.cpp
   core/src/body_shape.cpp
   core/src/ground_target_detector.cpp

@@ -47,6 +47,9 @@ class MappingComponent : public Component {
               "m", Range::closed(0, 10.0));
     ctx.param("see_through", m.see_through,
               "Clear occupied voxels every ray sees through (moving objects)");
+    ctx.param("see_through_after", m.see_through_after,
+              "see_through clears only voxels not hit for this long (< 0: any occupied voxel)", "s",
+              Range::closed(-1.0, 60.0));
     ctx.param("see_through_range", m.see_through_range,
               "Rays are walked this far at most for see_through", "m", Range::closed(0, 1e3));
     ctx.choice_param("sensor_origin_from", cfg_.origin_from, {"odom", "fixed"},
@@ -255,7 +258,7 @@ class MappingComponent : public Component {
       return;
     }
     robot_ = *origin;
-    const auto r = mapper_->insert(points_, *origin);
+    const auto r = mapper_->insert(points_, *origin, static_cast<double>(stamp) * 1e-9);
     if (heights_) heights_->add(points_, *origin);
     non_finite_ += r.non_finite;
     if (r.non_finite > 0) ++clouds_with_nan_;

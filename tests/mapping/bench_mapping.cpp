@@ -170,21 +170,24 @@ double percentile(std::vector<double> v, double q) {
 
 // A real drive: the simulated sphere tours the tactical hall (trajectory_frames.hpp) for
 // range(1) seconds at 10 Hz, every frame inserted as it comes (0.05 m, default config; range(0)
-// = 1: plain OcTree::insertPointCloud on the same frames; 2: with see_through). Steady state =
-// after the first minute. Only insert() is timed (thread CPU time), not the simulator.
+// = 1: plain OcTree::insertPointCloud on the same frames; 2: with see_through, 3: with its full
+// rule). Steady state = after the first minute. Only insert() is timed (thread CPU time), not the
+// simulator.
 void BM_TrajectoryRun(benchmark::State& state) {
-  const bool plain = state.range(0) == 1, see_through = state.range(0) == 2;
+  const bool plain = state.range(0) == 1, see_through = state.range(0) >= 2,
+             full_rule = state.range(0) == 3;
   const int frames = static_cast<int>(state.range(1)) * 10;  // range(1) [s] at 10 Hz
   std::vector<double> first, steady;
   std::vector<double> mb_at_minute;
   double points = 0, driven = 0, end_mb = 0, updates = 0, skips = 0, st_steps = 0, st_blocks = 0,
-         st_voxels = 0;
+         st_voxels = 0, rebuilds = 0, stale = 0, stale_mb = 0;
   for (auto _ : state) {
     state.PauseTiming();
     peral::mapping::testing::TrajectoryFrames drive("tactical", 1);
     MapperConfig cfg;
     cfg.plain = plain;
     cfg.see_through = see_through;
+    if (full_rule) cfg.see_through_after = -1.0;
     OccupancyMapper m(cfg);
     state.ResumeTiming();
     for (int i = 0; i < frames; ++i) {
@@ -192,8 +195,10 @@ void BM_TrajectoryRun(benchmark::State& state) {
       const auto& f = drive.next();
       state.ResumeTiming();
       const double c0 = cpu_ms();
-      const auto r = m.insert(f.pts, f.origin);
+      const auto r = m.insert(f.pts, f.origin, f.t);
       (i < 600 ? first : steady).push_back(cpu_ms() - c0);
+      rebuilds += r.see_through_rebuild ? 1 : 0;
+      stale += double(r.see_through_stale);
       updates += double(r.occupied_updates + r.free_updates);
       skips += double(r.clamped_skips);
       st_steps += double(r.see_through_steps);
@@ -204,6 +209,7 @@ void BM_TrajectoryRun(benchmark::State& state) {
     }
     driven = drive.distance();
     end_mb = double(m.memory_bytes()) / 1e6;
+    stale_mb = double(m.see_through_memory_bytes()) / 1e6;
   }
   auto& v = steady.empty() ? first : steady;
   state.counters["median_cpu_ms"] = median(v);
@@ -219,6 +225,9 @@ void BM_TrajectoryRun(benchmark::State& state) {
     state.counters["see_through_voxel_steps_per_frame"] = st_steps / frames;
     state.counters["see_through_blocks_per_frame"] = st_blocks / frames;
     state.counters["seen_through_per_frame"] = st_voxels / frames;  // voxels cleared
+    state.counters["bound_rebuilds_per_frame"] = rebuilds / frames;
+    state.counters["stale_voxels_per_frame"] = stale / frames;  // candidates (see_through_after)
+    state.counters["stale_bookkeeping_MB_end"] = stale_mb;
   }
   state.counters["octree_MB_1min"] = mb_at_minute.empty() ? 0 : mb_at_minute.front();
   state.counters["octree_MB_end"] = end_mb;
@@ -228,7 +237,8 @@ void BM_TrajectoryRun(benchmark::State& state) {
 }
 // /0/600: the 10-minute run (/0/120: its first 2 minutes, steady = the second). /0/6 vs /1/6: fast
 // path vs insertPointCloud on the same first 6 s (insertPointCloud takes ~2 s per frame at 0.05 m
-// and 12 m range). /2/60: with see_through (its first minute; /2/120: steady = the second).
+// and 12 m range). /2/60: with see_through (its first minute; /2/120: steady = the second);
+// /3/120: see_through with the full rule (see_through_after < 0: every occupied voxel).
 BENCHMARK(BM_TrajectoryRun)
     ->Args({0, 600})
     ->Args({0, 120})
@@ -236,6 +246,7 @@ BENCHMARK(BM_TrajectoryRun)
     ->Args({1, 6})
     ->Args({2, 60})
     ->Args({2, 120})
+    ->Args({3, 120})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 

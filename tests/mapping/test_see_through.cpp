@@ -1,8 +1,17 @@
 // Free space that clears: a person who stood in front of the robot and left must be gone from
 // the map within 3 s (30 MID360 frames) of being seen through, at 2 m and at 6 m, while the
 // walls and the floor stay. The sensor is the simulator's MID360 scan pattern cast against a
-// synthetic hall, static at 0.3 m above the floor.
+// synthetic hall, static at 0.3 m above the floor, 10 frames per second.
+//
+// see_through clears only voxels not hit for see_through_after (1 s; stale): the person's
+// voxels go stale 1 s after they left. So what the tests judge changed from "every voxel a
+// return saw through is gone 3 s later" (the full rule, which cleared them in that same frame)
+// to the stricter "every voxel a return sees through at least see_through_after after the
+// person's last frame is gone in that very frame", and nothing (2 m) / <= 3 % (6 m) is left 3 s
+// + see_through_after after they left. The oracle is the same.
 #include <gtest/gtest.h>
+
+#include <deque>
 
 #include "peral/mapping/occupancy_mapper.hpp"
 #include "peral/mapping/see_through_bound.hpp"
@@ -57,7 +66,7 @@ struct Outcome {
   std::size_t person_before{0}, person_after{0};  ///< occupied voxels of the person
   std::size_t static_before{0}, static_after{0};  ///< all others (walls, floor, ceiling)
   std::size_t seen_through{0};  ///< person voxels a return crossed with free space behind
-  std::size_t late{0};          ///< of those, still occupied 3 s after the first such return
+  std::size_t late{0};          ///< still occupied in the frame of the first such return once stale
 };
 
 // Independent of the mapper's walk (exact geometry): did the segment o -> p cross the central
@@ -87,15 +96,18 @@ std::size_t occupied_near(const OccupancyMapper& m, const Eigen::Vector3d& c,
   return n;
 }
 
-// 3 s with the person standing there, then `after` frames without.
-Outcome run(double distance, bool see_through, int after = 30) {
+// 3 s with the person standing there (frames at 0.0 .. 2.9 s), then `after` frames without
+// (3.0 s on). `stale_after`: MapperConfig::see_through_after.
+Outcome run(double distance, bool see_through, int after = 30, double stale_after = 1.0) {
   Hall hall(distance);
   Sensor sensor;
   MapperConfig cfg;
   cfg.see_through = see_through;
+  cfg.see_through_after = stale_after;
   OccupancyMapper m(cfg);
   const Eigen::Vector3f o = Sensor::origin().cast<float>();
-  for (int i = 0; i < 30; ++i) m.insert(sensor.frame(hall.with_person), o);
+  for (int i = 0; i < 30; ++i) m.insert(sensor.frame(hall.with_person), o, 0.1 * i);
+  const double last_hit = 0.1 * 29;  // [s] no voxel of the person was hit later
   // The person's voxels (two voxels of slack around, the floor under them excluded), and
   // everything else (walls, floor).
   const Eigen::Vector3d centre(hall.person.x(), hall.person.y(), 0.95),
@@ -109,10 +121,15 @@ Outcome run(double distance, bool see_through, int after = 30) {
   r.static_before = m.voxel_counts().occupied - r.person_before;
   const double res = cfg.resolution, after_margin = cfg.carve_end_margin + 2 * res;
   const Eigen::Vector3d od = Sensor::origin();
-  std::vector<int> first(person.size(), -1);  // frame of the first return that saw it through
+  // Frame of the first return that saw it through when it was stale (see_through_after or more
+  // after its last hit); with the full rule (< 0), of the first return that saw it through.
+  std::vector<int> first(person.size(), -1);
+  std::vector<bool> seen(person.size(), false);  // a return saw it through (stale or not)
   for (int i = 0; i < after; ++i) {
     const auto pts = sensor.frame(hall.empty);
-    m.insert(pts, o);
+    const double stamp = 3.0 + 0.1 * i;
+    m.insert(pts, o, stamp);
+    const bool stale = stale_after < 0 || last_hit + stale_after <= stamp;  // (as the mapper)
     for (const auto& pf : pts) {
       const Eigen::Vector3d d = pf.cast<double>() - od;
       double b0, b1;
@@ -121,25 +138,21 @@ Outcome run(double distance, bool see_through, int after = 30) {
       if (exit.z() < 2 * res || (1 - b1) * d.norm() < after_margin) continue;
       for (std::size_t v = 0; v < person.size(); ++v) {
         double t0, t1;
-        if (first[v] < 0 && slab(od, d, person[v], Eigen::Vector3d::Constant(0.4 * res), t0, t1))
-          first[v] = i;
+        if ((first[v] < 0 || !seen[v]) &&
+            slab(od, d, person[v], Eigen::Vector3d::Constant(0.4 * res), t0, t1)) {
+          seen[v] = true;
+          if (first[v] < 0 && stale) first[v] = i;
+        }
       }
     }
     for (std::size_t v = 0; v < person.size(); ++v) {
-      if (first[v] < 0 || first[v] != i - 30 + 1) continue;  // judged 3 s after it was seen
+      if (first[v] != i) continue;  // judged in the frame it was seen through
       const auto* n = m.tree().search(person[v].x(), person[v].y(), person[v].z());
       if (n && m.tree().isNodeOccupied(n)) ++r.late;
     }
   }
-  for (std::size_t v = 0; v < person.size(); ++v) {
-    if (first[v] < 0) continue;
-    ++r.seen_through;
-    // Seen through fewer than 3 s before the end: judged now (earlier ones were judged above).
-    if (first[v] > after - 30) {
-      const auto* n = m.tree().search(person[v].x(), person[v].y(), person[v].z());
-      if (n && m.tree().isNodeOccupied(n)) ++r.late;
-    }
-  }
+  for (std::size_t v = 0; v < person.size(); ++v)
+    if (seen[v]) ++r.seen_through;
   r.person_after = occupied_near(m, centre, half);
   r.static_after = m.voxel_counts().occupied - r.person_after;
   return r;
@@ -147,8 +160,9 @@ Outcome run(double distance, bool see_through, int after = 30) {
 
 }  // namespace
 
+// (3 s + see_through_after = 40 frames after they left)
 TEST(SeeThrough, PersonAt2mIsGoneWithin3s) {
-  const auto r = run(2.0, true);
+  const auto r = run(2.0, true, 40);
   EXPECT_GT(r.person_before, 300u);
   EXPECT_EQ(r.late, 0u) << r.seen_through << " of " << r.person_before << " seen through";
   EXPECT_EQ(r.person_after, 0u) << r.person_before << " voxels of the person before";
@@ -156,10 +170,11 @@ TEST(SeeThrough, PersonAt2mIsGoneWithin3s) {
 }
 
 // At 6 m a 5 cm voxel (0.48 deg) gets ~2 MID360 returns per second: after 3 s a few voxels have
-// not been crossed by any return yet, and nothing can clear those. Every voxel a return saw
-// through is gone 3 s later, and all but <= 3 % of the person is gone after 3 s.
+// not been crossed by any return yet, and nothing can clear those. Every voxel a return sees
+// through once it is stale is gone in that frame, and all but <= 3 % of the person is gone 3 s +
+// see_through_after after they left (50 frames).
 TEST(SeeThrough, PersonAt6mIsGoneWithin3sOfBeingSeenThrough) {
-  const auto r = run(6.0, true, 40);
+  const auto r = run(6.0, true, 50);
   EXPECT_GT(r.person_before, 300u);
   EXPECT_EQ(r.late, 0u) << r.seen_through << " of " << r.person_before << " seen through";
   EXPECT_GE(double(r.seen_through), 0.97 * double(r.person_before));
@@ -170,7 +185,7 @@ TEST(SeeThrough, PersonAt6mIsGoneWithin3sOfBeingSeenThrough) {
 
 TEST(SeeThrough, WithoutItTheBudgetedCarvingLeavesThePersonBehind) {
   // What the issue measured: 200 carving rays per frame to 4 m clear little at 2 m, nothing at 6 m.
-  const auto near = run(2.0, false), far = run(6.0, false);
+  const auto near = run(2.0, false, 30, -1.0), far = run(6.0, false, 30, -1.0);
   EXPECT_GT(near.person_after, near.person_before / 4);
   EXPECT_EQ(far.person_after, far.person_before);
   EXPECT_EQ(far.late, far.seen_through);  // what the walk clears, returns did see through
@@ -244,17 +259,18 @@ TEST(SeeThrough, FastWalkEqualsSteppingEveryVoxelOnThePersonScenes) {
   }
 }
 
-// The walk started at the bound, rays skipped where it says nothing can be seen through: the
-// same voxels cleared in every frame (same journal of flips) and the same map at the end as
-// walking every ray from the sensor, on a real drive (the bound rebuilt as the robot moves,
-// this frame's hits added from the journal) and on the person scenes.
-TEST(SeeThrough, BoundedWalkClearsExactlyWhatTheFullWalkClears) {
+namespace {
+
+// Mappers `a` and `b` clear the same voxels in every frame (same journal of flips) and end with
+// the same map, on a real drive (15 s of the tactical hall: the bound rebuilt as the robot
+// moves) and on the person scenes. Returns the voxels cleared.
+std::size_t expect_same_clearing(const MapperConfig& ca, const MapperConfig& cb) {
   auto same = [](OccupancyMapper& a, OccupancyMapper& b, const std::vector<Eigen::Vector3f>& pts,
-                 const Eigen::Vector3f& o, int i, std::size_t& cleared) {
-    const auto ca = a.change_cursor(), cb = b.change_cursor();
-    const auto ra = a.insert(pts, o), rb = b.insert(pts, o);
+                 const Eigen::Vector3f& o, double t, int i, std::size_t& cleared) {
+    const auto ja0 = a.change_cursor(), jb0 = b.change_cursor();
+    const auto ra = a.insert(pts, o, t), rb = b.insert(pts, o, t);
     ASSERT_EQ(ra.seen_through, rb.seen_through) << "frame " << i;
-    const auto ja = a.changes_since(ca), jb = b.changes_since(cb);
+    const auto ja = a.changes_since(ja0), jb = b.changes_since(jb0);
     ASSERT_EQ(ja.changes.size(), jb.changes.size()) << "frame " << i;
     for (std::size_t k = 0; k < ja.changes.size(); ++k) {
       ASSERT_EQ(ja.changes[k].key, jb.changes[k].key) << "frame " << i;
@@ -262,37 +278,109 @@ TEST(SeeThrough, BoundedWalkClearsExactlyWhatTheFullWalkClears) {
     }
     cleared += ra.seen_through;
   };
-  MapperConfig cfg;
-  cfg.see_through = true;
-  MapperConfig ref = cfg;
-  ref.see_through_bound = false;
+  std::size_t total = 0;
   {
-    OccupancyMapper a(cfg), b(ref);
+    OccupancyMapper a(ca), b(cb);
     peral::mapping::testing::TrajectoryFrames drive("tactical", 1);
     std::size_t cleared = 0;
     for (int i = 0; i < 150; ++i) {
       const auto& f = drive.next();
-      same(a, b, f.pts, f.origin, i, cleared);
-      if (HasFatalFailure()) return;
+      same(a, b, f.pts, f.origin, f.t, i, cleared);
+      if (::testing::Test::HasFatalFailure()) return total;
     }
-    EXPECT_GT(cleared, 1000u);
+    EXPECT_GT(cleared, 300u);
     EXPECT_GT(drive.distance(), 5.0);
     EXPECT_EQ(a.write_binary_data(), b.write_binary_data());
+    total += cleared;
   }
   for (const double distance : {2.0, 6.0}) {
     Hall hall(distance);
     Sensor sa;
-    OccupancyMapper a(cfg), b(ref);
+    OccupancyMapper a(ca), b(cb);
     const Eigen::Vector3f o = Sensor::origin().cast<float>();
     std::size_t cleared = 0;
-    for (int i = 0; i < 40; ++i) {
+    for (int i = 0; i < 50; ++i) {
       const auto pts = sa.frame(i < 30 ? hall.with_person : hall.empty);
-      same(a, b, pts, o, i, cleared);
-      if (HasFatalFailure()) return;
+      same(a, b, pts, o, 0.1 * i, i, cleared);
+      if (::testing::Test::HasFatalFailure()) return total;
     }
     EXPECT_GT(cleared, 300u) << distance << " m";
     EXPECT_EQ(a.write_binary_data(), b.write_binary_data()) << distance << " m";
+    total += cleared;
   }
+  return total;
+}
+
+MapperConfig see_through(double after, bool bound = true) {
+  MapperConfig cfg;
+  cfg.see_through = true;
+  cfg.see_through_after = after;
+  cfg.see_through_bound = bound;
+  return cfg;
+}
+
+}  // namespace
+
+// The walk started at the bound, rays skipped where it says nothing can be seen through: the
+// same voxels cleared as walking every ray from the sensor, with the full rule (every occupied
+// voxel a candidate: the bound holds them all, this frame's hits added from the journal) and
+// with the stale rule (the bound holds only the stale voxels, the walk runs on all of them).
+TEST(SeeThrough, BoundedWalkClearsExactlyWhatTheFullWalkClears) {
+  expect_same_clearing(see_through(-1.0), see_through(-1.0, false));
+  if (HasFatalFailure()) return;
+  expect_same_clearing(see_through(1.0), see_through(1.0, false));
+}
+
+// see_through_after = 0: every occupied voxel is stale once this frame's hits are in (its own
+// hits are never cleared either way), so the stale bookkeeping (last hits, aging by the stamps,
+// the stale bits and the bound over them) must give the full rule's result exactly.
+TEST(SeeThrough, StaleRuleWithoutDelayIsTheFullRule) {
+  expect_same_clearing(see_through(0.0), see_through(-1.0));
+}
+
+// A static world: the full rule clears grazing and edge voxels of the surfaces in view (and they
+// are hit again: churn); with see_through_after only those not hit for 1 s can go. Measured on 30
+// s of the tactical drive: ~241k voxels cleared by the full rule, ~142k by the stale rule (not
+// "almost nothing": floors and walls seen obliquely get < 1 return per voxel per second, go
+// stale, and grazing rays see through them). Also: no voxel hit within the last second is a
+// candidate, and every candidate is occupied.
+TEST(SeeThrough, StaleRuleClearsLessOfAStaticWorld) {
+  auto cleared = [](double after) {
+    OccupancyMapper m(see_through(after));
+    peral::mapping::testing::TrajectoryFrames drive("tactical", 1);
+    std::size_t n = 0;
+    std::deque<std::pair<double, std::vector<octomap::OcTreeKey>>> recent;  // hits of the last 1 s
+    for (int i = 0; i < 300; ++i) {
+      const auto& f = drive.next();
+      n += m.insert(f.pts, f.origin, f.t).seen_through;
+      if (after < 0) continue;
+      recent.emplace_back(f.t, std::vector<octomap::OcTreeKey>{});
+      for (const auto& p : f.pts) {
+        octomap::OcTreeKey k;
+        const float range = (p - f.origin).norm();
+        if (range >= 0.15f && range <= 12.0f && m.tree().coordToKeyChecked(p.x(), p.y(), p.z(), k))
+          recent.back().second.push_back(k);
+      }
+      while (!(recent.front().first + after > f.t)) recent.pop_front();
+      if (i % 50 != 49) continue;
+      std::size_t candidates = 0, fresh = 0, not_occupied = 0;
+      m.see_through_candidates().for_each([&](const octomap::OcTreeKey& k) {
+        ++candidates;
+        if (!m.occupied_index().contains(k)) ++not_occupied;
+      });
+      for (const auto& [t, keys] : recent)
+        for (const auto& k : keys) fresh += m.see_through_candidates().contains(k) ? 1 : 0;
+      EXPECT_GT(candidates, 1000u) << "frame " << i;
+      EXPECT_EQ(fresh, 0u) << "frame " << i << ": hits of the last second that are stale";
+      EXPECT_EQ(not_occupied, 0u) << "frame " << i;
+    }
+    return n;
+  };
+  const std::size_t full = cleared(-1.0), stale = cleared(1.0);
+  std::printf("tactical, 30 s: cleared %zu voxels (full rule), %zu (stale after 1 s)\n", full,
+              stale);
+  EXPECT_GT(full, 100000u);
+  EXPECT_LT(double(stale), 0.7 * double(full));
 }
 
 // The bound itself: for voxels all around the reference (across cube faces and edges, near and

@@ -53,7 +53,7 @@ OccupancyMapper::OccupancyMapper(const MapperConfig& cfg)
 }
 
 InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points,
-                                     const Eigen::Vector3f& origin) {
+                                     const Eigen::Vector3f& origin, double stamp) {
   if (cfg_.plain) return insert_plain(points, origin);
   InsertResult r;
   r.points = points.size();
@@ -119,24 +119,34 @@ InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points,
   //    so that the seen-through walk counts this frame's surfaces as occupied.
   trim_journal();
   update_sorted(occ_, Update::Hit, r);
+  if (stale_rule()) age(std::isfinite(stamp) ? stamp : 0.1 * static_cast<double>(frames_));
   // 5. Seen-through: occupied voxels that rays cross with free space between them and the
   //    surface they hit (see_through_walker.hpp) are set to a single miss's log-odds, so one
   //    look through a voxel a moving object left clears it; hit again, it is occupied again.
   through_.clear();
   if (cfg_.carve && cfg_.see_through && !valid_.empty()) {
-    SeeThroughWalker walker(index_, cfg_.resolution);
+    SeeThroughWalker walker(index_, cfg_.resolution), stale_walker(stale_, cfg_.resolution);
     const float st_r = static_cast<float>(std::min(cfg_.see_through_range, cfg_.max_range));
     const Eigen::Vector3d od = origin.cast<double>();
-    const bool bounded = cfg_.see_through_bound;
-    if (bounded) {  // the bound must hold every voxel occupied now (this frame's hits too)
-      if (!bound_.covers(od) || bound_cursor_ < journal_base_) {
-        bound_.rebuild(index_, od);
+    const bool bounded = cfg_.see_through_bound, stale = stale_rule();
+    // The bound must hold every candidate now: the stale voxels (this frame's newly stale ones
+    // too), or every occupied voxel (this frame's hits too). The walk itself runs on all
+    // occupied voxels (the gap rule is the full one) from there: no candidate is entered
+    // before the bound, and whether a voxel is reported depends only on the voxels after it.
+    if (bounded) {
+      if (!bound_.covers(od) || bound_dirty_ || (!stale && bound_cursor_ < journal_base_)) {
+        bound_.rebuild(see_through_candidates(), od);
+        r.see_through_rebuild = true;
+      } else if (stale) {
+        for (const auto& k : newly_stale_) bound_.add(k);
       } else {
         for (std::size_t j = bound_cursor_ - journal_base_; j < journal_.size(); ++j)
           if (journal_[j].occupied()) bound_.add(journal_[j].key);
       }
       bound_cursor_ = change_cursor();
+      bound_dirty_ = false;
     }
+    newly_stale_.clear();
     for (const auto i : valid_) {
       const Eigen::Vector3f d = points[i] - origin;
       const float range = d.norm();
@@ -144,9 +154,19 @@ InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points,
           range > st_r ? Eigen::Vector3f(origin + d * (st_r / range)) : points[i];
       const double from =
           bounded ? bound_.lower_bound(od, (e.cast<double>() - od).normalized()) : 0.0;
+      if (stale) {  // what it sees through of the stale voxels alone: a superset (below)
+        probe_.clear();
+        r.see_through_steps += stale_walker.walk(origin, e, margin, probe_, from);
+        if (probe_.empty()) continue;
+      }
       r.see_through_steps += walker.walk(origin, e, margin, through_, from);
     }
-    r.see_through_blocks = walker.blocks_visited();
+    r.see_through_blocks = walker.blocks_visited() + stale_walker.blocks_visited();
+    if (stale)
+      through_.erase(
+          std::remove_if(through_.begin(), through_.end(),
+                         [&](std::uint64_t k) { return !stale_.contains(VoxelSet::unpack(k)); }),
+          through_.end());
     for (auto& k : through_) k = morton::encode(VoxelSet::unpack(k));
     sort_unique(through_, sort_tmp_);
     subtract(through_, occ_);
@@ -154,6 +174,11 @@ InsertResult OccupancyMapper::insert(const std::vector<Eigen::Vector3f>& points,
   }
   update_sorted(free_, Update::Miss, r);
   update_sorted(through_, Update::SeenThrough, r);
+  if (!newly_stale_.empty()) {  // (not walked: the bound takes them at its next rebuild)
+    newly_stale_.clear();
+    bound_dirty_ = true;
+  }
+  if (stale_rule()) r.see_through_stale = stale_count_;
   // Without finish() for long (no octomap reader, no save) the touched paths would pile up:
   // de-duplicate them, and past the cap let the next finish() walk the whole tree instead.
   if (touched_.size() > kMaxTouched) {
@@ -363,6 +388,48 @@ void OccupancyMapper::note(const octomap::OcTreeKey& k, VoxelState from, VoxelSt
   if (from == VoxelState::Occupied || to == VoxelState::Occupied) {
     journal_.push_back({k, from, to});
     index_.set(k, to == VoxelState::Occupied);
+    if (from == VoxelState::Occupied && stale_rule() && stale_.contains(k)) {
+      stale_.set(k, false);
+      --stale_count_;
+    }
+  }
+}
+
+// see_through_after: this frame's hits are fresh (their last hit now); the hits of the frames
+// at least see_through_after old whose voxels were not hit since and are still occupied go
+// stale (a voxel that turned free and occupied again was hit again). Per frame: its hits twice
+// (now and when aged), no scan of the map.
+void OccupancyMapper::age(double stamp) {
+  const auto frame = static_cast<std::uint32_t>(frames_ + 1);  // (> LastHitIndex::kNever)
+  for (const auto m : occ_) {
+    last_hit_.set(m, frame);
+    const auto k = morton::decode(m);
+    if (stale_.contains(k)) {
+      stale_.set(k, false);
+      --stale_count_;
+    }
+  }
+  std::vector<std::uint64_t> keys;
+  if (!spare_keys_.empty()) {
+    keys = std::move(spare_keys_.back());
+    spare_keys_.pop_back();
+  }
+  keys.assign(occ_.begin(), occ_.end());
+  hit_frames_.push_back({stamp, frame, std::move(keys)});
+  while (!hit_frames_.empty() && hit_frames_.front().stamp + cfg_.see_through_after <= stamp) {
+    auto& f = hit_frames_.front();
+    for (const auto m : f.keys) {
+      if (last_hit_.get(m) != f.frame) continue;
+      const auto k = morton::decode(m);
+      if (index_.contains(k) && !stale_.contains(k)) {
+        stale_.set(k, true);
+        ++stale_count_;
+        newly_stale_.push_back(k);
+      }
+    }
+    f.keys.clear();
+    spare_keys_.push_back(std::move(f.keys));
+    hit_frames_.pop_front();
   }
 }
 
@@ -543,6 +610,13 @@ std::size_t OccupancyMapper::memory_bytes() const {
   // Same formula as OcTreeBaseImpl::memoryUsage(), whose leaf count walks the whole tree.
   return sizeof(Base) + tree_.memoryUsageNode() * tree_.size() +
          inner_nodes_ * sizeof(octomap::OcTreeNode* [8]);
+}
+
+std::size_t OccupancyMapper::see_through_memory_bytes() const {
+  std::size_t n = last_hit_.memory_bytes();
+  for (const auto& f : hit_frames_) n += f.keys.capacity() * sizeof(std::uint64_t);
+  for (const auto& k : spare_keys_) n += k.capacity() * sizeof(std::uint64_t);
+  return n;
 }
 
 VoxelCounts OccupancyMapper::voxel_counts() const {

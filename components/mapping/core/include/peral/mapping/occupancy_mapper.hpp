@@ -10,9 +10,12 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <deque>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "peral/mapping/last_hit_index.hpp"
 #include "peral/mapping/occupied_index.hpp"
 #include "peral/mapping/see_through_bound.hpp"
 #include "peral/mapping/voxel_change.hpp"
@@ -31,6 +34,16 @@ struct MapperConfig {
   /// Seen-through clearing on every ray (see_through_walker.hpp): an occupied voxel a ray
   /// crosses with free space between it and the ray's surface is set to one miss (free).
   bool see_through{false};
+  /// [s] see_through clears only voxels not hit for at least this long (stale), by the insert()
+  /// stamps. A moving object's voxels stop being hit when it leaves, so they go stale this long
+  /// after and the next ray that sees through them clears them; voxels of surfaces that keep
+  /// being hit are not cleared (less churn of grazing and edge voxels: ~40 % fewer cleared on
+  /// the static tactical drive). Why 1 s: a voxel at 6 m gets ~2 returns per second, so 1 s
+  /// leaves ~2 s (~4 looks) of the 3 s the issue allows. Costs ~1 ms per frame more than the
+  /// full rule (mapping README). < 0: every occupied voxel (the full rule, no bookkeeping).
+  /// Memory: the hits of the last see_through_after (8 B each, ~1.6 MB per second at 20k points
+  /// and 10 Hz) plus 2 KB per 8^3 block ever hit.
+  double see_through_after{1.0};
   double see_through_range{12.0};  ///< [m] rays are walked this far at most (<= max_range)
   /// Start each walk where a per-direction lower bound says the map can first be hit
   /// (see_through_bound.hpp) and skip the rays that cannot see anything through: the same
@@ -57,6 +70,8 @@ struct InsertResult {
   std::size_t seen_through{0};        ///< occupied voxels cleared by the seen-through walk
   std::size_t see_through_steps{0};   ///< single-voxel steps of that walk (its cost)
   std::size_t see_through_blocks{0};  ///< 8^3-voxel blocks it entered
+  std::size_t see_through_stale{0};   ///< voxels stale after this frame (clearing candidates)
+  bool see_through_rebuild{false};    ///< the walk's bound was rebuilt in this frame
 };
 
 /// Voxels at the map resolution (a pruned leaf of size 2^k counts 8^k).
@@ -70,7 +85,9 @@ class OccupancyMapper {
   explicit OccupancyMapper(const MapperConfig& cfg = {});
 
   /// Insert one frame of world-frame points seen from `origin` (LiDAR position). Never throws.
-  InsertResult insert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& origin);
+  /// `stamp` [s]: the frame's time (see_through_after ages voxels by it); NaN: frames() * 0.1 s.
+  InsertResult insert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& origin,
+                      double stamp = std::numeric_limits<double>::quiet_NaN());
   /// Refresh inner nodes and prune (call before serializing or iterating inner nodes).
   void finish();
   /// finish(), then the bytes OcTree::writeBinaryData writes (the map/octomap payload), valid
@@ -83,6 +100,11 @@ class OccupancyMapper {
   const octomap::OcTree& tree() const { return tree_; }
   /// The occupied voxels as the seen-through walk sees them (tests, benchmarks).
   const OccupiedIndex& occupied_index() const { return index_; }
+  /// The occupied voxels see_through may clear: the stale ones (see_through_after >= 0), else all.
+  const OccupiedIndex& see_through_candidates() const { return stale_rule() ? stale_ : index_; }
+  /// Memory of the stale bookkeeping [bytes]: last hits (8^3 blocks ever hit, 2 KB each) and the
+  /// hits of the frames not yet see_through_after old.
+  std::size_t see_through_memory_bytes() const;
   /// Writing voxels through this bypasses the counts, the journal, the voxel indices and the
   /// pieces write_binary_data() reuses.
   octomap::OcTree& tree() { return tree_; }
@@ -112,6 +134,8 @@ class OccupancyMapper {
   enum class Update { Hit, Miss, SeenThrough };
   void update_sorted(const std::vector<std::uint64_t>& morton_keys, Update op, InsertResult& r);
   void note(const octomap::OcTreeKey& k, VoxelState from, VoxelState to, std::size_t voxels);
+  bool stale_rule() const { return cfg_.see_through && cfg_.see_through_after >= 0; }
+  void age(double stamp);
   void trim_journal();
   void finish_touched();
   struct SerialPiece {
@@ -135,7 +159,7 @@ class OccupancyMapper {
   std::vector<VoxelChange> journal_;
   std::uint64_t journal_base_{0};  ///< cursor of journal_[0]
   // Scratch buffers reused across frames (no per-frame allocation once warm).
-  std::vector<std::uint64_t> occ_, free_, through_, sort_tmp_;
+  std::vector<std::uint64_t> occ_, free_, through_, probe_, sort_tmp_;
   /// Morton codes of the parents (depth 15) of the voxels updated since the last finish()
   std::vector<std::uint64_t> touched_;
   void touch(std::uint64_t m) {  // (keys come sorted: most repeats are the previous one)
@@ -157,6 +181,22 @@ class OccupancyMapper {
   OccupiedIndex index_;            ///< occupied voxels (seen-through walk, detector box queries)
   SeeThroughBound bound_;          ///< where rays can first meet index_ (see_through_bound)
   std::uint64_t bound_cursor_{0};  ///< journal cursor bound_ holds the changes up to
+  /// see_through_after: each voxel's last hit, the occupied voxels not hit for that long
+  /// (stale_: a hit or turning free clears the bit, age() sets it), the Morton-sorted hits of the
+  /// frames not aged yet, the voxels gone stale since bound_ last took them (or bound_ is out
+  /// of date: bound_dirty_).
+  LastHitIndex last_hit_;
+  OccupiedIndex stale_;
+  struct HitFrame {
+    double stamp;  ///< [s]
+    std::uint32_t frame;
+    std::vector<std::uint64_t> keys;
+  };
+  std::deque<HitFrame> hit_frames_;
+  std::vector<std::vector<std::uint64_t>> spare_keys_;  ///< aged frames' buffers, reused
+  std::vector<octomap::OcTreeKey> newly_stale_;
+  bool bound_dirty_{false};
+  std::size_t stale_count_{0};
   /// Voxels whose log-odds sit at the upper / lower clamp: a hit / miss would change nothing.
   OccupiedIndex clamped_hit_, clamped_miss_;
   std::vector<std::uint32_t> valid_;
