@@ -23,8 +23,9 @@ class Mid360Component : public Component {
     ctx_ = &ctx;
     ctx.param("bind_ip", bind_ip_, "Local IPv4 address to receive on (0.0.0.0: all)");
     ctx.param("sensor_ip", sensor_ip_,
-              "IPv4 address the sensor sends from; datagrams from other senders are refused "
-              "(counted). Empty: lock onto the first sender of each stream");
+              "IPv4 address the sensor sends from (empty: any). Each stream locks onto the address "
+              "and port of its first valid packet; datagrams from other senders are refused "
+              "(foreign_packets)");
     ctx.param("relock_after", relock_after_,
               "Silence of the locked sender after which another sender may take the stream over "
               "(sensor replaced or rebooted onto a new port)",
@@ -102,27 +103,31 @@ class Mid360Component : public Component {
   void poll() {
     const std::int64_t now = ctx_->now().ns;
     for (int i = 0; i < 4096 && points_sock_.receive(buf_, &from_.ip, &from_.port); ++i) {
-      if (!points_src_.accept(from_, now)) continue;
-      if (points_src_.stats().changes > points_changes_) {
-        points_changes_ = points_src_.stats().changes;
-        assembler_.new_sender();
-      }
       const LivoxPacket p = livox::parse(buf_.data(), buf_.size(), check_crc_);
+      // IMU may share the point port when so configured: it comes from the sensor's IMU port,
+      // so it has its own lock.
+      const bool imu = p.ok && p.header.data_type == livox::kImu;
+      if (!(imu ? imu_src_ : points_src_).accept(from_, now, p.ok)) continue;
       if (!p.ok) {
         ++count_["bad_packet_" + p.why];
         continue;
       }
-      if (p.header.data_type == livox::kImu) {  // IMU may share the port when so configured
+      if (imu) {
         publish_imu(p);
         continue;
+      }
+      if (points_src_.stats().changes > points_changes_) {
+        points_changes_ = points_src_.stats().changes;
+        assembler_.new_sender();
       }
       for (auto& f : assembler_.add(p, now)) publish_frame(f);
     }
     if (auto f = assembler_.tick(now)) publish_frame(*f);
     for (int i = 0; i < 1024 && imu_sock_.receive(buf_, &from_.ip, &from_.port); ++i) {
-      if (!imu_src_.accept(from_, now)) continue;
       const LivoxPacket p = livox::parse(buf_.data(), buf_.size(), check_crc_);
-      if (!p.ok || p.header.data_type != livox::kImu) {
+      const bool imu = p.ok && p.header.data_type == livox::kImu;
+      if (!imu_src_.accept(from_, now, imu)) continue;
+      if (!imu) {
         ++count_[p.ok ? "bad_packet_not_imu" : "bad_packet_" + p.why];
         continue;
       }

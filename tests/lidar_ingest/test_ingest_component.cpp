@@ -34,7 +34,7 @@ void pump(peral::testing::Harness& h, Pred done, double max_wall_s = 20.0) {
 }
 
 int test_port(int slot) {
-  return 42000 + static_cast<int>(::getpid() % 1000) * 12 + slot * 2;  // slots 0..5
+  return 42000 + static_cast<int>(::getpid() % 1000) * 14 + slot * 2;  // slots 0..6, below 56000
 }
 
 std::vector<std::uint8_t> point_packet(std::uint64_t t_ns, std::uint16_t cnt,
@@ -179,6 +179,30 @@ TEST(Mid360Hostile, ASecondSenderIsRefusedAndDoesNotCorruptTheStream) {
   EXPECT_EQ(d.last("source_changes"), 1);
   EXPECT_EQ(d.last("sequence_restarts"), 1);  // its udp_cnt 0.. is a new counter, not 30 late
   EXPECT_EQ(d.last("duplicate_packets") + d.last("lost_packets"), 0);
+}
+
+// IMU configured onto the point port: it arrives from the sensor's other (IMU) port, and still
+// gets through, on its own lock; a garbage datagram first does not take the point stream's lock.
+TEST(Mid360Hostile, ImuSharingThePointPortHasItsOwnLockAndGarbageTakesNoLock) {
+  Driver d(6, "imu_port: 0");
+  lidar_ingest::UdpSocket imu_tx;
+  std::string why;
+  ASSERT_TRUE(imu_tx.bind("127.0.0.1", 0, &why)) << why;
+  lidar_ingest::UdpSocket junk;
+  ASSERT_TRUE(junk.send_to("127.0.0.1", static_cast<std::uint16_t>(d.port), {1, 2, 3, 4}));
+  for (std::uint16_t k = 0; k < 40; ++k) {
+    d.send(point_packet(4'000'000'000ULL + k * 5'000'000ULL, k));
+    lidar_ingest::LivoxHeader hd;
+    hd.timestamp = 4'000'000'000ULL + k * 5'000'000ULL;
+    lidar_ingest::LivoxImu m{0, {0, 0, 0.1f}, {0, 0, 1.0f}};
+    ASSERT_TRUE(imu_tx.send_to("127.0.0.1", static_cast<std::uint16_t>(d.port),
+                               lidar_ingest::livox::encode_imu(hd, m)));
+  }
+  pump(d.h, [&] { return d.imu.size() >= 40 && d.last("packets") >= 40; });
+  EXPECT_EQ(d.imu.size(), 40u);
+  EXPECT_EQ(d.last("packets"), 40);
+  EXPECT_EQ(d.last("foreign_packets"), 0);
+  EXPECT_EQ(d.last("bad_packet_short"), 1) << "the junk datagram is a bad packet, not the sender";
 }
 
 TEST(Mid360Hostile, OnlyTheConfiguredSensorIpIsHeardAndABadOneIsAParamError) {

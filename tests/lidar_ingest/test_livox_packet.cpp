@@ -288,6 +288,14 @@ TEST(SourceLock, LocksOntoTheFirstSenderAndRelocksOnlyAfterSilence) {
   ASSERT_TRUE(l.locked() && l.last_refused());
   EXPECT_EQ(l.locked()->str(), "127.0.0.1:4001");
   EXPECT_EQ(l.last_refused()->str(), "127.0.0.1:4000");
+  // A datagram that does not parse is judged against the lock but never takes it.
+  SourceLock g({std::nullopt, 2.0});
+  EXPECT_TRUE(g.accept(a, 0, false));  // nothing locked: it is just a bad packet
+  EXPECT_FALSE(g.locked());
+  EXPECT_TRUE(g.accept(b, 1));
+  EXPECT_FALSE(g.accept(a, 2, false));              // from someone else: foreign
+  EXPECT_FALSE(g.accept(a, 3'000'000'000, false));  // b silent 3 s: still cannot take it over
+  EXPECT_TRUE(g.accept(a, 3'000'000'001));          // a valid packet can
 }
 
 TEST(SourceLock, AConfiguredSensorIpIsTheOnlyOneEverAccepted) {

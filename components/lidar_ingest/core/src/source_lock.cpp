@@ -28,10 +28,16 @@ std::optional<std::uint32_t> parse_ipv4(const std::string& s) {
   return ip;
 }
 
-bool SourceLock::accept(const UdpSource& from, std::int64_t host_ns) {
+bool SourceLock::accept(const UdpSource& from, std::int64_t host_ns, bool can_lock) {
   const bool wanted = !cfg_.sensor_ip || from.ip == *cfg_.sensor_ip;
   const bool silent =
       locked_ && static_cast<double>(host_ns - last_heard_ns_) > cfg_.relock_after * 1e9;
+  if (!can_lock) {
+    if (wanted && (!locked_ || *locked_ == from)) return true;
+    refused_ = from;
+    ++st_.refused;
+    return false;
+  }
   if (wanted && (!locked_ || *locked_ == from || silent)) {
     if (locked_ && !(*locked_ == from)) ++st_.changes;
     locked_ = from;
