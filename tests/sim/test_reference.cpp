@@ -82,7 +82,7 @@ TEST(ReferenceScan, AWorldTooLargeForTheBudgetIsRefusedBeforeAnyRayIsCast) {
   };
   // 100 x 100 km: 6.25e8 grid places (this cast station candidates for minutes).
   EXPECT_TRUE(refused(world("50000"), "max_grid_stations"));
-  // 100 x 100 m (this ran out of 4 GB after 55 s): 676 stations, 4.6e9 rays; with a coarse
+  // 100 x 100 m (200 x 200 m ran out of 4 GB after 55 s): 676 stations, 4.6e9 rays; with a coarse
   // angular step, still 2e4 m^2 of floor and ceiling at 0.0125 m.
   EXPECT_TRUE(refused(world("50"), "max_rays"));
   EXPECT_THROW((void)make_reference_scan(world("50"), cfg, 1), std::runtime_error);

@@ -37,7 +37,7 @@ struct ReferenceScanConfig {
   double tripod_height{1.5};      ///< [m] scanner head above the floor at grid stations
   double station_clearance{0.4};  ///< [m] free radius a tripod needs around it
   bool surface_coverage{true};    ///< sample the world's surfaces and report the share surveyed
-  // Size budget, checked before the scan starts (a world file is outside input: a 100 x 100 m
+  // Size budget, checked before the scan starts (a world file is outside input: a 200 x 200 m
   // floor at resolution 0.05 ran out of 4 GB after 55 s, a 100 x 100 km one cast grid stations
   // for minutes). Defaults: >= 3x what the shipped worlds need at resolution 0.05.
   double max_grid_stations{1e5};  ///< [stations] grid candidates (floor area / spacing^2)
