@@ -68,24 +68,16 @@ class OccupiedIndex {
   /// f(key) for every voxel in the set, in no particular order.
   template <class F>
   void for_each(F&& f) const {
-    for (const auto& [ck, base] : chunks_) {
-      const std::uint32_t cx = (ck >> 18) << kChunkShift, cy = ((ck >> 9) & 511u) << kChunkShift,
-                          cz = (ck & 511u) << kChunkShift;
-      for (std::uint32_t cell = 0; cell < kChunkCells; ++cell) {
-        const std::uint32_t b = cells_[base + cell];
-        if (b == kNone) continue;
-        const std::uint32_t x0 = (cx + (cell & kChunkMask)) << kShift,
-                            y0 = (cy + ((cell >> kChunkShift) & kChunkMask)) << kShift,
-                            z0 = (cz + (cell >> (2 * kChunkShift))) << kShift;
-        for (std::uint32_t z = 0; z < 8; ++z)
-          for (std::uint64_t w = masks_[b][z]; w; w &= w - 1) {
-            const auto bit = static_cast<std::uint32_t>(__builtin_ctzll(w));
-            f(octomap::OcTreeKey(static_cast<octomap::key_type>(x0 + (bit & 7u)),
-                                 static_cast<octomap::key_type>(y0 + (bit >> 3)),
-                                 static_cast<octomap::key_type>(z0 + z)));
-          }
-      }
-    }
+    for_each_block([&](std::uint32_t bx, std::uint32_t by, std::uint32_t bz, const Mask& m) {
+      const std::uint32_t x0 = bx << kShift, y0 = by << kShift, z0 = bz << kShift;
+      for (std::uint32_t z = 0; z < 8; ++z)
+        for (std::uint64_t w = m[z]; w; w &= w - 1) {
+          const auto bit = static_cast<std::uint32_t>(__builtin_ctzll(w));
+          f(octomap::OcTreeKey(static_cast<octomap::key_type>(x0 + (bit & 7u)),
+                               static_cast<octomap::key_type>(y0 + (bit >> 3)),
+                               static_cast<octomap::key_type>(z0 + z)));
+        }
+    });
   }
   /// f(bx, by, bz, mask) for every block that ever held a voxel (its mask may be empty now).
   template <class F>
