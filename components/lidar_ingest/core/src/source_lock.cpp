@@ -30,16 +30,12 @@ std::optional<std::uint32_t> parse_ipv4(const std::string& s) {
 
 bool SourceLock::accept(const UdpSource& from, std::int64_t host_ns, bool can_lock) {
   const bool wanted = !cfg_.sensor_ip || from.ip == *cfg_.sensor_ip;
+  const bool ours = wanted && (!locked_ || *locked_ == from);
+  if (ours && !can_lock) return true;  // a bad packet from the stream's sender (or no lock yet)
   const bool silent =
       locked_ && static_cast<double>(host_ns - last_heard_ns_) > cfg_.relock_after * 1e9;
-  if (!can_lock) {
-    if (wanted && (!locked_ || *locked_ == from)) return true;
-    refused_ = from;
-    ++st_.refused;
-    return false;
-  }
-  if (wanted && (!locked_ || *locked_ == from || silent)) {
-    if (locked_ && !(*locked_ == from)) ++st_.changes;
+  if (can_lock && (ours || (wanted && silent))) {
+    if (!ours) ++st_.changes;
     locked_ = from;
     last_heard_ns_ = host_ns;
     ++st_.accepted;
