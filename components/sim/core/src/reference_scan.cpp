@@ -82,12 +82,15 @@ std::vector<Eigen::Vector3d> grid_stations(const World& w, RayCaster& caster,
   return out;
 }
 
+double triangle_area(const TriangleMesh& m, std::size_t t) {
+  const auto& tri = m.triangles[t];
+  const Eigen::Vector3f a = m.vertices[tri[0]], b = m.vertices[tri[1]], c = m.vertices[tri[2]];
+  return 0.5 * double((b - a).cross(c - a).norm());
+}
+
 double surface_area(const World& w) {
   double a = 0;
-  for (const auto& t : w.mesh.triangles)
-    a += 0.5 * double((w.mesh.vertices[t[1]] - w.mesh.vertices[t[0]])
-                          .cross(w.mesh.vertices[t[2]] - w.mesh.vertices[t[0]])
-                          .norm());
+  for (std::size_t t = 0; t < w.mesh.size(); ++t) a += triangle_area(w.mesh, t);
   return a;
 }
 
@@ -113,8 +116,7 @@ double surface_surveyed(const World& w, const std::vector<Eigen::Vector3f>& pts,
     const auto& tri = w.mesh.triangles[t];
     const Eigen::Vector3f a = w.mesh.vertices[tri[0]], b = w.mesh.vertices[tri[1]],
                           c = w.mesh.vertices[tri[2]];
-    const double area = 0.5 * (b - a).cross(c - a).norm();
-    const double expect = area * per;
+    const double expect = triangle_area(w.mesh, t) * per;
     std::size_t n = static_cast<std::size_t>(expect);
     if (rng.uniform() < expect - static_cast<double>(n)) ++n;
     for (std::size_t s = 0; s < n; ++s) {
