@@ -388,11 +388,14 @@ void OccupancyMapper::note(const octomap::OcTreeKey& k, VoxelState from, VoxelSt
   if (from == VoxelState::Occupied || to == VoxelState::Occupied) {
     journal_.push_back({k, from, to});
     index_.set(k, to == VoxelState::Occupied);
-    if (from == VoxelState::Occupied && stale_rule() && stale_.contains(k)) {
-      stale_.set(k, false);
-      --stale_count_;
-    }
+    if (from == VoxelState::Occupied && stale_rule()) unstale(k);
   }
+}
+
+void OccupancyMapper::unstale(const octomap::OcTreeKey& k) {
+  if (!stale_.contains(k)) return;
+  stale_.set(k, false);
+  --stale_count_;
 }
 
 // see_through_after: this frame's hits are fresh (their last hit now); the hits of the frames
@@ -403,11 +406,7 @@ void OccupancyMapper::age(double stamp) {
   const auto frame = static_cast<std::uint32_t>(frames_ + 1);  // (> LastHitIndex::kNever)
   for (const auto m : occ_) {
     last_hit_.set(m, frame);
-    const auto k = morton::decode(m);
-    if (stale_.contains(k)) {
-      stale_.set(k, false);
-      --stale_count_;
-    }
+    unstale(morton::decode(m));
   }
   std::vector<std::uint64_t> keys;
   if (!spare_keys_.empty()) {

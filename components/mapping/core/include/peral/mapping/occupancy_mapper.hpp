@@ -136,6 +136,7 @@ class OccupancyMapper {
   void note(const octomap::OcTreeKey& k, VoxelState from, VoxelState to, std::size_t voxels);
   bool stale_rule() const { return cfg_.see_through && cfg_.see_through_after >= 0; }
   void age(double stamp);
+  void unstale(const octomap::OcTreeKey& k);  ///< clear k's stale bit (and count) if set
   void trim_journal();
   void finish_touched();
   struct SerialPiece {
